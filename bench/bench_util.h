@@ -1,0 +1,50 @@
+#pragma once
+// Shared helpers for the benchmark programs: timing (warm-up + median of N), the shared
+// data folder, and the final JSON line every benchmark prints.
+#include <algorithm>
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace vos::bench {
+
+inline double now_ms() {
+  using namespace std::chrono;
+  return duration<double, std::milli>(steady_clock::now().time_since_epoch()).count();
+}
+
+struct Timing {
+  double first_ms = 0;   // the first (cold) run, page faults included
+  double median_ms = 0;  // median of the steady-state runs after it
+  double min_ms = 0;
+  int runs = 0;
+};
+
+// Runs f once cold, then `runs` more times; reports the cold run and the steady-state median.
+inline Timing time_runs(const std::function<void()>& f, int runs = 7) {
+  Timing t;
+  double t0 = now_ms();
+  f();
+  t.first_ms = now_ms() - t0;
+  std::vector<double> v;
+  for (int i = 0; i < runs; ++i) {
+    t0 = now_ms();
+    f();
+    v.push_back(now_ms() - t0);
+  }
+  std::sort(v.begin(), v.end());
+  t.median_ms = v[v.size() / 2];
+  t.min_ms = v.front();
+  t.runs = runs;
+  return t;
+}
+
+inline std::filesystem::path shared_data_dir() {
+  if (const char* env = std::getenv("VOS_SHARED_DATA")) return env;
+  return std::filesystem::path(__FILE__).parent_path().parent_path().parent_path() / "shared/data";
+}
+
+}  // namespace vos::bench

@@ -1,0 +1,22 @@
+#pragma once
+// Sub-commands of the `vos` program. Each lives in cmd_<name>.cpp: add_<name>_command()
+// declares its options on a new sub-command and returns the function that runs it. main()
+// parses, applies the global options (--threads, --quiet), then runs the chosen command;
+// a vos::Error thrown by it becomes one line on stderr and exit status 1.
+#include <functional>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+namespace vos::cmd {
+
+struct Command {
+  CLI::App* app = nullptr;
+  std::function<void()> run;
+};
+
+Command add_info_command(CLI::App& app);
+Command add_surface_command(CLI::App& app);
+Command add_demo_command(CLI::App& app);
+
+}  // namespace vos::cmd

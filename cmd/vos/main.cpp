@@ -1,0 +1,46 @@
+// vos — Volume on Surface. Entry point: global flags, sub-command registration, and the one
+// place where errors become messages and exit codes.
+#include <cstdio>
+#include <exception>
+#include <new>
+
+#include "commands.h"
+#include "vos/core/error.h"
+#include "vos/core/parallel.h"
+#include "vos/core/progress.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"vos — Volume on Surface: see inside a CT/MRI volume while rendering only a surface"};
+  app.require_subcommand(1);
+  int threads = 0;
+  bool quiet = false;
+  app.add_option("--threads", threads, "Worker threads (default: all cores)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_flag("--quiet,-q", quiet, "No progress output");
+
+  std::vector<vos::cmd::Command> commands = {
+      vos::cmd::add_info_command(app),
+      vos::cmd::add_surface_command(app),
+      vos::cmd::add_demo_command(app),
+  };
+
+  try {
+    app.parse(argc, argv);
+    vos::ThreadLimit limit(threads);
+    if (quiet) vos::set_progress_enabled(false);
+    for (auto& c : commands)
+      if (c.app->parsed()) c.run();
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const vos::Error& e) {
+    std::fprintf(stderr, "vos: %s\n", e.what());
+    return 1;
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "vos: out of memory\n");
+    return 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "vos: internal error: %s\n", e.what());
+    return 2;
+  }
+  return 0;
+}

@@ -1,0 +1,26 @@
+#!/usr/bin/env bash
+# Installs every Debian 12 package that vos needs to build, test and run its demo.
+# Idempotent: packages already present are left alone; apt-get update runs only when
+# something is missing. Pass --with-vtk to also install VTK 9 (optional benchmarks only).
+set -euo pipefail
+
+packages=(
+  build-essential cmake ninja-build pkg-config
+  libglm-dev libepoxy-dev libegl-dev libegl-mesa0 libgl-dev libgles-dev libgl1-mesa-dri libglfw3-dev
+  nlohmann-json3-dev libcli11-dev libpng-dev zlib1g-dev
+  libnifti2-dev libtbb-dev libmeshoptimizer-dev
+  libgtest-dev libgmock-dev libbenchmark-dev
+)
+if [[ "${1:-}" == "--with-vtk" ]]; then packages+=(libvtk9-dev xvfb); fi
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if ((${#missing[@]})); then
+  SUDO=""; [[ $(id -u) -ne 0 ]] && SUDO="sudo"
+  echo "setup: installing ${missing[*]}"
+  export DEBIAN_FRONTEND=noninteractive
+  $SUDO apt-get update -qq
+  $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
