@@ -55,7 +55,11 @@ Volume::Volume(glm::ivec3 dims, VoxelType type, glm::dvec3 spacing, glm::dvec3 o
     throw Error(what, "dimensions " + std::to_string(dims.x) + "x" + std::to_string(dims.y) + "x" +
                           std::to_string(dims.z) + " exceed the limit of " +
                           std::to_string(kMaxVoxels) + " voxels");
-  set_spacing(spacing);
+  // Validated here (not via set_spacing) so that the message names `what`, e.g. the file.
+  for (int i = 0; i < 3; ++i)
+    if (!std::isfinite(spacing[i]) || spacing[i] <= 0.0)
+      throw Error(what, "spacing must be finite and > 0, got " + std::to_string(spacing[i]));
+  spacing_ = spacing;
   count_ = static_cast<std::size_t>(n);
   data_ = std::make_unique_for_overwrite<std::byte[]>(byte_size());
 }
@@ -111,12 +115,17 @@ ValueRange Volume::range() const {
         tbb::blocked_range<std::size_t>(0, count_, 1 << 16), MinMax{},
         [&](const tbb::blocked_range<std::size_t>& r, MinMax acc) {
           using T = std::remove_cv_t<std::remove_pointer_t<decltype(p)>>;
-          T lo = p[r.begin()], hi = p[r.begin()];
+          // Branch-free body on local copies so the loop vectorises (std::min on references
+          // and the re-read r.end() kept it scalar).
+          const T* q = p;
+          const std::size_t b = r.begin(), e = r.end();
+          T lo = q[b], hi = q[b];
           bool bad = false;
-          for (std::size_t i = r.begin(); i < r.end(); ++i) {
-            if constexpr (std::is_floating_point_v<T>) bad |= !std::isfinite(p[i]);
-            lo = std::min(lo, p[i]);
-            hi = std::max(hi, p[i]);
+          for (std::size_t i = b; i < e; ++i) {
+            const T x = q[i];
+            if constexpr (std::is_floating_point_v<T>) bad |= !(std::fabs(x) <= std::numeric_limits<T>::max());
+            lo = x < lo ? x : lo;
+            hi = x > hi ? x : hi;
           }
           acc.lo = std::min(acc.lo, double(lo));
           acc.hi = std::max(acc.hi, double(hi));
@@ -160,7 +169,7 @@ std::uint64_t content_hash(const Volume& v) {
     h = mix(h, w);
   }
   std::uint64_t tail = 0;
-  std::memcpy(&tail, bytes.data() + i, bytes.size() - i);
+  if (bytes.size() > i) std::memcpy(&tail, bytes.data() + i, bytes.size() - i);  // no memcpy from null
   h = mix(h, tail ^ (std::uint64_t(bytes.size() - i) << 56));
   return h ^ (h >> 31);
 }
