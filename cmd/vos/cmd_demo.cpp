@@ -1,31 +1,135 @@
-// vos demo — the main job on built-in data: the fruit phantom through the whole pipeline.
+// vos demo — the main job on built-in data: the fruit phantom (in the spirit of the paper's
+// papaya) through the whole pipeline, ending in pictures a person can look at:
+//   surface.png             plain shaded iso-surface (no volume information; paper Fig. 4b)
+//   vos_intensity.png       VoS, opacity by intensity (seeds and skin through the surface)
+//   vos_position_ends.png   VoS, opacity by position, high at the ray's ends (borders; Fig. 7a/8a)
+//   vos_position_mid.png    VoS, opacity by position, high mid-ray (inner hole; Fig. 7b/8b)
+//   fruit.vos               the precomputed model, for `vos render`, `vos recolor`, `vos info`
+// Needs no file and no network: it is the first README command.
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
+#include <string>
 
 #include "commands.h"
+#include "vos/compose/compose.h"
+#include "vos/compose/transfer_function.h"
 #include "vos/core/error.h"
 #include "vos/phantom/phantom.h"
-#include "vos/surface/iso_surface.h"
+#include "vos/previs/model_file.h"
+#include "vos/previs/precompute.h"
+#include "vos/render/png.h"
+#include "vos/render/render_image.h"
 
 namespace vos::cmd {
+namespace {
+
+double ms_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+struct DemoOptions {
+  std::string out = "vos-demo";
+  int size = 512;
+  int cones = 8;
+  int lines = 8;
+  float azimuth = 35.0f;
+  float elevation = 25.0f;
+};
+
+void run_demo(const DemoOptions& o) {
+  using clock = std::chrono::steady_clock;
+  std::filesystem::create_directories(o.out);
+  auto t = clock::now();
+  const Volume v = make_fruit();
+  std::printf("phantom    fruit %dx%dx%d uint8, values %g..%g          %8.1f ms\n", v.dims().x,
+              v.dims().y, v.dims().z, v.range().min, v.range().max, ms_since(t));
+
+  PrecomputeParams p;
+  p.iso = 60.5;  // between air (0) and the skin/pulp (>= 90)
+  p.cones = o.cones;
+  p.lines_per_cone = o.lines;
+  p.largest_component = true;
+  // Keep voxels at material transitions: gradient magnitude above 35 units/mm (the pulp's
+  // noise stays below that; skin, core and seed borders are well above).
+  p.threshold_lo = 35.0;
+  PrecomputeTiming pt;
+  VosModel model = precompute(v, p, &pt);
+  model.source_name = "phantom:fruit";
+  std::printf("precompute %zu vertices, %zu triangles, %dx%d lines, %llu rays, %llu samples\n",
+              model.mesh.vertex_count(), model.mesh.triangle_count(), o.cones, o.lines,
+              static_cast<unsigned long long>(model.samples.ray_total()),
+              static_cast<unsigned long long>(model.samples.sample_total()));
+  std::printf("           filter %.1f  surface %.1f  lines %.1f  cast %.1f ms  (total %.1f ms)\n",
+              pt.filter_ms, pt.surface_ms, pt.lines_ms, pt.cast_ms, pt.total_ms);
+
+  const std::string model_path = (std::filesystem::path(o.out) / "fruit.vos").string();
+  const Camera cam = model_camera(model, o.azimuth, o.elevation, 1.0f, o.size, o.size);
+
+  struct Picture {
+    const char* file;
+    const char* what;
+    std::string preset;
+    OpacityMode mode;
+    std::vector<OpacityPoint> position;
+  };
+  const IntensityRange range = preset_range_for(model.source_min, model.source_max);
+  const Picture pictures[] = {
+      {"vos_intensity.png", "VoS, opacity by intensity", "fruit", OpacityMode::Intensity, {}},
+      {"vos_position_ends.png", "VoS, opacity by position: ray ends (borders)", "fruit",
+       OpacityMode::Position, {{0.0, 1.0f}, {0.15, 0.0f}, {0.85, 0.0f}, {1.0, 1.0f}}},
+      {"vos_position_mid.png", "VoS, opacity by position: mid-ray (inner hole)", "fruit",
+       OpacityMode::Position, {{0.0, 0.0f}, {0.39, 0.0f}, {0.43, 0.8f}, {0.47, 0.0f},
+                               {0.53, 0.0f}, {0.58, 0.8f}, {0.64, 0.0f}, {1.0, 0.0f}}},
+  };
+
+  RenderOptions surface_opt;
+  surface_opt.mode = RenderMode::Surface;
+  t = clock::now();
+  write_png((std::filesystem::path(o.out) / "surface.png").string(),
+            render_image(model, LineColors{}, surface_opt, cam));
+  std::printf("render     %-48s %8.1f ms\n", "surface.png (plain shaded surface)", ms_since(t));
+
+  LineColors first_colors;
+  std::string first_tf;
+  for (const Picture& pic : pictures) {
+    TransferFunction tf = builtin_preset(pic.preset, range);
+    tf.mode = pic.mode;
+    if (!pic.position.empty()) tf.position_opacity = pic.position;
+    t = clock::now();
+    ComposeStats cs;
+    LineColors colors = compose(model.samples, tf, {}, &cs);
+    const double compose_ms = ms_since(t);
+    t = clock::now();
+    RenderOptions ro;
+    ro.shading = true;
+    write_png((std::filesystem::path(o.out) / pic.file).string(), render_image(model, colors, ro, cam));
+    std::printf("render     %-48s %8.1f ms (compose %.1f ms)\n",
+                (std::string(pic.file) + " (" + pic.what + ")").c_str(), ms_since(t), compose_ms);
+    if (first_colors.rgba.empty()) {
+      first_colors = std::move(colors);
+      first_tf = to_json(tf);
+    }
+  }
+  save_model(model, model_path, &first_colors, &first_tf);
+  std::printf("wrote      %s/ (surface.png, vos_intensity.png, vos_position_ends.png, "
+              "vos_position_mid.png, fruit.vos)\n", o.out.c_str());
+}
+
+}  // namespace
 
 Command add_demo_command(CLI::App& app) {
-  auto* sub = app.add_subcommand("demo", "Run the whole VoS pipeline on the built-in fruit phantom");
-  return {sub, [] {
-            using clock = std::chrono::steady_clock;
-            const auto t0 = clock::now();
-            const Volume v = make_fruit();
-            const auto t1 = clock::now();
-            IsoSurfaceOptions opt;
-            opt.iso = 60.5;
-            const Mesh m = iso_surface(v, opt);
-            const auto t2 = clock::now();
-            auto ms = [](auto a, auto b) { return std::chrono::duration<double, std::milli>(b - a).count(); };
-            std::printf("phantom fruit %dx%dx%d uint8 (%.1f ms)\n", v.dims().x, v.dims().y, v.dims().z, ms(t0, t1));
-            std::printf("surface iso %.1f: %zu vertices, %zu triangles (%.1f ms)\n", opt.iso,
-                        m.vertex_count(), m.triangle_count(), ms(t1, t2));
-            if (m.empty()) throw Error("demo", "empty surface");
-          }};
+  auto* sub = app.add_subcommand(
+      "demo", "Run the whole VoS pipeline on the built-in fruit phantom and write pictures");
+  auto o = std::make_shared<DemoOptions>();
+  sub->add_option("-o,--out", o->out, "Folder for the pictures and the model")->capture_default_str();
+  sub->add_option("--size", o->size, "Picture size in pixels (square)")
+      ->check(CLI::Range(16, 4096))->capture_default_str();
+  sub->add_option("--cones", o->cones, "Cones per vertex")->check(CLI::Range(1, 16))->capture_default_str();
+  sub->add_option("--lines", o->lines, "Lines per cone")->check(CLI::Range(1, 32))->capture_default_str();
+  sub->add_option("--az", o->azimuth, "Camera azimuth, degrees")->capture_default_str();
+  sub->add_option("--el", o->elevation, "Camera elevation, degrees")->capture_default_str();
+  return {sub, [o] { run_demo(*o); }};
 }
 
 }  // namespace vos::cmd

@@ -107,24 +107,27 @@ Volume make_fruit(const Fruit& s) {
     const float dz = 0.35f * axes.z * hash_noise(i, 3, 4, s.seed);
     seeds.push_back(c + glm::vec3(ring_r * std::cos(a), ring_r * std::sin(a), dz));
   }
+  // Every material boundary is a 1-voxel linear ramp on an approximate signed distance, so
+  // iso-surfaces of the phantom are smooth (a hard 0/190 step would give a terraced surface
+  // whose normals only take the 26 grid directions).
+  auto ramp = [](float inside_distance) { return std::clamp(inside_distance + 0.5f, 0.0f, 1.0f); };
   fill_u8(v, [&](int x, int y, int z) {
     const glm::vec3 p(x, y, z);
-    const glm::vec3 q = (p - c) / axes;
-    const float e = glm::length(q);            // 1 on the outer surface
-    const float depth = (1.0f - e) * axes.x;   // approximate distance inside the skin, voxels
-    if (e > 1.0f) return std::uint8_t(0);
-    float val;
-    if (depth < skin) {
-      val = float(kFruitSkin);
-    } else {
-      val = float(kFruitPulp) + 18.0f * hash_noise(x, y, z, s.seed);
-      // radial flesh texture
-      const float ang = std::atan2(p.y - c.y, p.x - c.x);
-      val += 8.0f * std::sin(ang * 24.0f);
+    const float e = glm::length((p - c) / axes);  // 1 on the outer surface
+    const float depth = (1.0f - e) * axes.x;      // ≈ distance inside the outer surface, voxels
+    if (depth < -1.0f) return std::uint8_t(0);
+    const float ang = std::atan2(p.y - c.y, p.x - c.x);
+    // Pulp: noisy, with a radial flesh texture.
+    float val = float(kFruitPulp) + 18.0f * hash_noise(x, y, z, s.seed) + 8.0f * std::sin(ang * 24.0f);
+    val += (float(kFruitSkin) - val) * ramp(skin - depth);  // skin shell
+    const float core_depth = (1.0f - glm::length((p - c) / core_axes)) * core_axes.x;
+    const float core = float(kFruitCore) + 6.0f * hash_noise(x, y, z, s.seed + 7);
+    val += (core - val) * ramp(core_depth);  // hollow core
+    for (const glm::vec3& sd : seeds) {
+      const float d = seed_r - glm::length(p - sd);
+      if (d > -1.0f) val += (float(kFruitSeed) - val) * ramp(d);
     }
-    if (glm::length((p - c) / core_axes) < 1.0f) val = float(kFruitCore) + 6.0f * hash_noise(x, y, z, s.seed + 7);
-    for (const glm::vec3& sd : seeds)
-      if (glm::length(p - sd) < seed_r) val = float(kFruitSeed);
+    val *= ramp(depth);  // air outside
     return static_cast<std::uint8_t>(std::clamp(std::lround(val), 0l, 255l));
   });
   return v;
