@@ -1,0 +1,515 @@
+// compose(): table-driven front-to-back compositing of a SampleStore. See compose.h.
+//
+// No FMA contraction in this file, whatever the build flags (-march=native enables FMA and
+// GCC contracts a·b + c by default in C++): both kernels and compose_reference() must round
+// every product and sum separately, exactly as composite.h is written, to stay bit-identical.
+// Placed before the includes so every function in this translation unit gets it alike.
+#if defined(__clang__)
+#pragma STDC FP_CONTRACT OFF
+#elif defined(__GNUC__)
+#pragma GCC optimize("fp-contract=off")
+#endif
+#include "vos/compose/compose.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_reduce.h>
+#include <tbb/partitioner.h>
+
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#include <immintrin.h>
+#define VOS_COMPOSE_X86 1
+#else
+#define VOS_COMPOSE_X86 0
+#endif
+
+#include "vos/compose/composite.h"
+#include "vos/core/error.h"
+
+namespace vos {
+namespace {
+
+constexpr std::size_t kCodes = 65536;
+constexpr std::uint32_t kNoBadVertex = std::numeric_limits<std::uint32_t>::max();
+
+struct Settings {
+  float termination;
+  float stop_t;
+  bool blend;
+  glm::vec3 surface;
+};
+
+Settings settings_for(const TransferFunction& tf, const ComposeOptions& o) {
+  const float termination = o.termination.value_or(tf.termination);
+  if (!(termination > 0.0f && termination <= 1.0f))
+    throw Error("compose: termination", std::to_string(termination) + " is outside (0, 1]");
+  const glm::vec3 s = o.surface_color.value_or(tf.surface_color);
+  for (int c = 0; c < 3; ++c)
+    if (!(s[c] >= 0.0f && s[c] <= 1.0f)) throw Error("compose: surface colour", "component outside [0, 1]");
+  return {termination, stop_transmittance(termination), o.blend_surface.value_or(tf.blend_surface), s};
+}
+
+void check_store(const SampleStore& st) {
+  const char* what = "sample store";
+  if (!std::isfinite(st.intensity_offset) || !std::isfinite(st.intensity_scale) || !(st.intensity_scale > 0.0))
+    throw Error(what, "intensity scale must be finite and > 0 (offset finite)");
+  if (st.vertex_count > 0 && st.lines_per_vertex == 0) throw Error(what, "has vertices but 0 lines per vertex");
+  if (st.vertex_offset.size() != std::size_t(st.vertex_count) + 1)
+    throw Error(what, "vertex_offset has " + std::to_string(st.vertex_offset.size()) + " entries, expected " +
+                          std::to_string(std::size_t(st.vertex_count) + 1));
+  if (st.ray_count.size() != st.ray_total())
+    throw Error(what, "ray_count has " + std::to_string(st.ray_count.size()) + " entries, expected " +
+                          std::to_string(st.ray_total()));
+  if (st.position.size() != st.intensity.size())
+    throw Error(what, "intensity and position arrays differ in length");
+  if (st.vertex_offset.front() != 0 || st.vertex_offset.back() != st.intensity.size())
+    throw Error(what, "vertex offsets do not span the sample arrays");
+}
+
+[[noreturn]] void bad_vertex(std::uint32_t v) {
+  throw Error("sample store", "vertex " + std::to_string(v) + ": ray counts do not add up to its sample offsets");
+}
+
+// The tables of one compose call: 65536 intensity codes, 16 bytes each, so one entry is one
+// aligned load:
+//   r, g, b  premultiplied colour c·α_I
+//   k        1 − α_I (Intensity mode: T *= k) or α_I (Position/Product: α = α_I·α_t per sample)
+// and 256 position factors α_t (≡ 1 in Intensity mode).
+struct alignas(16) LutEntry {
+  float r, g, b, k;
+};
+
+struct Tables {
+  const LutEntry* code;   // kCodes
+  const float* position;  // 256
+};
+
+Tables bake(const SampleStore& st, const TransferFunction& tf) {
+  thread_local std::vector<LutEntry> code_buf;  // reused: no page faults after the first call
+  thread_local std::vector<float> pos_buf;
+  code_buf.resize(kCodes);
+  pos_buf.resize(256);
+  LutEntry* lut = code_buf.data();
+  float* pos = pos_buf.data();
+  const bool with_t = tf.mode != OpacityMode::Intensity;
+
+  auto eval = [&](std::size_t q) {
+    const double x = st.real_intensity(static_cast<std::uint16_t>(q));
+    const float a = tf.intensity_factor(x);
+    const ShadedSample s = shade_sample(tf.color_at(x), a, 1.0f);  // c·α_I, as composite.h defines it
+    lut[q] = {s.premultiplied.x, s.premultiplied.y, s.premultiplied.z, with_t ? a : 1.0f - a};
+  };
+
+  // Only codes whose intensity lies within the control points need evaluating; outside, every
+  // function is clamped to its end value, so those entries are copies of the nearest evaluated
+  // one (kept one code beyond the ends, so the copied entry is itself outside the points).
+  double x_lo = tf.color.front().x, x_hi = tf.color.back().x;
+  if (!tf.opacity.empty()) {
+    x_lo = std::min(x_lo, tf.opacity.front().x);
+    x_hi = std::max(x_hi, tf.opacity.back().x);
+  }
+  auto code_of = [&](double x, bool up) {
+    double c = (x - st.intensity_offset) / st.intensity_scale;
+    c = up ? std::ceil(c) + 1.0 : std::floor(c) - 1.0;
+    return static_cast<std::size_t>(std::clamp(c, 0.0, double(kCodes - 1)));
+  };
+  const std::size_t q_lo = code_of(x_lo, false), q_hi = code_of(x_hi, true);
+  if (q_hi - q_lo + 1 > 8192) {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(q_lo, q_hi + 1, 4096), [&](const auto& range) {
+      for (std::size_t q = range.begin(); q != range.end(); ++q) eval(q);
+    }, tbb::simple_partitioner());
+  } else {
+    for (std::size_t q = q_lo; q <= q_hi; ++q) eval(q);
+  }
+  std::fill(lut, lut + q_lo, lut[q_lo]);
+  std::fill(lut + q_hi + 1, lut + kCodes, lut[q_hi]);
+  for (int q = 0; q < 256; ++q)
+    pos[q] = tf.position_factor(SampleStore::position_value(static_cast<std::uint8_t>(q)));
+  return {lut, pos};
+}
+
+struct ChunkStats {
+  std::uint64_t rays = 0, empty = 0, terminated = 0, composed = 0, alpha_sum = 0;
+  std::uint32_t bad_vertex = kNoBadVertex;
+  void add(const ChunkStats& o) {
+    rays += o.rays;
+    empty += o.empty;
+    terminated += o.terminated;
+    composed += o.composed;
+    alpha_sum += o.alpha_sum;
+    bad_vertex = std::min(bad_vertex, o.bad_vertex);
+  }
+};
+
+// What the kernels read and write.
+struct Job {
+  const std::uint16_t* counts;
+  const std::uint16_t* qi;
+  const std::uint8_t* qp;
+  std::uint64_t total;  // samples in the store
+  Tables tab;
+  Settings set;
+  glm::u8vec4* out;
+};
+
+// Portable kernel: rays [r0, r1), whose samples start at s. Returns the sample after them.
+template <bool WithT>
+std::uint64_t rays_portable(const Job& j, std::size_t r0, std::size_t r1, std::uint64_t s, ChunkStats& cs) {
+  const float stop_t = j.set.stop_t;
+  const Tables& tab = j.tab;
+  for (std::size_t ray = r0; ray < r1; ++ray) {
+    const std::uint32_t n = j.counts[ray];
+    const std::uint16_t* q = j.qi + s;
+    const std::uint8_t* p = j.qp + s;
+    float r = 0.0f, g = 0.0f, b = 0.0f, t = 1.0f;
+    std::uint32_t i = 0;
+    while (i < n) {
+      const LutEntry e = tab.code[q[i]];
+      if constexpr (WithT) {
+        const float at = tab.position[p[i]];
+        r += t * (e.r * at);
+        g += t * (e.g * at);
+        b += t * (e.b * at);
+        t *= 1.0f - e.k * at;
+      } else {
+        r += t * e.r;
+        g += t * e.g;
+        b += t * e.b;
+        t *= e.k;
+      }
+      ++i;
+      if (t <= stop_t) break;
+    }
+    s += n;
+    cs.composed += i;
+    cs.empty += n == 0;
+    cs.terminated += i < n;
+    RayAccumulator acc;
+    acc.color = glm::vec3(r, g, b);
+    acc.transmittance = t;
+    const glm::u8vec4 c = to_rgba8(resolve_ray(acc, j.set.blend, j.set.surface));
+    cs.alpha_sum += c.w;
+    j.out[ray] = c;
+  }
+  return s;
+}
+
+#if VOS_COMPOSE_X86
+// AVX2 kernel: 8 consecutive rays in lockstep, one lane each. Step i composes sample i of every
+// lane that has one and has not terminated (T > stop); the other lanes' entries are masked to
+// (0, 0, 0, k = 1 resp. α_I = 0), which composes as an exact no-op in IEEE arithmetic
+// (C + T·0 = C, T·1 = T), so each lane performs exactly the portable kernel's operations on
+// its own ray. A group runs until all its lanes are done (≤ max n steps). What makes it fast is not
+// the compositing but the per-ray work around it — counts, resolve, rounding, packing, stats —
+// done 8 rays per instruction and without the data-dependent branches that cost the portable
+// kernel a misprediction per short ray. Table entries are fetched with ordinary loads and
+// transposed in registers: AVX2 gathers are slower than that on the machines we measured.
+// Lanes may read samples beyond their own ray (masked off), so a group whose reads could pass
+// the store's end goes to the portable kernel, as do the < 8 rays left at the end of a range.
+#define VOS_AVX2 __attribute__((target("avx2")))
+
+VOS_AVX2 inline std::uint64_t hsum_epu32(__m256i v) {
+  alignas(32) std::uint32_t lane[8];
+  _mm256_store_si256(reinterpret_cast<__m256i*>(lane), v);
+  std::uint64_t sum = 0;
+  for (std::uint32_t x : lane) sum += x;
+  return sum;
+}
+
+// unorm8() without the clamp: v·255 + 0.5 truncated; the clamp to [0, 255] is done by the
+// saturating packs below. That equals unorm8() for every |v| < 8·10⁶ (beyond, the conversion
+// overflows), NaN included (→ 0); composed values are within [0, 1] up to rounding.
+VOS_AVX2 inline __m256i unorm8_unclamped_avx2(__m256 v) {
+  return _mm256_cvttps_epi32(_mm256_add_ps(_mm256_mul_ps(v, _mm256_set1_ps(255.0f)), _mm256_set1_ps(0.5f)));
+}
+
+VOS_AVX2 inline __m128 load_entry(const LutEntry* lut, std::uint32_t q) {
+  return _mm_load_ps(&lut[q].r);
+}
+
+template <bool WithT>
+VOS_AVX2 std::uint64_t rays_avx2(const Job& j, std::size_t r0, std::size_t r1, std::uint64_t s, ChunkStats& cs) {
+  const LutEntry* lut = j.tab.code;
+  const float* tlut = j.tab.position;
+  const __m256 one = _mm256_set1_ps(1.0f), zero = _mm256_setzero_ps();
+  const __m256 stop = _mm256_set1_ps(j.set.stop_t);
+  const __m256 ident_k = WithT ? zero : one;
+  const __m256 sr = _mm256_set1_ps(j.set.surface.x), sg = _mm256_set1_ps(j.set.surface.y),
+               sb = _mm256_set1_ps(j.set.surface.z);
+  const __m256i high_half = _mm256_setr_epi32(0, 0, 0, 0, -1, -1, -1, -1);
+  const __m256i zero_i = _mm256_setzero_si256();
+  const __m256i interleave = _mm256_setr_epi8(0, 4, 8, 12, 1, 5, 9, 13, 2, 6, 10, 14, 3, 7, 11, 15,  //
+                                              0, 4, 8, 12, 1, 5, 9, 13, 2, 6, 10, 14, 3, 7, 11, 15);
+  // Per-lane 32-bit sums, flushed to the 64-bit stats before they could overflow.
+  __m256i composed_acc = zero_i, alpha_acc = zero_i, empty_acc = zero_i, terminated_acc = zero_i;
+  std::uint32_t since_flush = 0;
+  auto flush = [&]() VOS_AVX2 {
+    cs.composed += hsum_epu32(composed_acc);
+    cs.alpha_sum += hsum_epu32(alpha_acc);
+    cs.empty += hsum_epu32(empty_acc);
+    cs.terminated += hsum_epu32(terminated_acc);
+    composed_acc = alpha_acc = empty_acc = terminated_acc = zero_i;
+    since_flush = 0;
+  };
+  alignas(32) std::uint32_t first[8];
+  const bool stream = (reinterpret_cast<std::uintptr_t>(j.out + r0) & 15) == 0;
+
+  std::size_t ray = r0;
+  for (; ray + 8 <= r1; ray += 8) {
+    const __m256i n = _mm256_cvtepu16_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(j.counts + ray)));
+    // Inclusive prefix sum of the 8 counts: within each 128-bit half, then carry the low half.
+    __m256i incl = _mm256_add_epi32(n, _mm256_slli_si256(n, 4));
+    incl = _mm256_add_epi32(incl, _mm256_slli_si256(incl, 8));
+    incl = _mm256_add_epi32(
+        incl, _mm256_and_si256(_mm256_permutevar8x32_epi32(incl, _mm256_set1_epi32(3)), high_half));
+    const std::uint32_t group = static_cast<std::uint32_t>(_mm256_extract_epi32(incl, 7));
+    __m256i m = _mm256_max_epu32(n, _mm256_permute2x128_si256(n, n, 1));
+    m = _mm256_max_epu32(m, _mm256_shuffle_epi32(m, 0x4e));
+    m = _mm256_max_epu32(m, _mm256_shuffle_epi32(m, 0xb1));
+    const int max_n = _mm256_cvtsi256_si32(m);
+    if (s + group + std::uint64_t(max_n) > j.total) break;  // lanes' reads must stay in the store
+    // The lanes' first samples, relative to s, as scalars: they address the loads below, and
+    // scalar stores forward to scalar loads where a vector store might not.
+    {
+      const std::uint16_t* c = j.counts + ray;
+      std::uint32_t acc = 0;
+      for (int l = 0; l < 8; ++l) {
+        first[l] = acc;
+        acc += c[l];
+      }
+    }
+
+    __m256 r = zero, g = zero, b = zero, t = one;
+    __m256i composed = zero_i;
+    for (int i = 0; i < max_n; ++i) {
+      const __m256i iv = _mm256_set1_epi32(i);
+      const __m256 act = _mm256_and_ps(_mm256_castsi256_ps(_mm256_cmpgt_epi32(n, iv)), _mm256_cmp_ps(t, stop, _CMP_GT_OQ));
+      if (_mm256_testz_ps(act, act)) break;
+      const std::uint16_t* q = j.qi + s + i;
+      // Entries of lanes (l, l+4) share a register; a 4×4 transpose per 128-bit half then
+      // yields r, g, b, k for lanes 0…7 in order.
+      const __m256 x0 = _mm256_set_m128(load_entry(lut, q[first[4]]), load_entry(lut, q[first[0]]));
+      const __m256 x1 = _mm256_set_m128(load_entry(lut, q[first[5]]), load_entry(lut, q[first[1]]));
+      const __m256 x2 = _mm256_set_m128(load_entry(lut, q[first[6]]), load_entry(lut, q[first[2]]));
+      const __m256 x3 = _mm256_set_m128(load_entry(lut, q[first[7]]), load_entry(lut, q[first[3]]));
+      const __m256 t0 = _mm256_unpacklo_ps(x0, x1), t1 = _mm256_unpacklo_ps(x2, x3);
+      const __m256 t2 = _mm256_unpackhi_ps(x0, x1), t3 = _mm256_unpackhi_ps(x2, x3);
+      const __m256 er = _mm256_and_ps(_mm256_shuffle_ps(t0, t1, 0x44), act);
+      const __m256 eg = _mm256_and_ps(_mm256_shuffle_ps(t0, t1, 0xee), act);
+      const __m256 eb = _mm256_and_ps(_mm256_shuffle_ps(t2, t3, 0x44), act);
+      const __m256 ek = _mm256_blendv_ps(ident_k, _mm256_shuffle_ps(t2, t3, 0xee), act);
+      if constexpr (WithT) {
+        const std::uint8_t* p = j.qp + s + i;
+        const __m256 at = _mm256_setr_ps(tlut[p[first[0]]], tlut[p[first[1]]], tlut[p[first[2]]], tlut[p[first[3]]],
+                                         tlut[p[first[4]]], tlut[p[first[5]]], tlut[p[first[6]]], tlut[p[first[7]]]);
+        r = _mm256_add_ps(r, _mm256_mul_ps(t, _mm256_mul_ps(er, at)));
+        g = _mm256_add_ps(g, _mm256_mul_ps(t, _mm256_mul_ps(eg, at)));
+        b = _mm256_add_ps(b, _mm256_mul_ps(t, _mm256_mul_ps(eb, at)));
+        t = _mm256_mul_ps(t, _mm256_sub_ps(one, _mm256_mul_ps(ek, at)));
+      } else {
+        r = _mm256_add_ps(r, _mm256_mul_ps(t, er));
+        g = _mm256_add_ps(g, _mm256_mul_ps(t, eg));
+        b = _mm256_add_ps(b, _mm256_mul_ps(t, eb));
+        t = _mm256_mul_ps(t, ek);
+      }
+      composed = _mm256_sub_epi32(composed, _mm256_castps_si256(act));  // active lanes are −1
+    }
+    s += group;
+
+    // Resolve (resolve_ray) and round (to_rgba8), per lane.
+    const __m256 a = _mm256_sub_ps(one, t);
+    __m256 fr, fg, fb;
+    if (j.set.blend) {
+      fr = _mm256_add_ps(r, _mm256_mul_ps(t, sr));
+      fg = _mm256_add_ps(g, _mm256_mul_ps(t, sg));
+      fb = _mm256_add_ps(b, _mm256_mul_ps(t, sb));
+    } else {
+      const __m256 none = _mm256_cmp_ps(a, zero, _CMP_LE_OQ);  // A = 0: black
+      fr = _mm256_blendv_ps(_mm256_div_ps(r, a), zero, none);
+      fg = _mm256_blendv_ps(_mm256_div_ps(g, a), zero, none);
+      fb = _mm256_blendv_ps(_mm256_div_ps(b, a), zero, none);
+    }
+    const __m256i ia = unorm8_unclamped_avx2(a);  // A ∈ [0, 1]; where it is 0 both resolves give 0
+    // Saturating packs clamp to [0, 255] and leave, per 128-bit half (4 rays), the bytes
+    // R0..3 G0..3 B0..3 A0..3; the byte shuffle interleaves them to R0 G0 B0 A0 R1 ....
+    const __m256i rg = _mm256_packs_epi32(unorm8_unclamped_avx2(fr), unorm8_unclamped_avx2(fg));
+    const __m256i ba = _mm256_packs_epi32(unorm8_unclamped_avx2(fb), ia);
+    const __m256i px = _mm256_shuffle_epi8(_mm256_packus_epi16(rg, ba), interleave);
+    if (stream) {  // non-temporal: the colours are not read back soon, skip the read-for-ownership
+      _mm_stream_si128(reinterpret_cast<__m128i*>(j.out + ray), _mm256_castsi256_si128(px));
+      _mm_stream_si128(reinterpret_cast<__m128i*>(j.out + ray + 4), _mm256_extracti128_si256(px, 1));
+    } else {
+      _mm256_storeu_si256(reinterpret_cast<__m256i*>(j.out + ray), px);
+    }
+
+    composed_acc = _mm256_add_epi32(composed_acc, composed);
+    alpha_acc = _mm256_add_epi32(alpha_acc, ia);
+    empty_acc = _mm256_sub_epi32(empty_acc, _mm256_cmpeq_epi32(n, zero_i));              // +1 per lane
+    terminated_acc = _mm256_sub_epi32(terminated_acc, _mm256_cmpgt_epi32(n, composed));  // stopped early
+    // A lane gains ≤ 65535 composed samples and ≤ 255 alpha per group.
+    if (++since_flush == 1u << 15) flush();
+  }
+  flush();
+  if (stream) _mm_sfence();  // order the streaming stores before the task completes
+  return rays_portable<WithT>(j, ray, r1, s, cs);
+}
+#undef VOS_AVX2
+#endif
+
+// Checks that the ray counts of vertices [v0, v1) add up to their offsets (so the kernels
+// can walk the chunk's rays as one flat run of samples), then composes them.
+ChunkStats compose_chunk(const SampleStore& st, const Job& j, bool with_t, bool avx2, std::uint32_t v0,
+                         std::uint32_t v1) {
+  ChunkStats cs;
+  const std::uint32_t k = st.lines_per_vertex;
+  for (std::uint32_t v = v0; v < v1; ++v) {
+    std::uint64_t sum = 0;
+    const std::uint16_t* c = j.counts + std::size_t(v) * k;
+    for (std::uint32_t l = 0; l < k; ++l) sum += c[l];
+    if (st.vertex_offset[v + 1] < st.vertex_offset[v] || sum != st.vertex_offset[v + 1] - st.vertex_offset[v]) {
+      cs.bad_vertex = v;
+      return cs;
+    }
+  }
+  if (st.vertex_offset[v1] > j.total) {  // offsets decrease somewhere after this chunk
+    cs.bad_vertex = v1;
+    return cs;
+  }
+  const std::size_t r0 = std::size_t(v0) * k, r1 = std::size_t(v1) * k;
+  const std::uint64_t s0 = st.vertex_offset[v0];
+#if VOS_COMPOSE_X86
+  if (avx2) {
+    with_t ? rays_avx2<true>(j, r0, r1, s0, cs) : rays_avx2<false>(j, r0, r1, s0, cs);
+    cs.rays = r1 - r0;
+    return cs;
+  }
+#else
+  (void)avx2;
+#endif
+  with_t ? rays_portable<true>(j, r0, r1, s0, cs) : rays_portable<false>(j, r0, r1, s0, cs);
+  cs.rays = r1 - r0;
+  return cs;
+}
+
+double ms_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+}  // namespace
+
+bool compose_avx2_available() {
+#if VOS_COMPOSE_X86
+  static const bool ok = __builtin_cpu_supports("avx2");
+  return ok;
+#else
+  return false;
+#endif
+}
+
+void compose_into(const SampleStore& store, const TransferFunction& tf, LineColors& out,
+                  const ComposeOptions& options, ComposeStats* stats) {
+  const auto t0 = std::chrono::steady_clock::now();
+  tf.validate();
+  check_store(store);
+  const Settings set = settings_for(tf, options);
+  const Tables tab = bake(store, tf);
+  const double bake_ms = ms_since(t0);
+
+  out.vertex_count = store.vertex_count;
+  out.lines_per_vertex = store.lines_per_vertex;
+  out.rgba.resize(store.ray_total());
+  const Job job{store.ray_count.data(), store.intensity.data(), store.position.data(), store.intensity.size(),
+                tab, set, out.rgba.data()};
+  const std::uint32_t chunk = std::max<std::uint32_t>(1, options.chunk_vertices);
+  const bool with_t = tf.mode != OpacityMode::Intensity;
+  const bool avx2 = options.kernel != ComposeKernel::Portable && compose_avx2_available();
+
+  const ChunkStats cs = tbb::parallel_reduce(
+      tbb::blocked_range<std::uint32_t>(0, store.vertex_count, chunk), ChunkStats{},
+      [&](const tbb::blocked_range<std::uint32_t>& r, ChunkStats acc) {
+        acc.add(compose_chunk(store, job, with_t, avx2, r.begin(), r.end()));
+        return acc;
+      },
+      [](ChunkStats a, const ChunkStats& b) {
+        a.add(b);
+        return a;
+      },
+      tbb::simple_partitioner());
+  if (cs.bad_vertex != kNoBadVertex) bad_vertex(cs.bad_vertex);
+
+  if (stats) {
+    stats->rays = cs.rays;
+    stats->empty_rays = cs.empty;
+    stats->terminated_rays = cs.terminated;
+    stats->samples = store.sample_total();
+    stats->samples_composed = cs.composed;
+    stats->alpha_sum = cs.alpha_sum;
+    stats->bake_ms = bake_ms;
+    stats->total_ms = ms_since(t0);
+    stats->kernel = avx2 ? ComposeKernel::Avx2 : ComposeKernel::Portable;
+  }
+}
+
+LineColors compose(const SampleStore& store, const TransferFunction& tf, const ComposeOptions& options,
+                   ComposeStats* stats) {
+  LineColors out;
+  compose_into(store, tf, out, options, stats);
+  return out;
+}
+
+LineColors compose_reference(const SampleStore& store, const TransferFunction& tf, const ComposeOptions& options,
+                             ComposeStats* stats) {
+  const auto t0 = std::chrono::steady_clock::now();
+  tf.validate();
+  check_store(store);
+  const Settings set = settings_for(tf, options);
+  LineColors out;
+  out.vertex_count = store.vertex_count;
+  out.lines_per_vertex = store.lines_per_vertex;
+  out.rgba.assign(store.ray_total(), glm::u8vec4(0));
+  ChunkStats cs;
+  for (std::uint32_t v = 0; v < store.vertex_count; ++v) {
+    std::uint64_t s = store.vertex_offset[v];
+    const std::uint64_t s_end = store.vertex_offset[v + 1];
+    if (s_end < s || s_end > store.intensity.size()) bad_vertex(v);
+    for (std::uint32_t l = 0; l < store.lines_per_vertex; ++l) {
+      const std::size_t ray = std::size_t(v) * store.lines_per_vertex + l;
+      const int n = store.ray_count[ray];
+      if (s + n > s_end) bad_vertex(v);
+      RayAccumulator acc;
+      const int used = composite_ray(acc, n, set.termination, [&](int i) {
+        const double x = store.real_intensity(store.intensity[s + i]);
+        const double t = SampleStore::position_value(store.position[s + i]);
+        return shade_sample(tf.color_at(x), tf.intensity_factor(x), tf.position_factor(t));
+      });
+      s += n;
+      cs.composed += used;
+      cs.empty += n == 0;
+      cs.terminated += used < n;
+      out.rgba[ray] = to_rgba8(resolve_ray(acc, set.blend, set.surface));
+      cs.alpha_sum += out.rgba[ray].w;
+    }
+    if (s != s_end) bad_vertex(v);
+    cs.rays += store.lines_per_vertex;
+  }
+  if (stats) {
+    stats->rays = cs.rays;
+    stats->empty_rays = cs.empty;
+    stats->terminated_rays = cs.terminated;
+    stats->samples = store.sample_total();
+    stats->samples_composed = cs.composed;
+    stats->alpha_sum = cs.alpha_sum;
+    stats->bake_ms = 0.0;
+    stats->total_ms = ms_since(t0);
+    stats->kernel = ComposeKernel::Portable;
+  }
+  return out;
+}
+
+}  // namespace vos
