@@ -11,6 +11,7 @@
 #include "commands.h"
 #include "vos/io/read_volume.h"
 #include "vos/io/volume_summary.h"
+#include "vos/previs/model_file.h"
 
 namespace vos::cmd {
 namespace {
@@ -34,6 +35,7 @@ void run_info(const InfoArgs& args) {
   SummaryOptions options;
   options.bins = args.bins;
   options.log_bars = args.log_bars;
+  if (!is_phantom(args.input) && is_model_file(args.input)) return print_model_info(args.input);  // a .vos model
   ReadInfo info;
   const bool phantom = is_phantom(args.input);
   const Volume v = load_volume_arg(args.input, *args.raw, phantom ? nullptr : &info);

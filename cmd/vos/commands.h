@@ -4,6 +4,7 @@
 // parses, applies the global options (--threads, --quiet), then runs the chosen command;
 // a vos::Error thrown by it becomes one line on stderr and exit status 1.
 #include <functional>
+#include <string>
 #include <vector>
 
 #include <CLI/CLI.hpp>
@@ -17,6 +18,15 @@ struct Command {
 
 Command add_info_command(CLI::App& app);
 Command add_surface_command(CLI::App& app);
+Command add_precompute_command(CLI::App& app);
+// `vos info model.vos` (implemented in cmd_precompute.cpp): header, parameters, sizes.
+void print_model_info(const std::string& path);
 Command add_demo_command(CLI::App& app);
+Command add_recolor_command(CLI::App& app);
+Command add_render_command(CLI::App& app);
+Command add_reference_command(CLI::App& app);
+Command add_dvr_command(CLI::App& app);
+Command add_compare_command(CLI::App& app);
+Command add_evaluate_command(CLI::App& app);
 
 }  // namespace vos::cmd

@@ -12,6 +12,15 @@
 // reference) and GPU (the renderer's shader) use the same frame construction, so the GPU
 // rebuilds line directions from the normal instead of storing k vectors per vertex.
 // Directions point *outward* (towards a viewer); rays are cast along −r.
+//
+// Staggering is off by default: the paper's configurations (Table 1) place every cone's
+// lines at the same azimuths, and the comparisons against the paper use them. Staggering
+// fills the azimuthal gaps between cones, so the line nearest to a viewing direction (the
+// one the renderer picks) is closer: the angle from a uniformly random outward direction to
+// its nearest line is, mean / max, 12.5° / 26.8° → 12.4° / 26.8° at 3×8 (the 75° cone's
+// gap to the horizon dominates), 10.1° / 23.6° → 8.9° / 22.5° at 6×8 and 9.7° / 23.1° →
+// 7.6° / 17.8° at 8×8 (200k random directions). Worth turning on for many cones
+// (`vos precompute --stagger`); the image effect is measured by the quality evaluation.
 #include <vector>
 
 #include <glm/glm.hpp>

@@ -29,6 +29,11 @@ struct PrecomputeParams {
   double percentile_lo = -1.0;     // as given by the user (-1: not used)
   double percentile_hi = -1.0;
   RayEnd ray_end = RayEnd::FirstExit;
+  // Voxelised surfaces are staircases: a ray leaving the vertex at a grazing angle, or
+  // running close to the surface, crosses single outside voxels that are artefacts of the
+  // voxel grid, not exits. A ray may skip at most this much (in voxel diagonals, |spacing|)
+  // outside S before it enters, and (FirstExit) outside runs up to this long do not end it.
+  double outside_tolerance = 1.0;
   std::uint32_t target_vertices = 0;  // 0: no simplification
   double decimate = 1.0;              // ratio, 1: none
   int smooth_iterations = 0;

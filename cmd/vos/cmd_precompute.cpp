@@ -1,0 +1,251 @@
+// vos precompute INPUT --iso V [--cones N] [--lines M] [--filter gradient|log] [--log-sigma S]
+//                      [--threshold LO:HI | --percentile P:Q | --all-voxels]
+//                      [--ray-end first|last] [--outside-tolerance D] [--inside above|below]
+//                      [--largest-component] [--target-vertices N | --decimate R] [--smooth N]
+//                      [--stagger | --no-stagger] -o model.vos
+// The VoS pre-visualization: high-pass filter, iso-surface (optionally simplified and
+// smoothed), observation lines, ray casting into the sample store, written as a .vos model.
+// Prints what was made (vertices, rays, samples, voxel steps, store size) and where the time
+// went; the model file is identical byte for byte for any --threads value.
+//
+// Threshold default: --percentile 80:100, the strongest fifth of the filter values among
+// the voxels inside the surface (what rays can sample). LO:HI and P:Q accept an empty or
+// "inf" upper bound ("30:" = at least 30).
+#include <charconv>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <string>
+
+#include "cli_util.h"
+#include "commands.h"
+#include "vos/core/error.h"
+#include "vos/core/parallel.h"
+#include "vos/previs/model_file.h"
+#include "vos/previs/precompute.h"
+
+namespace vos::cmd {
+namespace {
+
+struct PrecomputeArgs {
+  std::string input;
+  std::shared_ptr<RawFlags> raw;
+  std::string output;
+  double iso = 0.0;
+  int cones = 3, lines = 8;
+  std::string filter = "gradient";
+  double log_sigma = 1.0;
+  std::string threshold, percentile;
+  bool all_voxels = false;
+  std::string ray_end = "first";
+  double outside_tolerance = 1.0;
+  std::string inside = "above";
+  bool largest = false;
+  std::uint32_t target_vertices = 0;
+  double decimate = 1.0;
+  int smooth = 0;
+  bool stagger = false;
+};
+
+double ms_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+double parse_number(std::string_view s, std::string_view flag, double empty_value) {
+  while (!s.empty() && s.front() == ' ') s.remove_prefix(1);
+  while (!s.empty() && s.back() == ' ') s.remove_suffix(1);
+  if (s.empty() || s == "inf") return empty_value;
+  double v = 0;
+  const auto r = std::from_chars(s.data(), s.data() + s.size(), v);
+  if (r.ec != std::errc() || r.ptr != s.data() + s.size() || !std::isfinite(v))
+    throw Error(flag, "'" + std::string(s) + "' is not a number");
+  return v;
+}
+
+// "LO:HI" with an optional upper bound.
+std::pair<double, double> parse_range(const std::string& text, std::string_view flag, double hi_default) {
+  const std::size_t colon = text.find(':');
+  if (colon == std::string::npos) throw Error(flag, "expects LO:HI, got '" + text + "'");
+  const std::string_view t(text);
+  const double lo = parse_number(t.substr(0, colon), flag, NAN);
+  if (std::isnan(lo)) throw Error(flag, "the lower bound is missing in '" + text + "'");
+  const double hi = parse_number(t.substr(colon + 1), flag, hi_default);
+  if (lo > hi) throw Error(flag, "lower bound above upper bound in '" + text + "'");
+  return {lo, hi};
+}
+
+PrecomputeParams params_from(const PrecomputeArgs& a) {
+  PrecomputeParams p;
+  p.iso = a.iso;
+  p.inside_above = a.inside != "below";
+  p.largest_component = a.largest;
+  p.cones = a.cones;
+  p.lines_per_cone = a.lines;
+  p.staggered = a.stagger;
+  p.filter = a.filter == "log" ? FilterKind::LaplacianOfGaussian : FilterKind::GradientMagnitude;
+  p.log_sigma = a.log_sigma;
+  p.all_voxels = a.all_voxels;
+  if (!a.threshold.empty()) {
+    const auto [lo, hi] = parse_range(a.threshold, "--threshold", 1e300);
+    p.threshold_lo = lo;
+    p.threshold_hi = hi;
+  } else if (!a.all_voxels) {
+    const auto [lo, hi] = parse_range(a.percentile.empty() ? "80:100" : a.percentile, "--percentile", 100.0);
+    if (lo < 0.0 || hi > 100.0) throw Error("--percentile", "bounds must lie within 0..100");
+    p.percentile_lo = lo;
+    p.percentile_hi = hi;
+  }
+  p.ray_end = a.ray_end == "last" ? RayEnd::LastExit : RayEnd::FirstExit;
+  p.outside_tolerance = a.outside_tolerance;
+  p.target_vertices = a.target_vertices;
+  p.decimate = a.decimate;
+  p.smooth_iterations = a.smooth;
+  validate_params(p);
+  return p;
+}
+
+void run_precompute(const PrecomputeArgs& a) {
+  using clock = std::chrono::steady_clock;
+  const auto t_all = clock::now();
+  const PrecomputeParams params = params_from(a);  // flag errors before any work
+  if (std::filesystem::path(a.output).extension() != ".vos")
+    throw Error("-o", "the model file name must end in .vos, got '" + a.output + "'");
+
+  auto t = clock::now();
+  const Volume v = load_volume_arg(a.input, *a.raw);
+  const double load_ms = ms_since(t);
+
+  try {
+    check_iso(v, params);
+  } catch (const Error& e) {
+    throw Error(a.input, e.what());
+  }
+  t = clock::now();
+  const CastVolume cv = prepare_cast(v, params);
+  PrecomputeTiming tm;
+  tm.filter_ms = ms_since(t);
+  VosModel m;
+  try {
+    m = precompute(v, cv, params, &tm);
+  } catch (const Error& e) {
+    // Name the input: "scan.nii: --iso: no surface at iso ..."
+    throw Error(a.input, e.what());
+  }
+  m.source_name = std::filesystem::path(a.input).filename().string();
+  if (m.source_name.empty()) m.source_name = a.input;
+
+  t = clock::now();
+  save_model(m, a.output);
+  const double write_ms = ms_since(t);
+  const auto file_size = std::filesystem::file_size(a.output);
+
+  const glm::ivec3 d = v.dims();
+  const SampleStore& s = m.samples;
+  std::printf("input       %s  %dx%dx%d %s  spacing %g %g %g\n", a.input.c_str(), d.x, d.y, d.z,
+              std::string(to_string(v.type())).c_str(), v.spacing().x, v.spacing().y, v.spacing().z);
+  std::printf("filter      %s", params.all_voxels ? "none (all voxels)"
+                                : params.filter == FilterKind::GradientMagnitude ? "gradient magnitude" : "|LoG|");
+  if (!params.all_voxels) {
+    std::printf(", keep [%g, %s]", cv.params.threshold_lo,
+                cv.params.threshold_hi >= 1e300 ? "inf" : std::to_string(cv.params.threshold_hi).c_str());
+    if (params.percentile_lo >= 0) std::printf(" = percentiles %g:%g of the inside voxels", params.percentile_lo, params.percentile_hi);
+  }
+  std::printf("\n            %llu voxels inside the surface, %llu voxels kept by the filter\n",
+              static_cast<unsigned long long>(cv.inside_voxels), static_cast<unsigned long long>(cv.kept_voxels));
+  std::printf("surface     iso %g (inside %s%s): %zu vertices, %zu triangles", params.iso,
+              params.inside_above ? "above" : "below", params.largest_component ? ", largest component" : "",
+              tm.surface_vertices, tm.surface_triangles);
+  if (m.mesh.vertex_count() != tm.surface_vertices || params.smooth_iterations)
+    std::printf(" -> %zu vertices, %zu triangles", m.mesh.vertex_count(), m.mesh.triangle_count());
+  std::printf("\n");
+  std::printf("lines       %d cones x %d lines = %d per vertex%s\n", m.lines.cones, m.lines.lines_per_cone,
+              m.lines.count(), m.lines.staggered ? ", staggered" : "");
+  std::printf("rays        %llu (%llu empty), ending at the %s exit\n", static_cast<unsigned long long>(tm.cast.rays),
+              static_cast<unsigned long long>(tm.cast.empty_rays), params.ray_end == RayEnd::FirstExit ? "first" : "last");
+  std::printf("samples     %llu (%.2f per ray), %llu voxel steps (%.1f per ray)\n",
+              static_cast<unsigned long long>(tm.cast.samples),
+              tm.cast.rays ? double(tm.cast.samples) / double(tm.cast.rays) : 0.0,
+              static_cast<unsigned long long>(tm.cast.voxel_steps),
+              tm.cast.rays ? double(tm.cast.voxel_steps) / double(tm.cast.rays) : 0.0);
+  std::printf("store       %.2f MiB: 3 bytes/sample + 4 bytes/ray + 8 bytes/vertex = %.2f bytes/sample overall\n",
+              double(s.byte_size()) / (1024.0 * 1024.0),
+              s.sample_total() ? double(s.byte_size()) / double(s.sample_total()) : 0.0);
+  std::printf("output      %s (%.2f MiB)\n", a.output.c_str(), double(file_size) / (1024.0 * 1024.0));
+  const double cast_s = tm.cast_ms / 1000.0;
+  std::printf("timing ms   (%d threads)\n", active_threads());
+  std::printf("  load          %9.2f\n", load_ms);
+  std::printf("  filter        %9.2f\n", tm.filter_ms);
+  std::printf("  surface       %9.2f\n", tm.surface_ms);
+  if (m.mesh.vertex_count() != tm.surface_vertices || params.smooth_iterations)
+    std::printf("  simplify      %9.2f\n", tm.simplify_ms);
+  std::printf("  lines         %9.2f\n", tm.lines_ms);
+  std::printf("  cast          %9.2f  (%.2f M rays/s, %.1f M voxel steps/s)\n", tm.cast_ms,
+              cast_s > 0 ? double(tm.cast.rays) / cast_s / 1e6 : 0.0,
+              cast_s > 0 ? double(tm.cast.voxel_steps) / cast_s / 1e6 : 0.0);
+  std::printf("  store         %9.2f\n", tm.store_ms);
+  std::printf("  write         %9.2f\n", write_ms);
+  std::printf("  total         %9.2f\n", ms_since(t_all));
+}
+
+}  // namespace
+
+void print_model_info(const std::string& path) {
+  const ModelFileInfo info = inspect_model(path);
+  LineColors colors;
+  std::string tf;
+  const VosModel m = load_model(path, &colors, &tf);  // verifies every checksum
+  std::printf("file        %s  VoS model, format version %u, %.2f MiB, checksums ok\n", path.c_str(),
+              info.format_version, double(info.file_size) / (1024.0 * 1024.0));
+  const std::string text = describe_model(m);
+  std::fwrite(text.data(), 1, text.size(), stdout);
+  std::printf("composed    %s\n", info.has_colors ? "yes (line colours stored)" : "no");
+  std::printf("transfer    %s\n", info.has_transfer_function
+                                      ? ("stored (" + std::to_string(tf.size()) + " bytes of JSON)").c_str()
+                                      : "none");
+  std::printf("sections   ");
+  for (const ModelSection& s : info.sections) std::printf(" %s %.1fK", s.tag.c_str(), double(s.size) / 1024.0);
+  std::printf("\n");
+}
+
+Command add_precompute_command(CLI::App& app) {
+  auto* sub = app.add_subcommand(
+      "precompute", "VoS pre-visualization: filter, surface, observation lines, ray casting -> model.vos");
+  auto a = std::make_shared<PrecomputeArgs>();
+  add_input_argument(sub, a->input);
+  a->raw = add_raw_options(sub);
+  sub->add_option("--iso", a->iso, "Iso value of the surface, real units (prefer x.5 on integer data)")->required();
+  sub->add_option("-o,--output", a->output, "The model file to write (.vos)")->required();
+  sub->add_option("--cones", a->cones, "Cones per vertex, opening angles (2j+1)*90/(2n) degrees (default 3)")
+      ->check(CLI::Range(1, 256));
+  sub->add_option("--lines", a->lines, "Observation lines per cone (default 8)")->check(CLI::Range(1, 256));
+  auto* stagger = sub->add_flag("--stagger", a->stagger, "Turn odd cones by half an azimuth step");
+  sub->add_flag("--no-stagger{false}", a->stagger, "All cones at the same azimuths (default, as in the paper)")
+      ->excludes(stagger);
+  sub->add_option("--filter", a->filter, "High-pass filter: gradient (|grad|, default) or log (|Laplacian of Gaussian|)")
+      ->check(CLI::IsMember({"gradient", "log"}));
+  sub->add_option("--log-sigma", a->log_sigma, "Gaussian sigma of --filter log, in voxels (default 1)");
+  auto* thr = sub->add_option("--threshold", a->threshold, "Keep voxels with LO <= filter <= HI (filter units); 'LO:' = no upper bound");
+  auto* pct = sub->add_option("--percentile", a->percentile,
+                              "Keep filter values between the P-th and Q-th percentile of the voxels inside the surface "
+                              "(default 80:100)");
+  auto* all = sub->add_flag("--all-voxels", a->all_voxels, "Every voxel inside the surface is a sample (no filter)");
+  thr->excludes(pct)->excludes(all);
+  pct->excludes(all);
+  sub->add_option("--ray-end", a->ray_end, "first: end where the ray leaves the surface (default); last: at its last exit")
+      ->check(CLI::IsMember({"first", "last"}));
+  sub->add_option("--outside-tolerance", a->outside_tolerance,
+                  "Outside runs up to this long (voxel diagonals) neither delay the start nor end a ray (default 1)");
+  sub->add_option("--inside", a->inside, "Which side is inside: above (default; CT tissue) or below")
+      ->check(CLI::IsMember({"above", "below"}));
+  sub->add_flag("--largest-component", a->largest, "Keep only the largest connected surface component");
+  auto* target = sub->add_option("--target-vertices", a->target_vertices, "Simplify the surface to about N vertices");
+  auto* dec = sub->add_option("--decimate", a->decimate, "Simplify the surface to this fraction of its vertices, (0, 1]");
+  target->excludes(dec);
+  sub->add_option("--smooth", a->smooth, "Taubin smoothing iterations after simplification (default 0)")
+      ->check(CLI::Range(0, 1000));
+  return {sub, [a] { run_precompute(*a); }};
+}
+
+}  // namespace vos::cmd

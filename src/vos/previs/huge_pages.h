@@ -1,0 +1,48 @@
+#pragma once
+// Transparent huge pages for the big arrays of the pre-visualization (filter output, flags,
+// sample store, arrays read from a .vos file).
+//
+// Why: on the project's VMs the first touch of fresh memory costs ~10 µs per 4 KiB page
+// (~400 MiB/s, see ../shared/notes/PLATFORM.md), so a 40 MiB model took ~300 ms to load
+// although reading and checksumming it takes ~10 ms. The kernel's THP mode there is
+// "madvise": memory is backed by 2 MiB pages only when asked. reserve_huge() reserves a
+// vector's storage (large allocations come from mmap and are untouched) and madvise()s the
+// 2 MiB-aligned interior with MADV_HUGEPAGE before the elements are constructed, which is
+// what glibc's `glibc.malloc.hugetlb=1` tunable does for every allocation. It is advice:
+// where THP is unavailable or disabled nothing changes but the speed.
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
+
+namespace vos::detail {
+
+inline void advise_huge_pages(void* p, std::size_t bytes) {
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+  constexpr std::uintptr_t kHuge = std::uintptr_t(2) << 20;
+  const auto b = reinterpret_cast<std::uintptr_t>(p);
+  const std::uintptr_t lo = (b + kHuge - 1) & ~(kHuge - 1), hi = (b + bytes) & ~(kHuge - 1);
+  if (hi > lo) ::madvise(reinterpret_cast<void*>(lo), hi - lo, MADV_HUGEPAGE);
+#else
+  (void)p;
+  (void)bytes;
+#endif
+}
+
+// Makes room for n elements, advising huge pages for a new buffer of >= 4 MiB.
+template <class T> void reserve_huge(std::vector<T>& v, std::size_t n) {
+  if (v.capacity() >= n) return;
+  v.reserve(n);
+  if (n * sizeof(T) >= (std::size_t(4) << 20)) advise_huge_pages(v.data(), n * sizeof(T));
+}
+
+// resize() after reserve_huge().
+template <class T> void resize_huge(std::vector<T>& v, std::size_t n) {
+  reserve_huge(v, n);
+  v.resize(n);
+}
+
+}  // namespace vos::detail

@@ -1,0 +1,138 @@
+// The pre-visualization pipeline (see precompute.h).
+#include "vos/previs/precompute.h"
+
+#include <chrono>
+#include <cstdio>
+#include <cmath>
+#include <string>
+
+#include "vos/core/error.h"
+#include "vos/previs/high_pass.h"
+#include "vos/surface/iso_surface.h"
+#include "vos/surface/simplify.h"
+
+namespace vos {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double ms_since(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+// Optional simplification and smoothing of the extracted surface (surface/simplify.h).
+// Simplification keeps the surviving vertices' positions and gradient normals; Taubin
+// smoothing moves vertices (by well under a voxel for a few iterations) and keeps the
+// gradient normals, which describe the volume better than normals of the smoothed mesh.
+Mesh simplify_stage(Mesh mesh, const PrecomputeParams& p) {
+  if (p.target_vertices > 0 || p.decimate < 1.0) {
+    SimplifyOptions o;
+    o.target_vertices = p.target_vertices;
+    o.ratio = p.target_vertices > 0 ? 1.0 : p.decimate;
+    simplify(mesh, o);
+  }
+  if (p.smooth_iterations > 0) {
+    TaubinOptions o;
+    o.iterations = p.smooth_iterations;
+    taubin_smooth(mesh, o);
+  }
+  return mesh;
+}
+
+}  // namespace
+
+void check_iso(const Volume& v, const PrecomputeParams& p) {
+  const ValueRange r = v.range();
+  // Inside = value >= iso (above) or <= iso (below), as in iso_surface().
+  const bool none_inside = p.inside_above ? r.max < p.iso : r.min > p.iso;
+  const bool all_inside = p.inside_above ? r.min >= p.iso : r.max <= p.iso;
+  if (none_inside || all_inside) {
+    char msg[200];
+    std::snprintf(msg, sizeof msg, "no surface at iso %g (data range %g .. %g); choose a value inside the range", p.iso,
+                  r.min, r.max);
+    throw Error("--iso", msg);
+  }
+}
+
+void validate_params(const PrecomputeParams& p) {
+  if (!std::isfinite(p.iso)) throw Error("--iso", "must be a finite number");
+  if (p.cones < 1 || p.cones > 256) throw Error("--cones", "must be in 1..256, got " + std::to_string(p.cones));
+  if (p.lines_per_cone < 1 || p.lines_per_cone > 256)
+    throw Error("--lines", "must be in 1..256, got " + std::to_string(p.lines_per_cone));
+  if (p.cones * p.lines_per_cone > 256)
+    throw Error("--cones x --lines", "at most 256 lines per vertex, got " + std::to_string(p.cones * p.lines_per_cone));
+  if (p.filter == FilterKind::LaplacianOfGaussian && !(p.log_sigma > 0.0 && p.log_sigma <= 32.0))
+    throw Error("--log-sigma", "must be in (0, 32] voxels");
+  if (!p.all_voxels) {
+    const bool pct = p.percentile_lo >= 0.0 || p.percentile_hi >= 0.0;
+    if (pct && !(p.percentile_lo >= 0.0 && p.percentile_hi <= 100.0 && p.percentile_lo <= p.percentile_hi))
+      throw Error("--percentile", "needs 0 <= p <= q <= 100");
+    if (!pct && !(p.threshold_lo <= p.threshold_hi)) throw Error("--threshold", "needs lo <= hi");
+  }
+  if (!(p.outside_tolerance >= 0.0 && p.outside_tolerance <= 16.0))
+    throw Error("--outside-tolerance", "must be in 0..16 voxel diagonals");
+  if (!(p.decimate > 0.0 && p.decimate <= 1.0)) throw Error("--decimate", "must be in (0, 1]");
+  if (p.smooth_iterations < 0 || p.smooth_iterations > 1000) throw Error("--smooth", "must be in 0..1000");
+}
+
+VosModel precompute(const Volume& v, const CastVolume& cv, const PrecomputeParams& params,
+                    PrecomputeTiming* timing, CastWorkspace* workspace) {
+  validate_params(params);
+  if (cv.volume != &v) throw Error("precompute", "CastVolume was prepared for another volume");
+  PrecomputeTiming t;
+  const auto t_all = Clock::now();
+  VosModel m;
+  m.params = params;
+  m.params.threshold_lo = cv.params.threshold_lo;  // resolved percentiles
+  m.params.threshold_hi = cv.params.threshold_hi;
+  m.source_hash = content_hash(v);
+  m.source_dims = v.dims();
+  m.source_spacing = v.spacing();
+  const ValueRange range = v.range();
+  m.source_min = range.min;
+  m.source_max = range.max;
+
+  auto t0 = Clock::now();
+  IsoSurfaceOptions iso;
+  iso.iso = params.iso;
+  iso.inside_above = params.inside_above;
+  iso.largest_component = params.largest_component;
+  Mesh mesh = iso_surface(v, iso);
+  t.surface_ms = ms_since(t0);
+  t.surface_vertices = mesh.vertex_count();
+  t.surface_triangles = mesh.triangle_count();
+  if (mesh.empty()) check_iso(v, params);  // names the range when that is the reason
+  if (mesh.empty()) throw Error("--iso", "the surface at this iso value is empty");
+
+  t0 = Clock::now();
+  m.mesh = simplify_stage(std::move(mesh), params);
+  t.simplify_ms = ms_since(t0);
+
+  t0 = Clock::now();
+  m.lines = make_observation_lines(params.cones, params.lines_per_cone, params.staggered);
+  t.lines_ms = ms_since(t0);
+
+  cast_rays(cv, m.mesh, m.lines, m.samples, &t.cast, workspace);
+  t.cast_ms = t.cast.cast_ms;
+  t.store_ms = t.cast.store_ms;
+  t.total_ms = ms_since(t_all);
+  if (timing) {
+    t.filter_ms = timing->filter_ms;
+    t.total_ms += timing->filter_ms;
+    *timing = t;
+  }
+  return m;
+}
+
+VosModel precompute(const Volume& v, const PrecomputeParams& params, PrecomputeTiming* timing) {
+  validate_params(params);
+  check_iso(v, params);
+  const auto t0 = Clock::now();
+  CastVolume cv = prepare_cast(v, params);
+  PrecomputeTiming t;
+  t.filter_ms = ms_since(t0);
+  VosModel m = precompute(v, cv, params, &t);
+  if (timing) *timing = t;
+  return m;
+}
+
+}  // namespace vos

@@ -1,0 +1,50 @@
+#pragma once
+// precompute(): the whole VoS pre-visualization as one library call, shared by
+// `vos precompute`, the demo, the renderer benchmark and the quality evaluation.
+//
+//   1. filter     high_pass() over the volume, threshold resolved (percentiles), flags
+//                 (prepare_cast); skipped with all_voxels
+//   2. surface    iso_surface(iso, inside_above, largest_component)
+//   3. simplify   optional: simplify to target_vertices or by the decimate ratio
+//                 (meshoptimizer), then smooth_iterations of Taubin smoothing
+//                 (surface/simplify.h); the gradient normals are kept
+//   4. lines      make_observation_lines(cones, lines_per_cone, staggered)
+//   5. cast       cast_rays() into the SampleStore
+// The result is identical byte for byte for any thread count (every stage is).
+#include <cstdint>
+#include <string>
+
+#include "vos/core/volume.h"
+#include "vos/previs/ray_cast.h"
+#include "vos/previs/vos_model.h"
+
+namespace vos {
+
+struct PrecomputeTiming {
+  double filter_ms = 0, surface_ms = 0, simplify_ms = 0, lines_ms = 0, cast_ms = 0, store_ms = 0;
+  double total_ms = 0;
+  std::size_t surface_vertices = 0;  // before simplification
+  std::size_t surface_triangles = 0;
+  CastStats cast;
+};
+
+// Checks the parameters a user can get wrong (cones, lines, thresholds, percentiles,
+// sigma, decimate ratio, smoothing) and throws vos::Error naming the flag.
+void validate_params(const PrecomputeParams& p);
+
+// Throws vos::Error("--iso", "no surface at iso … (data range …)") when no voxel or every
+// voxel lies inside (the surface would be empty); cheap (the volume's cached range).
+void check_iso(const Volume& v, const PrecomputeParams& p);
+
+// Throws vos::Error("--iso", …) when the surface is empty. source_name/dims/spacing/
+// range/hash are filled from the volume (source_name left empty: the caller knows it).
+VosModel precompute(const Volume& v, const PrecomputeParams& params, PrecomputeTiming* timing = nullptr);
+
+// The same with a caller-provided CastVolume (e.g. reused across runs with different line
+// counts); `cv` must come from prepare_cast() on `v` with the same iso/inside/threshold
+// (its resolved threshold is what the model records). The caller timed prepare_cast():
+// timing->filter_ms is kept as passed in and added to total_ms.
+VosModel precompute(const Volume& v, const CastVolume& cv, const PrecomputeParams& params,
+                    PrecomputeTiming* timing = nullptr, CastWorkspace* workspace = nullptr);
+
+}  // namespace vos
