@@ -1,0 +1,316 @@
+// vos evaluate — VoS against the exact reference over an orbit (quality/evaluate.h).
+//
+//   vos evaluate model.vos --volume PATH [raw flags] [--views 36] [--select nearest|blend|both]
+//                [--face average|smooth] [--shading on|off] [--samples 1] [--sharpness K]
+//                [--tf FILE|PRESET ...] [camera flags: start azimuth, elevation, zoom, size ...]
+//                [--configs 3x8,6x8,8x8] [--reference-surface model|full] [--per-view]
+//                [--save DIR] [--json FILE] [--egl-device D]
+//
+// Every view i of the orbit (azimuth advanced by 360°·i/views, as vos render --orbit) is
+// rendered by VoS (OpenGL, the model's colours composed with the TF) and by the exact
+// reference (CPU), and scored with PSNR and SSIM over the foreground. Printed per selection:
+// mean and worst PSNR/SSIM and the mean frame time of each renderer.
+//
+// --configs precomputes the model's volume once per configuration (same surface, same filter
+// and threshold, only cones × lines changed) and prints one table row per configuration: the
+// paper's Table 1 quantities measured here (pre-visualization time = ray casting + store,
+// recomposition best case = every sample opaque, worst case = every sample composed, VoS
+// frame time), memory, and the quality of nearest and blended selection against the SAME
+// reference images (rendered once: they do not depend on the observation lines).
+// --reference-surface full compares against the reference on the full-resolution iso-surface
+// (no simplification) — the question of how much a simplified mesh costs in quality.
+// --save DIR writes view 0 of the reference and of every VoS variant, for figures.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "camera_flags.h"
+#include "cli_util.h"
+#include "commands.h"
+#include "quality_flags.h"
+#include "vos/compose/compose.h"
+#include "vos/core/atomic_file.h"
+#include "vos/core/error.h"
+#include "vos/previs/model_file.h"
+#include "vos/previs/precompute.h"
+#include "vos/quality/evaluate.h"
+#include "vos/render/gl_context.h"
+#include "vos/render/png.h"
+
+namespace vos::cmd {
+namespace {
+
+// Median compose time of a TF over `runs` calls (the output buffer reused, as an editor would).
+double compose_ms(const SampleStore& store, const TransferFunction& tf, LineColors& out, int runs = 3) {
+  std::vector<double> t;
+  for (int i = 0; i < runs; ++i) {
+    ComposeStats st;
+    compose_into(store, tf, out, {}, &st);
+    t.push_back(st.total_ms);
+  }
+  std::sort(t.begin(), t.end());
+  return t[t.size() / 2];
+}
+
+// The paper's Table 1 best case (every sample fully opaque: a ray stops at its first sample)
+// and worst case (nearly transparent samples, termination off: every sample is composed).
+TransferFunction best_case_tf(const TransferFunction& tf) {
+  TransferFunction b = tf;
+  b.mode = OpacityMode::Intensity;
+  b.opacity = {{tf.color.front().x, 1.0f}};
+  b.termination = 0.99f;
+  return b;
+}
+TransferFunction worst_case_tf(const TransferFunction& tf) {
+  TransferFunction w = tf;
+  w.mode = OpacityMode::Intensity;
+  w.opacity = {{tf.color.front().x, 1e-4f}};
+  w.termination = 1.0f;
+  return w;
+}
+
+std::string fmt(double v, int digits = 2) {
+  if (std::isinf(v)) return "inf";
+  char b[32];
+  std::snprintf(b, sizeof b, "%.*f", digits, v);
+  return b;
+}
+
+nlohmann::json score_json(const OrbitScore& s, bool per_view) {
+  nlohmann::json j = {{"mean_psnr", std::isinf(s.mean_psnr) ? nlohmann::json(nullptr) : nlohmann::json(s.mean_psnr)},
+                      {"worst_psnr", std::isinf(s.worst_psnr) ? nlohmann::json(nullptr) : nlohmann::json(s.worst_psnr)},
+                      {"mean_ssim", s.mean_ssim},
+                      {"worst_ssim", s.worst_ssim},
+                      {"worst_view", s.worst_view},
+                      {"vos_ms", s.mean_vos_ms}};
+  if (per_view) {
+    nlohmann::json v = nlohmann::json::array();
+    for (const ViewScore& x : s.views)
+      v.push_back({{"azimuth", x.azimuth_deg},
+                   {"psnr", std::isinf(x.metrics.psnr) ? nlohmann::json(nullptr) : nlohmann::json(x.metrics.psnr)},
+                   {"ssim", x.metrics.ssim},
+                   {"pixels", x.metrics.pixels}});
+    j["views"] = v;
+  }
+  return j;
+}
+
+}  // namespace
+
+Command add_evaluate_command(CLI::App& app) {
+  auto* sub = app.add_subcommand("evaluate", "Score VoS against the exact reference over an orbit of views");
+  struct Opts {
+    std::string model, volume, select = "both", face = "average", shading = "off", configs, reference_surface = "model",
+                                    save, json, device;
+    std::shared_ptr<RawFlags> raw;
+    TfFlags tf;
+    CameraFlags camera;
+    int views = 36, samples = 1;
+    float sharpness = 0.0f;
+    bool per_view = false, oracle = false;
+  };
+  auto o = std::make_shared<Opts>();
+  sub->add_option("model", o->model, "Model file (.vos) from `vos precompute`")->required();
+  sub->add_option("--volume", o->volume, "The model's source volume (checked against the model's content hash)")
+      ->required();
+  o->raw = add_raw_options(sub);
+  sub->add_option("--views", o->views, "Views in the orbit")->check(CLI::Range(1, 3600))->capture_default_str();
+  sub->add_option("--select", o->select, "Line selection to score: nearest, blend or both")
+      ->check(CLI::IsMember({"nearest", "blend", "both"}))
+      ->capture_default_str();
+  sub->add_option("--face", o->face, "VoS face colour: average (paper) or smooth")
+      ->check(CLI::IsMember({"average", "smooth"}))
+      ->capture_default_str();
+  sub->add_option("--shading", o->shading, "Head-light shading on both images")
+      ->check(CLI::IsMember({"on", "off"}))
+      ->capture_default_str();
+  sub->add_option("--samples", o->samples, "VoS MSAA samples (1: pixel-exact silhouettes like the reference)")
+      ->check(CLI::Range(1, 16))
+      ->capture_default_str();
+  sub->add_option("--sharpness", o->sharpness, "Blend sharpness kappa (0: the renderer's default)");
+  add_tf_flags(sub, o->tf);
+  add_camera_flags(sub, o->camera);
+  sub->add_option("--configs", o->configs, "Precompute and score each CONESxLINES configuration, e.g. 3x8,6x8,8x8");
+  sub->add_option("--reference-surface", o->reference_surface,
+                  "Reference on the model's surface, or on the full-resolution iso-surface (simplification study)")
+      ->check(CLI::IsMember({"model", "full"}))
+      ->capture_default_str();
+  sub->add_flag("--oracle", o->oracle,
+                "Also score VoS with exact per-vertex directions (infinitely many lines): splits the error into "
+                "direction and surface sampling");
+  sub->add_flag("--per-view", o->per_view, "Print (and put in --json) the score of every view");
+  sub->add_option("--save", o->save, "Write view 0 of the reference and of every VoS variant into this folder");
+  sub->add_option("--json", o->json, "Write the results as JSON to this file");
+  sub->add_option("--egl-device", o->device, "EGL device: auto, surfaceless or an index");
+
+  return {sub, [o] {
+            using clock = std::chrono::steady_clock;
+            auto ms = [](clock::time_point a, clock::time_point b) {
+              return std::chrono::duration<double, std::milli>(b - a).count();
+            };
+            if (!(o->sharpness >= 0.0f) || !std::isfinite(o->sharpness))
+              throw Error("--sharpness", "must be a positive number (0 = default)");
+            const std::vector<glm::ivec2> configs = o->configs.empty() ? std::vector<glm::ivec2>{}
+                                                                       : parse_configs(o->configs);
+            RenderOptions ro;
+            ro.face = o->face == "smooth" ? FaceColoring::Smooth : FaceColoring::Average;
+            ro.shading = o->shading == "on";
+            ro.samples = o->samples;
+            ro.blend_sharpness = o->sharpness;
+            ro.background = glm::vec4(0.0f);  // transparent: the foreground mask is the coverage
+            std::vector<LineSelection> selections;
+            if (o->select != "blend") selections.push_back(LineSelection::Nearest);
+            if (o->select != "nearest") selections.push_back(LineSelection::Blend);
+            if (!o->save.empty()) std::filesystem::create_directories(o->save);
+
+            const auto t0 = clock::now();
+            std::string stored_tf;
+            VosModel model = load_model(o->model, nullptr, &stored_tf);
+            const Volume volume = load_source_volume(o->volume, *o->raw, model);
+            const CastVolume cv = prepare_cast(volume, model.params);
+            std::string tf_source;
+            const TransferFunction tf =
+                resolve_tf(o->tf, model.source_min, model.source_max, stored_tf, o->model, &tf_source);
+            const Bounds box = bounds(model.mesh);
+            std::vector<Camera> cams;
+            for (int i = 0; i < o->views; ++i) cams.push_back(orbit_view(o->camera, box, i, o->views));
+            const auto t1 = clock::now();
+
+            // Reference images, once.
+            VosModel full;
+            const Mesh* ref_mesh = &model.mesh;
+            if (o->reference_surface == "full") {
+              PrecomputeParams p = model.params;
+              p.cones = p.lines_per_cone = 1;
+              p.target_vertices = 0;
+              p.decimate = 1.0;
+              p.smooth_iterations = 0;
+              full = precompute(volume, cv, p);
+              ref_mesh = &full.mesh;
+            }
+            const ExactReference ref(*ref_mesh, cv);
+            const ReferenceTables tables = make_reference_tables(tf, cv);
+            const ReferenceOrbit ref_orbit = render_reference_orbit(ref, tables, cams, reference_options_for(ro));
+            if (!o->save.empty()) write_png((std::filesystem::path(o->save) / "reference.png").string(), ref_orbit.images[0]);
+            std::printf("model %s: %zu vertices, %d x %d lines; volume %s; transfer function %s (load + prepare %.0f ms)\n",
+                        o->model.c_str(), model.mesh.vertex_count(), model.lines.cones, model.lines.lines_per_cone,
+                        o->volume.c_str(), tf_source.c_str(), ms(t0, t1));
+            std::printf("reference: %s surface, %zu triangles, BVH %.0f ms, %.1f ms/frame (CPU, %dx%d), %d views\n",
+                        o->reference_surface.c_str(), ref_mesh->triangle_count(), ref.bvh_ms(), ref_orbit.mean_ms(),
+                        cams[0].width, cams[0].height, o->views);
+
+            GlContext::Options co;
+            co.device = o->device;
+            GlContext ctx(co);
+            std::printf("VoS: OpenGL %s; face %s, shading %s, %dx MSAA\n", ctx.description().c_str(), o->face.c_str(),
+                        o->shading.c_str(), o->samples);
+
+            nlohmann::json out = {{"model", o->model},
+                                  {"volume", o->volume},
+                                  {"tf", tf_source},
+                                  {"views", o->views},
+                                  {"width", cams[0].width},
+                                  {"height", cams[0].height},
+                                  {"elevation", o->camera.elevation},
+                                  {"face", o->face},
+                                  {"shading", o->shading},
+                                  {"reference_surface", o->reference_surface},
+                                  {"reference_ms", ref_orbit.mean_ms()},
+                                  {"vertices", model.mesh.vertex_count()},
+                                  {"triangles", model.mesh.triangle_count()},
+                                  {"gl", ctx.description()}};
+            nlohmann::json rows = nlohmann::json::array();
+            if (o->oracle) {
+              // The oracle's vertices are the model's (a simplified model is sampled coarser).
+              const ExactReference model_ref(model.mesh, cv);
+              std::vector<Image> imgs;
+              const OrbitScore s = score_oracle(ctx, model_ref, tables, model.mesh, ro, cams, ref_orbit, {},
+                                                o->save.empty() ? nullptr : &imgs);
+              out["oracle"] = score_json(s, o->per_view);
+              if (!o->save.empty()) write_png((std::filesystem::path(o->save) / "oracle.png").string(), imgs[0]);
+              std::printf("oracle   PSNR mean %s dB, worst %s dB; SSIM mean %.4f, worst %.4f "
+                          "(exact direction at every vertex: the surface-sampling part of the error)\n",
+                          fmt(s.mean_psnr).c_str(), fmt(s.worst_psnr).c_str(), s.mean_ssim, s.worst_ssim);
+            }
+
+            const bool table = !configs.empty();
+            std::vector<glm::ivec2> todo = table ? configs : std::vector<glm::ivec2>{{model.lines.cones, model.lines.lines_per_cone}};
+            if (table)
+              std::printf("\n%-7s %6s %10s %8s %10s %10s %8s | %-28s | %-28s\n", "config", "rays/v", "pre-vis ms", "MiB",
+                          "best ms", "worst ms", "VoS ms", "nearest: PSNR mean/worst SSIM", "blend: PSNR mean/worst SSIM");
+            for (const glm::ivec2 cfg : todo) {
+              nlohmann::json row = {{"cones", cfg.x}, {"lines", cfg.y}};
+              const VosModel* m = &model;
+              VosModel computed;
+              if (table) {
+                PrecomputeParams p = model.params;
+                p.cones = cfg.x;
+                p.lines_per_cone = cfg.y;
+                PrecomputeTiming timing;
+                computed = precompute(volume, cv, p, &timing);
+                m = &computed;
+                row["previs_ms"] = timing.cast_ms + timing.store_ms;
+              }
+              LineColors colors;
+              row["compose_ms"] = compose_ms(m->samples, tf, colors);
+              if (table) {
+                LineColors scratch;
+                row["compose_best_ms"] = compose_ms(m->samples, best_case_tf(tf), scratch);
+                row["compose_worst_ms"] = compose_ms(m->samples, worst_case_tf(tf), scratch);
+                compose_into(m->samples, tf, colors);
+              }
+              row["mib"] = double(m->samples.byte_size()) / (1024.0 * 1024.0);
+              row["samples"] = m->samples.sample_total();
+              std::string cells[2];
+              double vos_ms = 0;
+              for (std::size_t s = 0; s < selections.size(); ++s) {
+                RenderOptions r = ro;
+                r.selection = selections[s];
+                std::vector<Image> imgs;
+                const OrbitScore score = score_orbit(ctx, *m, colors, r, cams, ref_orbit, {}, o->save.empty() ? nullptr : &imgs);
+                const char* name = selections[s] == LineSelection::Blend ? "blend" : "nearest";
+                row[name] = score_json(score, o->per_view);
+                vos_ms = score.mean_vos_ms;
+                const int col = selections[s] == LineSelection::Blend ? 1 : 0;
+                cells[col] = fmt(score.mean_psnr) + " / " + fmt(score.worst_psnr) + "  " + fmt(score.mean_ssim, 4);
+                if (!o->save.empty())
+                  write_png((std::filesystem::path(o->save) / (std::to_string(cfg.x) + "x" + std::to_string(cfg.y) + "_" +
+                                                               name + ".png"))
+                                .string(),
+                            imgs[0]);
+                if (!table)
+                  std::printf("%-8s PSNR mean %s dB, worst %s dB (view %d, az %.0f); SSIM mean %.4f, worst %.4f; "
+                              "VoS %.2f ms/frame, reference %.1f ms/frame\n",
+                              name, fmt(score.mean_psnr).c_str(), fmt(score.worst_psnr).c_str(), score.worst_view,
+                              double(cams[score.worst_view].azimuth_deg), score.mean_ssim, score.worst_ssim,
+                              score.mean_vos_ms, score.mean_ref_ms);
+                if (o->per_view)
+                  for (const ViewScore& v : score.views)
+                    std::printf("  %-8s az %6.1f  PSNR %s dB  SSIM %.4f  (%zu px)\n", name, double(v.azimuth_deg),
+                                fmt(v.metrics.psnr).c_str(), v.metrics.ssim, v.metrics.pixels);
+              }
+              if (table)
+                std::printf("%-7s %6d %10.1f %8.1f %10.2f %10.2f %8.2f | %-28s | %-28s\n",
+                            (std::to_string(cfg.x) + "x" + std::to_string(cfg.y)).c_str(), cfg.x * cfg.y,
+                            row["previs_ms"].get<double>(), row["mib"].get<double>(), row["compose_best_ms"].get<double>(),
+                            row["compose_worst_ms"].get<double>(), vos_ms, cells[0].empty() ? "-" : cells[0].c_str(),
+                            cells[1].empty() ? "-" : cells[1].c_str());
+              rows.push_back(row);
+            }
+            out["configs"] = rows;
+            if (!o->json.empty()) {
+              const std::string text = out.dump(2) + "\n";
+              write_file_atomic(o->json, std::as_bytes(std::span(text.data(), text.size())));
+              std::printf("wrote %s\n", o->json.c_str());
+            }
+          }};
+}
+
+}  // namespace vos::cmd

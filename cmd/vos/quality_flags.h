@@ -1,0 +1,64 @@
+#pragma once
+// Command-line pieces shared by the quality commands (vos reference, dvr, compare, evaluate):
+// transfer-function choice, background colours, the source volume of a model (checked by
+// content hash), and the pre-visualization parameters `vos reference VOLUME` needs to build
+// the surface and the ray rules itself.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <glm/glm.hpp>
+
+#include "cli_util.h"
+#include "vos/compose/transfer_function.h"
+#include "vos/core/volume.h"
+#include "vos/previs/vos_model.h"
+
+namespace vos::cmd {
+
+// --tf FILE|PRESET, --tf-name, --range LO,HI, --rescale (as vos render / recolor).
+struct TfFlags {
+  std::string tf, tf_name;
+  std::vector<double> range;
+  bool rescale = false;
+};
+void add_tf_flags(CLI::App* sub, TfFlags& f);
+
+// The transfer function, by the same rule as `vos render`: --tf if given (presets placed on
+// the source's intensity range, or --range), else the TF stored in the model (`stored_json`,
+// may be empty), else the ct-soft-tissue preset. `source` receives a description.
+TransferFunction resolve_tf(const TfFlags& f, double source_min, double source_max,
+                            const std::string& stored_json, const std::string& stored_what,
+                            std::string* source = nullptr);
+
+// --background R,G,B[,A] in [0,1]; empty → `fallback`. Throws vos::Error("--background", …).
+glm::vec4 parse_background(const std::vector<float>& values, glm::vec4 fallback);
+
+// Loads --volume PATH (file or phantom, raw flags) and checks that it is the volume `model`
+// was computed from (content hash, which covers dims, type, spacing, rescale and voxels).
+// Throws vos::Error("--volume", …) naming both hashes on a mismatch.
+Volume load_source_volume(const std::string& path, const RawFlags& raw, const VosModel& model);
+
+// Pre-visualization parameters for commands that take a bare volume (vos reference VOLUME):
+// --iso V (required there), --inside above|below, --largest-component, --filter gradient|log,
+// --log-sigma S, --threshold LO:HI | --percentile P:Q | --all-voxels (default --percentile
+// 80:100), --ray-end first|last, --outside-tolerance D, --target-vertices N | --decimate R,
+// --smooth N — the same flags, syntax and defaults as vos precompute.
+struct PrevisFlags {
+  double iso = 0.0;
+  std::string inside = "above", filter = "gradient", threshold, percentile, ray_end = "first";
+  bool largest_component = false, all_voxels = false;
+  double log_sigma = 1.0, decimate = 1.0, outside_tolerance = 1.0;
+  std::uint32_t target_vertices = 0;
+  int smooth = 0;
+  CLI::Option* iso_option = nullptr;
+};
+void add_previs_flags(CLI::App* sub, PrevisFlags& f);
+// Throws vos::Error naming the flag (e.g. --iso missing, --threshold not "LO:HI").
+PrecomputeParams previs_params(const PrevisFlags& f);
+
+// "3x8,6x8,8x8" → {(3,8), (6,8), (8,8)}. Throws vos::Error(flag, …).
+std::vector<glm::ivec2> parse_configs(const std::string& text, const std::string& flag = "--configs");
+
+}  // namespace vos::cmd
