@@ -21,7 +21,14 @@ int main(int argc, char** argv) {
   std::vector<vos::cmd::Command> commands = {
       vos::cmd::add_info_command(app),
       vos::cmd::add_surface_command(app),
+      vos::cmd::add_precompute_command(app),
       vos::cmd::add_demo_command(app),
+      vos::cmd::add_recolor_command(app),
+      vos::cmd::add_render_command(app),
+      vos::cmd::add_reference_command(app),
+      vos::cmd::add_dvr_command(app),
+      vos::cmd::add_compare_command(app),
+      vos::cmd::add_evaluate_command(app),
   };
 
   try {

@@ -14,22 +14,40 @@ struct Basis {
   glm::vec3 up;
 };
 
-glm::vec3 view_direction(const Camera& c) {  // target -> eye, unit
+// The orbit's horizontal reference: f0 = −y made perpendicular to up (−x if up is ±y), and
+// the unit horizontal direction from the target towards the eye at the camera's azimuth.
+struct Horizon {
+  glm::vec3 up;
+  glm::vec3 toward_eye;  // horizontal, unit
+};
+
+Horizon horizon(const Camera& c) {
   const glm::vec3 u = glm::normalize(c.up);
   glm::vec3 f0 = glm::vec3(0, -1, 0) - u * glm::dot(glm::vec3(0, -1, 0), u);
   if (glm::length(f0) < 1e-4f) f0 = glm::vec3(-1, 0, 0) - u * glm::dot(glm::vec3(-1, 0, 0), u);
   f0 = glm::normalize(f0);
   const glm::vec3 side = glm::cross(f0, u);  // right-handed: at az 90° the eye is on +x
-  const float az = glm::radians(c.azimuth_deg), el = glm::radians(c.elevation_deg);
-  return glm::normalize(std::cos(el) * (std::cos(az) * f0 - std::sin(az) * side) +
-                        std::sin(el) * u);
+  const float az = glm::radians(c.azimuth_deg);
+  return {u, glm::normalize(std::cos(az) * f0 - std::sin(az) * side)};
+}
+
+glm::vec3 view_direction(const Camera& c) {  // target -> eye, unit
+  const Horizon h = horizon(c);
+  const float el = glm::radians(c.elevation_deg);
+  return glm::normalize(std::cos(el) * h.toward_eye + std::sin(el) * h.up);
 }
 
 Basis basis(const Camera& c) {
   Basis b;
   b.forward = -view_direction(c);
   glm::vec3 u = glm::normalize(c.up);
-  if (std::abs(glm::dot(u, b.forward)) > 0.9999f) u = glm::vec3(0, 1, 0);  // looking straight along up
+  // Looking straight along up (elevation ±90°): use the limit of the image-up vector as the
+  // elevation approaches ±90°, which is ∓(horizontal direction towards the eye). The old
+  // fixed fallback (0,1,0) was itself parallel to the view when up = ±y and gave NaNs.
+  if (std::abs(glm::dot(u, b.forward)) > 0.9999f) {
+    const float el_sign = glm::dot(view_direction(c), u) > 0.0f ? 1.0f : -1.0f;
+    u = -el_sign * horizon(c).toward_eye;
+  }
   b.right = glm::normalize(glm::cross(b.forward, u));
   b.up = glm::cross(b.right, b.forward);
   return b;
