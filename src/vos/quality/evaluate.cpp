@@ -23,6 +23,24 @@ double ms_since(std::chrono::steady_clock::time_point t0) {
 
 ImageView view_of(const Image& i) { return {i.width, i.height, i.rgba.data()}; }
 
+// Renders view i of the orbit with the renderer's current colours, times it (render + finish,
+// not the read-back) and scores it against reference view i; the image goes to `images`.
+ViewScore score_view(SurfaceRenderer& renderer, const Camera& camera, const RenderOptions& options,
+                     const ReferenceOrbit& reference, std::size_t i, const MetricsOptions& metrics,
+                     std::vector<Image>* images) {
+  const auto t0 = std::chrono::steady_clock::now();
+  renderer.render_offscreen(camera, options);
+  renderer.finish();
+  ViewScore v;
+  v.vos_ms = ms_since(t0);
+  const Image img = renderer.read_back();
+  v.azimuth_deg = camera.azimuth_deg;
+  v.ref_ms = i < reference.ms.size() ? reference.ms[i] : 0.0;
+  v.metrics = compare_images(view_of(reference.images[i]), view_of(img), metrics);
+  if (images) images->push_back(img);
+  return v;
+}
+
 }  // namespace
 
 std::vector<Camera> orbit_cameras(const Camera& base, int views) {
@@ -108,17 +126,7 @@ OrbitScore score_orbit(GlContext& ctx, const VosModel& model, const LineColors& 
   if (vos_images) vos_images->clear();
   Progress progress("evaluate", cameras.size());
   for (std::size_t i = 0; i < cameras.size(); ++i) {
-    const auto t0 = std::chrono::steady_clock::now();
-    renderer.render_offscreen(cameras[i], options);
-    renderer.finish();
-    ViewScore v;
-    v.vos_ms = ms_since(t0);
-    const Image img = renderer.read_back();
-    v.azimuth_deg = cameras[i].azimuth_deg;
-    v.ref_ms = i < reference.ms.size() ? reference.ms[i] : 0.0;
-    v.metrics = compare_images(view_of(reference.images[i]), view_of(img), metrics);
-    score.views.push_back(v);
-    if (vos_images) vos_images->push_back(img);
+    score.views.push_back(score_view(renderer, cameras[i], options, reference, i, metrics, vos_images));
     progress.advance();
   }
   summarize(score);
@@ -159,17 +167,7 @@ OrbitScore score_oracle(GlContext& ctx, const ExactReference& ref, const Referen
   Progress progress("oracle", cameras.size());
   for (std::size_t i = 0; i < cameras.size(); ++i) {
     renderer.set_colors(exact_vertex_colors(ref, tables, mesh, cameras[i]));
-    const auto t0 = std::chrono::steady_clock::now();
-    renderer.render_offscreen(cameras[i], o);
-    renderer.finish();
-    ViewScore v;
-    v.vos_ms = ms_since(t0);
-    const Image img = renderer.read_back();
-    v.azimuth_deg = cameras[i].azimuth_deg;
-    v.ref_ms = i < reference.ms.size() ? reference.ms[i] : 0.0;
-    v.metrics = compare_images(view_of(reference.images[i]), view_of(img), metrics);
-    score.views.push_back(v);
-    if (images) images->push_back(img);
+    score.views.push_back(score_view(renderer, cameras[i], o, reference, i, metrics, images));
     progress.advance();
   }
   summarize(score);
