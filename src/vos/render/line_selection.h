@@ -8,7 +8,9 @@
 // local viewing direction is o = Fᵀ·r_o with F = tangent_frame(n) (previs/observation_lines.h,
 // Duff et al. 2017 branchless ONB — the shader rebuilds F with the same construction). Since
 // F is orthonormal, r_i·r_o = local_i·o, so k dot products of the shared local table decide:
-//   Nearest  i* = argmax_i local_i·o; ties go to the lowest line index.
+//   Nearest  i* = argmax_i local_i·o; ties go to the lowest line index. (The shader finds
+//            the same line in closed form for make_observation_lines tables; between exactly
+//            tied lines it may pick the other one.)
 //   Blend    (cone layout only: cone j at θ_j = (j + ½)·Δ, Δ = 90°/n, its m lines at
 //            azimuths φ_ji = phase_j + 2πi/m). With θ_o = acos o_z, φ_o = atan2(o_y, o_x) and
 //            u = θ_o/Δ − ½: for 0 ≤ u ≤ n−1 the cones ⌊u⌋, ⌊u⌋+1 get weights 1−f, f (f = u−⌊u⌋);

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstring>
 #include <map>
 #include <string>
@@ -43,13 +44,21 @@ void tangent_frame(vec3 normal, out vec3 t, out vec3 b, out vec3 n) {
 // Vertices are processed in ranges starting at u_first so the bound range of the line-colour
 // buffer stays below GL_MAX_SHADER_STORAGE_BLOCK_SIZE for any model size.
 //
-// Every line is tested: the loop index is the same for all invocations, so each dirs[i] is
-// one uniform (broadcast) load and the loop runs as straight SIMD arithmetic on llvmpipe and
-// on GPUs alike. (A cone-structured search — nearest azimuth per cone, 3n instead of n·m dot
-// products — was tried and measured slower on llvmpipe: its per-invocation table indices
-// turn the uniform loads into gathers.) Soft evaluates exp() only for lines that can get a
-// non-zero weight, r_i·o > d* + ln(ε)/κ. Blend (SELECT_GRID) needs no search at all: the
-// bracketing cones and azimuths follow from θ_o and φ_o (line_selection.h).
+// Nearest, for the tables make_observation_lines() builds (cone j at θ_j, azimuths i·2π/m,
+// shifted by half a step on staggered cones: NEAREST_GRID): within a cone the best line is
+// the azimuthally nearest one, and there are only two azimuth sets, so one atan and two
+// cosines per vertex give every cone's best dot product, cos θ_j o_z + sin θ_j ρ cos(φ_o − φ_i):
+// n multiply-adds over uniform per-cone constants instead of n·m dot products (measured
+// 1.7× faster for the whole pass at 8×8 on llvmpipe). Same argmax as the exhaustive loop
+// except between exactly tied lines. (A per-cone table search — nearest azimuth ±1 line,
+// 3n dot products — was slower than the exhaustive loop: its per-invocation indices turn
+// the uniform table loads into gathers.)
+// Nearest for any other table, and Soft: every line is tested; the loop index is the same
+// for all invocations, so each dirs[i] is one uniform (broadcast) load and the loop runs as
+// straight SIMD arithmetic on llvmpipe and GPUs alike. Soft evaluates exp() only for lines
+// that can get a non-zero weight, r_i·o > d* + ln(ε)/κ.
+// Blend (SELECT_GRID) needs no search at all: the bracketing cones and azimuths follow from
+// θ_o and φ_o (line_selection.h).
 constexpr const char* kSelectSource = R"GLSL(
 layout(local_size_x = 64) in;
 layout(std430, binding = 0) readonly buffer Positions { float pos[]; };
@@ -65,12 +74,12 @@ uniform int u_ortho;
 uniform int u_k;
 uniform float u_sharpness;
 
-#ifdef SELECT_GRID
-layout(std140, binding = 1) uniform Cones { vec4 cone_phase[256]; };  // .x: azimuth of line 0
+layout(std140, binding = 1) uniform Cones { vec4 cone_phase[256]; };  // phase, cos θ, sin θ, shifted
 uniform int u_cones;
 uniform int u_m;
 uniform float u_step;  // cone spacing Δ = π/(2n)
 const float TWO_PI = 6.28318530717958647692;
+#ifdef SELECT_GRID
 // Cone j's colour at azimuth phi: the two bracketing lines, linear in azimuth.
 vec4 cone_color(uint base, int j, float phi) {
   float t = (phi - cone_phase[j].x) * (float(u_m) / TWO_PI);
@@ -111,6 +120,28 @@ void main() {
     acc = (1.0 - f) * cone_color(base, j, phi) + f * cone_color(base, j + 1, phi);
   }
   vertex_rgba[v] = packUnorm4x8(acc);
+#elif defined(NEAREST_GRID)
+  // Cone layout with azimuth phases 0 or π/m only (make_observation_lines, staggered or not):
+  // in every cone the best line is the azimuthally nearest, and there are just two azimuth
+  // sets, so one atan and two cosines give each cone's best dot product as
+  // cos θ_j o_z + sin θ_j ρ cos(φ_o − φ_i) — n multiply-adds instead of n·m dot products.
+  float rho = sqrt(o.x * o.x + o.y * o.y);
+  float phi = rho > 0.0 ? atan(o.y, o.x) : 0.0;
+  float step_az = TWO_PI / float(u_m);
+  float t0 = phi / step_az;
+  int i0 = (int(floor(t0 + 0.5)) + 4 * u_m) % u_m;  // nearest of the azimuths i·step
+  int i1 = (int(floor(t0)) + 4 * u_m) % u_m;        // nearest of the azimuths (i + ½)·step
+  float c0 = rho * cos(phi - float(i0) * step_az);
+  float c1 = rho * cos(phi - (float(i1) + 0.5) * step_az);
+  int best = 0;
+  float best_d = -3.0;
+  for (int j = 0; j < u_cones; ++j) {
+    vec4 cj = cone_phase[j];  // phase, cos θ, sin θ, shifted (0/1)
+    bool shifted = cj.w > 0.5;
+    float d = cj.y * o.z + cj.z * (shifted ? c1 : c0);
+    if (d > best_d) { best_d = d; best = j * u_m + (shifted ? i1 : i0); }
+  }
+  vertex_rgba[v] = line_rgba[base + uint(best)];
 #else
   int best = 0;
   float best_d = dot(dirs[0].xyz, o);
@@ -307,7 +338,8 @@ struct SurfaceRenderer::Impl {
   GLuint line_color_buf = 0, vertex_color_buf = 0, face_color_buf = 0;
   std::size_t vertex_count = 0, triangle_count = 0, line_color_bytes = 0;
   int k = 0;
-  ConeGrid grid;  // for Blend
+  ConeGrid grid;           // for Blend
+  bool two_phase = false;  // grid whose cone phases are all 0 or π/m (fast Nearest)
   float default_sharpness = 1.0f;
   bool colors_set = false;
   // limits
@@ -318,9 +350,16 @@ struct SurfaceRenderer::Impl {
   // programs, by variant key
   std::map<int, GLuint> programs;
   // offscreen framebuffer
-  GLuint msaa_fbo = 0, msaa_color = 0, msaa_depth = 0, resolve_fbo = 0, resolve_color = 0,
-         resolve_depth = 0;
-  int fb_width = 0, fb_height = 0, fb_samples = 0;
+  // offscreen targets: the single-sample one (drawn into at 1 sample, resolved into
+  // otherwise, read back) and up to two multisampled ones, so a caller alternating between
+  // sample counts (a viewer toggling MSAA, the benchmark) does not reallocate every frame
+  struct Target {
+    int w = 0, h = 0, samples = 0;
+    GLuint fbo = 0, color = 0, depth = 0;
+  };
+  Target resolve;
+  std::vector<Target> msaa;  // most recently used last
+  int msaa_index = -1;       // target of the current frame, -1: none (1 sample)
   int last_width = 0, last_height = 0;
 
   ~Impl() {
@@ -332,22 +371,28 @@ struct SurfaceRenderer::Impl {
     release_framebuffers();
   }
 
+  static void release(Target& t) {
+    if (t.fbo) glDeleteFramebuffers(1, &t.fbo);
+    for (GLuint* r : {&t.color, &t.depth})
+      if (*r) glDeleteRenderbuffers(1, r);
+    t = Target{};
+  }
   void release_framebuffers() {
-    for (GLuint* f : {&msaa_fbo, &resolve_fbo})
-      if (*f) glDeleteFramebuffers(1, f), *f = 0;
-    for (GLuint* r : {&msaa_color, &msaa_depth, &resolve_color, &resolve_depth})
-      if (*r) glDeleteRenderbuffers(1, r), *r = 0;
-    fb_width = fb_height = fb_samples = 0;
+    release(resolve);
+    for (auto& t : msaa) release(t);
+    msaa.clear();
+    msaa_index = -1;
   }
 
-  enum : int { kSelectNearest = 1, kSelectSoft, kSelectGrid, kFace, kDrawBase = 16 };
+  enum : int { kSelectNearest = 1, kSelectNearestGrid, kSelectSoft, kSelectGrid, kFace, kDrawBase = 16 };
 
   GLuint program(int key) {
     if (auto it = programs.find(key); it != programs.end()) return it->second;
     GLuint p = 0;
-    if (key == kSelectNearest || key == kSelectSoft || key == kSelectGrid) {
+    if (key == kSelectNearest || key == kSelectNearestGrid || key == kSelectSoft || key == kSelectGrid) {
       const std::string src = header({key == kSelectSoft ? "SELECT_SOFT" : nullptr,
-                                      key == kSelectGrid ? "SELECT_GRID" : nullptr}) +
+                                      key == kSelectGrid ? "SELECT_GRID" : nullptr,
+                                      key == kSelectNearestGrid ? "NEAREST_GRID" : nullptr}) +
                               kFrameSource + kSelectSource;
       p = link({compile(GL_COMPUTE_SHADER, src)});
     } else if (key == kFace) {
@@ -399,7 +444,9 @@ struct SurfaceRenderer::Impl {
     const bool gridded = o.selection == LineSelection::Blend && grid.valid;
     const bool soft = o.selection == LineSelection::Soft || (o.selection == LineSelection::Blend && !gridded);
     const float sharpness = o.blend_sharpness > 0.0f ? o.blend_sharpness : default_sharpness;
-    GLuint p = program(gridded ? kSelectGrid : soft ? kSelectSoft : kSelectNearest);
+    GLuint p = program(gridded ? kSelectGrid
+                       : soft  ? kSelectSoft
+                               : (two_phase ? kSelectNearestGrid : kSelectNearest));
     glUseProgram(p);
     glProgramUniform3fv(p, loc(p, "u_eye"), 1, glm::value_ptr(view.eye));
     glProgramUniform3fv(p, loc(p, "u_view_dir"), 1, glm::value_ptr(view.view_dir));
@@ -492,40 +539,58 @@ struct SurfaceRenderer::Impl {
     }
   }
 
+  static Target make_target(int w, int h, int samples) {
+    Target t;
+    t.w = w;
+    t.h = h;
+    t.samples = samples;
+    glCreateFramebuffers(1, &t.fbo);
+    glCreateRenderbuffers(1, &t.color);
+    glCreateRenderbuffers(1, &t.depth);
+    if (samples > 1) {
+      glNamedRenderbufferStorageMultisample(t.color, samples, GL_RGBA8, w, h);
+      glNamedRenderbufferStorageMultisample(t.depth, samples, GL_DEPTH_COMPONENT24, w, h);
+    } else {
+      glNamedRenderbufferStorage(t.color, GL_RGBA8, w, h);
+      glNamedRenderbufferStorage(t.depth, GL_DEPTH_COMPONENT24, w, h);
+    }
+    glNamedFramebufferRenderbuffer(t.fbo, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, t.color);
+    glNamedFramebufferRenderbuffer(t.fbo, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, t.depth);
+    const GLenum status = glCheckNamedFramebufferStatus(t.fbo, GL_FRAMEBUFFER);
+    if (status != GL_FRAMEBUFFER_COMPLETE) {
+      release(t);
+      char buf[64];
+      std::snprintf(buf, sizeof buf, "framebuffer incomplete (0x%04X)", unsigned(status));
+      throw Error("OpenGL", buf);
+    }
+    return t;
+  }
+
   void ensure_framebuffer(int w, int h, int samples) {
     samples = std::clamp(samples, 1, std::max(1, max_samples));
-    if (w == fb_width && h == fb_height && samples == fb_samples) return;
-    release_framebuffers();
     GLint max_rb = 0;
     glGetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &max_rb);
     if (w > max_rb || h > max_rb)
       throw Error("--size", "image " + std::to_string(w) + "x" + std::to_string(h) +
                                 " exceeds the GL renderbuffer limit " + std::to_string(max_rb));
-    auto make = [&](GLuint& fbo, GLuint& color, GLuint& depth, int s) {
-      glCreateFramebuffers(1, &fbo);
-      glCreateRenderbuffers(1, &color);
-      glCreateRenderbuffers(1, &depth);
-      if (s > 1) {
-        glNamedRenderbufferStorageMultisample(color, s, GL_RGBA8, w, h);
-        glNamedRenderbufferStorageMultisample(depth, s, GL_DEPTH_COMPONENT24, w, h);
-      } else {
-        glNamedRenderbufferStorage(color, GL_RGBA8, w, h);
-        glNamedRenderbufferStorage(depth, GL_DEPTH_COMPONENT24, w, h);
+    if (resolve.w != w || resolve.h != h) {
+      release(resolve);
+      resolve = make_target(w, h, 1);
+    }
+    msaa_index = -1;
+    if (samples == 1) return;
+    for (std::size_t i = 0; i < msaa.size(); ++i)
+      if (msaa[i].w == w && msaa[i].h == h && msaa[i].samples == samples) {
+        std::rotate(msaa.begin() + std::ptrdiff_t(i), msaa.begin() + std::ptrdiff_t(i) + 1, msaa.end());
+        msaa_index = int(msaa.size()) - 1;
+        return;
       }
-      glNamedFramebufferRenderbuffer(fbo, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, color);
-      glNamedFramebufferRenderbuffer(fbo, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth);
-      const GLenum status = glCheckNamedFramebufferStatus(fbo, GL_FRAMEBUFFER);
-      if (status != GL_FRAMEBUFFER_COMPLETE) {
-        char buf[64];
-        std::snprintf(buf, sizeof buf, "framebuffer incomplete (0x%04X)", unsigned(status));
-        throw Error("OpenGL", buf);
-      }
-    };
-    make(resolve_fbo, resolve_color, resolve_depth, 1);
-    if (samples > 1) make(msaa_fbo, msaa_color, msaa_depth, samples);
-    fb_width = w;
-    fb_height = h;
-    fb_samples = samples;
+    if (msaa.size() >= 2) {
+      release(msaa.front());
+      msaa.erase(msaa.begin());
+    }
+    msaa.push_back(make_target(w, h, samples));
+    msaa_index = int(msaa.size()) - 1;
   }
 
   void render_offscreen(const Camera& c, const RenderOptions& o, RenderTiming* timing) {
@@ -533,12 +598,13 @@ struct SurfaceRenderer::Impl {
       throw Error("--size", "image size must be positive, got " + std::to_string(c.width) + "x" +
                                 std::to_string(c.height));
     ensure_framebuffer(c.width, c.height, o.samples);
-    glBindFramebuffer(GL_FRAMEBUFFER, msaa_fbo ? msaa_fbo : resolve_fbo);
+    const GLuint target = msaa_index >= 0 ? msaa[std::size_t(msaa_index)].fbo : resolve.fbo;
+    glBindFramebuffer(GL_FRAMEBUFFER, target);
     glViewport(0, 0, c.width, c.height);
     draw(c, o, timing);
     const auto t0 = std::chrono::steady_clock::now();
-    if (msaa_fbo)
-      glBlitNamedFramebuffer(msaa_fbo, resolve_fbo, 0, 0, c.width, c.height, 0, 0, c.width, c.height,
+    if (msaa_index >= 0)
+      glBlitNamedFramebuffer(target, resolve.fbo, 0, 0, c.width, c.height, 0, 0, c.width, c.height,
                              GL_COLOR_BUFFER_BIT, GL_NEAREST);
     if (timing) {
       glFinish();
@@ -550,12 +616,12 @@ struct SurfaceRenderer::Impl {
   }
 
   Image read_back() {
-    if (!resolve_fbo || last_width == 0) throw Error("render", "nothing rendered yet");
+    if (!resolve.fbo || last_width == 0) throw Error("render", "nothing rendered yet");
     Image img;
     img.width = last_width;
     img.height = last_height;
     img.rgba.resize(std::size_t(last_width) * std::size_t(last_height));
-    glBindFramebuffer(GL_READ_FRAMEBUFFER, resolve_fbo);
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, resolve.fbo);
     glPixelStorei(GL_PACK_ALIGNMENT, 1);
     glReadPixels(0, 0, last_width, last_height, GL_RGBA, GL_UNSIGNED_BYTE, img.rgba.data());
     glBindFramebuffer(GL_READ_FRAMEBUFFER, 0);
@@ -619,7 +685,15 @@ void SurfaceRenderer::set_mesh(const Mesh& mesh, const ObservationLines& lines) 
 
   s.grid = cone_grid(lines);
   glm::vec4 phases[256] = {};
-  for (int j = 0; s.grid.valid && j < s.grid.cones; ++j) phases[j].x = s.grid.phase[std::size_t(j)];
+  s.two_phase = s.grid.valid;
+  for (int j = 0; s.grid.valid && j < s.grid.cones; ++j) {
+    const float ph = s.grid.phase[std::size_t(j)];
+    const float half = 3.14159265358979f / float(s.grid.lines_per_cone);
+    const bool shifted = std::abs(ph - half) < 1e-6f && s.grid.lines_per_cone > 1;
+    if (!shifted && std::abs(ph) > 1e-6f) s.two_phase = false;
+    const float theta = (float(j) + 0.5f) * s.grid.step;
+    phases[j] = glm::vec4(ph, std::cos(theta), std::sin(theta), shifted ? 1.0f : 0.0f);
+  }
   GLuint b[7];
   glCreateBuffers(7, b);
   s.cones_ubo = b[6];

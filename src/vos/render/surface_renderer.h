@@ -14,7 +14,8 @@
 //                       by the same Duff et al. ONB as previs tangent_frame()
 // Per frame, VoS mode:
 //   1. compute pass over vertices: r_o (towards the eye, or the view direction when
-//      orthographic), o = Fᵀ r_o, then Nearest (k dot products against the shared table),
+//      orthographic), o = Fᵀ r_o, then Nearest (per cone the azimuthally nearest line in
+//      closed form: n multiply-adds; any other line table: k dot products),
 //      Blend (bilinear on the cone × azimuth grid, ≤ 4 fetches) or Soft (soft-max over all
 //      k lines) — line_selection.h is the CPU mirror — → one packed RGBA8 per vertex. Each
 //      vertex is selected once per frame, not once per triangle corner as a vertex- or
@@ -28,7 +29,8 @@
 //      with r_o rebuilt per fragment from gl_FragCoord (the pixel's exact view ray).
 // Surface mode skips 1–2 and draws the shaded mesh in surface_color.
 //
-// render() draws into an internal offscreen framebuffer (RGBA8 + depth24, `samples`×MSAA,
+// render() draws into an internal offscreen framebuffer (RGBA8 + depth24, `samples`×MSAA; the
+// targets of the last two sample counts are kept, so toggling MSAA does not reallocate;
 // resolved by glBlitFramebuffer) and reads it back top row first; draw() draws into whatever
 // framebuffer is bound (a window) with the current viewport. Programs are compiled per
 // variant (#defines) on first use, so no per-fragment branching on options.

@@ -184,7 +184,10 @@ TEST_F(Render, GpuSelectionMatchesCpuMirror) {
           EXPECT_NEAR(glm::dot(lines.local[got[v].x], o), glm::dot(lines.local[want], o), 1e-5f)
               << "vertex " << v << ": GPU line " << int(got[v].x) << ", CPU line " << want;
         }
-        EXPECT_GE(exact, int(mesh.vertex_count()) - 5);
+        // Mismatches are exact ties only (checked above); the symmetric icosphere has some
+        // (vertices on its mirror planes see two staggered lines at equal angles).
+        EXPECT_GE(exact, int(mesh.vertex_count()) * 95 / 100) << cones << "x" << m << (stagger ? " staggered" : "")
+                                                      << (ortho ? " ortho" : " perspective") << " az " << az;
       }
   }
 }
