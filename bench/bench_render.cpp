@@ -52,7 +52,7 @@
 #include "vos/compose/transfer_function.h"
 #include "vos/core/error.h"
 #include "vos/io/read_volume.h"
-#include "vos/previs/model_file.h"
+#include "vos/model/model_file.h"
 #include "vos/previs/precompute.h"
 #include "vos/render/gl_context.h"
 #include "vos/render/render_image.h"

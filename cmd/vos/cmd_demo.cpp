@@ -16,7 +16,7 @@
 #include "vos/compose/transfer_function.h"
 #include "vos/core/error.h"
 #include "vos/phantom/phantom.h"
-#include "vos/previs/model_file.h"
+#include "vos/model/model_file.h"
 #include "vos/previs/precompute.h"
 #include "vos/render/png.h"
 #include "vos/render/render_image.h"

@@ -20,7 +20,7 @@
 #include "commands.h"
 #include "quality_flags.h"
 #include "vos/core/error.h"
-#include "vos/previs/model_file.h"
+#include "vos/model/model_file.h"
 #include "vos/quality/dvr.h"
 #include "vos/render/png.h"
 

@@ -38,7 +38,7 @@
 #include "vos/compose/compose.h"
 #include "vos/core/atomic_file.h"
 #include "vos/core/error.h"
-#include "vos/previs/model_file.h"
+#include "vos/model/model_file.h"
 #include "vos/previs/precompute.h"
 #include "vos/quality/evaluate.h"
 #include "vos/render/gl_context.h"

@@ -11,7 +11,7 @@
 #include "commands.h"
 #include "vos/io/read_volume.h"
 #include "vos/io/volume_summary.h"
-#include "vos/previs/model_file.h"
+#include "vos/model/model_file.h"
 
 namespace vos::cmd {
 namespace {

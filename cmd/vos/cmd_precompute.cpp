@@ -23,7 +23,7 @@
 #include "commands.h"
 #include "vos/core/error.h"
 #include "vos/core/parallel.h"
-#include "vos/previs/model_file.h"
+#include "vos/model/model_file.h"
 #include "vos/previs/precompute.h"
 
 namespace vos::cmd {

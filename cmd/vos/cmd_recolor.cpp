@@ -22,7 +22,7 @@
 #include "vos/compose/compose.h"
 #include "vos/compose/transfer_function.h"
 #include "vos/core/error.h"
-#include "vos/previs/model_file.h"
+#include "vos/model/model_file.h"
 
 namespace vos::cmd {
 

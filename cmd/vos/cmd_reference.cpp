@@ -24,7 +24,7 @@
 #include "commands.h"
 #include "quality_flags.h"
 #include "vos/core/error.h"
-#include "vos/previs/model_file.h"
+#include "vos/model/model_file.h"
 #include "vos/previs/precompute.h"
 #include "vos/quality/reference.h"
 #include "vos/render/png.h"

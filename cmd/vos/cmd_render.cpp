@@ -27,7 +27,7 @@
 #include "vos/compose/compose.h"
 #include "vos/compose/transfer_function.h"
 #include "vos/core/error.h"
-#include "vos/previs/model_file.h"
+#include "vos/model/model_file.h"
 #include "vos/render/gl_context.h"
 #include "vos/render/png.h"
 #include "vos/render/surface_renderer.h"

@@ -13,7 +13,7 @@
 #include "cli_util.h"
 #include "vos/compose/transfer_function.h"
 #include "vos/core/volume.h"
-#include "vos/previs/vos_model.h"
+#include "vos/model/vos_model.h"
 
 namespace vos::cmd {
 

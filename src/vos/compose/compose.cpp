@@ -1,14 +1,8 @@
 // compose(): table-driven front-to-back compositing of a SampleStore. See compose.h.
 //
-// No FMA contraction in this file, whatever the build flags (-march=native enables FMA and
-// GCC contracts a·b + c by default in C++): both kernels and compose_reference() must round
-// every product and sum separately, exactly as composite.h is written, to stay bit-identical.
-// Placed before the includes so every function in this translation unit gets it alike.
-#if defined(__clang__)
-#pragma STDC FP_CONTRACT OFF
-#elif defined(__GNUC__)
-#pragma GCC optimize("fp-contract=off")
-#endif
+// Both kernels and compose_reference() must round every product and sum separately, exactly
+// as composite.h is written, to stay bit-identical: the build compiles all of our code with
+// -ffp-contract=off (top-level CMakeLists.txt), so -march=native's FMA never contracts a·b + c.
 #include "vos/compose/compose.h"
 
 #include <algorithm>

@@ -43,9 +43,9 @@
 #include <cstdint>
 #include <optional>
 
-#include "vos/compose/line_colors.h"
+#include "vos/model/line_colors.h"
 #include "vos/compose/transfer_function.h"
-#include "vos/previs/sample_store.h"
+#include "vos/model/sample_store.h"
 
 namespace vos {
 

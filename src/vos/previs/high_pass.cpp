@@ -9,7 +9,7 @@
 #include <tbb/parallel_for.h>
 
 #include "vos/core/error.h"
-#include "vos/previs/huge_pages.h"
+#include "vos/core/huge_pages.h"
 
 namespace vos {
 namespace {

@@ -34,7 +34,7 @@
 #include <vector>
 
 #include "vos/core/volume.h"
-#include "vos/previs/vos_model.h"
+#include "vos/model/vos_model.h"
 
 namespace vos {
 

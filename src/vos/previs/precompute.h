@@ -16,7 +16,7 @@
 
 #include "vos/core/volume.h"
 #include "vos/previs/ray_cast.h"
-#include "vos/previs/vos_model.h"
+#include "vos/model/vos_model.h"
 
 namespace vos {
 

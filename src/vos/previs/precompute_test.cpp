@@ -12,7 +12,7 @@
 #include "vos/core/parallel.h"
 #include "vos/io/read_volume.h"
 #include "vos/phantom/phantom.h"
-#include "vos/previs/model_file.h"
+#include "vos/model/model_file.h"
 
 namespace vos {
 namespace {

@@ -12,7 +12,7 @@
 #include "vos/core/error.h"
 #include "vos/core/progress.h"
 #include "vos/previs/high_pass.h"
-#include "vos/previs/huge_pages.h"
+#include "vos/core/huge_pages.h"
 
 namespace vos {
 namespace {

@@ -71,9 +71,9 @@
 #include <glm/glm.hpp>
 
 #include "vos/core/volume.h"
-#include "vos/previs/observation_lines.h"
-#include "vos/previs/sample_store.h"
-#include "vos/previs/vos_model.h"
+#include "vos/model/observation_lines.h"
+#include "vos/model/sample_store.h"
+#include "vos/model/vos_model.h"
 #include "vos/surface/mesh.h"
 
 namespace vos {

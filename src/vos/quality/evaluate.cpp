@@ -7,7 +7,7 @@
 
 #include "vos/core/error.h"
 #include "vos/core/progress.h"
-#include "vos/previs/observation_lines.h"
+#include "vos/model/observation_lines.h"
 #include "vos/render/line_selection.h"
 #include "vos/render/surface_renderer.h"
 

@@ -10,7 +10,7 @@
 
 #include "vos/compose/composite.h"
 #include "vos/core/error.h"
-#include "vos/previs/sample_store.h"
+#include "vos/model/sample_store.h"
 #include "vos/render/line_selection.h"
 
 namespace vos {

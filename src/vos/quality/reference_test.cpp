@@ -8,7 +8,7 @@
 #include "vos/compose/composite.h"
 #include "vos/core/parallel.h"
 #include "vos/phantom/phantom.h"
-#include "vos/previs/observation_lines.h"
+#include "vos/model/observation_lines.h"
 #include "vos/previs/precompute.h"
 #include "vos/render/render_image.h"
 

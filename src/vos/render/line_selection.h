@@ -34,8 +34,8 @@
 
 #include <glm/glm.hpp>
 
-#include "vos/compose/line_colors.h"
-#include "vos/previs/observation_lines.h"
+#include "vos/model/line_colors.h"
+#include "vos/model/observation_lines.h"
 #include "vos/render/camera.h"
 #include "vos/render/render_options.h"
 

@@ -9,8 +9,8 @@
 // views of the same model, keep a SurfaceRenderer (surface_renderer.h) instead.
 // Throws vos::Error when no OpenGL 4.5 context can be had, or when the colours do not match
 // the model (vertex count × lines per vertex). In RenderMode::Surface the colours may be empty.
-#include "vos/compose/line_colors.h"
-#include "vos/previs/vos_model.h"
+#include "vos/model/line_colors.h"
+#include "vos/model/vos_model.h"
 #include "vos/render/camera.h"
 #include "vos/render/gl_context.h"
 #include "vos/render/png.h"

@@ -50,7 +50,7 @@
 
 #include "vos/core/error.h"
 #include "vos/surface/components.h"
-#include "vos/surface/huge_pages.h"
+#include "vos/core/huge_pages.h"
 #include "vos/surface/mc_cases.h"
 
 namespace vos {

@@ -10,7 +10,7 @@
 
 #include "vos/core/error.h"
 #include "vos/core/parallel.h"
-#include "vos/surface/huge_pages.h"
+#include "vos/core/huge_pages.h"
 
 namespace vos {
 namespace {

@@ -48,8 +48,8 @@
 #include <string>
 #include <vector>
 
-#include "vos/compose/line_colors.h"
-#include "vos/previs/vos_model.h"
+#include "vos/model/line_colors.h"
+#include "vos/model/vos_model.h"
 
 namespace vos {
 

@@ -3,7 +3,7 @@
 // Line directions are built in double precision and rounded once to float, so the stored
 // local directions are unit length to within one float ulp and the cone angles are exact to
 // float precision; the same directions come out on every machine.
-#include "vos/previs/observation_lines.h"
+#include "vos/model/observation_lines.h"
 
 #include <algorithm>
 #include <cmath>

@@ -4,8 +4,8 @@
 #include <cstdint>
 #include <string>
 
-#include "vos/previs/observation_lines.h"
-#include "vos/previs/sample_store.h"
+#include "vos/model/observation_lines.h"
+#include "vos/model/sample_store.h"
 #include "vos/surface/mesh.h"
 
 namespace vos {

@@ -1,4 +1,4 @@
-#include "vos/previs/observation_lines.h"
+#include "vos/model/observation_lines.h"
 
 #include <cmath>
 #include <limits>

@@ -1,6 +1,6 @@
 #pragma once
-// Transparent huge pages for the big arrays of the pre-visualization (filter output, flags,
-// sample store, arrays read from a .vos file).
+// Transparent huge pages for the big arrays of the pipeline (extraction buffers, filter
+// output, flags, sample store, arrays read from a .vos file).
 //
 // Why: on the project's VMs the first touch of fresh memory costs ~10 µs per 4 KiB page
 // (~400 MiB/s, see ../shared/notes/PLATFORM.md), so a 40 MiB model took ~300 ms to load
@@ -42,6 +42,18 @@ template <class T> void reserve_huge(std::vector<T>& v, std::size_t n) {
 // resize() after reserve_huge().
 template <class T> void resize_huge(std::vector<T>& v, std::size_t n) {
   reserve_huge(v, n);
+  v.resize(n);
+}
+
+// Makes v hold n elements for a caller that overwrites all of them: when v has to grow, its
+// old contents are dropped first (no copy) and the new buffer is advised huge pages.
+// Capacity is kept, so steady-state reuse never reallocates.
+template <class T> void resize_for_overwrite(std::vector<T>& v, std::size_t n) {
+  if (v.capacity() < n) {
+    std::vector<T>().swap(v);
+    v.reserve(n);
+    advise_huge_pages(v.data(), n * sizeof(T));
+  }
   v.resize(n);
 }
 

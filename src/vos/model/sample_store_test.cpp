@@ -1,4 +1,4 @@
-#include "vos/previs/sample_store.h"
+#include "vos/model/sample_store.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,5 +1,6 @@
-#include "vos/previs/model_file.h"
+#include "vos/model/model_file.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -10,8 +11,6 @@
 
 #include "test_data.h"
 #include "vos/core/error.h"
-#include "vos/phantom/phantom.h"
-#include "vos/previs/ray_cast.h"
 
 namespace vos {
 namespace {
@@ -27,23 +26,18 @@ void write_bytes(const fs::path& p, const std::vector<char>& b) {
   f.write(b.data(), std::streamsize(b.size()));
 }
 
-// A small but complete model: points on the outer sphere of a nested-spheres phantom,
-// cast for real (no iso_surface needed), with a fan of triangles.
+// A small but complete model built by hand (this stage sits below the ray caster): points
+// on a sphere with a fan of triangles, and a sample store with a deterministic mix of empty
+// and non-empty rays, intensity codes over the whole 16-bit range and positions over 0..255.
 VosModel small_model(int vertices = 24) {
-  NestedSpheres spec;
-  spec.size = 24;
-  spec.radii = {10.0f, 5.0f};
-  spec.values = {40, 200};
-  const Volume v = make_smooth_nested_spheres(spec);
   PrecomputeParams p;
   p.iso = 20.5;
   p.threshold_lo = 30.0;
   p.cones = 2;
   p.lines_per_cone = 3;
   p.staggered = true;
-  const CastVolume cv = prepare_cast(v, p);
   VosModel m;
-  m.params = cv.params;
+  m.params = p;
   const glm::vec3 c(11.5f);
   const double golden = std::numbers::pi * (3.0 - std::sqrt(5.0));
   for (int i = 0; i < vertices; ++i) {
@@ -54,13 +48,37 @@ VosModel small_model(int vertices = 24) {
   }
   for (int i = 1; i + 1 < vertices; ++i) m.mesh.triangles.emplace_back(0u, unsigned(i), unsigned(i + 1));
   m.lines = make_observation_lines(p.cones, p.lines_per_cone, p.staggered);
-  cast_rays(cv, m.mesh, m.lines, m.samples);
-  m.source_hash = content_hash(v);
+  SampleStore& st = m.samples;
+  st.vertex_count = std::uint32_t(vertices);
+  st.lines_per_vertex = std::uint32_t(m.lines.count());
+  st.intensity_offset = 40.0;
+  st.intensity_scale = 1.0;
+  std::uint32_t x = 12345u;  // xorshift: deterministic, no <random> distribution differences
+  auto next = [&x] {
+    x ^= x << 13;
+    x ^= x >> 17;
+    x ^= x << 5;
+    return x;
+  };
+  st.vertex_offset.push_back(0);
+  for (int v = 0; v < vertices; ++v) {
+    for (std::uint32_t l = 0; l < st.lines_per_vertex; ++l) {
+      const std::uint16_t n = std::uint16_t(next() % 5);  // 0..4 samples, some rays empty
+      st.ray_count.push_back(n);
+      st.ray_length.push_back(half_from_float(n ? 0.5f + float(next() % 1000) / 50.0f : 0.0f));
+      for (std::uint16_t i = 0; i < n; ++i) {
+        st.intensity.push_back(std::uint16_t(next()));
+        st.position.push_back(std::uint8_t(std::min<std::uint32_t>(255u, 60u * i + next() % 60u)));
+      }
+    }
+    st.vertex_offset.push_back(st.intensity.size());
+  }
+  m.source_hash = 0x0123456789ABCDEFull;
   m.source_name = "phantom:spheres \\ with\nnewline";
-  m.source_dims = v.dims();
+  m.source_dims = glm::ivec3(24);
   m.source_spacing = glm::dvec3(0.1, 1.0 / 3.0, 2.5);
-  m.source_min = v.range().min;
-  m.source_max = v.range().max;
+  m.source_min = 40.0;
+  m.source_max = 200.0;
   return m;
 }
 

@@ -4,7 +4,7 @@
 // field zeroed), the section table (checksummed), the section payloads (checksummed) and
 // the zero padding between them (checked). Sections must follow each other contiguously in
 // table order. Hence a single flipped byte anywhere is always refused.
-#include "vos/previs/model_file.h"
+#include "vos/model/model_file.h"
 
 #include <array>
 #include <bit>
@@ -20,7 +20,7 @@
 
 #include "vos/core/atomic_file.h"
 #include "vos/core/error.h"
-#include "vos/previs/huge_pages.h"
+#include "vos/core/huge_pages.h"
 
 namespace vos {
 
