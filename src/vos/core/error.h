@@ -18,4 +18,11 @@ public:
       : std::runtime_error(std::string(what) + ": " + std::string(problem)) {}
 };
 
+// Thrown by a long operation its caller asked to stop (vos view cancels a background
+// precompute when the user changes its parameters): "<what>: cancelled".
+class Cancelled : public Error {
+public:
+  explicit Cancelled(std::string_view what) : Error(what, "cancelled") {}
+};
+
 }  // namespace vos

@@ -38,6 +38,13 @@ Mesh simplify_stage(Mesh mesh, const PrecomputeParams& p) {
   return mesh;
 }
 
+// The control's hooks, each a no-op without a control.
+void stage(const PrecomputeControl* c, std::string_view name) {
+  if (!c) return;
+  if (c->cancel && c->cancel->load()) throw Cancelled("precompute");
+  if (c->on_stage) c->on_stage(name);
+}
+
 }  // namespace
 
 void check_iso(const Volume& v, const PrecomputeParams& p) {
@@ -75,7 +82,7 @@ void validate_params(const PrecomputeParams& p) {
 }
 
 VosModel precompute(const Volume& v, const CastVolume& cv, const PrecomputeParams& params,
-                    PrecomputeTiming* timing, CastWorkspace* workspace) {
+                    PrecomputeTiming* timing, CastWorkspace* workspace, const PrecomputeControl* control) {
   validate_params(params);
   if (cv.volume != &v) throw Error("precompute", "CastVolume was prepared for another volume");
   PrecomputeTiming t;
@@ -91,6 +98,7 @@ VosModel precompute(const Volume& v, const CastVolume& cv, const PrecomputeParam
   m.source_min = range.min;
   m.source_max = range.max;
 
+  stage(control, "surface");
   auto t0 = Clock::now();
   IsoSurfaceOptions iso;
   iso.iso = params.iso;
@@ -103,15 +111,21 @@ VosModel precompute(const Volume& v, const CastVolume& cv, const PrecomputeParam
   if (mesh.empty()) check_iso(v, params);  // names the range when that is the reason
   if (mesh.empty()) throw Error("--iso", "the surface at this iso value is empty");
 
+  stage(control, "simplify");
   t0 = Clock::now();
   m.mesh = simplify_stage(std::move(mesh), params);
   t.simplify_ms = ms_since(t0);
 
+  stage(control, "lines");
   t0 = Clock::now();
   m.lines = make_observation_lines(params.cones, params.lines_per_cone, params.staggered);
   t.lines_ms = ms_since(t0);
 
-  cast_rays(cv, m.mesh, m.lines, m.samples, &t.cast, workspace);
+  if (control && control->on_surface) control->on_surface(m.mesh, m.lines);
+  stage(control, "cast");
+  CastControl cast_control;
+  if (control) cast_control = {control->cancel, control->cast_vertices_done};
+  cast_rays(cv, m.mesh, m.lines, m.samples, &t.cast, workspace, control ? &cast_control : nullptr);
   t.cast_ms = t.cast.cast_ms;
   t.store_ms = t.cast.store_ms;
   t.total_ms = ms_since(t_all);
@@ -123,14 +137,16 @@ VosModel precompute(const Volume& v, const CastVolume& cv, const PrecomputeParam
   return m;
 }
 
-VosModel precompute(const Volume& v, const PrecomputeParams& params, PrecomputeTiming* timing) {
+VosModel precompute(const Volume& v, const PrecomputeParams& params, PrecomputeTiming* timing,
+                    const PrecomputeControl* control) {
   validate_params(params);
   check_iso(v, params);
+  stage(control, "filter");
   const auto t0 = Clock::now();
   CastVolume cv = prepare_cast(v, params);
   PrecomputeTiming t;
   t.filter_ms = ms_since(t0);
-  VosModel m = precompute(v, cv, params, &t);
+  VosModel m = precompute(v, cv, params, &t, nullptr, control);
   if (timing) *timing = t;
   return m;
 }

@@ -11,8 +11,11 @@
 //   4. lines      make_observation_lines(cones, lines_per_cone, staggered)
 //   5. cast       cast_rays() into the SampleStore
 // The result is identical byte for byte for any thread count (every stage is).
+#include <atomic>
 #include <cstdint>
+#include <functional>
 #include <string>
+#include <string_view>
 
 #include "vos/core/volume.h"
 #include "vos/previs/ray_cast.h"
@@ -28,6 +31,22 @@ struct PrecomputeTiming {
   CastStats cast;
 };
 
+// Progress, early results and cancellation for a precompute running in the background
+// (vos view). Every member is optional; without a control precompute() is unchanged.
+//   cancel          set from any thread: precompute() throws vos::Cancelled at its next
+//                   check — before each stage and after every cast chunk (kCastChunkVertices)
+//   on_stage        called on the calling thread as a stage begins: "filter", "surface",
+//                   "simplify", "lines", "cast"
+//   on_surface      the final (simplified, smoothed) mesh and the line table, before the
+//                   cast: a viewer shows the plain surface while the rays are cast
+//   cast_vertices_done  advanced (relaxed) as cast chunks finish, from worker threads
+struct PrecomputeControl {
+  const std::atomic<bool>* cancel = nullptr;
+  std::function<void(std::string_view stage)> on_stage;
+  std::function<void(const Mesh& mesh, const ObservationLines& lines)> on_surface;
+  std::atomic<std::uint64_t>* cast_vertices_done = nullptr;
+};
+
 // Checks the parameters a user can get wrong (cones, lines, thresholds, percentiles,
 // sigma, decimate ratio, smoothing) and throws vos::Error naming the flag.
 void validate_params(const PrecomputeParams& p);
@@ -38,13 +57,15 @@ void check_iso(const Volume& v, const PrecomputeParams& p);
 
 // Throws vos::Error("--iso", …) when the surface is empty. source_name/dims/spacing/
 // range/hash are filled from the volume (source_name left empty: the caller knows it).
-VosModel precompute(const Volume& v, const PrecomputeParams& params, PrecomputeTiming* timing = nullptr);
+VosModel precompute(const Volume& v, const PrecomputeParams& params, PrecomputeTiming* timing = nullptr,
+                    const PrecomputeControl* control = nullptr);
 
 // The same with a caller-provided CastVolume (e.g. reused across runs with different line
 // counts); `cv` must come from prepare_cast() on `v` with the same iso/inside/threshold
 // (its resolved threshold is what the model records). The caller timed prepare_cast():
 // timing->filter_ms is kept as passed in and added to total_ms.
 VosModel precompute(const Volume& v, const CastVolume& cv, const PrecomputeParams& params,
-                    PrecomputeTiming* timing = nullptr, CastWorkspace* workspace = nullptr);
+                    PrecomputeTiming* timing = nullptr, CastWorkspace* workspace = nullptr,
+                    const PrecomputeControl* control = nullptr);
 
 }  // namespace vos

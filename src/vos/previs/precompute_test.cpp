@@ -1,5 +1,6 @@
 #include "vos/previs/precompute.h"
 
+#include <atomic>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -12,6 +13,7 @@
 #include "vos/core/parallel.h"
 #include "vos/io/read_volume.h"
 #include "vos/phantom/phantom.h"
+#include "vos/surface/iso_surface.h"
 #include "vos/model/model_file.h"
 
 namespace vos {
@@ -259,6 +261,64 @@ TEST(Precompute, RealScanChestBodySurface) {
   for (std::size_t r = 0; r < m.samples.ray_length.size(); ++r) {
     const float len = glm::unpackHalf1x16(m.samples.ray_length[r]);
     ASSERT_TRUE(len >= 0.0f && len < 64.0f * 1.8f);
+  }
+}
+
+TEST(Precompute, ControlReportsStagesSurfaceAndProgress) {
+  const Volume v = make_nested_spheres(spec());
+  std::vector<std::string> stages;
+  Mesh shown;
+  int surfaces = 0;
+  std::atomic<std::uint64_t> done{0};
+  PrecomputeControl control;
+  control.on_stage = [&](std::string_view s) { stages.emplace_back(s); };
+  control.on_surface = [&](const Mesh& m, const ObservationLines& lines) {
+    shown = m;
+    ++surfaces;
+    EXPECT_EQ(lines.count(), 24);
+    EXPECT_EQ(done.load(), 0u);  // before the cast
+  };
+  control.cast_vertices_done = &done;
+  const VosModel m = precompute(v, sphere_params(), nullptr, &control);
+  EXPECT_EQ(stages, (std::vector<std::string>{"filter", "surface", "simplify", "lines", "cast"}));
+  EXPECT_EQ(surfaces, 1);
+  EXPECT_EQ(shown.positions, m.mesh.positions);
+  EXPECT_EQ(done.load(), m.mesh.vertex_count());
+  // Same model as without a control.
+  const VosModel plain = precompute(v, sphere_params());
+  EXPECT_EQ(plain.samples.intensity, m.samples.intensity);
+  EXPECT_EQ(plain.samples.ray_count, m.samples.ray_count);
+}
+
+TEST(Precompute, CancelStopsWithCancelled) {
+  const Volume v = make_nested_spheres(spec());
+  std::atomic<bool> cancel{false};
+  PrecomputeControl control;
+  control.cancel = &cancel;
+  // Cancelled before the cast: no cast chunk runs.
+  std::atomic<std::uint64_t> done{0};
+  control.cast_vertices_done = &done;
+  control.on_surface = [&](const Mesh&, const ObservationLines&) { cancel = true; };
+  EXPECT_THROW(precompute(v, sphere_params(), nullptr, &control), Cancelled);
+  EXPECT_EQ(done.load(), 0u);
+  // cast_rays() itself: a set flag skips every chunk not yet started (here: all of them).
+  cancel = false;
+  control.on_surface = nullptr;
+  const PrecomputeParams p = sphere_params();
+  const CastVolume cv = prepare_cast(v, p);
+  const Mesh mesh = iso_surface(v, {p.iso});
+  ASSERT_GT(mesh.vertex_count(), 4 * kCastChunkVertices);
+  std::atomic<std::uint64_t> cast_done{0};
+  CastControl cc{&cancel, &cast_done};
+  cancel = true;
+  SampleStore store;
+  EXPECT_THROW(cast_rays(cv, mesh, make_observation_lines(3, 8), store, nullptr, nullptr, &cc), Cancelled);
+  EXPECT_EQ(cast_done.load(), 0u);
+  // A cancelled error reads "<what>: cancelled" and is a vos::Error.
+  try {
+    throw Cancelled("precompute");
+  } catch (const Error& e) {
+    EXPECT_STREQ(e.what(), "precompute: cancelled");
   }
 }
 

@@ -196,7 +196,7 @@ void cast_chunk(const CastVolume& cv, const T* vox, const Mesh& mesh, const Obse
 }  // namespace
 
 void cast_rays(const CastVolume& cv, const Mesh& mesh, const ObservationLines& lines,
-               SampleStore& out, CastStats* stats, CastWorkspace* workspace) {
+               SampleStore& out, CastStats* stats, CastWorkspace* workspace, const CastControl* control) {
   const auto t0 = std::chrono::steady_clock::now();
   if (!cv.volume) throw Error("cast", "CastVolume was not prepared");
   if (mesh.normals.size() != mesh.positions.size())
@@ -221,6 +221,8 @@ void cast_rays(const CastVolume& cv, const Mesh& mesh, const ObservationLines& l
   detail::resize_huge(out.ray_count, rays);
   detail::resize_huge(out.ray_length, rays);
 
+  const std::atomic<bool>* cancel = control ? control->cancel : nullptr;
+  std::atomic<std::uint64_t>* done = control ? control->vertices_done : nullptr;
   {
     Progress progress("cast", nv);
     cv.volume->visit([&](const auto* vox) {
@@ -228,15 +230,18 @@ void cast_rays(const CastVolume& cv, const Mesh& mesh, const ObservationLines& l
           tbb::blocked_range<std::size_t>(0, nchunks, 1),
           [&](const tbb::blocked_range<std::size_t>& r) {
             for (std::size_t c = r.begin(); c < r.end(); ++c) {
+              if (cancel && cancel->load(std::memory_order_relaxed)) return;
               const auto v0 = static_cast<std::uint32_t>(c * kCastChunkVertices);
               const auto v1 = std::min<std::uint32_t>(nv, v0 + kCastChunkVertices);
               cast_chunk(cv, vox, mesh, lines, v0, v1, ws.chunks[c], out);
               progress.advance(v1 - v0);
+              if (done) done->fetch_add(v1 - v0, std::memory_order_relaxed);
             }
           },
           tbb::simple_partitioner());
     });
   }
+  if (cancel && cancel->load()) throw Cancelled("cast");
   const double cast_ms = ms_since(t0);
   const auto t1 = std::chrono::steady_clock::now();
 

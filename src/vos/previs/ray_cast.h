@@ -61,6 +61,7 @@
 // chunk fills its own buffers and the chunks are concatenated in chunk order, so the store
 // is byte-identical for any thread count.
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -332,10 +333,19 @@ struct CastWorkspace {
   std::vector<CastChunk> chunks;
 };
 
+// Optional progress and cancellation of a cast running in the background (vos view). Both are
+// looked at once per chunk of kCastChunkVertices vertices, from the worker threads.
+struct CastControl {
+  const std::atomic<bool>* cancel = nullptr;             // true: skip the remaining chunks
+  std::atomic<std::uint64_t>* vertices_done = nullptr;   // advanced by each finished chunk
+};
+
 // Casts every (vertex, line) ray of `mesh` into `out` (its vectors are reused). Line
 // directions are tangent_frame(normal)·local, rays go along their negation. Shows a
-// vos::Progress on a terminal.
+// vos::Progress on a terminal. With a control whose cancel flag is set, it stops after the
+// chunks already running and throws vos::Cancelled("cast"); `out` is then unspecified.
 void cast_rays(const CastVolume& cv, const Mesh& mesh, const ObservationLines& lines,
-               SampleStore& out, CastStats* stats = nullptr, CastWorkspace* workspace = nullptr);
+               SampleStore& out, CastStats* stats = nullptr, CastWorkspace* workspace = nullptr,
+               const CastControl* control = nullptr);
 
 }  // namespace vos
