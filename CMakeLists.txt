@@ -41,6 +41,7 @@ find_path(GLM_INCLUDE_DIR glm/glm.hpp REQUIRED)
 # reader itself is ours (see src/vos/io/nifti_reader.cpp for why).
 find_path(NIFTI_INCLUDE_DIR nifti1.h PATH_SUFFIXES nifti REQUIRED)
 find_package(meshoptimizer CONFIG REQUIRED)
+include(cmake/ImGui.cmake)  # GLFW + Dear ImGui for the viewer (target vos_imgui)
 
 if(VOS_BUILD_TESTS)
   enable_testing()
@@ -51,13 +52,14 @@ endif()
 # The pipeline, bottom to top (cmake/VosStages.cmake: each folder's vos.module declares its
 # level and dependencies, and a stage can include only what it declares).
 include(cmake/VosStages.cmake)
-vos_add_stages(core io phantom surface model previs compose render quality)
+vos_add_stages(core io phantom surface model previs compose render quality view)
 target_compile_definitions(vos_core PUBLIC GLM_FORCE_XYZW_ONLY GLM_ENABLE_EXPERIMENTAL)
 target_include_directories(vos_core SYSTEM PUBLIC ${GLM_INCLUDE_DIR})
 target_include_directories(vos_io PRIVATE ${NIFTI_INCLUDE_DIR})
 if(VOS_BUILD_TESTS)
   add_test(NAME layering COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
                                  -P ${CMAKE_SOURCE_DIR}/cmake/check_layering.cmake)
+  include(cmake/ViewTests.cmake)  # viewer tests that need a display run under xvfb-run
 endif()
 
 add_subdirectory(cmd/vos)

@@ -2,7 +2,7 @@
 # stage libraries. They are built by default but never run by ctest or CI.
 file(GLOB bench_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp)
 set(vos_all_stages vos_core vos_io vos_phantom vos_surface vos_model vos_previs vos_compose vos_render
-                   vos_quality)
+                   vos_quality vos_view)
 
 if(VOS_WITH_VTK)
   find_package(VTK REQUIRED COMPONENTS CommonCore CommonDataModel CommonExecutionModel

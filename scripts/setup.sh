@@ -10,6 +10,7 @@ packages=(
   nlohmann-json3-dev libcli11-dev libpng-dev zlib1g-dev
   libnifti2-dev libtbb-dev libmeshoptimizer-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  libimgui-dev xvfb xauth
 )
 if [[ "${1:-}" == "--with-vtk" ]]; then packages+=(libvtk9-dev xvfb); fi
 
@@ -23,4 +24,13 @@ if ((${#missing[@]})); then
   export DEBIAN_FRONTEND=noninteractive
   $SUDO apt-get update -qq
   $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+# The viewer compiles Dear ImGui's GLFW/OpenGL 3 backends from libimgui-dev's examples
+# (cmake/ImGui.cmake); minimal images that exclude /usr/share/doc from dpkg lack them.
+backends=/usr/share/doc/libimgui-dev/examples/backends/imgui_impl_opengl3.cpp
+if [[ ! -f $backends ]]; then
+  SUDO=""; [[ $(id -u) -ne 0 ]] && SUDO="sudo"
+  echo "setup: reinstalling libimgui-dev with its example backends"
+  $SUDO apt-get install -y -qq --reinstall --no-install-recommends \
+    -o DPkg::Options::=--path-include=/usr/share/doc/libimgui-dev/* libimgui-dev
 fi

@@ -29,6 +29,7 @@ int main(int argc, char** argv) {
       vos::cmd::add_dvr_command(app),
       vos::cmd::add_compare_command(app),
       vos::cmd::add_evaluate_command(app),
+      vos::cmd::add_view_command(app),
   };
 
   try {

@@ -1,0 +1,169 @@
+// vos view — the interactive viewer (src/vos/view/viewer.h; user guide docs/viewer.md).
+//
+//   vos view MODEL.vos [--volume SCAN [raw flags]] [--tf FILE|PRESET ...] [--az --el --zoom --size WxH ...]
+//            [--mode vos|surface] [--select nearest|blend|soft] [--face average|smooth] [--shading on|off]
+//            [--samples N] [--background R,G,B[,A]] [--dvr] [--script FILE] [--frame-log FILE] [--no-ui]
+//   vos view SCAN --iso V [--cones N --lines M --stagger] [the precompute flags] [the same view flags]
+//
+// A model opens at once; a scan is precomputed in the background (the plain surface first,
+// VoS colours when the rays are cast). --size is the window size here (default 1280x800);
+// screenshots have the size of the VoS view inside it. The transfer function is chosen as in
+// `vos render` (--tf, else the model's stored one, else ct-soft-tissue), and the camera flags
+// mean what they mean there. Without a display: one line pointing to `vos render`, exit 1.
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "camera_flags.h"
+#include "cli_util.h"
+#include "commands.h"
+#include "quality_flags.h"
+#include "vos/core/error.h"
+#include "vos/model/model_file.h"
+#include "vos/previs/precompute.h"
+#include "vos/view/gl_window.h"
+#include "vos/view/view_script.h"
+#include "vos/view/viewer.h"
+
+namespace vos::cmd {
+namespace {
+
+bool is_model_path(const std::string& input) { return std::filesystem::path(input).extension() == ".vos"; }
+
+std::string number(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+}  // namespace
+
+Command add_view_command(CLI::App& app) {
+  auto* sub = app.add_subcommand("view", "Interactive viewer: rotate, edit the transfer function live (needs a display)");
+  struct Opts {
+    std::string input, volume, script, frame_log, mode = "vos", select = "nearest", face = "average",
+                                                  shading = "auto";
+    std::shared_ptr<RawFlags> raw;
+    TfFlags tf;
+    CameraFlags camera;
+    PrevisFlags previs;
+    int cones = 3, lines = 8, samples = 4;
+    bool stagger = false, dvr = false, no_ui = false, no_vsync = false;
+    float sharpness = 0.0f;
+    std::vector<float> background;
+  };
+  auto o = std::make_shared<Opts>();
+  o->camera.size = "1280x800";
+  sub->add_option("input", o->input, "A model (.vos from vos precompute) or a scan (" + input_help() + ")")->required();
+  sub->add_option("--volume", o->volume, "The model's source scan: enables the DVR view and the volume histogram");
+  o->raw = add_raw_options(sub);
+  add_tf_flags(sub, o->tf);
+  add_camera_flags(sub, o->camera);
+  add_previs_flags(sub, o->previs);
+  const char* g = "Surface and rays (volume input)";
+  sub->add_option("--cones", o->cones, "Cones per vertex (as vos precompute)")->check(CLI::Range(1, 256))
+      ->capture_default_str()->group(g);
+  sub->add_option("--lines", o->lines, "Observation lines per cone (as vos precompute)")->check(CLI::Range(1, 256))
+      ->capture_default_str()->group(g);
+  sub->add_flag("--stagger", o->stagger, "Turn odd cones by half an azimuth step")->group(g);
+  sub->add_option("--mode", o->mode, "vos or surface (plain shaded iso-surface)")
+      ->check(CLI::IsMember({"vos", "surface"}))->capture_default_str();
+  sub->add_option("--select", o->select, "Line selection: nearest, blend or soft (as vos render)")
+      ->check(CLI::IsMember({"nearest", "blend", "soft"}))->capture_default_str();
+  sub->add_option("--face", o->face, "Face colour: average or smooth")
+      ->check(CLI::IsMember({"average", "smooth"}))->capture_default_str();
+  sub->add_option("--shading", o->shading, "Head-light shading of the VoS colours: auto (off), on, off")
+      ->check(CLI::IsMember({"auto", "on", "off"}))->capture_default_str();
+  sub->add_option("--samples", o->samples, "MSAA samples of the view (1 = off)")->check(CLI::Range(1, 16))
+      ->capture_default_str();
+  sub->add_option("--sharpness", o->sharpness, "Sharpness kappa of --select soft (as vos render)");
+  sub->add_option("--background", o->background, "Background R,G,B[,A] in [0,1] (default 0,0,0,1)")->delimiter(',');
+  sub->add_flag("--dvr", o->dvr, "Start with the side-by-side volume rendering (needs the scan)");
+  sub->add_option("--script", o->script, "Run viewer commands from FILE (docs/viewer.md), one a line");
+  sub->add_option("--frame-log", o->frame_log, "Write one JSON line per frame (timings) to FILE");
+  sub->add_flag("--no-ui", o->no_ui, "Start with the panel hidden (Tab shows it)");
+  sub->add_flag("--no-vsync", o->no_vsync, "Draw frames as fast as possible");
+
+  return {sub, [o] {
+            // Cheap checks first: flags, the script, the display; then the (slow) data.
+            ViewerConfig cfg;
+            RenderOptions& ro = cfg.render;
+            ro.mode = o->mode == "surface" ? RenderMode::Surface : RenderMode::VoS;
+            ro.selection = o->select == "blend"  ? LineSelection::Blend
+                           : o->select == "soft" ? LineSelection::Soft
+                                                 : LineSelection::Nearest;
+            ro.face = o->face == "smooth" ? FaceColoring::Smooth : FaceColoring::Average;
+            ro.shading = o->shading == "on";
+            ro.samples = o->samples;
+            if (o->sharpness < 0.0f || !std::isfinite(o->sharpness))
+              throw Error("--sharpness", "must be a positive number (0 = default)");
+            ro.blend_sharpness = o->sharpness;
+            ro.background = parse_background(o->background, ro.background);
+            const glm::ivec2 size = parse_size(o->camera.size);
+            cfg.width = size.x;
+            cfg.height = size.y;
+            // The camera template: the flags' camera around a unit sphere (the viewer frames the mesh).
+            cfg.camera = make_camera(o->camera, Bounds{glm::vec3(-1.0f), glm::vec3(1.0f)});
+            if (!o->script.empty()) cfg.script = load_script(o->script);
+            cfg.frame_log = o->frame_log;
+            cfg.dvr = o->dvr;
+            cfg.show_ui = !o->no_ui;
+            cfg.vsync = !o->no_vsync;
+            require_display();
+
+            std::string stored_tf;
+            double lo = 0.0, hi = 255.0;
+            if (is_model_path(o->input)) {
+              if (o->previs.iso_option && o->previs.iso_option->count() > 0)
+                throw Error("--iso", "applies to a scan; " + o->input + " is a model (precomputed already)");
+              auto model = std::make_shared<VosModel>(load_model(o->input, nullptr, &stored_tf));
+              lo = model->source_min;
+              hi = model->source_max;
+              if (!o->volume.empty()) {
+                cfg.volume = std::make_shared<const Volume>(load_source_volume(o->volume, *o->raw, *model));
+                cfg.volume_name = o->volume;
+              }
+              cfg.model = std::move(model);
+              cfg.model_path = o->input;
+            } else {
+              if (!o->volume.empty()) throw Error("--volume", "only with a model; the input is a scan already");
+              PrecomputeParams p = previs_params(o->previs);
+              p.cones = o->cones;
+              p.lines_per_cone = o->lines;
+              p.staggered = o->stagger;
+              validate_params(p);
+              auto volume = std::make_shared<const Volume>(load_volume_arg(o->input, *o->raw));
+              try {
+                check_iso(*volume, p);
+              } catch (const Error& e) {
+                throw Error(o->input, e.what());
+              }
+              const ValueRange r = volume->range();
+              lo = r.min;
+              hi = r.max;
+              cfg.volume = std::move(volume);
+              cfg.volume_name = o->input;
+              cfg.precompute = p;
+            }
+            std::string what;
+            cfg.tf = resolve_tf(o->tf, lo, hi, stored_tf, o->input, &what);
+            // The --tf words that reproduce this TF in `vos render` (empty: it must be saved first).
+            if (!o->tf.tf.empty()) {
+              cfg.tf_source = o->tf.tf;
+              if (!o->tf.tf_name.empty()) cfg.tf_source += " --tf-name " + o->tf.tf_name;
+              if (!o->tf.range.empty())
+                cfg.tf_source += " --range " + number(o->tf.range[0]) + "," + number(o->tf.range[1]);
+              if (o->tf.rescale) cfg.tf_source += " --rescale";
+            } else if (stored_tf.empty()) {
+              cfg.tf_source = "ct-soft-tissue";
+            }
+            cfg.tf_load.range = o->tf.range.empty() ? preset_range_for(lo, hi) : IntensityRange{o->tf.range[0], o->tf.range[1]};
+            cfg.tf_load.rescale_file = o->tf.rescale;
+            run_viewer(std::move(cfg));
+          }};
+}
+
+}  // namespace vos::cmd
