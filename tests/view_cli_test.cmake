@@ -62,11 +62,16 @@ run_ok(${VOS} view ${WORK}/fruit.vos --tf fruit --size 900x500 --script ${WORK}/
 run_ok(${VOS} render ${WORK}/fruit.vos --tf ${WORK}/edited.json --az 35 --el 12 --zoom 1.1 --size 480x500
        --select blend -o ${WORK}/render.png)
 run_ok(${VOS} compare ${WORK}/view.png ${WORK}/render.png --json)
-string(JSON psnr GET "${last_out}" psnr)
-if(NOT psnr STREQUAL "null" AND psnr LESS 40)
-  message(FATAL_ERROR "vos view screenshot vs vos render: PSNR ${psnr} dB < 40")
+string(JSON psnr_type TYPE "${last_out}" psnr)
+if(psnr_type STREQUAL "NULL")
+  set(psnr "inf (identical)")
+else()
+  string(JSON psnr GET "${last_out}" psnr)
+  if(NOT psnr_type STREQUAL "NUMBER" OR psnr LESS 40)
+    message(FATAL_ERROR "vos view screenshot vs vos render: PSNR ${psnr} dB < 40 (${last_out})")
+  endif()
 endif()
-message("view_cli: screenshot vs vos render PSNR ${psnr} dB (null = identical)")
+message("view_cli: screenshot vs vos render PSNR ${psnr} dB")
 
 # Script errors: one line naming the script line, before any window opens (parse) or while running.
 file(WRITE ${WORK}/bad.txt "camera --az 10\nrotate 30\n")
