@@ -11,7 +11,6 @@
 // Threshold default: --percentile 80:100, the strongest fifth of the filter values among
 // the voxels inside the surface (what rays can sample). LO:HI and P:Q accept an empty or
 // "inf" upper bound ("30:" = at least 30).
-#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -21,8 +20,10 @@
 
 #include "cli_util.h"
 #include "commands.h"
+#include "param_flags.h"
 #include "vos/core/error.h"
 #include "vos/core/parallel.h"
+#include "vos/model/describe_model.h"
 #include "vos/model/model_file.h"
 #include "vos/previs/precompute.h"
 
@@ -33,83 +34,18 @@ struct PrecomputeArgs {
   std::string input;
   std::shared_ptr<RawFlags> raw;
   std::string output;
-  double iso = 0.0;
-  int cones = 3, lines = 8;
-  std::string filter = "gradient";
-  double log_sigma = 1.0;
-  std::string threshold, percentile;
-  bool all_voxels = false;
-  std::string ray_end = "first";
-  double outside_tolerance = 1.0;
-  std::string inside = "above";
-  bool largest = false;
-  std::uint32_t target_vertices = 0;
-  double decimate = 1.0;
-  int smooth = 0;
-  bool stagger = false;
+  PrecomputeParams params;  // precompute_param_table().defaults plus the flags given
 };
 
 double ms_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
-double parse_number(std::string_view s, std::string_view flag, double empty_value) {
-  while (!s.empty() && s.front() == ' ') s.remove_prefix(1);
-  while (!s.empty() && s.back() == ' ') s.remove_suffix(1);
-  if (s.empty() || s == "inf") return empty_value;
-  double v = 0;
-  const auto r = std::from_chars(s.data(), s.data() + s.size(), v);
-  if (r.ec != std::errc() || r.ptr != s.data() + s.size() || !std::isfinite(v))
-    throw Error(flag, "'" + std::string(s) + "' is not a number");
-  return v;
-}
-
-// "LO:HI" with an optional upper bound.
-std::pair<double, double> parse_range(const std::string& text, std::string_view flag, double hi_default) {
-  const std::size_t colon = text.find(':');
-  if (colon == std::string::npos) throw Error(flag, "expects LO:HI, got '" + text + "'");
-  const std::string_view t(text);
-  const double lo = parse_number(t.substr(0, colon), flag, NAN);
-  if (std::isnan(lo)) throw Error(flag, "the lower bound is missing in '" + text + "'");
-  const double hi = parse_number(t.substr(colon + 1), flag, hi_default);
-  if (lo > hi) throw Error(flag, "lower bound above upper bound in '" + text + "'");
-  return {lo, hi};
-}
-
-PrecomputeParams params_from(const PrecomputeArgs& a) {
-  PrecomputeParams p;
-  p.iso = a.iso;
-  p.inside_above = a.inside != "below";
-  p.largest_component = a.largest;
-  p.cones = a.cones;
-  p.lines_per_cone = a.lines;
-  p.staggered = a.stagger;
-  p.filter = a.filter == "log" ? FilterKind::LaplacianOfGaussian : FilterKind::GradientMagnitude;
-  p.log_sigma = a.log_sigma;
-  p.all_voxels = a.all_voxels;
-  if (!a.threshold.empty()) {
-    const auto [lo, hi] = parse_range(a.threshold, "--threshold", 1e300);
-    p.threshold_lo = lo;
-    p.threshold_hi = hi;
-  } else if (!a.all_voxels) {
-    const auto [lo, hi] = parse_range(a.percentile.empty() ? "80:100" : a.percentile, "--percentile", 100.0);
-    if (lo < 0.0 || hi > 100.0) throw Error("--percentile", "bounds must lie within 0..100");
-    p.percentile_lo = lo;
-    p.percentile_hi = hi;
-  }
-  p.ray_end = a.ray_end == "last" ? RayEnd::LastExit : RayEnd::FirstExit;
-  p.outside_tolerance = a.outside_tolerance;
-  p.target_vertices = a.target_vertices;
-  p.decimate = a.decimate;
-  p.smooth_iterations = a.smooth;
-  validate_params(p);
-  return p;
-}
-
 void run_precompute(const PrecomputeArgs& a) {
   using clock = std::chrono::steady_clock;
   const auto t_all = clock::now();
-  const PrecomputeParams params = params_from(a);  // flag errors before any work
+  const PrecomputeParams params = a.params;
+  validate_params(params);  // flag errors before any work
   if (std::filesystem::path(a.output).extension() != ".vos")
     throw Error("-o", "the model file name must end in .vos, got '" + a.output + "'");
 
@@ -120,7 +56,7 @@ void run_precompute(const PrecomputeArgs& a) {
   try {
     check_iso(v, params);
   } catch (const Error& e) {
-    throw Error(a.input, e.what());
+    throw Error(a.input, flag_message(e));
   }
   t = clock::now();
   const CastVolume cv = prepare_cast(v, params);
@@ -131,7 +67,7 @@ void run_precompute(const PrecomputeArgs& a) {
     m = precompute(v, cv, params, &tm);
   } catch (const Error& e) {
     // Name the input: "scan.nii: --iso: no surface at iso ..."
-    throw Error(a.input, e.what());
+    throw Error(a.input, flag_message(e));
   }
   m.source_name = std::filesystem::path(a.input).filename().string();
   if (m.source_name.empty()) m.source_name = a.input;
@@ -215,36 +151,8 @@ Command add_precompute_command(CLI::App& app) {
   auto a = std::make_shared<PrecomputeArgs>();
   add_input_argument(sub, a->input);
   a->raw = add_raw_options(sub);
-  sub->add_option("--iso", a->iso, "Iso value of the surface, real units (prefer x.5 on integer data)")->required();
   sub->add_option("-o,--output", a->output, "The model file to write (.vos)")->required();
-  sub->add_option("--cones", a->cones, "Cones per vertex, opening angles (2j+1)*90/(2n) degrees (default 3)")
-      ->check(CLI::Range(1, 256));
-  sub->add_option("--lines", a->lines, "Observation lines per cone (default 8)")->check(CLI::Range(1, 256));
-  auto* stagger = sub->add_flag("--stagger", a->stagger, "Turn odd cones by half an azimuth step");
-  sub->add_flag("--no-stagger{false}", a->stagger, "All cones at the same azimuths (default, as in the paper)")
-      ->excludes(stagger);
-  sub->add_option("--filter", a->filter, "High-pass filter: gradient (|grad|, default) or log (|Laplacian of Gaussian|)")
-      ->check(CLI::IsMember({"gradient", "log"}));
-  sub->add_option("--log-sigma", a->log_sigma, "Gaussian sigma of --filter log, in voxels (default 1)");
-  auto* thr = sub->add_option("--threshold", a->threshold, "Keep voxels with LO <= filter <= HI (filter units); 'LO:' = no upper bound");
-  auto* pct = sub->add_option("--percentile", a->percentile,
-                              "Keep filter values between the P-th and Q-th percentile of the voxels inside the surface "
-                              "(default 80:100)");
-  auto* all = sub->add_flag("--all-voxels", a->all_voxels, "Every voxel inside the surface is a sample (no filter)");
-  thr->excludes(pct)->excludes(all);
-  pct->excludes(all);
-  sub->add_option("--ray-end", a->ray_end, "first: end where the ray leaves the surface (default); last: at its last exit")
-      ->check(CLI::IsMember({"first", "last"}));
-  sub->add_option("--outside-tolerance", a->outside_tolerance,
-                  "Outside runs up to this long (voxel diagonals) neither delay the start nor end a ray (default 1)");
-  sub->add_option("--inside", a->inside, "Which side is inside: above (default; CT tissue) or below")
-      ->check(CLI::IsMember({"above", "below"}));
-  sub->add_flag("--largest-component", a->largest, "Keep only the largest connected surface component");
-  auto* target = sub->add_option("--target-vertices", a->target_vertices, "Simplify the surface to about N vertices");
-  auto* dec = sub->add_option("--decimate", a->decimate, "Simplify the surface to this fraction of its vertices, (0, 1]");
-  target->excludes(dec);
-  sub->add_option("--smooth", a->smooth, "Taubin smoothing iterations after simplification (default 0)")
-      ->check(CLI::Range(0, 1000));
+  add_param_flags(sub, precompute_param_table(), a->params, "Pre-visualization");
   return {sub, [a] { run_precompute(*a); }};
 }
 

@@ -5,6 +5,7 @@
 #include <new>
 
 #include "commands.h"
+#include "param_flags.h"
 #include "vos/core/error.h"
 #include "vos/core/parallel.h"
 #include "vos/core/progress.h"
@@ -40,7 +41,7 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
   } catch (const vos::Error& e) {
-    std::fprintf(stderr, "vos: %s\n", e.what());
+    std::fprintf(stderr, "vos: %s\n", vos::cmd::flag_message(e).c_str());
     return 1;
   } catch (const std::bad_alloc&) {
     std::fprintf(stderr, "vos: out of memory\n");

@@ -4,32 +4,12 @@
 #include <cmath>
 #include <cstdio>
 
+#include "param_flags.h"
 #include "vos/core/error.h"
 #include "vos/previs/precompute.h"
 
 namespace vos::cmd {
 namespace {
-
-bool parse_double(std::string_view s, double& out) {
-  while (!s.empty() && s.front() == ' ') s.remove_prefix(1);
-  while (!s.empty() && s.back() == ' ') s.remove_suffix(1);
-  const char* end = s.data() + s.size();
-  const auto r = std::from_chars(s.data(), end, out);
-  return !s.empty() && r.ec == std::errc() && r.ptr == end && std::isfinite(out);
-}
-
-// "LO:HI" → (lo, hi); an empty or "inf" upper bound means `hi_default` (as vos precompute).
-glm::dvec2 parse_pair(const std::string& text, const std::string& flag, double hi_default) {
-  const auto colon = text.find(':');
-  glm::dvec2 v(0.0, hi_default);
-  const std::string_view hi = colon == std::string::npos ? std::string_view() : std::string_view(text).substr(colon + 1);
-  const bool open = hi.find_first_not_of(' ') == std::string_view::npos || hi == "inf";
-  if (colon == std::string::npos || !parse_double(std::string_view(text).substr(0, colon), v.x) ||
-      (!open && !parse_double(hi, v.y)))
-    throw Error(flag, "expected LO:HI (or LO: for no upper bound), got '" + text + "'");
-  if (!(v.x <= v.y)) throw Error(flag, "needs LO <= HI, got '" + text + "'");
-  return v;
-}
 
 std::string hex(std::uint64_t h) {
   char buf[32];
@@ -93,63 +73,17 @@ Volume load_source_volume(const std::string& path, const RawFlags& raw, const Vo
 }
 
 void add_previs_flags(CLI::App* sub, PrevisFlags& f) {
-  auto* g = "Surface and rays (volume input)";
-  f.iso_option = sub->add_option("--iso", f.iso, "Iso value in data units (required for a volume input)")->group(g);
-  sub->add_option("--inside", f.inside, "Interior side of the surface: above or below the iso value")
-      ->check(CLI::IsMember({"above", "below"}))
-      ->capture_default_str()
-      ->group(g);
-  sub->add_flag("--largest-component", f.largest_component, "Keep only the largest connected surface")->group(g);
-  sub->add_option("--filter", f.filter, "High-pass filter: gradient or log")
-      ->check(CLI::IsMember({"gradient", "log"}))
-      ->capture_default_str()
-      ->group(g);
-  sub->add_option("--log-sigma", f.log_sigma, "Gaussian sigma of the LoG filter, voxels")->group(g);
-  sub->add_option("--threshold", f.threshold, "Keep voxels whose filter value is in LO:HI")->group(g);
-  sub->add_option("--percentile", f.percentile, "Threshold as percentiles P:Q of the filter inside the surface")
-      ->group(g);
-  sub->add_flag("--all-voxels", f.all_voxels, "Keep every voxel along the rays (no filter)")->group(g);
-  sub->add_option("--ray-end", f.ray_end, "Ray end: first (first exit from the surface) or last")
-      ->check(CLI::IsMember({"first", "last"}))
-      ->capture_default_str()
-      ->group(g);
-  sub->add_option("--outside-tolerance", f.outside_tolerance,
-                  "Outside gap a ray may cross before it ends, in voxel diagonals (as vos precompute)")
-      ->group(g);
-  sub->add_option("--target-vertices", f.target_vertices, "Simplify the surface to about N vertices")->group(g);
-  sub->add_option("--decimate", f.decimate, "Simplify the surface to this fraction of its triangles")->group(g);
-  sub->add_option("--smooth", f.smooth, "Taubin smoothing iterations after simplification")->group(g);
+  std::vector<std::string> names;
+  for (const auto& p : precompute_param_table().params)
+    if (p.name != "cones" && p.name != "lines_per_cone" && p.name != "staggered") names.push_back(p.name);
+  f.options = add_param_flags(sub, precompute_param_table(), f.params, "Surface and rays (volume input)", names,
+                              /*enforce_required=*/false);
 }
 
 PrecomputeParams previs_params(const PrevisFlags& f) {
-  if (!f.iso_option || f.iso_option->count() == 0) throw Error("--iso", "required for a volume input");
-  PrecomputeParams p;
-  p.iso = f.iso;
-  p.inside_above = f.inside != "below";
-  p.largest_component = f.largest_component;
-  p.filter = f.filter == "log" ? FilterKind::LaplacianOfGaussian : FilterKind::GradientMagnitude;
-  p.log_sigma = f.log_sigma;
-  p.ray_end = f.ray_end == "last" ? RayEnd::LastExit : RayEnd::FirstExit;
-  p.target_vertices = f.target_vertices;
-  p.decimate = f.decimate;
-  p.smooth_iterations = f.smooth;
-  p.outside_tolerance = f.outside_tolerance;
-  const int kinds = int(!f.threshold.empty()) + int(!f.percentile.empty()) + int(f.all_voxels);
-  if (kinds > 1) throw Error("--threshold/--percentile/--all-voxels", "give at most one of them");
-  p.all_voxels = f.all_voxels;
-  if (!f.threshold.empty()) {
-    const glm::dvec2 t = parse_pair(f.threshold, "--threshold", 1e300);
-    p.threshold_lo = t.x;
-    p.threshold_hi = t.y;
-  } else if (!f.all_voxels) {
-    // Default as vos precompute: the strongest fifth of the filter inside the surface.
-    const glm::dvec2 t = parse_pair(f.percentile.empty() ? "80:100" : f.percentile, "--percentile", 100.0);
-    if (t.x < 0.0 || t.y > 100.0) throw Error("--percentile", "bounds must lie within 0..100");
-    p.percentile_lo = t.x;
-    p.percentile_hi = t.y;
-  }
-  validate_params(p);
-  return p;
+  if (!f.options || f.options->at("iso")->count() == 0) throw ParamError("iso", "required for a volume input");
+  validate_params(f.params);
+  return f.params;
 }
 
 std::vector<glm::ivec2> parse_configs(const std::string& text, const std::string& flag) {

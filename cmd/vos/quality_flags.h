@@ -3,6 +3,7 @@
 // transfer-function choice, background colours, the source volume of a model (checked by
 // content hash), and the pre-visualization parameters `vos reference VOLUME` needs to build
 // the surface and the ray rules itself.
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -41,21 +42,16 @@ glm::vec4 parse_background(const std::vector<float>& values, glm::vec4 fallback)
 Volume load_source_volume(const std::string& path, const RawFlags& raw, const VosModel& model);
 
 // Pre-visualization parameters for commands that take a bare volume (vos reference VOLUME):
-// --iso V (required there), --inside above|below, --largest-component, --filter gradient|log,
-// --log-sigma S, --threshold LO:HI | --percentile P:Q | --all-voxels (default --percentile
-// 80:100), --ray-end first|last, --outside-tolerance D, --target-vertices N | --decimate R,
-// --smooth N — the same flags, syntax and defaults as vos precompute.
+// the flags of vos precompute from the same parameter table (same names, syntax, defaults),
+// except the observation-line ones (--cones, --lines, --stagger), which such a command does
+// not use. --iso is required only for a volume input (previs_params checks it).
 struct PrevisFlags {
-  double iso = 0.0;
-  std::string inside = "above", filter = "gradient", threshold, percentile, ray_end = "first";
-  bool largest_component = false, all_voxels = false;
-  double log_sigma = 1.0, decimate = 1.0, outside_tolerance = 1.0;
-  std::uint32_t target_vertices = 0;
-  int smooth = 0;
-  CLI::Option* iso_option = nullptr;
+  PrecomputeParams params;
+  std::shared_ptr<std::map<std::string, CLI::Option*>> options;
 };
 void add_previs_flags(CLI::App* sub, PrevisFlags& f);
-// Throws vos::Error naming the flag (e.g. --iso missing, --threshold not "LO:HI").
+// The parameters given; throws vos::ParamError("iso", …) when --iso is missing and the
+// table's validation errors.
 PrecomputeParams previs_params(const PrevisFlags& f);
 
 // "3x8,6x8,8x8" → {(3,8), (6,8), (8,8)}. Throws vos::Error(flag, …).

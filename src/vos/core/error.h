@@ -18,4 +18,17 @@ public:
       : std::runtime_error(std::string(what) + ": " + std::string(problem)) {}
 };
 
+// A bad parameter value. what() is "<param>: <problem>"; param() the bare name, so a
+// command line can report it under its flag instead.
+class ParamError : public Error {
+public:
+  ParamError(std::string_view param, std::string_view problem)
+      : Error(param, problem), param_(param), problem_(problem) {}
+  const std::string& param() const { return param_; }
+  const std::string& problem() const { return problem_; }
+
+private:
+  std::string param_, problem_;
+};
+
 }  // namespace vos

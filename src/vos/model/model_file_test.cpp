@@ -11,6 +11,8 @@
 
 #include "test_data.h"
 #include "vos/core/error.h"
+#include "vos/core/section_file.h"
+#include "vos/model/describe_model.h"
 
 namespace vos {
 namespace {
@@ -309,6 +311,67 @@ TEST(ModelFile, DescribeNamesTheEssentials) {
   EXPECT_NE(d.find("24 vertices"), std::string::npos) << d;
   EXPECT_NE(d.find("MiB"), std::string::npos) << d;
   EXPECT_NE(d.find("staggered"), std::string::npos) << d;
+}
+
+}  // namespace
+}  // namespace vos
+
+namespace vos {
+namespace {
+
+// Version-1 files (the first release) keep loading: the same sections, a PARM record with
+// threshold_lo/threshold_hi/percentile_lo/percentile_hi and 0/1 switches. The file is
+// assembled here byte for byte as version 1 wrote it.
+TEST(ModelFile, Version1FilesStillLoad) {
+  const fs::path dir = testing::temp_dir();
+  VosModel m = small_model();
+  m.params.threshold_lo = 24.75;
+  m.params.threshold_hi = 195.0;
+  m.params.percentile_lo = 80.0;
+  m.params.percentile_hi = 100.0;
+  m.params.staggered = true;
+  const std::string v2 = (dir / "v2.vos").string();
+  save_model(m, v2);
+  // Rewrite the PARM record the way version 1 did, keep every other section as is.
+  SectionReader r(v2, FileKind{{'V', 'O', 'S', 'M', 'O', 'D', 'E', 'L'}, ".vos model"}, kModelFormatVersion);
+  std::string parm = r.read_text(r.need(section_tag("PARM")));
+  auto replace_line = [&parm](const std::string& key, const std::string& lines) {
+    const std::size_t a = parm.find("\n" + key + "=");
+    ASSERT_NE(a, std::string::npos) << key;
+    const std::size_t b = parm.find('\n', a + 1);
+    parm.replace(a + 1, b - a, lines);
+  };
+  replace_line("threshold", "threshold_lo=24.75\nthreshold_hi=195\n");
+  replace_line("percentile", "percentile_lo=80\npercentile_hi=100\n");
+  replace_line("staggered", "staggered=1\n");
+  replace_line("largest_component", "largest_component=0\n");
+  replace_line("all_voxels", "all_voxels=0\n");
+  const FileKind kind{{'V', 'O', 'S', 'M', 'O', 'D', 'E', 'L'}, ".vos model"};
+  auto write_v1 = [&](const std::string& path) {
+    SectionWriter w;
+    for (const SectionEntry& e : r.sections()) {
+      if (e.tag == section_tag("PARM")) {
+        w.add_owned(e.tag, parm);
+      } else {
+        w.add_owned(e.tag, r.read_bytes(e));
+      }
+    }
+    w.write(path, kind, 1);
+  };
+  const std::string v1 = (dir / "v1.vos").string();
+  write_v1(v1);
+  const VosModel back = load_model(v1);
+  expect_same(m, back);
+  EXPECT_EQ(inspect_model(v1).format_version, 1u);
+  // The same record keys without the pairs are refused with the missing key named.
+  replace_line("threshold_lo", "");
+  write_v1(v1);
+  try {
+    load_model(v1);
+    ADD_FAILURE() << "a version-1 record without threshold_lo loaded";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("threshold_lo"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

@@ -21,11 +21,11 @@ float cone_angle(int cones, int j) {
 }
 
 ObservationLines make_observation_lines(int cones, int lines_per_cone, bool staggered) {
-  if (cones < 1) throw Error("--cones", "must be >= 1, got " + std::to_string(cones));
+  if (cones < 1) throw ParamError("cones", "must be >= 1, got " + std::to_string(cones));
   if (lines_per_cone < 1)
-    throw Error("--lines", "must be >= 1, got " + std::to_string(lines_per_cone));
+    throw ParamError("lines_per_cone", "must be >= 1, got " + std::to_string(lines_per_cone));
   if (static_cast<long long>(cones) * lines_per_cone > 256)
-    throw Error("--cones x --lines", "at most 256 observation lines per vertex, got " +
+    throw ParamError("lines_per_cone", "at most 256 observation lines per vertex, got " +
                                          std::to_string(static_cast<long long>(cones) * lines_per_cone));
   ObservationLines ol;
   ol.cones = cones;

@@ -68,8 +68,9 @@ TEST(ObservationLines, BadCountsAreRefused) {
   EXPECT_NO_THROW(make_observation_lines(16, 16));
   try {
     make_observation_lines(0, 8);
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("--cones"), std::string::npos) << e.what();
+    ADD_FAILURE() << "0 cones accepted";
+  } catch (const ParamError& e) {
+    EXPECT_EQ(e.param(), "cones") << e.what();  // the parameter, which cmd/ maps to --cones
   }
 }
 

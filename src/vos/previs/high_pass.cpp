@@ -144,7 +144,7 @@ std::vector<float> gradient_magnitude(const Volume& v) {
 
 std::vector<float> laplacian_of_gaussian(const Volume& v, double sigma) {
   if (!std::isfinite(sigma) || sigma <= 0.0 || sigma > 32.0)
-    throw Error("--log-sigma", "must be in (0, 32] voxels, got " + std::to_string(sigma));
+    throw ParamError("log_sigma", "must be in (0, 32] voxels, got " + std::to_string(sigma));
   const glm::ivec3 d = v.dims();
   const Index n = v.voxel_count();
   std::vector<float> a, b;
@@ -192,12 +192,12 @@ std::vector<float> high_pass(const Volume& v, const PrecomputeParams& params) {
     case FilterKind::GradientMagnitude: return gradient_magnitude(v);
     case FilterKind::LaplacianOfGaussian: return laplacian_of_gaussian(v, params.log_sigma);
   }
-  throw Error("--filter", "unknown filter");
+  throw ParamError("filter", "unknown filter");
 }
 
 double percentile(std::span<const float> values, double q) {
-  if (values.empty()) throw Error("--percentile", "no values");
-  if (!(q >= 0.0 && q <= 100.0)) throw Error("--percentile", "must be within 0..100");
+  if (values.empty()) throw ParamError("percentile", "no values");
+  if (!(q >= 0.0 && q <= 100.0)) throw ParamError("percentile", "must be within 0..100");
   std::vector<float> x(values.begin(), values.end());
   return percentile_in_place(x, q);
 }
@@ -209,15 +209,15 @@ PrecomputeParams resolve_threshold(const Volume& v, std::span<const float> filte
   const bool use_pct = p.percentile_lo >= 0.0 || p.percentile_hi >= 0.0;
   if (!use_pct) {
     if (std::isnan(p.threshold_lo) || std::isnan(p.threshold_hi) || p.threshold_lo > p.threshold_hi)
-      throw Error("--threshold", "needs lo <= hi, got " + std::to_string(p.threshold_lo) + ":" +
+      throw ParamError("threshold", "needs lo <= hi, got " + std::to_string(p.threshold_lo) + ":" +
                                      std::to_string(p.threshold_hi));
     return p;
   }
   if (!(p.percentile_lo >= 0.0 && p.percentile_lo <= 100.0 && p.percentile_hi >= 0.0 &&
         p.percentile_hi <= 100.0 && p.percentile_lo <= p.percentile_hi))
-    throw Error("--percentile", "needs 0 <= p <= q <= 100, got " + std::to_string(p.percentile_lo) +
+    throw ParamError("percentile", "needs 0 <= p <= q <= 100, got " + std::to_string(p.percentile_lo) +
                                     ":" + std::to_string(p.percentile_hi));
-  check_filtered(v, filtered, "--percentile");
+  check_filtered(v, filtered, "percentile");
   // Gather the filter values of the voxels inside the surface, slice by slice in order.
   const glm::ivec3 d = v.dims();
   const Index slice = Index(d.x) * d.y;
@@ -237,7 +237,7 @@ PrecomputeParams resolve_threshold(const Volume& v, std::span<const float> filte
   });
   for (int z = 0; z < d.z; ++z) count[std::size_t(z) + 1] += count[std::size_t(z)];
   if (count.back() == 0)
-    throw Error("--percentile", "no voxel lies inside the surface at iso " + std::to_string(iso) +
+    throw ParamError("percentile", "no voxel lies inside the surface at iso " + std::to_string(iso) +
                                     " (nothing to take percentiles of)");
   std::vector<float> vals;
   detail::resize_huge(vals, count.back());

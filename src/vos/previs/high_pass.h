@@ -41,7 +41,7 @@ namespace vos {
 std::vector<float> gradient_magnitude(const Volume& v);
 std::vector<float> laplacian_of_gaussian(const Volume& v, double sigma_voxels);
 
-// Dispatches on params.filter (and params.log_sigma). Throws vos::Error("--log-sigma", …)
+// Dispatches on params.filter (and params.log_sigma). Throws vos::ParamError("log_sigma", …)
 // for a sigma that is not finite and in (0, 32].
 std::vector<float> high_pass(const Volume& v, const PrecomputeParams& params);
 

@@ -49,30 +49,11 @@ void check_iso(const Volume& v, const PrecomputeParams& p) {
     char msg[200];
     std::snprintf(msg, sizeof msg, "no surface at iso %g (data range %g .. %g); choose a value inside the range", p.iso,
                   r.min, r.max);
-    throw Error("--iso", msg);
+    throw ParamError("iso", msg);
   }
 }
 
-void validate_params(const PrecomputeParams& p) {
-  if (!std::isfinite(p.iso)) throw Error("--iso", "must be a finite number");
-  if (p.cones < 1 || p.cones > 256) throw Error("--cones", "must be in 1..256, got " + std::to_string(p.cones));
-  if (p.lines_per_cone < 1 || p.lines_per_cone > 256)
-    throw Error("--lines", "must be in 1..256, got " + std::to_string(p.lines_per_cone));
-  if (p.cones * p.lines_per_cone > 256)
-    throw Error("--cones x --lines", "at most 256 lines per vertex, got " + std::to_string(p.cones * p.lines_per_cone));
-  if (p.filter == FilterKind::LaplacianOfGaussian && !(p.log_sigma > 0.0 && p.log_sigma <= 32.0))
-    throw Error("--log-sigma", "must be in (0, 32] voxels");
-  if (!p.all_voxels) {
-    const bool pct = p.percentile_lo >= 0.0 || p.percentile_hi >= 0.0;
-    if (pct && !(p.percentile_lo >= 0.0 && p.percentile_hi <= 100.0 && p.percentile_lo <= p.percentile_hi))
-      throw Error("--percentile", "needs 0 <= p <= q <= 100");
-    if (!pct && !(p.threshold_lo <= p.threshold_hi)) throw Error("--threshold", "needs lo <= hi");
-  }
-  if (!(p.outside_tolerance >= 0.0 && p.outside_tolerance <= 16.0))
-    throw Error("--outside-tolerance", "must be in 0..16 voxel diagonals");
-  if (!(p.decimate > 0.0 && p.decimate <= 1.0)) throw Error("--decimate", "must be in (0, 1]");
-  if (p.smooth_iterations < 0 || p.smooth_iterations > 1000) throw Error("--smooth", "must be in 0..1000");
-}
+void validate_params(const PrecomputeParams& p) { validate_precompute_params(p); }
 
 VosModel precompute(const Volume& v, const CastVolume& cv, const PrecomputeParams& params,
                     PrecomputeTiming* timing, CastWorkspace* workspace) {
@@ -101,7 +82,7 @@ VosModel precompute(const Volume& v, const CastVolume& cv, const PrecomputeParam
   t.surface_vertices = mesh.vertex_count();
   t.surface_triangles = mesh.triangle_count();
   if (mesh.empty()) check_iso(v, params);  // names the range when that is the reason
-  if (mesh.empty()) throw Error("--iso", "the surface at this iso value is empty");
+  if (mesh.empty()) throw ParamError("iso", "the surface at this iso value is empty");
 
   t0 = Clock::now();
   m.mesh = simplify_stage(std::move(mesh), params);

@@ -29,14 +29,15 @@ struct PrecomputeTiming {
 };
 
 // Checks the parameters a user can get wrong (cones, lines, thresholds, percentiles,
-// sigma, decimate ratio, smoothing) and throws vos::Error naming the flag.
+// sigma, decimate ratio, smoothing): validate_precompute_params(), which throws
+// vos::ParamError naming the parameter.
 void validate_params(const PrecomputeParams& p);
 
-// Throws vos::Error("--iso", "no surface at iso … (data range …)") when no voxel or every
+// Throws vos::ParamError("iso", "no surface at iso … (data range …)") when no voxel or every
 // voxel lies inside (the surface would be empty); cheap (the volume's cached range).
 void check_iso(const Volume& v, const PrecomputeParams& p);
 
-// Throws vos::Error("--iso", …) when the surface is empty. source_name/dims/spacing/
+// Throws vos::ParamError("iso", …) when the surface is empty. source_name/dims/spacing/
 // range/hash are filled from the volume (source_name left empty: the caller knows it).
 VosModel precompute(const Volume& v, const PrecomputeParams& params, PrecomputeTiming* timing = nullptr);
 

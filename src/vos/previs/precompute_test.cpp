@@ -229,8 +229,8 @@ TEST(Precompute, BadParametersAndEmptySurfacesAreUserErrors) {
   try {
     precompute(v, p);
     FAIL() << "no error";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("--iso"), std::string::npos) << e.what();
+  } catch (const ParamError& e) {
+    EXPECT_EQ(e.param(), "iso") << e.what();
   }
   p = sphere_params();
   p.cones = 0;

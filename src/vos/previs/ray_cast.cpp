@@ -56,7 +56,7 @@ glm::ivec3 CastVolume::voxel_coords(std::size_t voxel) const {
 
 CastVolume prepare_cast(const Volume& v, std::span<const float> filtered, const PrecomputeParams& params) {
   if (v.empty()) throw Error("volume", "is empty");
-  if (!std::isfinite(params.iso)) throw Error("--iso", "must be a finite number");
+  if (!std::isfinite(params.iso)) throw ParamError("iso", "must be a finite number");
   CastVolume cv;
   cv.params = resolve_threshold(v, filtered, params);
   if (!cv.params.all_voxels && filtered.size() != v.voxel_count())
@@ -68,7 +68,7 @@ CastVolume prepare_cast(const Volume& v, std::span<const float> filtered, const 
   cv.stride_y = v.dims().x;
   cv.stride_z = std::int64_t(v.dims().x) * v.dims().y;
   if (!(cv.params.outside_tolerance >= 0.0 && cv.params.outside_tolerance <= 16.0))
-    throw Error("--outside-tolerance", "must be in 0..16 voxel diagonals");
+    throw ParamError("outside_tolerance", "must be in 0..16 voxel diagonals");
   cv.outside_tolerance_mm = cv.params.outside_tolerance * glm::length(v.spacing());
 
   const ValueRange range = v.range();

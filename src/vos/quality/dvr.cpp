@@ -131,12 +131,12 @@ template <class T> struct March {
 
 void check_options(const DvrOptions& o) {
   if (!(o.step > 0.0f) || !std::isfinite(o.step) || o.step > 16.0f)
-    throw Error("--step", "must be in (0, 16] voxels");
+    throw ParamError("step", "must be in (0, 16] voxels");
   if (o.macro_cell < 2 || o.macro_cell > 64) throw Error("dvr", "macro cell must be 2..64 voxels");
   if (o.lut_size < 2 || o.lut_size > 65536) throw Error("dvr", "LUT size must be 2..65536");
   for (int c = 0; c < 4; ++c)
     if (!(o.background[c] >= 0.0f && o.background[c] <= 1.0f))
-      throw Error("--background", "components must be in [0, 1]");
+      throw ParamError("background", "components must be in [0, 1]");
 }
 
 }  // namespace
@@ -216,8 +216,8 @@ void DvrRenderer::build_cells() {
 
 void DvrRenderer::set_transfer_function(const TransferFunction& tf) {
   if (tf.mode == OpacityMode::Position)
-    throw Error("--tf", "DVR needs opacity by intensity; this transfer function has position opacity only");
-  if (tf.color.empty()) throw Error("--tf", "transfer function has no colour points");
+    throw ParamError("tf", "DVR needs opacity by intensity; this transfer function has position opacity only");
+  if (tf.color.empty()) throw ParamError("tf", "transfer function has no colour points");
   tf_ = tf;
   has_tf_ = true;
   termination_ = tf.termination;
@@ -378,7 +378,7 @@ void DvrRenderer::render_tiles(const T* voxels, const Camera& cam, Image& out, D
 
 void DvrRenderer::render_into(const Camera& camera, Image& out, DvrStats* stats) const {
   if (!has_tf_) throw Error("dvr", "no transfer function set");
-  if (camera.width <= 0 || camera.height <= 0) throw Error("--size", "image size must be positive");
+  if (camera.width <= 0 || camera.height <= 0) throw ParamError("size", "image size must be positive");
   const auto t0 = std::chrono::steady_clock::now();
   if (out.width != camera.width || out.height != camera.height || out.rgba.size() != std::size_t(camera.width) * camera.height)
     out = Image(camera.width, camera.height);

@@ -77,7 +77,7 @@ public:
   // options.
   explicit DvrRenderer(const Volume& volume, const DvrOptions& options = {});
 
-  // Throws vos::Error("--tf", …) for a TF without intensity opacity use (Position mode).
+  // Throws vos::ParamError("tf", …) for a TF without intensity opacity use (Position mode).
   void set_transfer_function(const TransferFunction& tf);
   void set_options(const DvrOptions& options);  // rebuilds what depends on them
   const DvrOptions& options() const { return opt_; }

@@ -44,7 +44,7 @@ ViewScore score_view(SurfaceRenderer& renderer, const Camera& camera, const Rend
 }  // namespace
 
 std::vector<Camera> orbit_cameras(const Camera& base, int views) {
-  if (views < 1 || views > 100000) throw Error("--views", "must be in 1..100000");
+  if (views < 1 || views > 100000) throw ParamError("views", "must be in 1..100000");
   std::vector<Camera> cams(views, base);
   for (int i = 0; i < views; ++i) cams[i].azimuth_deg = base.azimuth_deg + 360.0f * float(i) / float(views);
   return cams;

@@ -25,7 +25,7 @@ double ms_since(std::chrono::steady_clock::time_point t0) {
 }  // namespace
 
 ReferenceTables make_reference_tables(const TransferFunction& tf, const CastVolume& cv) {
-  tf.validate("--tf");
+  tf.validate("tf");
   ReferenceTables t;
   t.color.resize(65536);
   t.intensity_alpha.resize(65536);
@@ -84,7 +84,7 @@ Image ExactReference::render(const Camera& camera, const TransferFunction& tf, c
 
 Image ExactReference::render(const Camera& cam, const ReferenceTables& tables, const ReferenceOptions& opt,
                              ReferenceStats* stats) const {
-  if (cam.width <= 0 || cam.height <= 0) throw Error("--size", "image size must be positive");
+  if (cam.width <= 0 || cam.height <= 0) throw ParamError("size", "image size must be positive");
   const auto t0 = std::chrono::steady_clock::now();
   Image out(cam.width, cam.height);
   const glm::u8vec4 bg = to_rgba8(opt.background);

@@ -571,7 +571,7 @@ struct SurfaceRenderer::Impl {
     GLint max_rb = 0;
     glGetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &max_rb);
     if (w > max_rb || h > max_rb)
-      throw Error("--size", "image " + std::to_string(w) + "x" + std::to_string(h) +
+      throw ParamError("size", "image " + std::to_string(w) + "x" + std::to_string(h) +
                                 " exceeds the GL renderbuffer limit " + std::to_string(max_rb));
     if (resolve.w != w || resolve.h != h) {
       release(resolve);
@@ -595,7 +595,7 @@ struct SurfaceRenderer::Impl {
 
   void render_offscreen(const Camera& c, const RenderOptions& o, RenderTiming* timing) {
     if (c.width < 1 || c.height < 1)
-      throw Error("--size", "image size must be positive, got " + std::to_string(c.width) + "x" +
+      throw ParamError("size", "image size must be positive, got " + std::to_string(c.width) + "x" +
                                 std::to_string(c.height));
     ensure_framebuffer(c.width, c.height, o.samples);
     const GLuint target = msaa_index >= 0 ? msaa[std::size_t(msaa_index)].fbo : resolve.fbo;

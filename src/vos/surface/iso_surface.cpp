@@ -494,7 +494,7 @@ void extract(const Volume& vol, const T* vox, const IsoSurfaceOptions& opt, IsoS
 
 void iso_surface(const Volume& v, const IsoSurfaceOptions& opt, IsoSurfaceWorkspace& ws, Mesh& out,
                  IsoSurfaceTiming* timing) {
-  if (!std::isfinite(opt.iso)) throw Error("--iso", "the iso value must be a finite number");
+  if (!std::isfinite(opt.iso)) throw ParamError("iso", "the iso value must be a finite number");
   IsoSurfaceTiming tm;
   const auto t0 = Clock::now();
   if (v.empty()) {

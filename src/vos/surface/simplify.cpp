@@ -74,7 +74,7 @@ SimplifyResult simplify(Mesh& m, const SimplifyOptions& opt) {
   r.triangles_before = m.triangle_count();
   std::size_t target = opt.target_vertices;
   if (target == 0) {
-    if (!(opt.ratio > 0.0 && opt.ratio <= 1.0)) throw Error("--decimate", "the ratio must be in (0, 1]");
+    if (!(opt.ratio > 0.0 && opt.ratio <= 1.0)) throw ParamError("decimate", "the ratio must be in (0, 1]");
     target = std::size_t(std::llround(opt.ratio * double(m.vertex_count())));
   }
   if (!(opt.max_error > 0.0f)) throw Error("simplify", "max_error must be > 0");
@@ -121,8 +121,8 @@ void compute_vertex_normals(Mesh& m) {
 }
 
 void taubin_smooth(Mesh& m, const TaubinOptions& opt) {
-  if (opt.iterations < 0) throw Error("--smooth", "the iteration count must be >= 0");
-  if (!(opt.lambda > 0.0f && opt.mu < -opt.lambda)) throw Error("--smooth", "Taubin needs 0 < lambda < -mu");
+  if (opt.iterations < 0) throw ParamError("smooth_iterations", "the iteration count must be >= 0");
+  if (!(opt.lambda > 0.0f && opt.mu < -opt.lambda)) throw ParamError("smooth_iterations", "Taubin needs 0 < lambda < -mu");
   if (opt.iterations == 0 || m.empty()) return;
   const std::size_t nv = m.vertex_count();
   const MeshTopology t = build_topology(m);

@@ -1,0 +1,61 @@
+#include "vos/model/describe_model.h"
+
+#include <cstdio>
+#include <sstream>
+
+#include "vos/core/params.h"
+
+namespace vos {
+
+namespace {
+std::string fmt(double x) { return format_number(x); }
+}  // namespace
+
+std::string describe_model(const VosModel& m) {
+  const PrecomputeParams& p = m.params;
+  const SampleStore& s = m.samples;
+  std::ostringstream o;
+  char buf[256];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(m.source_hash));
+  o << "source      " << (m.source_name.empty() ? "(unnamed)" : m.source_name) << "  " << m.source_dims.x << "x"
+    << m.source_dims.y << "x" << m.source_dims.z << "  spacing " << fmt(m.source_spacing.x) << ","
+    << fmt(m.source_spacing.y) << "," << fmt(m.source_spacing.z) << " mm  range " << fmt(m.source_min) << ".."
+    << fmt(m.source_max) << "  hash " << buf << "\n";
+  o << "surface     iso " << fmt(p.iso) << " (inside " << (p.inside_above ? "above" : "below") << ")"
+    << (p.largest_component ? ", largest component" : "") << "  " << m.mesh.vertex_count() << " vertices, "
+    << m.mesh.triangle_count() << " triangles";
+  if (p.target_vertices) o << "  (simplified to target " << p.target_vertices << ")";
+  else if (p.decimate < 1.0) o << "  (decimated " << fmt(p.decimate) << ")";
+  if (p.smooth_iterations) o << "  smoothed " << p.smooth_iterations << "x";
+  o << "\n";
+  o << "lines       " << m.lines.cones << " cones x " << m.lines.lines_per_cone << " lines = " << m.lines.count()
+    << " per vertex" << (m.lines.staggered ? ", staggered" : "") << "\n";
+  o << "filter      ";
+  if (p.all_voxels) {
+    o << "none (all voxels kept)";
+  } else {
+    o << (p.filter == FilterKind::GradientMagnitude ? "gradient magnitude" : "|LoG|");
+    if (p.filter == FilterKind::LaplacianOfGaussian) o << " sigma " << fmt(p.log_sigma) << " voxels";
+    o << ", threshold " << fmt(p.threshold_lo) << ".." << (p.threshold_hi >= 1e300 ? std::string("inf") : fmt(p.threshold_hi));
+    if (p.percentile_lo >= 0) o << " (percentiles " << fmt(p.percentile_lo) << ":" << fmt(p.percentile_hi) << " of inside voxels)";
+  }
+  o << "\n";
+  o << "rays        end at " << (p.ray_end == RayEnd::FirstExit ? "first exit" : "last exit") << " (tolerance "
+    << fmt(p.outside_tolerance) << " voxel diagonals), "
+    << s.ray_total() << " rays, " << s.sample_total() << " samples";
+  if (s.ray_total()) {
+    std::snprintf(buf, sizeof buf, " (%.2f per ray)", double(s.sample_total()) / double(s.ray_total()));
+    o << buf;
+  }
+  o << "\n";
+  const double mib = double(s.byte_size()) / (1024.0 * 1024.0);
+  std::snprintf(buf, sizeof buf, "store       %.2f MiB, %.2f bytes/sample overall (3 per sample + 4 per ray + 8 per vertex)",
+                mib, s.sample_total() ? double(s.byte_size()) / double(s.sample_total()) : 0.0);
+  o << buf << "\n";
+  std::snprintf(buf, sizeof buf, "intensity   real = %s + %s * q (uint16)", fmt(s.intensity_offset).c_str(),
+                fmt(s.intensity_scale).c_str());
+  o << buf << "\n";
+  return o.str();
+}
+
+}  // namespace vos

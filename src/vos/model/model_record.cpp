@@ -1,0 +1,133 @@
+#include "vos/model/model_record.h"
+
+#include <charconv>
+#include <cstdio>
+#include <map>
+
+#include "vos/core/error.h"
+#include "vos/core/params.h"
+
+namespace vos {
+
+namespace {
+
+std::string escape(const std::string& s) {
+  std::string o;
+  for (char c : s) {
+    if (c == '\\') o += "\\\\";
+    else if (c == '\n') o += "\\n";
+    else if (c == '\r') o += "\\r";
+    else o += c;
+  }
+  return o;
+}
+
+std::string unescape(std::string_view s) {
+  std::string o;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    if (s[i] == '\\' && i + 1 < s.size()) {
+      const char c = s[++i];
+      o += c == 'n' ? '\n' : c == 'r' ? '\r' : c;
+    } else {
+      o += s[i];
+    }
+  }
+  return o;
+}
+
+class Keys {
+public:
+  Keys(std::map<std::string, std::string> kv, const std::string& what) : kv_(std::move(kv)), what_(what) {}
+  const std::string& str(const char* key) const {
+    auto it = kv_.find(key);
+    if (it == kv_.end()) throw Error(what_, std::string("parameter '") + key + "' missing");
+    return it->second;
+  }
+  [[noreturn]] void bad(const char* key, const std::string& v) const {
+    throw Error(what_, std::string("parameter '") + key + "' has an invalid value '" + printable(v) + "'");
+  }
+  double num(const char* key) const {
+    const std::string& s = str(key);
+    double v = 0;
+    const auto r = std::from_chars(s.data(), s.data() + s.size(), v);
+    if (r.ec != std::errc() || r.ptr != s.data() + s.size()) bad(key, s);
+    return v;
+  }
+  std::vector<double> nums(const char* key, int n) const {
+    const std::string& s = str(key);
+    std::vector<double> out;
+    std::size_t i = 0;
+    while (i < s.size()) {
+      std::size_t e = s.find(' ', i);
+      if (e == std::string::npos) e = s.size();
+      double v = 0;
+      const auto r = std::from_chars(s.data() + i, s.data() + e, v);
+      if (r.ec != std::errc() || r.ptr != s.data() + e) bad(key, s);
+      out.push_back(v);
+      i = e + 1;
+    }
+    if (int(out.size()) != n) bad(key, s);
+    return out;
+  }
+  std::map<std::string, std::string>& map() { return kv_; }
+
+private:
+  std::map<std::string, std::string> kv_;
+  std::string what_;
+};
+
+}  // namespace
+
+std::string model_record(const VosModel& m) {
+  char hash[32];
+  std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(m.source_hash));
+  std::string o;
+  o += "source_name=" + escape(m.source_name) + "\n";
+  o += std::string("source_hash=") + hash + "\n";
+  o += "source_dims=" + std::to_string(m.source_dims.x) + " " + std::to_string(m.source_dims.y) + " " +
+       std::to_string(m.source_dims.z) + "\n";
+  o += "source_spacing=" + format_number(m.source_spacing.x) + " " + format_number(m.source_spacing.y) + " " +
+       format_number(m.source_spacing.z) + "\n";
+  o += "source_min=" + format_number(m.source_min) + "\n";
+  o += "source_max=" + format_number(m.source_max) + "\n";
+  o += write_record(precompute_param_table(), m.params);
+  return o;
+}
+
+void read_model_record(std::string_view text, std::uint32_t format_version, const std::string& what, VosModel& m) {
+  Keys r(parse_record_lines(text), what);
+  m.source_name = unescape(r.str("source_name"));
+  {
+    const std::string& h = r.str("source_hash");
+    const auto res = std::from_chars(h.data(), h.data() + h.size(), m.source_hash, 16);
+    if (res.ec != std::errc() || res.ptr != h.data() + h.size()) r.bad("source_hash", h);
+  }
+  const auto d = r.nums("source_dims", 3);
+  m.source_dims = glm::ivec3(int(d[0]), int(d[1]), int(d[2]));
+  const auto s = r.nums("source_spacing", 3);
+  m.source_spacing = glm::dvec3(s[0], s[1], s[2]);
+  m.source_min = r.num("source_min");
+  m.source_max = r.num("source_max");
+
+  const ParamTable<PrecomputeParams>& table = precompute_param_table();
+  auto& kv = r.map();
+  if (format_version == 1) {
+    // Version 1 kept each interval as two numbers; percentiles were -1 when not used.
+    const double tlo = r.num("threshold_lo"), thi = r.num("threshold_hi");
+    const double plo = r.num("percentile_lo"), phi = r.num("percentile_hi");
+    kv["threshold"] = format_interval(tlo, thi);
+    kv["percentile"] = plo < 0.0 ? std::string() : format_interval(plo, phi);
+  }
+  // Every recorded parameter must be present: a model explains itself completely.
+  for (const Param<PrecomputeParams>& p : table.params)
+    if (p.recorded) (void)r.str(p.name.c_str());
+  PrecomputeParams params;
+  try {
+    read_record(table, kv, params);
+  } catch (const ParamError& e) {
+    throw Error(what, "parameter '" + e.param() + "': " + e.problem());
+  }
+  m.params = params;
+}
+
+}  // namespace vos

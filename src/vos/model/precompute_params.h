@@ -1,0 +1,54 @@
+#pragma once
+// PrecomputeParams: every parameter of a pre-visualization run (paper §3.1), stored in the
+// .vos file so that a model explains itself, and its parameter table (core/params.h), the one
+// description from which `vos precompute` (and every command that precomputes: reference,
+// evaluate, demo, view) registers its flags, help texts and defaults, and from which the
+// .vos parameter record is written and read.
+//
+// PrecomputeParams{} is a blank to fill in code; precompute_param_table().defaults are the
+// documented defaults a command starts from (e.g. the 80:100 percentile threshold).
+#include <cstdint>
+
+#include "vos/core/params.h"
+
+namespace vos {
+
+enum class FilterKind : std::uint8_t { GradientMagnitude, LaplacianOfGaussian };
+enum class RayEnd : std::uint8_t { FirstExit, LastExit };
+
+// All parameters of a precompute run, stored in the .vos file so a model explains itself.
+struct PrecomputeParams {
+  double iso = 0.0;
+  bool inside_above = true;
+  bool largest_component = false;
+  int cones = 3;
+  int lines_per_cone = 8;
+  bool staggered = false;
+  FilterKind filter = FilterKind::GradientMagnitude;
+  double log_sigma = 1.0;          // voxels, for LaplacianOfGaussian
+  bool all_voxels = false;         // keep every voxel (no threshold)
+  double threshold_lo = 0.0;       // in filter units (after percentiles were resolved)
+  double threshold_hi = 1e300;
+  double percentile_lo = -1.0;     // as given by the user (-1: not used)
+  double percentile_hi = -1.0;
+  RayEnd ray_end = RayEnd::FirstExit;
+  // Voxelised surfaces are staircases: a ray leaving the vertex at a grazing angle, or
+  // running close to the surface, crosses single outside voxels that are artefacts of the
+  // voxel grid, not exits. A ray may skip at most this much (in voxel diagonals, |spacing|)
+  // outside S before it enters, and (FirstExit) outside runs up to this long do not end it.
+  double outside_tolerance = 1.0;
+  std::uint32_t target_vertices = 0;  // 0: no simplification
+  double decimate = 1.0;              // ratio, 1: none
+  int smooth_iterations = 0;
+};
+
+// The table: names are the record keys of the .vos PARM section (the version-1 keys, except
+// that "threshold" and "percentile" are one LO:HI value each where version 1 stored _lo/_hi
+// pairs — model_file.cpp reads those); cmd/ maps names to flags (lines_per_cone → --lines).
+const ParamTable<PrecomputeParams>& precompute_param_table();
+
+// The table's validate: throws ParamError naming the parameter for values out of range and
+// inconsistent combinations (cones × lines > 256, percentile bounds, sigma, ...).
+void validate_precompute_params(const PrecomputeParams& p);
+
+}  // namespace vos
