@@ -27,6 +27,7 @@
 
 #include "bench_util.h"
 #include "vos/compose/compose.h"
+#include "vos/compose/tf_json.h"
 #include "vos/core/error.h"
 #include "vos/core/parallel.h"
 #include "vos/io/read_volume.h"

@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "bench_util.h"
+#include "vos/compose/tf_json.h"
 #include "vos/compose/transfer_function.h"
 #include "vos/core/error.h"
 #include "vos/core/parallel.h"

@@ -49,6 +49,7 @@
 
 #include "bench_util.h"
 #include "vos/compose/compose.h"
+#include "vos/compose/tf_json.h"
 #include "vos/compose/transfer_function.h"
 #include "vos/core/error.h"
 #include "vos/io/read_volume.h"

@@ -20,6 +20,7 @@
 
 #include "commands.h"
 #include "vos/compose/compose.h"
+#include "vos/compose/tf_json.h"
 #include "vos/compose/transfer_function.h"
 #include "vos/core/error.h"
 #include "vos/model/model_file.h"

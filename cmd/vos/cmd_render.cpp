@@ -25,6 +25,7 @@
 #include "camera_flags.h"
 #include "commands.h"
 #include "vos/compose/compose.h"
+#include "vos/compose/tf_json.h"
 #include "vos/compose/transfer_function.h"
 #include "vos/core/error.h"
 #include "vos/model/model_file.h"

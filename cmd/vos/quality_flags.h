@@ -12,6 +12,7 @@
 #include <glm/glm.hpp>
 
 #include "cli_util.h"
+#include "vos/compose/tf_json.h"
 #include "vos/compose/transfer_function.h"
 #include "vos/core/volume.h"
 #include "vos/model/vos_model.h"

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "vos/compose/composite.h"
+#include "vos/compose/tf_json.h"
 #include "vos/core/error.h"
 #include "vos/core/parallel.h"
 #include "vos/phantom/phantom.h"
