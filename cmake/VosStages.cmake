@@ -124,6 +124,18 @@ function(vos_add_stages)
       target_include_directories(vos_${stage} INTERFACE ${root})
       target_link_libraries(vos_${stage} INTERFACE ${deps} ${VOS_STAGE_${stage}_LIBRARIES})
     endif()
+    # Text resources of the stage (src/vos/<stage>/glsl/*.glsl) compiled into the library as
+    # vos::<stage>_embedded_files() (cmake/embed_files.cmake).
+    file(GLOB glsl CONFIGURE_DEPENDS ${VOS_STAGE_ROOT}/${stage}/glsl/*.glsl)
+    if(glsl)
+      set(gen ${CMAKE_BINARY_DIR}/generated/vos_${stage}_embedded.cpp)
+      add_custom_command(OUTPUT ${gen}
+        COMMAND ${CMAKE_COMMAND} -DOUT=${gen} -DSTAGE=${stage} "-DFILES=${glsl}"
+                -P ${CMAKE_SOURCE_DIR}/cmake/embed_files.cmake
+        DEPENDS ${glsl} ${CMAKE_SOURCE_DIR}/cmake/embed_files.cmake
+        COMMENT "Embedding the GLSL of stage ${stage}" VERBATIM)
+      target_sources(vos_${stage} PRIVATE ${gen})
+    endif()
     if(VOS_BUILD_TESTS AND tests)
       set(test_allowed ${allowed})
       set(test_libs vos_${stage})
@@ -138,6 +150,9 @@ function(vos_add_stages)
       # The test root comes first so that it, not a dependency's root, decides what is visible.
       target_include_directories(vos_${stage}_tests BEFORE PRIVATE ${test_root} ${CMAKE_SOURCE_DIR}/tests)
       target_link_libraries(vos_${stage}_tests PRIVATE ${test_libs} GTest::gtest GTest::gtest_main)
+      # Tests that check files of the source tree find it here (not through __FILE__, which
+      # compiler caches may rewrite to a relative path).
+      target_compile_definitions(vos_${stage}_tests PRIVATE VOS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
       gtest_discover_tests(vos_${stage}_tests DISCOVERY_TIMEOUT 60
         PROPERTIES ENVIRONMENT "VOS_SHARED_DATA=${CMAKE_SOURCE_DIR}/../shared/data")
     endif()
