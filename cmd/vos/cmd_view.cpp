@@ -3,7 +3,7 @@
 //   vos view MODEL.vos [--volume SCAN [raw flags]] [--tf FILE|PRESET ...] [--az --el --zoom --size WxH ...]
 //            [--mode vos|surface] [--select nearest|blend|soft] [--face average|smooth] [--shading on|off]
 //            [--samples N] [--background R,G,B[,A]] [--dvr] [--script FILE] [--frame-log FILE] [--no-ui]
-//   vos view SCAN --iso V [--cones N --lines M --stagger] [the precompute flags] [the same view flags]
+//   vos view SCAN --iso V [every vos precompute flag: --cones N --lines M ...] [the same view flags]
 //
 // A model opens at once; a scan is precomputed in the background (the plain surface first,
 // VoS colours when the rays are cast). --size is the window size here (default 1280x800);
@@ -13,6 +13,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -20,9 +21,11 @@
 #include "camera_flags.h"
 #include "cli_util.h"
 #include "commands.h"
+#include "param_flags.h"
 #include "quality_flags.h"
 #include "vos/core/error.h"
 #include "vos/model/model_file.h"
+#include "vos/model/precompute_params.h"
 #include "vos/previs/precompute.h"
 #include "vos/view/gl_window.h"
 #include "vos/view/view_script.h"
@@ -49,9 +52,10 @@ Command add_view_command(CLI::App& app) {
     std::shared_ptr<RawFlags> raw;
     TfFlags tf;
     CameraFlags camera;
-    PrevisFlags previs;
-    int cones = 3, lines = 8, samples = 4;
-    bool stagger = false, dvr = false, no_ui = false, no_vsync = false;
+    PrecomputeParams params;  // precompute_param_table().defaults plus the flags given
+    std::shared_ptr<std::map<std::string, CLI::Option*>> param_options;
+    int samples = 4;
+    bool dvr = false, no_ui = false, no_vsync = false;
     float sharpness = 0.0f;
     std::vector<float> background;
   };
@@ -62,13 +66,10 @@ Command add_view_command(CLI::App& app) {
   o->raw = add_raw_options(sub);
   add_tf_flags(sub, o->tf);
   add_camera_flags(sub, o->camera);
-  add_previs_flags(sub, o->previs);
-  const char* g = "Surface and rays (volume input)";
-  sub->add_option("--cones", o->cones, "Cones per vertex (as vos precompute)")->check(CLI::Range(1, 256))
-      ->capture_default_str()->group(g);
-  sub->add_option("--lines", o->lines, "Observation lines per cone (as vos precompute)")->check(CLI::Range(1, 256))
-      ->capture_default_str()->group(g);
-  sub->add_flag("--stagger", o->stagger, "Turn odd cones by half an azimuth step")->group(g);
+  // The pre-visualization flags of `vos precompute`, from its parameter table (same names,
+  // syntax, defaults); --iso is required for a scan only.
+  o->param_options = add_param_flags(sub, precompute_param_table(), o->params, "Pre-visualization (scan input)", {},
+                                     /*enforce_required=*/false);
   sub->add_option("--mode", o->mode, "vos or surface (plain shaded iso-surface)")
       ->check(CLI::IsMember({"vos", "surface"}))->capture_default_str();
   sub->add_option("--select", o->select, "Line selection: nearest, blend or soft (as vos render)")
@@ -117,8 +118,9 @@ Command add_view_command(CLI::App& app) {
             std::string stored_tf;
             double lo = 0.0, hi = 255.0;
             if (is_model_path(o->input)) {
-              if (o->previs.iso_option && o->previs.iso_option->count() > 0)
-                throw Error("--iso", "applies to a scan; " + o->input + " is a model (precomputed already)");
+              for (const auto& [name, option] : *o->param_options)
+                if (option->count() > 0)
+                  throw Error(flag_for(name), "applies to a scan; " + o->input + " is a model (precomputed already)");
               auto model = std::make_shared<VosModel>(load_model(o->input, nullptr, &stored_tf));
               lo = model->source_min;
               hi = model->source_max;
@@ -130,10 +132,8 @@ Command add_view_command(CLI::App& app) {
               cfg.model_path = o->input;
             } else {
               if (!o->volume.empty()) throw Error("--volume", "only with a model; the input is a scan already");
-              PrecomputeParams p = previs_params(o->previs);
-              p.cones = o->cones;
-              p.lines_per_cone = o->lines;
-              p.staggered = o->stagger;
+              if (o->param_options->at("iso")->count() == 0) throw ParamError("iso", "required for a scan input");
+              const PrecomputeParams p = o->params;
               validate_params(p);
               auto volume = std::make_shared<const Volume>(load_volume_arg(o->input, *o->raw));
               try {
