@@ -24,6 +24,7 @@
 #include "param_flags.h"
 #include "quality_flags.h"
 #include "vos/core/error.h"
+#include "vos/compose/tf_presets.h"
 #include "vos/model/model_file.h"
 #include "vos/model/precompute_params.h"
 #include "vos/previs/precompute.h"

@@ -34,6 +34,7 @@
 #include <glm/glm.hpp>
 
 #include "vos/compose/transfer_function.h"
+#include "vos/compose/tf_presets.h"
 
 namespace vos {
 

@@ -6,6 +6,7 @@
 
 #include "test_data.h"
 #include "vos/core/error.h"
+#include "vos/compose/tf_json.h"
 
 namespace vos {
 namespace {

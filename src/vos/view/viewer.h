@@ -36,6 +36,8 @@
 #include <string>
 
 #include "vos/compose/transfer_function.h"
+#include "vos/compose/tf_json.h"
+#include "vos/compose/tf_presets.h"
 #include "vos/core/volume.h"
 #include "vos/model/vos_model.h"
 #include "vos/render/camera.h"

@@ -9,6 +9,8 @@
 #include <filesystem>
 
 #include "vos/core/error.h"
+#include "vos/compose/tf_json.h"
+#include "vos/compose/tf_presets.h"
 #include "vos/model/model_file.h"
 #include "vos/view/viewer_impl.h"
 
