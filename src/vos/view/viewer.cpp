@@ -399,7 +399,6 @@ void State::save_screenshot(const std::string& path) {
 
 void State::frame_once() {
   const auto t0 = Clock::now();
-  take_worker_results();
   window->begin_imgui_frame();
   camera_moving = false;
   layout();
@@ -413,6 +412,9 @@ void State::frame_once() {
   layout();
   draw_ui();
   submit_tf_if_changed();
+  // As late as possible before drawing: a composition that finished during this frame's
+  // UI (or, for a small model, the one just submitted) is on screen in this frame.
+  take_worker_results();
   update_dvr();
   draw_views();
   window->render_imgui();
@@ -453,6 +455,7 @@ void State::frame_once() {
   r.view_size = {vos_view.w, vos_view.h};
   r.rays = model ? model->samples.ray_total() : 0;
   r.vertices = have_mesh ? vertices : 0;
+  r.samples = render.samples;
   // Latency of the revision that appeared on screen in this frame.
   while (!edit_times.empty() && edit_times.front().first < shown_revision) edit_times.pop_front();
   if (!edit_times.empty() && edit_times.front().first == shown_revision && colors_uploaded) {

@@ -5,13 +5,14 @@
 //
 // One frame (main thread; every GL call happens here):
 //   1. events: mouse on the VoS view drives the OrbitController; keys (R, P, Tab, V, D, M, Esc)
-//   2. results of the workers, each taken without waiting (try_lock):
+//   2. the script (if any) runs its commands up to the next one that waits
+//   3. the UI panels; an edit of the TF bumps TfEditor::revision() and is submitted to the
+//      RecomposeWorker at once — the frame never waits for composition (latest edit wins)
+//   4. results of the workers, each taken without waiting (try_lock), as late as possible so
+//      that what finished during this frame is drawn in it:
 //        PrecomputeJob    plain surface (uploaded, drawn as the shaded iso-surface), then the model
 //        RecomposeWorker  line colours of the newest composed TF revision → set_colors (one buffer copy)
 //        DvrWorker        the side-by-side volume rendering → a texture
-//   3. the script (if any) runs its commands up to the next one that waits
-//   4. the UI panels; an edit of the TF bumps TfEditor::revision() and is submitted to the
-//      RecomposeWorker at once — the frame never waits for composition (latest edit wins)
 //   5. drawing: the VoS view with SurfaceRenderer::draw() into the window (through an own
 //      multisampled framebuffer when MSAA is on, resolved into the window), the DVR texture
 //      beside it, then ImGui; swap
@@ -61,6 +62,7 @@ struct FrameRecord {
   glm::ivec2 view_size{0};           // the VoS view in pixels
   std::uint64_t rays = 0;            // of the model shown (0: none yet, a scan's plain surface)
   std::size_t vertices = 0;          // of the mesh shown
+  int samples = 1;                   // MSAA samples of the view
 };
 
 struct ViewerConfig {
