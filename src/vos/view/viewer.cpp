@@ -188,8 +188,25 @@ void State::submit_tf_if_changed() {
 void State::update_histogram() {
   const IntensityRange d = editor.domain();
   if (d.lo == histogram_domain.lo && d.hi == histogram_domain.hi && !histogram.counts.empty()) return;
-  if (cfg.volume) histogram = volume_histogram(*cfg.volume, d.lo, d.hi, 160);
-  else if (model) histogram = sample_histogram(model->samples, d.lo, d.hi, 160);
+  // Integer data over a short axis: one bin per value, centred on it (equal-width bins over
+  // [0, 255] would hold one or two values each and draw a comb); otherwise 256 bins.
+  bool integer = false;
+  if (cfg.volume) {
+    const Volume& v = *cfg.volume;
+    integer = v.type() != VoxelType::Float32 && v.slope() == 1.0 && v.intercept() == std::floor(v.intercept());
+  } else if (model) {
+    const SampleStore& s = model->samples;
+    integer = s.intensity_scale == 1.0 && s.intensity_offset == std::floor(s.intensity_offset);
+  }
+  double lo = d.lo, hi = d.hi;
+  int bins = 256;
+  if (integer && d.hi - d.lo <= 1024.0) {
+    lo = std::floor(d.lo) - 0.5;
+    hi = std::ceil(d.hi) + 0.5;
+    bins = int(hi - lo);
+  }
+  if (cfg.volume) histogram = volume_histogram(*cfg.volume, lo, hi, bins);
+  else if (model) histogram = sample_histogram(model->samples, lo, hi, bins);
   else return;
   histogram_domain = d;
 }
