@@ -95,6 +95,23 @@ TEST(OrbitController, ResetRestoresTheInitialView) {
   EXPECT_FALSE(oc.is_panned());
 }
 
+TEST(OrbitController, NewFrameKeepsThePose) {
+  OrbitController oc(base_camera());
+  oc.orbit(50.0f, 20.0f, 300);
+  const OrbitPose pose = oc.pose();
+  oc.set_frame(glm::vec3(1.0f, 2.0f, 3.0f), 7.0f);
+  EXPECT_EQ(oc.pose().azimuth_deg, pose.azimuth_deg);
+  const Camera c = oc.camera(400, 300);
+  EXPECT_EQ(c.target, glm::vec3(1.0f, 2.0f, 3.0f));
+  EXPECT_EQ(c.radius, 7.0f);
+  Camera want = orbit_camera(glm::vec3(1.0f, 2.0f, 3.0f), 7.0f, pose.azimuth_deg, pose.elevation_deg, pose.zoom, 400, 300);
+  want.fov_y_deg = 35.0f;
+  EXPECT_EQ(view_matrix(c), view_matrix(want));
+  oc.reset();  // the initial pose, in the new frame
+  EXPECT_EQ(oc.pose().azimuth_deg, 30.0f);
+  EXPECT_EQ(oc.camera(400, 300).target, glm::vec3(1.0f, 2.0f, 3.0f));
+}
+
 TEST(OrbitController, FlagsRoundTripExactly) {
   OrbitController oc(base_camera());
   oc.orbit(37.3f, -11.7f, 301);

@@ -343,10 +343,13 @@ void State::handle_input() {
 
 void State::update_dvr() {
   if (!dvr_on || !cfg.volume) return;
-  if (!dvr) {
+  if (!dvr || dvr_background != render.background) {  // the DVR composites over the view's background
     DvrWorker::Options o;
     o.dvr.background = render.background;
+    dvr.reset();
     dvr = std::make_unique<DvrWorker>(cfg.volume, o);
+    dvr_background = render.background;
+    dvr_has_submitted = false;
   }
   if (!have_mesh) return;
   Camera cam = orbit.camera(dvr_view.w, dvr_view.h);

@@ -87,6 +87,7 @@ struct State {
   std::uint64_t dvr_submitted_tf = 0;
   Camera dvr_submitted_camera;
   bool dvr_submitted_moving = false, dvr_has_submitted = false;
+  glm::vec4 dvr_background{-1.0f};
   std::string dvr_error;
 
   // Layout and input.
