@@ -174,13 +174,17 @@ void State::install_model(std::shared_ptr<const VosModel> m) {
   recompose.set_model(model);
   shown_revision = 0;
   submitted_revision = 0;  // submit_tf_if_changed() composes the current TF for the new model
+  edit_times.clear();      // ... and its latency counts from now
 }
 
 void State::submit_tf_if_changed() {
   if (!model || editor.revision() == submitted_revision) return;
   submitted_revision = editor.revision();
   recompose.submit(editor.tf(), submitted_revision);
-  edit_times.emplace_back(submitted_revision, Clock::now());
+  // The edit counts from the start of the frame that saw the input (its events were polled
+  // just before), so the latency includes this frame's UI and drawing.
+  if (edit_times.empty() || edit_times.back().first != submitted_revision)
+    edit_times.emplace_back(submitted_revision, frame_started);
   while (edit_times.size() > 256) edit_times.pop_front();
   update_histogram();  // the editor's axis may have changed (a new preset)
 }
@@ -419,6 +423,7 @@ void State::save_screenshot(const std::string& path) {
 
 void State::frame_once() {
   const auto t0 = Clock::now();
+  frame_started = t0;
   window->begin_imgui_frame();
   camera_moving = false;
   layout();

@@ -124,7 +124,7 @@ struct State {
 
   // Frame bookkeeping.
   std::uint64_t frame = 0;
-  Clock::time_point opened;
+  Clock::time_point opened, frame_started;
   FrameStats stats;
   std::FILE* log = nullptr;
 
