@@ -92,6 +92,9 @@ VosModel precompute(const Volume& v, const CastVolume& cv, const PrecomputeParam
   if (mesh.empty()) check_iso(v, params);  // names the range when that is the reason
   if (mesh.empty()) throw ParamError("iso", "the surface at this iso value is empty");
 
+  const bool reshaped = params.target_vertices > 0 || params.decimate < 1.0 || params.smooth_iterations > 0;
+  if (control && control->on_surface && reshaped)  // the extracted surface, before the simplification
+    control->on_surface(mesh, make_observation_lines(params.cones, params.lines_per_cone, params.staggered));
   stage(control, "simplify");
   t0 = Clock::now();
   m.mesh = simplify_stage(std::move(mesh), params);

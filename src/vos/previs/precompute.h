@@ -37,8 +37,10 @@ struct PrecomputeTiming {
 //                   check — before each stage and after every cast chunk (kCastChunkVertices)
 //   on_stage        called on the calling thread as a stage begins: "filter", "surface",
 //                   "simplify", "lines", "cast"
-//   on_surface      the final (simplified, smoothed) mesh and the line table, before the
-//                   cast: a viewer shows the plain surface while the rays are cast
+//   on_surface      a surface to show and the line table: the extracted surface as soon as
+//                   it exists, then — if simplification or smoothing changes it — the final
+//                   mesh before the cast (the last call's mesh is the model's), so a viewer
+//                   shows the plain surface while the rest runs
 //   cast_vertices_done  advanced (relaxed) as cast chunks finish, from worker threads
 struct PrecomputeControl {
   const std::atomic<bool>* cancel = nullptr;

@@ -284,6 +284,16 @@ TEST(Precompute, ControlReportsStagesSurfaceAndProgress) {
   EXPECT_EQ(surfaces, 1);
   EXPECT_EQ(shown.positions, m.mesh.positions);
   EXPECT_EQ(done.load(), m.mesh.vertex_count());
+  // With simplification: first the extracted surface, then the simplified one.
+  std::vector<std::size_t> sizes;
+  control.on_surface = [&](const Mesh& mesh, const ObservationLines&) { sizes.push_back(mesh.vertex_count()); };
+  PrecomputeParams simplified = sphere_params();
+  simplified.target_vertices = 800;
+  const VosModel s = precompute(v, simplified, nullptr, &control);
+  ASSERT_EQ(sizes.size(), 2u);
+  EXPECT_EQ(sizes[0], m.mesh.vertex_count());
+  EXPECT_EQ(sizes[1], s.mesh.vertex_count());
+  EXPECT_LT(sizes[1], sizes[0]);
   // Same model as without a control.
   const VosModel plain = precompute(v, sphere_params());
   EXPECT_EQ(plain.samples.intensity, m.samples.intensity);

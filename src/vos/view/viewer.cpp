@@ -466,7 +466,8 @@ void State::frame_once() {
   ++frame;
   frames_since_motion = camera_moving ? 0 : frames_since_motion + 1;
   if (redraw_frames > 0) --redraw_frames;
-  if (camera_moving || drag_button >= 0 || tf_panel.dragging) redraw_frames = 2;
+  // A few more frames after motion: the DVR view gets its full-size request once motion stops.
+  if (camera_moving || drag_button >= 0 || tf_panel.dragging) redraw_frames = 4;
 
   FrameRecord r;
   r.frame = frame;
