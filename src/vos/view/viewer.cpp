@@ -49,52 +49,77 @@ std::string json_escape(const std::string& s) {
 
 }  // namespace
 
-// --- MsaaTarget --------------------------------------------------------------------------
+// --- ViewTarget ------------------------------------------------------------------------
 
-MsaaTarget::~MsaaTarget() { release(); }
+ViewTarget::~ViewTarget() { release(); }
 
-void MsaaTarget::release() {
+void ViewTarget::release() {
   for (GLuint* f : {&fbo_, &resolve_fbo_})
     if (*f) glDeleteFramebuffers(1, f);
-  for (GLuint* r : {&color_, &depth_, &resolve_color_})
+  for (GLuint* r : {&color_, &depth_, &resolve_color_, &resolve_depth_})
     if (*r) glDeleteRenderbuffers(1, r);
-  fbo_ = resolve_fbo_ = color_ = depth_ = resolve_color_ = 0;
+  fbo_ = resolve_fbo_ = color_ = depth_ = resolve_color_ = resolve_depth_ = 0;
   w_ = h_ = samples_ = 0;
 }
 
-void MsaaTarget::bind(int w, int h, int samples) {
+void ViewTarget::bind(int w, int h, int samples) {
+  GLint max_samples = 4;
+  glGetIntegerv(GL_MAX_SAMPLES, &max_samples);
+  samples = samples > 1 ? std::clamp(samples, 2, std::max(2, int(max_samples))) : 1;
   if (w != w_ || h != h_ || samples != samples_) {
     release();
-    GLint max_samples = 4;
-    glGetIntegerv(GL_MAX_SAMPLES, &max_samples);
-    samples = std::clamp(samples, 2, std::max(2, int(max_samples)));
-    glCreateFramebuffers(1, &fbo_);
-    glCreateRenderbuffers(1, &color_);
-    glCreateRenderbuffers(1, &depth_);
-    glNamedRenderbufferStorageMultisample(color_, samples, GL_RGBA8, w, h);
-    glNamedRenderbufferStorageMultisample(depth_, samples, GL_DEPTH_COMPONENT24, w, h);
-    glNamedFramebufferRenderbuffer(fbo_, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, color_);
-    glNamedFramebufferRenderbuffer(fbo_, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth_);
+    auto complete = [](GLuint fbo) {
+      return glCheckNamedFramebufferStatus(fbo, GL_FRAMEBUFFER) == GL_FRAMEBUFFER_COMPLETE;
+    };
     glCreateFramebuffers(1, &resolve_fbo_);
     glCreateRenderbuffers(1, &resolve_color_);
     glNamedRenderbufferStorage(resolve_color_, GL_RGBA8, w, h);
     glNamedFramebufferRenderbuffer(resolve_fbo_, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, resolve_color_);
-    if (glCheckNamedFramebufferStatus(fbo_, GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE ||
-        glCheckNamedFramebufferStatus(resolve_fbo_, GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
+    bool ok = true;
+    if (samples > 1) {
+      glCreateFramebuffers(1, &fbo_);
+      glCreateRenderbuffers(1, &color_);
+      glCreateRenderbuffers(1, &depth_);
+      glNamedRenderbufferStorageMultisample(color_, samples, GL_RGBA8, w, h);
+      glNamedRenderbufferStorageMultisample(depth_, samples, GL_DEPTH_COMPONENT24, w, h);
+      glNamedFramebufferRenderbuffer(fbo_, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, color_);
+      glNamedFramebufferRenderbuffer(fbo_, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth_);
+      ok = complete(fbo_);
+    } else {  // drawn straight into the resolve buffer, which then needs a depth buffer
+      glCreateRenderbuffers(1, &resolve_depth_);
+      glNamedRenderbufferStorage(resolve_depth_, GL_DEPTH_COMPONENT24, w, h);
+      glNamedFramebufferRenderbuffer(resolve_fbo_, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, resolve_depth_);
+    }
+    if (!ok || !complete(resolve_fbo_)) {
       release();
-      throw Error("OpenGL", "cannot create the viewer's multisampled framebuffer");
+      throw Error("OpenGL", "cannot create the viewer's framebuffer");
     }
     w_ = w;
     h_ = h;
     samples_ = samples;
   }
-  glBindFramebuffer(GL_FRAMEBUFFER, fbo_);
+  glBindFramebuffer(GL_FRAMEBUFFER, samples_ > 1 ? fbo_ : resolve_fbo_);
+  glViewport(0, 0, w_, h_);
 }
 
-void MsaaTarget::resolve_into_window(int x, int y) {
-  glBlitNamedFramebuffer(fbo_, resolve_fbo_, 0, 0, w_, h_, 0, 0, w_, h_, GL_COLOR_BUFFER_BIT, GL_NEAREST);
-  glBlitNamedFramebuffer(resolve_fbo_, 0, 0, 0, w_, h_, x, y, x + w_, y + h_, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+void ViewTarget::finish() {
+  if (samples_ > 1)
+    glBlitNamedFramebuffer(fbo_, resolve_fbo_, 0, 0, w_, h_, 0, 0, w_, h_, GL_COLOR_BUFFER_BIT, GL_NEAREST);
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
+}
+
+void ViewTarget::blit_into_window(int x, int y) const {
+  if (!resolve_fbo_) return;
+  glBlitNamedFramebuffer(resolve_fbo_, 0, 0, 0, w_, h_, x, y, x + w_, y + h_, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+}
+
+bool same_view_key(const ViewKey& a, const ViewKey& b) {
+  const RenderOptions &p = a.options, &q = b.options;
+  return same_view(a.camera, b.camera) && a.content == b.content && p.mode == q.mode && p.selection == q.selection &&
+         p.face == q.face && p.shading == q.shading && p.light.ambient == q.light.ambient &&
+         p.light.diffuse == q.light.diffuse && p.light.specular == q.light.specular &&
+         p.light.shininess == q.light.shininess && p.blend_sharpness == q.blend_sharpness &&
+         p.surface_color == q.surface_color && p.background == q.background && p.samples == q.samples;
 }
 
 // --- State -------------------------------------------------------------------------------
@@ -157,6 +182,7 @@ void State::start_precompute(const PrecomputeParams& p) {
 
 void State::install_mesh(const Mesh& mesh, const ObservationLines& lines) {
   renderer->set_mesh(mesh, lines);
+  ++content_serial;
   have_mesh = true;
   vertices = mesh.vertex_count();
   triangles = mesh.triangle_count();
@@ -237,6 +263,7 @@ void State::take_worker_results() {
       note("composition failed: " + r->error);
     } else if (model && colors.vertex_count == model->samples.vertex_count) {
       renderer->set_colors(colors);
+      ++content_serial;
       colors_uploaded = true;
       shown_revision = r->revision;
       last_compose = r->stats;
@@ -376,22 +403,17 @@ void State::draw_views() {
   glClearColor(0.08f, 0.08f, 0.09f, 1.0f);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
   if (!have_mesh) return;
-  RenderOptions o = render;
-  if (!model || !colors_uploaded) o.mode = RenderMode::Surface;
-  const Camera cam = view_camera();
-  const int gl_y = fb.y - vos_view.y - vos_view.h;
-  if (o.samples > 1) {
-    msaa.bind(vos_view.w, vos_view.h, o.samples);
-    glViewport(0, 0, vos_view.w, vos_view.h);
-    renderer->draw(cam, o);
-    msaa.resolve_into_window(vos_view.x, gl_y);
-  } else {
-    glViewport(vos_view.x, gl_y, vos_view.w, vos_view.h);
-    glEnable(GL_SCISSOR_TEST);
-    glScissor(vos_view.x, gl_y, vos_view.w, vos_view.h);
-    renderer->draw(cam, o);
-    glDisable(GL_SCISSOR_TEST);
+  ViewKey key{view_camera(), render, content_serial};
+  if (!model || !colors_uploaded) key.options.mode = RenderMode::Surface;
+  if (!drawn_view || !same_view_key(*drawn_view, key) || !view_target.valid()) {
+    view_target.bind(vos_view.w, vos_view.h, key.options.samples);
+    renderer->draw(key.camera, key.options);
+    view_target.finish();
+    drawn_view = key;
+    ++views_rendered;
   }
+  view_target.blit_into_window(vos_view.x, fb.y - vos_view.y - vos_view.h);
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
   glViewport(0, 0, fb.x, fb.y);
 }
 
@@ -424,6 +446,7 @@ void State::save_screenshot(const std::string& path) {
 void State::frame_once() {
   const auto t0 = Clock::now();
   frame_started = t0;
+  const std::uint64_t rendered_before = views_rendered;
   window->begin_imgui_frame();
   camera_moving = false;
   layout();
@@ -482,6 +505,7 @@ void State::frame_once() {
   r.rays = model ? model->samples.ray_total() : 0;
   r.vertices = have_mesh ? vertices : 0;
   r.samples = render.samples;
+  r.rendered = views_rendered != rendered_before;
   // Latency of the revision that appeared on screen in this frame.
   while (!edit_times.empty() && edit_times.front().first < shown_revision) edit_times.pop_front();
   if (!edit_times.empty() && edit_times.front().first == shown_revision && colors_uploaded) {

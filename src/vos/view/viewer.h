@@ -13,9 +13,10 @@
 //        PrecomputeJob    plain surface (uploaded, drawn as the shaded iso-surface), then the model
 //        RecomposeWorker  line colours of the newest composed TF revision → set_colors (one buffer copy)
 //        DvrWorker        the side-by-side volume rendering → a texture
-//   5. drawing: the VoS view with SurfaceRenderer::draw() into the window (through an own
-//      multisampled framebuffer when MSAA is on, resolved into the window), the DVR texture
-//      beside it, then ImGui; swap
+//   5. drawing: the VoS view with SurfaceRenderer::draw() into the viewer's own framebuffer
+//      (multisampled when MSAA is on) — only when something it depends on changed (camera,
+//      options, mesh or colours), else the last picture is reused — blitted into the window,
+//      the DVR texture beside it, then ImGui; swap
 // Idle frames sleep in glfwWaitEventsTimeout while nothing moves and no worker is busy, so an
 // open viewer does not spin the CPU; a script runs frames back to back (no vsync).
 //
@@ -63,6 +64,7 @@ struct FrameRecord {
   std::uint64_t rays = 0;            // of the model shown (0: none yet, a scan's plain surface)
   std::size_t vertices = 0;          // of the mesh shown
   int samples = 1;                   // MSAA samples of the view
+  bool rendered = false;             // the 3D view was drawn (false: unchanged, the last picture blitted)
 };
 
 struct ViewerConfig {

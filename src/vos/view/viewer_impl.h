@@ -28,19 +28,31 @@ namespace vos::viewer {
 
 using Clock = std::chrono::steady_clock;
 
-// The window's VoS view drawn through a multisampled framebuffer (MSAA on), resolved into a
-// single-sample one of the same format and then blitted into the window, which may have
-// another format (a multisample resolve needs identical formats).
-class MsaaTarget {
+// The VoS view's own framebuffer: the renderer draws into it (multisampled when MSAA is on,
+// then resolved into a single-sample colour buffer of the same format, as a multisample
+// resolve needs identical formats) and the result is blitted into the window. Keeping the
+// last picture lets a frame in which nothing in the view changed (a progress bar moving, a
+// panel being used) skip the 3D rendering and only blit, which leaves the CPU to the workers.
+class ViewTarget {
 public:
-  ~MsaaTarget();
-  void bind(int width, int height, int samples);     // as the draw framebuffer
-  void resolve_into_window(int x, int y);             // to the default framebuffer at (x, y)
+  ~ViewTarget();
+  void bind(int width, int height, int samples);  // as the framebuffer to draw the view into
+  void finish();                                  // resolve (MSAA) and unbind
+  void blit_into_window(int x, int y) const;      // the last picture to the default framebuffer at (x, y)
+  bool valid() const { return resolve_fbo_ != 0; }
 private:
   void release();
-  unsigned fbo_ = 0, color_ = 0, depth_ = 0, resolve_fbo_ = 0, resolve_color_ = 0;
+  unsigned fbo_ = 0, color_ = 0, depth_ = 0, resolve_fbo_ = 0, resolve_color_ = 0, resolve_depth_ = 0;
   int w_ = 0, h_ = 0, samples_ = 0;
 };
+
+// Everything the VoS view's picture depends on; the view is re-rendered when it changes.
+struct ViewKey {
+  Camera camera;
+  RenderOptions options;
+  std::uint64_t content = 0;  // bumped by every mesh or colour upload
+};
+bool same_view_key(const ViewKey& a, const ViewKey& b);
 
 struct Rect {
   int x = 0, y = 0, w = 0, h = 0;  // framebuffer pixels, y from the top
@@ -54,7 +66,10 @@ struct State {
   ViewerConfig cfg;
   std::unique_ptr<GlWindow> window;
   std::unique_ptr<SurfaceRenderer> renderer;
-  MsaaTarget msaa;
+  ViewTarget view_target;
+  std::optional<ViewKey> drawn_view;  // what view_target holds
+  std::uint64_t content_serial = 0;   // bumped by every mesh or colour upload
+  std::uint64_t views_rendered = 0;   // 3D renderings (frames that only blitted do not count)
   OrbitController orbit;
   TfEditor editor;
   TfPanelState tf_panel;

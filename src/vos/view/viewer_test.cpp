@@ -192,6 +192,31 @@ TEST(ViewerWindow, SideBySideDvrHalvesTheView) {
   EXPECT_EQ(read_png(shot).width, (900 - 420) / 2);
 }
 
+TEST(ViewerWindow, AStillViewIsDrawnOnceAndReusedUntilItChanges) {
+  VOS_REQUIRE_VIEW_DISPLAY();
+  const auto dir = testing::temp_dir();
+  std::vector<FrameRecord> frames;
+  run_viewer(config("screenshot " + (dir / "a.png").string() + "\nwait-frames 10\ncamera --az 50\nwait-frames 3\n"
+                    "tf-point opacity 100 1\nscreenshot " + (dir / "b.png").string() + "\nwait-frames 3\nquit\n",
+                    &frames));
+  // After the first screenshot nothing changes for 10 frames: at most one of them draws.
+  std::size_t first_settled = 0;
+  for (std::size_t i = 0; i < frames.size(); ++i)
+    if (frames[i].vos_mode) {
+      first_settled = i;
+      break;
+    }
+  std::size_t drawn = 0, az_frame = 0;
+  for (std::size_t i = first_settled + 1; i < first_settled + 10 && i < frames.size(); ++i) drawn += frames[i].rendered;
+  EXPECT_LE(drawn, 1u);
+  // The camera change and the TF edit are drawn.
+  for (std::size_t i = first_settled + 1; i < frames.size(); ++i)
+    if (frames[i].rendered && frames[i].shown_revision == frames[first_settled].shown_revision) az_frame = i;
+  EXPECT_GT(az_frame, 0u);
+  EXPECT_TRUE(frames.back().shown_revision > frames[first_settled].shown_revision);
+  EXPECT_LT(psnr(read_png((dir / "a.png").string()), read_png((dir / "b.png").string())), 30.0);
+}
+
 TEST(ViewerNoDisplay, IsOneLinePointingToVosRender) {
   // Runs without any display (it removes DISPLAY and WAYLAND_DISPLAY for itself).
   const char* d = std::getenv("DISPLAY");

@@ -105,7 +105,7 @@ void State::draw_ui() {
     if (dvr_texture && dvr_error.empty())
       bg->AddImage(reinterpret_cast<ImTextureID>(static_cast<std::intptr_t>(dvr_texture)), p0, p1);
     const char* label = !dvr_error.empty() ? dvr_error.c_str()
-                        : !dvr_texture     ? "DVR: rendering…"
+                        : !dvr_texture     ? "DVR: rendering..."
                         : dvr_info && dvr_info->reduced ? "DVR (reduced while moving)"
                                                         : "DVR (vos dvr)";
     bg->AddText(ImVec2(p0.x + 8.0f, p0.y + 6.0f), IM_COL32(230, 230, 230, 255), label);
