@@ -67,6 +67,7 @@ Command add_view_command(CLI::App& app) {
   o->raw = add_raw_options(sub);
   add_tf_flags(sub, o->tf);
   add_camera_flags(sub, o->camera);
+  sub->get_option("--size")->description("Window size WxH (screenshots: the size of the VoS view inside it)");
   // The pre-visualization flags of `vos precompute`, from its parameter table (same names,
   // syntax, defaults); --iso is required for a scan only.
   o->param_options = add_param_flags(sub, precompute_param_table(), o->params, "Pre-visualization (scan input)", {},
