@@ -94,7 +94,7 @@ VosModel precompute(const Volume& v, const CastVolume& cv, const PrecomputeParam
 
   const bool reshaped = params.target_vertices > 0 || params.decimate < 1.0 || params.smooth_iterations > 0;
   if (control && control->on_surface && reshaped)  // the extracted surface, before the simplification
-    control->on_surface(mesh, make_observation_lines(params.cones, params.lines_per_cone, params.staggered));
+    control->on_surface(mesh, make_observation_lines(params.cones, params.lines_per_cone, params.staggered), false);
   stage(control, "simplify");
   t0 = Clock::now();
   m.mesh = simplify_stage(std::move(mesh), params);
@@ -105,7 +105,7 @@ VosModel precompute(const Volume& v, const CastVolume& cv, const PrecomputeParam
   m.lines = make_observation_lines(params.cones, params.lines_per_cone, params.staggered);
   t.lines_ms = ms_since(t0);
 
-  if (control && control->on_surface) control->on_surface(m.mesh, m.lines);
+  if (control && control->on_surface) control->on_surface(m.mesh, m.lines, true);
   stage(control, "cast");
   CastControl cast_control;
   if (control) cast_control = {control->cancel, control->cast_vertices_done};

@@ -38,14 +38,14 @@ struct PrecomputeTiming {
 //   on_stage        called on the calling thread as a stage begins: "filter", "surface",
 //                   "simplify", "lines", "cast"
 //   on_surface      a surface to show and the line table: the extracted surface as soon as
-//                   it exists, then — if simplification or smoothing changes it — the final
-//                   mesh before the cast (the last call's mesh is the model's), so a viewer
-//                   shows the plain surface while the rest runs
+//                   it exists (final = false when simplification or smoothing will change it),
+//                   then the final mesh, the model's, before the cast (final = true), so a
+//                   viewer can show the plain surface while the rest runs
 //   cast_vertices_done  advanced (relaxed) as cast chunks finish, from worker threads
 struct PrecomputeControl {
   const std::atomic<bool>* cancel = nullptr;
   std::function<void(std::string_view stage)> on_stage;
-  std::function<void(const Mesh& mesh, const ObservationLines& lines)> on_surface;
+  std::function<void(const Mesh& mesh, const ObservationLines& lines, bool final)> on_surface;
   std::atomic<std::uint64_t>* cast_vertices_done = nullptr;
 };
 

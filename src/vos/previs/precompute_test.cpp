@@ -272,7 +272,8 @@ TEST(Precompute, ControlReportsStagesSurfaceAndProgress) {
   std::atomic<std::uint64_t> done{0};
   PrecomputeControl control;
   control.on_stage = [&](std::string_view s) { stages.emplace_back(s); };
-  control.on_surface = [&](const Mesh& m, const ObservationLines& lines) {
+  control.on_surface = [&](const Mesh& m, const ObservationLines& lines, bool final) {
+    EXPECT_TRUE(final);  // no simplification: the extracted surface is the final one
     shown = m;
     ++surfaces;
     EXPECT_EQ(lines.count(), 24);
@@ -286,7 +287,11 @@ TEST(Precompute, ControlReportsStagesSurfaceAndProgress) {
   EXPECT_EQ(done.load(), m.mesh.vertex_count());
   // With simplification: first the extracted surface, then the simplified one.
   std::vector<std::size_t> sizes;
-  control.on_surface = [&](const Mesh& mesh, const ObservationLines&) { sizes.push_back(mesh.vertex_count()); };
+  std::vector<bool> finals;
+  control.on_surface = [&](const Mesh& mesh, const ObservationLines&, bool final) {
+    sizes.push_back(mesh.vertex_count());
+    finals.push_back(final);
+  };
   PrecomputeParams simplified = sphere_params();
   simplified.target_vertices = 800;
   const VosModel s = precompute(v, simplified, nullptr, &control);
@@ -294,6 +299,7 @@ TEST(Precompute, ControlReportsStagesSurfaceAndProgress) {
   EXPECT_EQ(sizes[0], m.mesh.vertex_count());
   EXPECT_EQ(sizes[1], s.mesh.vertex_count());
   EXPECT_LT(sizes[1], sizes[0]);
+  EXPECT_EQ(finals, (std::vector<bool>{false, true}));
   // Same model as without a control.
   const VosModel plain = precompute(v, sphere_params());
   EXPECT_EQ(plain.samples.intensity, m.samples.intensity);
@@ -308,7 +314,7 @@ TEST(Precompute, CancelStopsWithCancelled) {
   // Cancelled before the cast: no cast chunk runs.
   std::atomic<std::uint64_t> done{0};
   control.cast_vertices_done = &done;
-  control.on_surface = [&](const Mesh&, const ObservationLines&) { cancel = true; };
+  control.on_surface = [&](const Mesh&, const ObservationLines&, bool) { cancel = true; };
   EXPECT_THROW(precompute(v, sphere_params(), nullptr, &control), Cancelled);
   EXPECT_EQ(done.load(), 0u);
   // cast_rays() itself: a set flag skips every chunk not yet started (here: all of them).

@@ -159,9 +159,10 @@ void PrecomputeJob::execute(std::uint64_t id, const PrecomputeParams& params) {
     status_.stage = std::string(stage);
     status_.fraction = stage_start(stage);
   };
-  control.on_surface = [&](const Mesh& mesh, const ObservationLines& lines) {
+  control.on_surface = [&](const Mesh& mesh, const ObservationLines& lines, bool final) {
     auto s = std::make_shared<Surface>();
     s->run = id;
+    s->final = final;
     s->mesh = mesh;
     s->lines = lines;
     s->params = params;

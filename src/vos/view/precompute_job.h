@@ -52,6 +52,7 @@ public:
   };
   struct Surface {
     std::uint64_t run = 0;
+    bool final = false;  // the model's mesh (false: the extracted surface before simplification)
     Mesh mesh;
     ObservationLines lines;
     PrecomputeParams params;

@@ -36,6 +36,7 @@ TEST(PrecomputeJob, SurfaceFirstThenTheSameModelAsPrecompute) {
   const auto model = job.take_model();
   ASSERT_TRUE(surface && model);
   EXPECT_EQ(surface->run, run);
+  EXPECT_TRUE(surface->final);
   EXPECT_EQ(surface->mesh.positions, model->mesh.positions);
   EXPECT_EQ(surface->lines.count(), 24);
   const VosModel direct = precompute(*vol, params(3, 8));

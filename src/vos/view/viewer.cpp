@@ -243,7 +243,10 @@ void State::update_histogram() {
 
 void State::take_worker_results() {
   if (job) {
-    if (auto s = job->take_surface()) {
+    // The extracted surface is shown only while nothing else is: once a model is on screen, a
+    // re-run keeps it until the re-run's final surface (drawing the unsimplified mesh, several
+    // times larger, would cut the frame rate while it simplifies).
+    if (auto s = job->take_surface(); s && (s->final || (!model && !preview))) {
       preview = s;
       model.reset();
       recompose.set_model(nullptr);
