@@ -18,7 +18,10 @@
 //              and the worst 1-second window during the run.
 //
 //   bench_view MODEL.vos [--size WxH] [--frames F] [--runs R] [--edits E]
-//              [--scan FILE --iso V [--cones N --lines M --target-vertices N]]
+//              [--scan FILE --iso V [--cones N --lines M --target-vertices N]] [--nice N]
+//              [--parts frames,tf,precompute]
+// (--nice: the precompute worker's nice increment, default 10 as in vos view; --parts: which
+// measurements to run, default all.)
 // The last line is one JSON object.
 #include <algorithm>
 #include <cstdio>
@@ -61,6 +64,9 @@ struct Args {
   double iso = 0.0;
   int cones = 8, lines = 8;
   unsigned target_vertices = 0;
+  int nice = 10;
+  std::string parts = "frames,tf,precompute";
+  bool part(const char* p) const { return parts.find(p) != std::string::npos; }
 };
 
 ViewerConfig base_config(const Args& a, const std::string& script) {
@@ -117,10 +123,12 @@ int main(int argc, char** argv) {
     else if (s == "--cones") a.cones = std::atoi(next().c_str());
     else if (s == "--lines") a.lines = std::atoi(next().c_str());
     else if (s == "--target-vertices") a.target_vertices = unsigned(std::atol(next().c_str()));
+    else if (s == "--nice") a.nice = std::atoi(next().c_str());
+    else if (s == "--parts") a.parts = next();
     else if (s[0] != '-' && a.model.empty()) a.model = s;
     else {
       std::fprintf(stderr, "usage: bench_view MODEL.vos [--size WxH] [--frames F] [--runs R] [--edits E] "
-                           "[--scan FILE --iso V [--cones N --lines M --target-vertices N]]\n");
+                           "[--scan FILE --iso V [--cones N --lines M --target-vertices N]] [--nice N]\n");
       return 1;
     }
   }
@@ -137,54 +145,66 @@ int main(int argc, char** argv) {
                 load_start.c_str());
 
     // 1. Frame time, VoS vs plain surface, without and with MSAA.
-    std::string script = "samples 1\nwait-frames 10\n";
-    for (int samples : {1, 4}) {
-      script += "samples " + std::to_string(samples) + "\n";
-      for (int r = 0; r < a.runs; ++r)
-        script += "mode vos\norbit " + std::to_string(a.frames) + " 1\nmode surface\norbit " + std::to_string(a.frames) +
-                  " 1\n";
-    }
-    script += "quit\n";
+    double vos1 = 0, surf1 = 0, vos4 = 0, surf4 = 0;
+    glm::ivec2 view(0);
     std::vector<FrameRecord> frames;
-    ViewerConfig c = base_config(a, script);
+    ViewerConfig c = base_config(a, "quit\n");
     c.model = model;
     c.model_path = a.model;
     c.tf = tf;
     c.on_frame = [&](const FrameRecord& r) { frames.push_back(r); };
+    std::string script;
+    if (a.part("frames")) {
+      script = "samples 1\nwait-frames 10\n";
+      for (int samples : {1, 4}) {
+        script += "samples " + std::to_string(samples) + "\n";
+        for (int r = 0; r < a.runs; ++r)
+          script += "mode vos\norbit " + std::to_string(a.frames) + " 1\nmode surface\norbit " + std::to_string(a.frames) +
+                    " 1\n";
+    }
+    script += "quit\n";
+    c.script = parse_script(script, "bench");
     run_viewer(c);
     std::size_t nb = 0;
-    const double vos1 = block_median(frames, true, 1, &nb), surf1 = block_median(frames, false, 1, nullptr);
-    const double vos4 = block_median(frames, true, 4, nullptr), surf4 = block_median(frames, false, 4, nullptr);
-    const glm::ivec2 view = frames.empty() ? glm::ivec2(0) : frames.back().view_size;
+    vos1 = block_median(frames, true, 1, &nb);
+    surf1 = block_median(frames, false, 1, nullptr);
+    vos4 = block_median(frames, true, 4, nullptr);
+    surf4 = block_median(frames, false, 4, nullptr);
+    view = frames.empty() ? glm::ivec2(0) : frames.back().view_size;
     std::printf("\nframe time (view %dx%d inside the window, UI included; median of %zu blocks of %d frames)\n", view.x,
                 view.y, nb, a.frames);
     std::printf("  %-10s %10s %10s %10s %8s\n", "MSAA", "VoS ms", "surface ms", "VoS/surf", "VoS fps");
     std::printf("  %-10s %10.1f %10.1f %10.3f %8.1f\n", "off", vos1, surf1, vos1 / surf1, 1000.0 / vos1);
     std::printf("  %-10s %10.1f %10.1f %10.3f %8.1f\n", "4x", vos4, surf4, vos4 / surf4, 1000.0 / vos4);
+    }
 
     // 2. TF edit to visible picture.
-    script = "samples 1\nwait-frames 10\n";
-    for (int e = 0; e < a.edits + 1; ++e)
-      script += std::string("tf-point opacity 100 ") + (e % 2 ? "0.05" : "0.6") + "\nwait-frames 12\n";
-    script += "quit\n";
-    frames.clear();
-    c.script = parse_script(script, "bench");
-    run_viewer(c);
+    double lat_med = 0, lat_max = 0;
     std::vector<double> lat, compose;
-    for (const auto& r : frames)
-      if (r.tf_latency_ms >= 0.0 && r.shown_revision > 1) {
-        lat.push_back(r.tf_latency_ms);
-        compose.push_back(r.compose_ms);
-      }
-    if (!lat.empty()) lat.erase(lat.begin());  // the first edit warms the buffers
-    if (!compose.empty()) compose.erase(compose.begin());
-    const double lat_med = median(lat), lat_max = lat.empty() ? 0.0 : *std::max_element(lat.begin(), lat.end());
-    std::printf("\nTF edit to visible picture (%zu edits after one warm-up): median %.1f ms, max %.1f ms; compose %.1f ms\n",
-                lat.size(), lat_med, lat_max, median(compose));
+    if (a.part("tf")) {
+      script = "samples 1\nwait-frames 10\n";
+      for (int e = 0; e < a.edits + 1; ++e)
+        script += std::string("tf-point opacity 100 ") + (e % 2 ? "0.05" : "0.6") + "\nwait-frames 12\n";
+      script += "quit\n";
+      frames.clear();
+      c.script = parse_script(script, "bench");
+      run_viewer(c);
+      for (const auto& r : frames)
+        if (r.tf_latency_ms >= 0.0 && r.shown_revision > 1) {
+          lat.push_back(r.tf_latency_ms);
+          compose.push_back(r.compose_ms);
+        }
+      if (!lat.empty()) lat.erase(lat.begin());  // the first edit warms the buffers
+      if (!compose.empty()) compose.erase(compose.begin());
+      lat_med = median(lat);
+      lat_max = lat.empty() ? 0.0 : *std::max_element(lat.begin(), lat.end());
+      std::printf("\nTF edit to visible picture (%zu edits after one warm-up): median %.1f ms, max %.1f ms; compose %.1f ms\n",
+                  lat.size(), lat_med, lat_max, median(compose));
+    }
 
     // 3. Frame rate during a background precompute.
     double before_fps = 0.0, during_fps = 0.0, worst_fps = 0.0, run_s = 0.0;
-    if (!a.scan.empty()) {
+    if (!a.scan.empty() && a.part("precompute")) {
       auto volume = std::make_shared<const Volume>(read_volume(a.scan));
       PrecomputeParams p = precompute_param_table().defaults;
       p.iso = a.iso;
@@ -198,6 +218,7 @@ int main(int argc, char** argv) {
       s.volume = volume;
       s.volume_name = a.scan;
       s.precompute = p;
+      s.background_nice = a.nice;
       s.tf = builtin_preset("ct-soft-tissue", preset_range_for(volume->range().min, volume->range().max));
       // Phases: 0 the first precompute, 1 orbiting with the model shown (before), 2 the
       // re-run (during); the viewer is left once the re-run's colours are shown.
@@ -232,8 +253,8 @@ int main(int argc, char** argv) {
         worst_fps = std::min(worst_fps, double(j - i) * 1000.0 / (during_t[j] - during_t[i]));
       }
       if (worst_fps > 1e8) worst_fps = during_fps;
-      std::printf("\nbackground precompute of %s (iso %g, %dx%d, target %u vertices): %.1f s while orbiting\n",
-                  a.scan.c_str(), a.iso, a.cones, a.lines, a.target_vertices, run_s);
+      std::printf("\nbackground precompute of %s (iso %g, %dx%d, target %u vertices, nice +%d): %.1f s while orbiting\n",
+                  a.scan.c_str(), a.iso, a.cones, a.lines, a.target_vertices, a.nice, run_s);
       std::printf("  fps before %.1f, during (median) %.1f = %.2f of before, worst 1-s window %.1f = %.2f of before\n",
                   before_fps, during_fps, during_fps / before_fps, worst_fps, worst_fps / before_fps);
     }

@@ -156,6 +156,7 @@ State::State(ViewerConfig c)
   } else if (cfg.volume && cfg.precompute) {
     PrecomputeJob::Options jo;
     jo.source_name = std::filesystem::path(cfg.volume_name).filename().string();
+    jo.nice = cfg.background_nice;
     job = std::make_unique<PrecomputeJob>(cfg.volume, jo);
     start_precompute(*cfg.precompute);
   } else {
@@ -380,6 +381,7 @@ void State::update_dvr() {
   if (!dvr || dvr_background != render.background) {  // the DVR composites over the view's background
     DvrWorker::Options o;
     o.dvr.background = render.background;
+    o.nice = cfg.background_nice / 2;
     dvr.reset();
     dvr = std::make_unique<DvrWorker>(cfg.volume, o);
     dvr_background = render.background;

@@ -87,6 +87,7 @@ struct ViewerConfig {
   std::string frame_log;  // write one JSON line per frame to this file ("" = none)
   std::function<void(const FrameRecord&)> on_frame;  // called after every frame (in-process benchmarks)
   double script_timeout_s = 600.0;  // a waiting script command (screenshot, wait-precompute) gives up
+  int background_nice = 10;  // nice increment of the precompute worker (the DVR worker: half of it)
   std::string screenshot_path = "vos-view.png";  // default of the P key / button
   std::string tf_save_path = "vos-view-tf.json";
 };
