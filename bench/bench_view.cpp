@@ -161,21 +161,21 @@ int main(int argc, char** argv) {
         for (int r = 0; r < a.runs; ++r)
           script += "mode vos\norbit " + std::to_string(a.frames) + " 1\nmode surface\norbit " + std::to_string(a.frames) +
                     " 1\n";
-    }
-    script += "quit\n";
-    c.script = parse_script(script, "bench");
-    run_viewer(c);
-    std::size_t nb = 0;
-    vos1 = block_median(frames, true, 1, &nb);
-    surf1 = block_median(frames, false, 1, nullptr);
-    vos4 = block_median(frames, true, 4, nullptr);
-    surf4 = block_median(frames, false, 4, nullptr);
-    view = frames.empty() ? glm::ivec2(0) : frames.back().view_size;
-    std::printf("\nframe time (view %dx%d inside the window, UI included; median of %zu blocks of %d frames)\n", view.x,
-                view.y, nb, a.frames);
-    std::printf("  %-10s %10s %10s %10s %8s\n", "MSAA", "VoS ms", "surface ms", "VoS/surf", "VoS fps");
-    std::printf("  %-10s %10.1f %10.1f %10.3f %8.1f\n", "off", vos1, surf1, vos1 / surf1, 1000.0 / vos1);
-    std::printf("  %-10s %10.1f %10.1f %10.3f %8.1f\n", "4x", vos4, surf4, vos4 / surf4, 1000.0 / vos4);
+      }
+      script += "quit\n";
+      c.script = parse_script(script, "bench");
+      run_viewer(c);
+      std::size_t nb = 0;
+      vos1 = block_median(frames, true, 1, &nb);
+      surf1 = block_median(frames, false, 1, nullptr);
+      vos4 = block_median(frames, true, 4, nullptr);
+      surf4 = block_median(frames, false, 4, nullptr);
+      view = frames.empty() ? glm::ivec2(0) : frames.back().view_size;
+      std::printf("\nframe time (view %dx%d inside the window, UI included; median of %zu blocks of %d frames)\n", view.x,
+                  view.y, nb, a.frames);
+      std::printf("  %-10s %10s %10s %10s %8s\n", "MSAA", "VoS ms", "surface ms", "VoS/surf", "VoS fps");
+      std::printf("  %-10s %10.1f %10.1f %10.3f %8.1f\n", "off", vos1, surf1, vos1 / surf1, 1000.0 / vos1);
+      std::printf("  %-10s %10.1f %10.1f %10.3f %8.1f\n", "4x", vos4, surf4, vos4 / surf4, 1000.0 / vos4);
     }
 
     // 2. TF edit to visible picture.
