@@ -110,7 +110,12 @@ struct Result {
   double bake_ms = 0.0, precompute_ms = 0.0;
 };
 
-ComposeOptions g_options;
+ComposeWorkspace g_workspace;  // reused across calls, as an editor would
+ComposeOptions g_options = [] {
+  ComposeOptions o;
+  o.workspace = &g_workspace;
+  return o;
+}();
 
 Result run(const Config& c, int runs, double source_max) {
   Result r;

@@ -407,12 +407,15 @@ int main(int argc, char** argv) {
       for (int samples : {4, 1}) {
         int flip = 0, n = 0;
         double compose_sum = 0, upload_sum = 0, frame_sum = 0;
+        ComposeWorkspace workspace;  // an editor keeps one across edits
+        ComposeOptions co;
+        co.workspace = &workspace;
         RenderOptions o;
         o.samples = samples;
         const auto edit = bench::time_runs(
             [&] {
               const double a = bench::now_ms();
-              compose_into(m.model.samples, (flip++ & 1) ? tf_a : tf_b, m.colors);
+              compose_into(m.model.samples, (flip++ & 1) ? tf_a : tf_b, m.colors, co);
               const double c1 = bench::now_ms();
               renderer.set_colors(m.colors);
               renderer.finish();

@@ -50,9 +50,12 @@ namespace {
 // Median compose time of a TF over `runs` calls (the output buffer reused, as an editor would).
 double compose_ms(const SampleStore& store, const TransferFunction& tf, LineColors& out, int runs = 3) {
   std::vector<double> t;
+  ComposeWorkspace workspace;
+  ComposeOptions options;
+  options.workspace = &workspace;
   for (int i = 0; i < runs; ++i) {
     ComposeStats st;
-    compose_into(store, tf, out, {}, &st);
+    compose_into(store, tf, out, options, &st);
     t.push_back(st.total_ms);
   }
   std::sort(t.begin(), t.end());

@@ -84,13 +84,26 @@ struct Tables {
   const float* position;  // 256
 };
 
-Tables bake(const SampleStore& st, const TransferFunction& tf) {
-  thread_local std::vector<LutEntry> code_buf;  // reused: no page faults after the first call
-  thread_local std::vector<float> pos_buf;
-  code_buf.resize(kCodes);
-  pos_buf.resize(256);
-  LutEntry* lut = code_buf.data();
-  float* pos = pos_buf.data();
+}  // namespace
+
+// The table memory: 1 MiB of codes allocated without initialisation (untouched pages cost
+// nothing until a bake writes them) and the 256 position factors.
+struct ComposeWorkspace::Impl {
+  std::unique_ptr<LutEntry[]> code{new LutEntry[kCodes]};
+  float position[256];
+};
+
+ComposeWorkspace::ComposeWorkspace() : impl_(std::make_unique<Impl>()) {}
+ComposeWorkspace::~ComposeWorkspace() = default;
+ComposeWorkspace::ComposeWorkspace(ComposeWorkspace&&) noexcept = default;
+ComposeWorkspace& ComposeWorkspace::operator=(ComposeWorkspace&&) noexcept = default;
+
+namespace {
+
+// Bakes the tables into `ws` (which belongs to this call alone for its duration).
+Tables bake(const SampleStore& st, const TransferFunction& tf, ComposeWorkspace::Impl& ws) {
+  LutEntry* lut = ws.code.get();
+  float* pos = ws.position;
   const bool with_t = tf.mode != OpacityMode::Intensity;
 
   auto eval = [&](std::size_t q) {
@@ -412,7 +425,13 @@ void compose_into(const SampleStore& store, const TransferFunction& tf, LineColo
   tf.validate();
   check_store(store);
   const Settings set = settings_for(tf, options);
-  const Tables tab = bake(store, tf);
+  // Tables in the caller's workspace, else in memory of this call: never in per-thread
+  // storage, which a nested compose() run by the same TBB thread (work stealing inside a
+  // parallel loop) would overwrite mid-call.
+  std::unique_ptr<ComposeWorkspace> own;
+  ComposeWorkspace* ws = options.workspace;
+  if (!ws) ws = (own = std::make_unique<ComposeWorkspace>()).get();
+  const Tables tab = bake(store, tf, ws->impl());
   const double bake_ms = ms_since(t0);
 
   out.vertex_count = store.vertex_count;

@@ -13,8 +13,11 @@
 //         and only those are ever touched (the cache footprint is the code range actually
 //         present, not 1 MiB).
 //       • a 256-entry table over the quantized positions t = q/255 (α_t; ≡ 1 in Intensity mode).
-//     The tables live in a per-thread buffer reused across calls: a process's first call pays
-//     ~2.5 ms of page faults for the 1 MiB table, later calls ~0.05 ms. Baking is part of the
+//     The tables live in a ComposeWorkspace: the caller's (ComposeOptions::workspace, reused
+//     across calls: its first call pays ~2.5 ms of page faults for the 1 MiB table, later calls
+//     ~0.05 ms) or a fresh one per call. Never per-thread storage: compose() may run inside a
+//     parallel loop, where a TBB thread waiting for its own chunks can steal and run another
+//     compose() — which would overwrite a per-thread table mid-call. Baking is part of the
 //     measured compose time.
 //  2. For every ray, front to back (compose/composite.h): C += T·(c·α), T *= 1 − α, stop once
 //     T ≤ 1 − termination; resolve (surface blend or straight colour) and round to RGBA8.
@@ -41,6 +44,7 @@
 // A store whose ray counts do not add up to its vertex offsets is refused with vos::Error
 // naming the first bad vertex (nothing is read out of bounds).
 #include <cstdint>
+#include <memory>
 #include <optional>
 
 #include "vos/model/line_colors.h"
@@ -55,6 +59,21 @@ namespace vos {
 // Auto picks Avx2 when the CPU has it.
 enum class ComposeKernel { Auto, Portable, Avx2 };
 
+// Reusable table memory for repeated compose() calls (a viewer, benchmarks, loops over
+// transfer functions). One workspace serves one call at a time.
+class ComposeWorkspace {
+public:
+  ComposeWorkspace();
+  ~ComposeWorkspace();
+  ComposeWorkspace(ComposeWorkspace&&) noexcept;
+  ComposeWorkspace& operator=(ComposeWorkspace&&) noexcept;
+  struct Impl;  // defined in compose.cpp
+  Impl& impl() { return *impl_; }
+
+private:
+  std::unique_ptr<Impl> impl_;
+};
+
 struct ComposeOptions {
   // Overrides of the transfer function's own settings (unset: use the TF's).
   std::optional<float> termination;
@@ -64,6 +83,8 @@ struct ComposeOptions {
   // scheduling overhead against load balance.
   std::uint32_t chunk_vertices = 512;
   ComposeKernel kernel = ComposeKernel::Auto;
+  // Table memory to reuse (nullptr: this call allocates its own).
+  ComposeWorkspace* workspace = nullptr;
 };
 
 // True when this CPU can run ComposeKernel::Avx2.

@@ -6,6 +6,9 @@
 #include <random>
 
 #include <gtest/gtest.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
 
 #include "vos/compose/composite.h"
 #include "vos/compose/tf_json.h"
@@ -264,6 +267,43 @@ TEST(Compose, MatchesReferenceOnRandomStores) {
         EXPECT_EQ(sa.terminated_rays, sb.terminated_rays);
         EXPECT_EQ(sa.empty_rays, sb.empty_rays);
       }
+  }
+}
+
+// compose() called from inside a parallel loop (an evaluation over transfer functions, a
+// viewer's worker next to other work): a TBB thread waiting for its own chunks may steal and
+// run another compose(). Each call's tables must be its own — a per-thread table would be
+// re-baked by the nested call and the rest of the outer call would use the wrong TF.
+TEST(Compose, NestedInAParallelLoopEachCallKeepsItsOwnTables) {
+  const SampleStore st = random_store(7, 3000, 8, 6, 256);
+  std::vector<TransferFunction> tfs;
+  for (int i = 0; i < 96; ++i) {
+    TransferFunction tf;
+    const float c = float(i) / 95.0f;
+    tf.color = {{0.0, {c, 1.0f - c, 0.5f}}, {255.0, {1.0f - c, c, float(i % 3) / 2.0f}}};
+    tf.opacity = {{0.0, 0.05f + 0.009f * float(i)}, {255.0, 0.9f}};
+    tfs.push_back(tf);
+  }
+  ComposeOptions small_chunks;
+  small_chunks.chunk_vertices = 1;  // many inner tasks, so threads wait and steal
+  std::vector<LineColors> serial;
+  for (const TransferFunction& tf : tfs) serial.push_back(compose(st, tf, small_chunks));
+  // Eight threads whatever the machine (the CI VM has two cores): idle threads steal inner
+  // chunks, and their owners, waiting, then pick up outer tasks — the nesting to test.
+  ThreadLimit limit(16);
+  tbb::task_arena arena(16);
+  for (int round = 0; round < 5; ++round) {
+    std::vector<LineColors> nested(tfs.size());
+    arena.execute([&] {
+      tbb::parallel_for(
+          tbb::blocked_range<std::size_t>(0, tfs.size(), 1),
+          [&](const tbb::blocked_range<std::size_t>& r) {
+            for (std::size_t i = r.begin(); i != r.end(); ++i) nested[i] = compose(st, tfs[i], small_chunks);
+          },
+          tbb::simple_partitioner());
+    });
+    for (std::size_t i = 0; i < tfs.size(); ++i)
+      ASSERT_EQ(nested[i].rgba, serial[i].rgba) << "round " << round << ", transfer function " << i;
   }
 }
 

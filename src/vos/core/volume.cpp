@@ -7,6 +7,7 @@
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_reduce.h>
+#include <tbb/task_arena.h>
 
 #include "vos/core/error.h"
 
@@ -73,8 +74,10 @@ Volume Volume::clone() const {
   v.slope_ = slope_;
   v.intercept_ = intercept_;
   v.count_ = count_;
-  v.range_ = range_;
-  v.range_valid_ = range_valid_;
+  if (range_cache_->valid.load(std::memory_order_acquire)) {
+    v.range_cache_->value = range_cache_->value;
+    v.range_cache_->valid.store(true, std::memory_order_release);
+  }
   v.orientation_note = orientation_note;
   if (count_) {
     v.data_ = std::make_unique_for_overwrite<std::byte[]>(byte_size());
@@ -95,7 +98,7 @@ void Volume::set_rescale(double slope, double intercept) {
     throw Error("rescale", "slope must be finite and non-zero and intercept finite");
   slope_ = slope;
   intercept_ = intercept;
-  range_valid_ = false;
+  invalidate_range();
 }
 
 double Volume::value(int x, int y, int z) const {
@@ -104,13 +107,18 @@ double Volume::value(int x, int y, int z) const {
 }
 
 ValueRange Volume::range() const {
-  if (range_valid_ || count_ == 0) return range_;
+  if (count_ == 0) return {};
+  RangeCache& cache = *range_cache_;
+  if (cache.valid.load(std::memory_order_acquire)) return cache.value;
+  std::lock_guard<std::mutex> lock(cache.mutex);
+  if (cache.valid.load(std::memory_order_relaxed)) return cache.value;
   struct MinMax {
     double lo = std::numeric_limits<double>::infinity();
     double hi = -std::numeric_limits<double>::infinity();
     bool bad = false;
   };
-  const MinMax mm = visit([&](const auto* p) {
+  const MinMax mm = tbb::this_task_arena::isolate([&] {
+    return visit([&](const auto* p) {
     return tbb::parallel_reduce(
         tbb::blocked_range<std::size_t>(0, count_, 1 << 16), MinMax{},
         [&](const tbb::blocked_range<std::size_t>& r, MinMax acc) {
@@ -138,12 +146,13 @@ ValueRange Volume::range() const {
           a.bad |= b.bad;
           return a;
         });
+    });
   });
   if (mm.bad) throw Error("volume", "contains NaN or infinite voxel values");
   double a = slope_ * mm.lo + intercept_, b = slope_ * mm.hi + intercept_;
-  range_ = {std::min(a, b), std::max(a, b)};
-  range_valid_ = true;
-  return range_;
+  cache.value = {std::min(a, b), std::max(a, b)};
+  cache.valid.store(true, std::memory_order_release);
+  return cache.value;
 }
 
 std::uint64_t content_hash(const Volume& v) {

@@ -10,9 +10,11 @@
 // World space: position(i,j,k) = origin + (i,j,k)·spacing, in millimetres. Orientation
 // matrices of the source formats are not applied (the axes stay the grid's axes); readers
 // report them in `orientation_note` so `vos info` can tell the user.
+#include <atomic>
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <mutex>
 #include <span>
 #include <string>
 #include <string_view>
@@ -87,10 +89,14 @@ public:
   glm::dvec3 extent() const { return glm::dvec3(dims_ - 1) * spacing_; }
 
   // Min/max over all voxels in real units; computed (in parallel) on first call and cached.
-  // Throws vos::Error if a float volume holds NaN or infinity.
+  // Throws vos::Error if a float volume holds NaN or infinity. Safe to call from several
+  // threads at once: the first computes (under a lock, in an isolated task arena so the
+  // computing thread cannot pick up an outer task that calls range() again), the others wait
+  // and read the cached value.
   ValueRange range() const;
-  // Must be called after the voxels were written through data()/bytes() if range() was used.
-  void invalidate_range() { range_valid_ = false; }
+  // Must be called after the voxels were written through data()/bytes() if range() was used
+  // (not concurrently with range()).
+  void invalidate_range() { range_cache_->valid.store(false, std::memory_order_release); }
 
   // Text for `vos info` about what the reader dropped (orientation, units); may be empty.
   std::string orientation_note;
@@ -105,8 +111,13 @@ private:
   std::size_t count_ = 0;
   // unique_ptr<byte[]> rather than vector<byte>: no zero-fill, so a reader touches each page once.
   std::unique_ptr<std::byte[]> data_;
-  mutable ValueRange range_{};
-  mutable bool range_valid_ = false;
+  // The cached range. Behind a pointer so that Volume stays movable (a mutex is not).
+  struct RangeCache {
+    std::mutex mutex;
+    std::atomic<bool> valid{false};
+    ValueRange value{};
+  };
+  std::unique_ptr<RangeCache> range_cache_ = std::make_unique<RangeCache>();
 };
 
 template <class F> decltype(auto) Volume::visit(F&& f) const {

@@ -3,8 +3,12 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <vector>
 
 #include <gtest/gtest.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
 
 #include "vos/core/error.h"
 #include "vos/core/parallel.h"
@@ -175,6 +179,34 @@ TEST(Volume, RangeIsIdenticalForAnyThreadCount) {
   const ValueRange all = v.range();
   EXPECT_EQ(one.min, all.min);
   EXPECT_EQ(one.max, all.max);
+}
+
+// Concurrent first calls of range() on one volume: every caller gets the full, correct range
+// (the cache is filled once, under a lock; without it, callers raced on the cached value — a
+// data race ThreadSanitizer reports, see docs/robustness.md), also when range() is called from
+// tasks of a parallel loop while the computing thread's own parallel_reduce is waiting.
+TEST(Volume, ConcurrentFirstRangeCallsAllSeeTheFullRange) {
+  ThreadLimit limit(8);
+  tbb::task_arena arena(8);
+  for (int round = 0; round < 20; ++round) {
+    Volume v({96, 96, 64}, VoxelType::Int16);
+    auto* p = v.data<std::int16_t>();
+    for (std::size_t i = 0; i < v.voxel_count(); ++i) p[i] = std::int16_t(int(i % 2001) - 1000);
+    p[v.voxel_count() / 2] = -3000;  // the extremes sit in the middle and at the end
+    p[v.voxel_count() - 1] = 3000 + round;
+    std::vector<ValueRange> got(64);
+    arena.execute([&] {
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, got.size(), 1),
+                        [&](const tbb::blocked_range<std::size_t>& r) {
+                          for (std::size_t i = r.begin(); i != r.end(); ++i) got[i] = v.range();
+                        },
+                        tbb::simple_partitioner());
+    });
+    for (const ValueRange& r : got) {
+      ASSERT_EQ(r.min, -3000.0) << "round " << round;
+      ASSERT_EQ(r.max, 3000.0 + round) << "round " << round;
+    }
+  }
 }
 
 TEST(Volume, VisitDispatchesOnTheNativeType) {
