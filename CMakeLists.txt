@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.22)
-project(vos VERSION 0.1.0 LANGUAGES C CXX)
+project(vos VERSION 0.2.0 LANGUAGES C CXX)
 
 # vos — Volume on Surface. One static library per pipeline stage (src/vos/<stage>/),
 # one test program per stage, the `vos` command in cmd/vos, benchmarks in bench/.
@@ -16,6 +16,8 @@ option(VOS_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(VOS_BUILD_BENCH "Build the benchmark programs" ON)
 option(VOS_WITH_VTK "Compare against VTK 9 in the benchmarks (optional, needs libvtk9-dev)" OFF)
 option(VOS_NATIVE "Tune for the build machine (-march=native)" OFF)
+set(VOS_SANITIZE "" CACHE STRING
+    "Sanitizers for our code and tests (-fsanitize=...): address,undefined | thread | empty for none")
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 # No FMA contraction anywhere: compose(), its reference, the exact references and the DVR
@@ -25,6 +27,11 @@ add_compile_options(-Wall -Wextra -Wpedantic)
 add_compile_options(-ffp-contract=off)
 if(VOS_NATIVE)
   add_compile_options(-march=native)
+endif()
+if(VOS_SANITIZE)
+  # Every report is fatal (no recovery), so a sanitizer finding fails the test that caused it.
+  add_compile_options(-fsanitize=${VOS_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${VOS_SANITIZE})
 endif()
 
 find_package(PkgConfig REQUIRED)

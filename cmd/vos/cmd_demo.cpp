@@ -19,6 +19,7 @@
 #include "vos/phantom/phantom.h"
 #include "vos/model/model_file.h"
 #include "vos/previs/precompute.h"
+#include "vos/render/gl_context.h"
 #include "vos/render/png.h"
 #include "vos/render/render_image.h"
 
@@ -84,11 +85,12 @@ void run_demo(const DemoOptions& o) {
                                {0.53, 0.0f}, {0.58, 0.8f}, {0.64, 0.0f}, {1.0, 0.0f}}},
   };
 
+  GlContext context;
   RenderOptions surface_opt;
   surface_opt.mode = RenderMode::Surface;
   t = clock::now();
   write_png((std::filesystem::path(o.out) / "surface.png").string(),
-            render_image(model, LineColors{}, surface_opt, cam));
+            render_image(context, model, LineColors{}, surface_opt, cam));
   std::printf("render     %-48s %8.1f ms\n", "surface.png (plain shaded surface)", ms_since(t));
 
   LineColors first_colors;
@@ -104,7 +106,7 @@ void run_demo(const DemoOptions& o) {
     t = clock::now();
     RenderOptions ro;
     ro.shading = true;
-    write_png((std::filesystem::path(o.out) / pic.file).string(), render_image(model, colors, ro, cam));
+    write_png((std::filesystem::path(o.out) / pic.file).string(), render_image(context, model, colors, ro, cam));
     std::printf("render     %-48s %8.1f ms (compose %.1f ms)\n",
                 (std::string(pic.file) + " (" + pic.what + ")").c_str(), ms_since(t), compose_ms);
     if (first_colors.rgba.empty()) {

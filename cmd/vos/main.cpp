@@ -3,12 +3,15 @@
 #include <cstdio>
 #include <exception>
 #include <new>
+#include <string>
 
 #include "commands.h"
 #include "param_flags.h"
+#include "vos/core/check.h"
 #include "vos/core/error.h"
 #include "vos/core/parallel.h"
 #include "vos/core/progress.h"
+#include "vos/model/model_file.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"vos — Volume on Surface: see inside a CT/MRI volume while rendering only a surface"};
@@ -18,6 +21,10 @@ int main(int argc, char** argv) {
   app.add_option("--threads", threads, "Worker threads (default: all cores)")
       ->check(CLI::NonNegativeNumber);
   app.add_flag("--quiet,-q", quiet, "No progress output");
+  app.set_version_flag("--version", std::string("vos ") + VOS_VERSION + " (.vos model format " +
+                                        std::to_string(vos::kModelFormatVersion) + ", reads 1.." +
+                                        std::to_string(vos::kModelFormatVersion) + ")",
+                       "Print the vos version and the .vos model format it writes, then exit");
 
   std::vector<vos::cmd::Command> commands = {
       vos::cmd::add_info_command(app),
@@ -43,6 +50,9 @@ int main(int argc, char** argv) {
   } catch (const vos::Error& e) {
     std::fprintf(stderr, "vos: %s\n", vos::cmd::flag_message(e).c_str());
     return 1;
+  } catch (const vos::InternalError& e) {
+    std::fprintf(stderr, "vos: internal error: %s\n", e.what());
+    return 2;
   } catch (const std::bad_alloc&) {
     std::fprintf(stderr, "vos: out of memory\n");
     return 1;

@@ -101,7 +101,6 @@ TEST(HighPass, LaplacianOfGaussianFlanksAStepAndVanishesOnFlatData) {
 
 TEST(HighPass, OutputIsIdenticalForAnyThreadCount) {
   const Volume v = make_fruit({48, 5, 8});
-  PrecomputeParams p;
   std::vector<float> g1, g2, l1, l2;
   {
     ThreadLimit one(1);

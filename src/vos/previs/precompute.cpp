@@ -6,6 +6,7 @@
 #include <cmath>
 #include <string>
 
+#include "vos/core/check.h"
 #include "vos/core/error.h"
 #include "vos/previs/high_pass.h"
 #include "vos/surface/iso_surface.h"
@@ -58,7 +59,7 @@ void validate_params(const PrecomputeParams& p) { validate_precompute_params(p);
 VosModel precompute(const Volume& v, const CastVolume& cv, const PrecomputeParams& params,
                     PrecomputeTiming* timing, CastWorkspace* workspace) {
   validate_params(params);
-  if (cv.volume != &v) throw Error("precompute", "CastVolume was prepared for another volume");
+  VOS_CHECK(cv.volume == &v, "precompute() with a CastVolume prepared for another volume");
   PrecomputeTiming t;
   const auto t_all = Clock::now();
   VosModel m;

@@ -10,6 +10,7 @@
 #include "vos/phantom/phantom.h"
 #include "vos/model/observation_lines.h"
 #include "vos/previs/precompute.h"
+#include "vos/render/gl_context.h"
 #include "vos/render/render_image.h"
 
 namespace vos {
@@ -86,6 +87,7 @@ TEST(Reference, AgreesWithVoSWhereTheViewIsAnObservationLine) {
   RenderOptions ro;
   ro.face = FaceColoring::Smooth;  // at a vertex the interpolated colour is the vertex's
   ro.samples = 1;
+  GlContext context;
   int tested = 0, distinct = 0;
   for (std::uint32_t v : {17u, 400u, 1234u, 2900u}) {
     if (v >= f.model.mesh.vertex_count()) continue;
@@ -96,7 +98,7 @@ TEST(Reference, AgreesWithVoSWhereTheViewIsAnObservationLine) {
       aim(cam, r);
       // The centre pixel's ray passes through the vertex along −r.
       const Image ref_img = ref.render(cam, f.tf);
-      const Image vos_img = render_image(f.model, colors, ro, cam);
+      const Image vos_img = render_image(context, f.model, colors, ro, cam);
       const glm::u8vec4 a = ref_img.at(16, 16), c = vos_img.at(16, 16), s = colors.at(v, l);
       for (int ch = 0; ch < 3; ++ch) {
         EXPECT_NEAR(int(a[ch]), int(s[ch]), 2) << "v " << v << " l " << l << " ch " << ch;

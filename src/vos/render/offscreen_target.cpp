@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <string>
 
+#include "vos/core/check.h"
 #include "vos/core/error.h"
 
 namespace vos {
@@ -71,7 +72,7 @@ void OffscreenTargets::resolve() {
 }
 
 Image OffscreenTargets::read_back() const {
-  if (!ready()) throw Error("render", "nothing rendered yet");
+  VOS_CHECK(ready(), "read_back() before any offscreen frame was rendered");
   Image img;
   img.width = width_;
   img.height = height_;

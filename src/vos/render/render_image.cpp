@@ -1,7 +1,5 @@
 #include "vos/render/render_image.h"
 
-#include <mutex>
-
 #include "vos/core/error.h"
 #include "vos/render/surface_renderer.h"
 
@@ -30,23 +28,6 @@ Image render_image(GlContext& context, const VosModel& model, const LineColors& 
   renderer.set_mesh(model.mesh, model.lines);
   if (!colors.rgba.empty()) renderer.set_colors(colors);
   return renderer.render(camera, options);
-}
-
-Image render_image(const VosModel& model, const LineColors& colors, const RenderOptions& options,
-                   const Camera& camera) {
-  // One lazily created context per process; the mutex serialises users (an EGL context is
-  // current on at most one thread). A failed creation is retried on the next call. The
-  // context is deliberately never destroyed: tearing EGL down from a static destructor can
-  // run after the driver's own exit handlers.
-  static std::mutex mutex;
-  static GlContext* context = nullptr;
-  std::lock_guard lock(mutex);
-  if (!context) context = new GlContext();
-  struct Release {
-    GlContext& c;
-    ~Release() { c.release_current(); }
-  } release{*context};
-  return render_image(*context, model, colors, options, camera);
 }
 
 Camera model_camera(const VosModel& model, float azimuth_deg, float elevation_deg, float zoom, int width,

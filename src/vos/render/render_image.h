@@ -2,11 +2,10 @@
 // render_image(): one picture of a VoS model in one call — the entry point for `vos demo`,
 // `vos evaluate` and anything else that wants an Image without managing GL objects.
 //
-// The overload without a GlContext uses a process-wide headless context created on first
-// use (GlContext with default options, so VOS_EGL_DEVICE applies) and kept for the life of
-// the process, guarded by a mutex: calls from several threads are serialised, never
-// concurrent on one context. Each call uploads the mesh and colours afresh; to render many
-// views of the same model, keep a SurfaceRenderer (surface_renderer.h) instead.
+// The caller owns the GlContext (no process-wide context: whoever renders decides which
+// device, and when it is torn down); it is made current for the call. Each call uploads the
+// mesh and colours afresh; to render many views of the same model, keep a SurfaceRenderer
+// (surface_renderer.h) instead.
 // Throws vos::Error when no OpenGL 4.5 context can be had, or when the colours do not match
 // the model (vertex count × lines per vertex). In RenderMode::Surface the colours may be empty.
 #include "vos/model/line_colors.h"
@@ -18,8 +17,6 @@
 
 namespace vos {
 
-Image render_image(const VosModel& model, const LineColors& colors, const RenderOptions& options,
-                   const Camera& camera);
 Image render_image(GlContext& context, const VosModel& model, const LineColors& colors,
                    const RenderOptions& options, const Camera& camera);
 

@@ -12,6 +12,7 @@
 
 #include <glm/gtc/type_ptr.hpp>
 
+#include "vos/core/check.h"
 #include "vos/core/error.h"
 #include "vos/render/gl_context.h"
 #include "vos/render/gl_object.h"
@@ -277,7 +278,7 @@ void SurfaceRenderer::set_mesh(const Mesh& mesh, const ObservationLines& lines) 
 
 void SurfaceRenderer::set_colors(const LineColors& colors) {
   Impl& s = *impl_;
-  if (!s.vertex_count) throw Error("render", "set_colors before set_mesh");
+  VOS_CHECK(s.vertex_count > 0, "set_colors() before set_mesh()");
   if (colors.vertex_count != s.vertex_count || colors.lines_per_vertex != std::uint32_t(s.k) ||
       colors.rgba.size() != s.vertex_count * std::size_t(s.k))
     throw Error("line colours", "colours for " + std::to_string(colors.vertex_count) + " vertices x " +

@@ -548,12 +548,6 @@ TEST_F(Render, NestedSpheresEndToEnd) {
     const glm::u8vec4 edge = img.at(e.x, e.y);
     for (int ch = 0; ch < 3; ++ch) EXPECT_NEAR(edge[ch], surface[ch], 3) << "edge " << str(edge);
   }
-  // The shared-context entry point gives the same picture.
-  const Camera cam = model_camera(model, 0.0f, -15.0f, 1.0f, 128, 128, false);
-  const Image a = render_image(model, colors, {}, cam);
-  context_->make_current();
-  const Image b = render_image(*context_, model, colors, {}, cam);
-  EXPECT_EQ(a.rgba, b.rgba);
 }
 
 }  // namespace
