@@ -127,8 +127,9 @@ int main(int argc, char** argv) {
     else if (s == "--parts") a.parts = next();
     else if (s[0] != '-' && a.model.empty()) a.model = s;
     else {
-      std::fprintf(stderr, "usage: bench_view MODEL.vos [--size WxH] [--frames F] [--runs R] [--edits E] "
-                           "[--scan FILE --iso V [--cones N --lines M --target-vertices N]] [--nice N]\n");
+      std::fprintf(stderr,
+                   "usage: bench_view MODEL.vos [--size WxH] [--frames F] [--runs R] [--edits E] "
+                   "[--scan FILE --iso V [--cones N --lines M --target-vertices N]] [--nice N]\n");
       return 1;
     }
   }
@@ -139,7 +140,8 @@ int main(int argc, char** argv) {
   try {
     const std::string load_start = loadavg();
     auto model = std::make_shared<const VosModel>(load_model(a.model));
-    const TransferFunction tf = builtin_preset("ct-soft-tissue", preset_range_for(model->source_min, model->source_max));
+    const TransferFunction tf =
+        builtin_preset("ct-soft-tissue", preset_range_for(model->source_min, model->source_max));
     std::printf("bench_view: %s, %zu vertices, %d x %d lines, window %dx%d, panel shown; load %s\n", a.model.c_str(),
                 model->mesh.vertex_count(), model->lines.cones, model->lines.lines_per_cone, a.width, a.height,
                 load_start.c_str());
@@ -159,8 +161,8 @@ int main(int argc, char** argv) {
       for (int samples : {1, 4}) {
         script += "samples " + std::to_string(samples) + "\n";
         for (int r = 0; r < a.runs; ++r)
-          script += "mode vos\norbit " + std::to_string(a.frames) + " 1\nmode surface\norbit " + std::to_string(a.frames) +
-                    " 1\n";
+          script += "mode vos\norbit " + std::to_string(a.frames) + " 1\nmode surface\norbit " +
+                    std::to_string(a.frames) + " 1\n";
       }
       script += "quit\n";
       c.script = parse_script(script, "bench");
@@ -171,8 +173,8 @@ int main(int argc, char** argv) {
       vos4 = block_median(frames, true, 4, nullptr);
       surf4 = block_median(frames, false, 4, nullptr);
       view = frames.empty() ? glm::ivec2(0) : frames.back().view_size;
-      std::printf("\nframe time (view %dx%d inside the window, UI included; median of %zu blocks of %d frames)\n", view.x,
-                  view.y, nb, a.frames);
+      std::printf("\nframe time (view %dx%d inside the window, UI included; median of %zu blocks of %d frames)\n",
+                  view.x, view.y, nb, a.frames);
       std::printf("  %-10s %10s %10s %10s %8s\n", "MSAA", "VoS ms", "surface ms", "VoS/surf", "VoS fps");
       std::printf("  %-10s %10.1f %10.1f %10.3f %8.1f\n", "off", vos1, surf1, vos1 / surf1, 1000.0 / vos1);
       std::printf("  %-10s %10.1f %10.1f %10.3f %8.1f\n", "4x", vos4, surf4, vos4 / surf4, 1000.0 / vos4);
@@ -198,8 +200,9 @@ int main(int argc, char** argv) {
       if (!compose.empty()) compose.erase(compose.begin());
       lat_med = median(lat);
       lat_max = lat.empty() ? 0.0 : *std::max_element(lat.begin(), lat.end());
-      std::printf("\nTF edit to visible picture (%zu edits after one warm-up): median %.1f ms, max %.1f ms; compose %.1f ms\n",
-                  lat.size(), lat_med, lat_max, median(compose));
+      std::printf(
+          "\nTF edit to visible picture (%zu edits after one warm-up): median %.1f ms, max %.1f ms; compose %.1f ms\n",
+          lat.size(), lat_med, lat_max, median(compose));
     }
 
     // 3. Frame rate during a background precompute.
@@ -253,22 +256,24 @@ int main(int argc, char** argv) {
         worst_fps = std::min(worst_fps, double(j - i) * 1000.0 / (during_t[j] - during_t[i]));
       }
       if (worst_fps > 1e8) worst_fps = during_fps;
-      std::printf("\nbackground precompute of %s (iso %g, %dx%d, target %u vertices, nice +%d): %.1f s while orbiting\n",
-                  a.scan.c_str(), a.iso, a.cones, a.lines, a.target_vertices, a.nice, run_s);
+      std::printf(
+          "\nbackground precompute of %s (iso %g, %dx%d, target %u vertices, nice +%d): %.1f s while orbiting\n",
+          a.scan.c_str(), a.iso, a.cones, a.lines, a.target_vertices, a.nice, run_s);
       std::printf("  fps before %.1f, during (median) %.1f = %.2f of before, worst 1-s window %.1f = %.2f of before\n",
                   before_fps, during_fps, during_fps / before_fps, worst_fps, worst_fps / before_fps);
     }
     const std::string load_end = loadavg();
     std::printf("\nload average: start %s, end %s\n", load_start.c_str(), load_end.c_str());
-    std::printf("{\"bench\":\"view\",\"model\":\"%s\",\"vertices\":%zu,\"window\":\"%dx%d\",\"view\":\"%dx%d\","
-                "\"vos_ms\":%.2f,\"surface_ms\":%.2f,\"vos_over_surface\":%.3f,\"vos_fps\":%.1f,"
-                "\"vos_msaa4_ms\":%.2f,\"surface_msaa4_ms\":%.2f,\"tf_latency_median_ms\":%.1f,"
-                "\"tf_latency_max_ms\":%.1f,\"compose_ms\":%.1f,\"precompute_fps_before\":%.1f,"
-                "\"precompute_fps_during\":%.1f,\"precompute_fps_worst_1s\":%.1f,\"precompute_s\":%.1f,"
-                "\"load_start\":\"%s\",\"load_end\":\"%s\"}\n",
-                a.model.c_str(), model->mesh.vertex_count(), a.width, a.height, view.x, view.y, vos1, surf1,
-                vos1 / surf1, 1000.0 / vos1, vos4, surf4, lat_med, lat_max, median(compose), before_fps, during_fps,
-                worst_fps, run_s, load_start.c_str(), load_end.c_str());
+    std::printf(
+        "{\"bench\":\"view\",\"model\":\"%s\",\"vertices\":%zu,\"window\":\"%dx%d\",\"view\":\"%dx%d\","
+        "\"vos_ms\":%.2f,\"surface_ms\":%.2f,\"vos_over_surface\":%.3f,\"vos_fps\":%.1f,"
+        "\"vos_msaa4_ms\":%.2f,\"surface_msaa4_ms\":%.2f,\"tf_latency_median_ms\":%.1f,"
+        "\"tf_latency_max_ms\":%.1f,\"compose_ms\":%.1f,\"precompute_fps_before\":%.1f,"
+        "\"precompute_fps_during\":%.1f,\"precompute_fps_worst_1s\":%.1f,\"precompute_s\":%.1f,"
+        "\"load_start\":\"%s\",\"load_end\":\"%s\"}\n",
+        a.model.c_str(), model->mesh.vertex_count(), a.width, a.height, view.x, view.y, vos1, surf1, vos1 / surf1,
+        1000.0 / vos1, vos4, surf4, lat_med, lat_max, median(compose), before_fps, during_fps, worst_fps, run_s,
+        load_start.c_str(), load_end.c_str());
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bench_view: %s\n", e.what());
     return 1;

@@ -23,8 +23,8 @@
 #include "commands.h"
 #include "param_flags.h"
 #include "quality_flags.h"
-#include "vos/core/error.h"
 #include "vos/compose/tf_presets.h"
+#include "vos/core/error.h"
 #include "vos/model/model_file.h"
 #include "vos/model/precompute_params.h"
 #include "vos/previs/precompute.h"
@@ -46,10 +46,10 @@ std::string number(double v) {
 }  // namespace
 
 Command add_view_command(CLI::App& app) {
-  auto* sub = app.add_subcommand("view", "Interactive viewer: rotate, edit the transfer function live (needs a display)");
+  auto* sub =
+      app.add_subcommand("view", "Interactive viewer: rotate, edit the transfer function live (needs a display)");
   struct Opts {
-    std::string input, volume, script, frame_log, mode = "vos", select = "nearest", face = "average",
-                                                  shading = "auto";
+    std::string input, volume, script, frame_log, mode = "vos", select = "nearest", face = "average", shading = "auto";
     std::shared_ptr<RawFlags> raw;
     TfFlags tf;
     CameraFlags camera;
@@ -73,14 +73,19 @@ Command add_view_command(CLI::App& app) {
   o->param_options = add_param_flags(sub, precompute_param_table(), o->params, "Pre-visualization (scan input)", {},
                                      /*enforce_required=*/false);
   sub->add_option("--mode", o->mode, "vos or surface (plain shaded iso-surface)")
-      ->check(CLI::IsMember({"vos", "surface"}))->capture_default_str();
+      ->check(CLI::IsMember({"vos", "surface"}))
+      ->capture_default_str();
   sub->add_option("--select", o->select, "Line selection: nearest, blend or soft (as vos render)")
-      ->check(CLI::IsMember({"nearest", "blend", "soft"}))->capture_default_str();
+      ->check(CLI::IsMember({"nearest", "blend", "soft"}))
+      ->capture_default_str();
   sub->add_option("--face", o->face, "Face colour: average or smooth")
-      ->check(CLI::IsMember({"average", "smooth"}))->capture_default_str();
+      ->check(CLI::IsMember({"average", "smooth"}))
+      ->capture_default_str();
   sub->add_option("--shading", o->shading, "Head-light shading of the VoS colours: auto (off), on, off")
-      ->check(CLI::IsMember({"auto", "on", "off"}))->capture_default_str();
-  sub->add_option("--samples", o->samples, "MSAA samples of the view (1 = off)")->check(CLI::Range(1, 16))
+      ->check(CLI::IsMember({"auto", "on", "off"}))
+      ->capture_default_str();
+  sub->add_option("--samples", o->samples, "MSAA samples of the view (1 = off)")
+      ->check(CLI::Range(1, 16))
       ->capture_default_str();
   sub->add_option("--sharpness", o->sharpness, "Sharpness kappa of --select soft (as vos render)");
   sub->add_option("--background", o->background, "Background R,G,B[,A] in [0,1] (default 0,0,0,1)")->delimiter(',');
@@ -162,7 +167,8 @@ Command add_view_command(CLI::App& app) {
             } else if (stored_tf.empty()) {
               cfg.tf_source = "ct-soft-tissue";
             }
-            cfg.tf_load.range = o->tf.range.empty() ? preset_range_for(lo, hi) : IntensityRange{o->tf.range[0], o->tf.range[1]};
+            cfg.tf_load.range =
+                o->tf.range.empty() ? preset_range_for(lo, hi) : IntensityRange{o->tf.range[0], o->tf.range[1]};
             cfg.tf_load.rescale_file = o->tf.rescale;
             run_viewer(std::move(cfg));
           }};

@@ -38,7 +38,7 @@ public:
     int nice = 5;
   };
   struct Frame {
-    Image image;  // top row first (vos::Image)
+    Image image;    // top row first (vos::Image)
     Camera camera;  // as rendered (reduced size while moving)
     bool reduced = false;
     std::uint64_t tf_revision = 0;
@@ -48,7 +48,7 @@ public:
   };
 
   explicit DvrWorker(std::shared_ptr<const Volume> volume);  // Options{} (a nested struct's
-                                                            // defaults cannot be a default argument)
+                                                             // defaults cannot be a default argument)
   DvrWorker(std::shared_ptr<const Volume> volume, const Options& options);
   ~DvrWorker();
   DvrWorker(const DvrWorker&) = delete;

@@ -2,8 +2,8 @@
 
 #include <gtest/gtest.h>
 
-#include "vos/phantom/phantom.h"
 #include "vos/compose/tf_presets.h"
+#include "vos/phantom/phantom.h"
 
 namespace vos {
 namespace {

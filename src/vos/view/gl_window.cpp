@@ -54,7 +54,7 @@ GlWindow::GlWindow(const Options& o) {
   glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
   glfwWindowHint(GLFW_OPENGL_FORWARD_COMPAT, GLFW_TRUE);
   glfwWindowHint(GLFW_VISIBLE, o.visible ? GLFW_TRUE : GLFW_FALSE);
-  glfwWindowHint(GLFW_SAMPLES, 0);        // MSAA is done in our own framebuffer (viewer.h)
+  glfwWindowHint(GLFW_SAMPLES, 0);  // MSAA is done in our own framebuffer (viewer.h)
   glfwWindowHint(GLFW_DEPTH_BITS, 24);
   window_ = glfwCreateWindow(o.width, o.height, o.title.c_str(), nullptr, nullptr);
   if (!window_) {

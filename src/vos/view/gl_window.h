@@ -40,8 +40,8 @@ public:
   glm::ivec2 framebuffer_size() const;
   glm::ivec2 window_size() const;
   void set_vsync(bool on);
-  void begin_imgui_frame();   // ImGui NewFrame (after polling events)
-  void render_imgui();        // ImGui Render + draw into the bound framebuffer
+  void begin_imgui_frame();  // ImGui NewFrame (after polling events)
+  void render_imgui();       // ImGui Render + draw into the bound framebuffer
   void swap();
   std::string renderer() const;  // GL_RENDERER | GL_VERSION
 

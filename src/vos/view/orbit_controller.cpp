@@ -88,8 +88,8 @@ Camera OrbitController::camera(int width, int height) const {
 }
 
 std::string OrbitController::render_flags() const {
-  return "--az " + shortest_float(pose_.azimuth_deg) + " --el " + shortest_float(pose_.elevation_deg) +
-         " --zoom " + shortest_float(pose_.zoom);
+  return "--az " + shortest_float(pose_.azimuth_deg) + " --el " + shortest_float(pose_.elevation_deg) + " --zoom " +
+         shortest_float(pose_.zoom);
 }
 
 }  // namespace vos

@@ -104,7 +104,8 @@ TEST(OrbitController, NewFrameKeepsThePose) {
   const Camera c = oc.camera(400, 300);
   EXPECT_EQ(c.target, glm::vec3(1.0f, 2.0f, 3.0f));
   EXPECT_EQ(c.radius, 7.0f);
-  Camera want = orbit_camera(glm::vec3(1.0f, 2.0f, 3.0f), 7.0f, pose.azimuth_deg, pose.elevation_deg, pose.zoom, 400, 300);
+  Camera want =
+      orbit_camera(glm::vec3(1.0f, 2.0f, 3.0f), 7.0f, pose.azimuth_deg, pose.elevation_deg, pose.zoom, 400, 300);
   want.fov_y_deg = 35.0f;
   EXPECT_EQ(view_matrix(c), view_matrix(want));
   oc.reset();  // the initial pose, in the new frame

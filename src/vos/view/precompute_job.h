@@ -37,18 +37,18 @@ namespace vos {
 class PrecomputeJob {
 public:
   struct Options {
-    int threads = 0;  // TBB threads of a run; 0: hardware threads − 1 (at least 1)
-    int nice = 10;    // added to the worker thread's nice value (0: unchanged)
+    int threads = 0;          // TBB threads of a run; 0: hardware threads − 1 (at least 1)
+    int nice = 10;            // added to the worker thread's nice value (0: unchanged)
     std::string source_name;  // VosModel::source_name of the models it makes (the scan's file name)
   };
   enum class State { Idle, Running, Done, Failed, Cancelled };
   struct Status {
-    std::uint64_t run = 0;       // the run this describes (start() returns its number)
+    std::uint64_t run = 0;  // the run this describes (start() returns its number)
     State state = State::Idle;
-    std::string stage;           // "filter", "surface", "simplify", "lines", "cast", "" when not running
-    double fraction = 0.0;       // overall, 0..1 (the cast counts for most of it)
-    double elapsed_ms = 0.0;     // of the run so far / in all when finished
-    std::string error;           // Failed: the vos::Error text
+    std::string stage;        // "filter", "surface", "simplify", "lines", "cast", "" when not running
+    double fraction = 0.0;    // overall, 0..1 (the cast counts for most of it)
+    double elapsed_ms = 0.0;  // of the run so far / in all when finished
+    std::string error;        // Failed: the vos::Error text
   };
   struct Surface {
     std::uint64_t run = 0;

@@ -192,8 +192,7 @@ std::size_t TfEditor::set_color_at(double x, glm::vec3 rgb) {
 }
 
 void TfEditor::set_mode(OpacityMode mode) {
-  if (mode != OpacityMode::Intensity && tf_.position_opacity.empty())
-    tf_.position_opacity = {{0.0, 1.0f}, {1.0, 1.0f}};
+  if (mode != OpacityMode::Intensity && tf_.position_opacity.empty()) tf_.position_opacity = {{0.0, 1.0f}, {1.0, 1.0f}};
   tf_.mode = mode;
   changed();
 }
@@ -250,8 +249,7 @@ std::vector<std::string> preset_names_in_file(const std::string& path) {
   };
   if (j.is_array())
     for (const auto& o : j) take(o);
-  else
-    take(j);
+  else take(j);
   return names;
 }
 

@@ -33,8 +33,8 @@
 
 #include <glm/glm.hpp>
 
-#include "vos/compose/transfer_function.h"
 #include "vos/compose/tf_presets.h"
+#include "vos/compose/transfer_function.h"
 
 namespace vos {
 

@@ -5,8 +5,8 @@
 #include <gtest/gtest.h>
 
 #include "test_data.h"
-#include "vos/core/error.h"
 #include "vos/compose/tf_json.h"
+#include "vos/core/error.h"
 
 namespace vos {
 namespace {

@@ -10,9 +10,7 @@
 namespace vos {
 namespace {
 
-ImU32 rgba(glm::vec3 c, float a = 1.0f) {
-  return ImGui::ColorConvertFloat4ToU32(ImVec4(c.x, c.y, c.z, a));
-}
+ImU32 rgba(glm::vec3 c, float a = 1.0f) { return ImGui::ColorConvertFloat4ToU32(ImVec4(c.x, c.y, c.z, a)); }
 
 struct Canvas {
   ImVec2 p0, p1;
@@ -60,7 +58,8 @@ void draw_curve(ImDrawList* dl, const TfEditor& e, TfCurve curve, const Canvas& 
     const auto heights = hist->log_heights();
     const double bw = (hist->hi - hist->lo) / double(heights.size());
     for (std::size_t i = 0; i < heights.size(); ++i) {
-      const double u0 = e.to_unit(curve, hist->lo + double(i) * bw), u1 = e.to_unit(curve, hist->lo + double(i + 1) * bw);
+      const double u0 = e.to_unit(curve, hist->lo + double(i) * bw),
+                   u1 = e.to_unit(curve, hist->lo + double(i + 1) * bw);
       if (heights[i] <= 0.0f || u1 < 0.0 || u0 > 1.0) continue;
       dl->AddRectFilled(c.at(std::max(u0, 0.0), heights[i]), c.at(std::min(u1, 1.0), 0.0), IM_COL32(90, 90, 96, 255));
     }
@@ -149,7 +148,8 @@ bool draw_tf_editor(TfEditor& e, const ValueHistogram& hist, TfPanelState& st, f
   ImGui::TextUnformatted("opacity by intensity (histogram: log scale)");
   Canvas op{ImGui::GetCursorScreenPos(), {}};
   op.p1 = ImVec2(op.p0.x + w, op.p0.y + 110.0f);
-  ImGui::InvisibleButton("opacity", ImVec2(w, 110.0f), ImGuiButtonFlags_MouseButtonLeft | ImGuiButtonFlags_MouseButtonRight);
+  ImGui::InvisibleButton("opacity", ImVec2(w, 110.0f),
+                         ImGuiButtonFlags_MouseButtonLeft | ImGuiButtonFlags_MouseButtonRight);
   const bool op_hovered = ImGui::IsItemHovered();
   interact(e, TfCurve::Opacity, op, st, op_hovered);
   draw_curve(dl, e, TfCurve::Opacity, op, st, &hist);
@@ -157,7 +157,8 @@ bool draw_tf_editor(TfEditor& e, const ValueHistogram& hist, TfPanelState& st, f
   Canvas bar{ImGui::GetCursorScreenPos(), {}};
   bar.p1 = ImVec2(bar.p0.x + w, bar.p0.y + 16.0f);
   Canvas marks{ImVec2(bar.p0.x, bar.p1.y), ImVec2(bar.p1.x, bar.p1.y + 10.0f)};
-  ImGui::InvisibleButton("colour", ImVec2(w, 26.0f), ImGuiButtonFlags_MouseButtonLeft | ImGuiButtonFlags_MouseButtonRight);
+  ImGui::InvisibleButton("colour", ImVec2(w, 26.0f),
+                         ImGuiButtonFlags_MouseButtonLeft | ImGuiButtonFlags_MouseButtonRight);
   interact(e, TfCurve::Color, marks, st, ImGui::IsItemHovered());
   draw_color_bar(dl, e, bar, marks, st);
   const IntensityRange d = e.domain();
@@ -169,7 +170,8 @@ bool draw_tf_editor(TfEditor& e, const ValueHistogram& hist, TfPanelState& st, f
     ImGui::TextUnformatted("opacity by position t along the ray (0: at the surface)");
     Canvas pos{ImGui::GetCursorScreenPos(), {}};
     pos.p1 = ImVec2(pos.p0.x + w, pos.p0.y + 70.0f);
-    ImGui::InvisibleButton("position", ImVec2(w, 70.0f), ImGuiButtonFlags_MouseButtonLeft | ImGuiButtonFlags_MouseButtonRight);
+    ImGui::InvisibleButton("position", ImVec2(w, 70.0f),
+                           ImGuiButtonFlags_MouseButtonLeft | ImGuiButtonFlags_MouseButtonRight);
     interact(e, TfCurve::Position, pos, st, ImGui::IsItemHovered());
     draw_curve(dl, e, TfCurve::Position, pos, st, nullptr);
   } else if (st.curve == TfCurve::Position) {

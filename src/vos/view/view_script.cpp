@@ -19,16 +19,15 @@ struct Entry {
   Kind kind;
 };
 const Entry kCommands[] = {
-    {"camera", Kind::Camera},         {"tf", Kind::Tf},
-    {"tf-point", Kind::TfPoint},      {"tf-mode", Kind::TfMode},
-    {"select", Kind::Select},         {"face", Kind::Face},
-    {"shading", Kind::Shading},       {"mode", Kind::Mode},
-    {"samples", Kind::Samples},       {"dvr", Kind::Dvr},
-    {"precompute", Kind::Precompute}, {"wait-precompute", Kind::WaitPrecompute},
+    {"camera", Kind::Camera},          {"tf", Kind::Tf},
+    {"tf-point", Kind::TfPoint},       {"tf-mode", Kind::TfMode},
+    {"select", Kind::Select},          {"face", Kind::Face},
+    {"shading", Kind::Shading},        {"mode", Kind::Mode},
+    {"samples", Kind::Samples},        {"dvr", Kind::Dvr},
+    {"precompute", Kind::Precompute},  {"wait-precompute", Kind::WaitPrecompute},
     {"wait-frames", Kind::WaitFrames}, {"orbit", Kind::Orbit},
-    {"screenshot", Kind::Screenshot}, {"window-shot", Kind::WindowShot},
-    {"save-tf", Kind::SaveTf},
-    {"quit", Kind::Quit},
+    {"screenshot", Kind::Screenshot},  {"window-shot", Kind::WindowShot},
+    {"save-tf", Kind::SaveTf},         {"quit", Kind::Quit},
 };
 
 std::string joined_names() {
@@ -77,7 +76,8 @@ public:
     const std::string& s = arg(i);
     int v = 0;
     const auto r = std::from_chars(s.data(), s.data() + s.size(), v);
-    if (r.ec != std::errc() || r.ptr != s.data() + s.size()) fail(std::string(what) + " '" + s + "' is not a whole number");
+    if (r.ec != std::errc() || r.ptr != s.data() + s.size())
+      fail(std::string(what) + " '" + s + "' is not a whole number");
     if (v < lo || v > hi) fail(std::string(what) + " must be in " + std::to_string(lo) + ".." + std::to_string(hi));
     return v;
   }
@@ -197,9 +197,7 @@ ScriptCommand parse_line(const std::string& where, std::vector<std::string> w) {
       c.word = p.arg(0);
       break;
     case Kind::WaitPrecompute:
-    case Kind::Quit:
-      p.expect_args(0, "no arguments");
-      break;
+    case Kind::Quit: p.expect_args(0, "no arguments"); break;
   }
   return c;
 }

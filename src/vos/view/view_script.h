@@ -39,8 +39,24 @@ namespace vos {
 
 struct ScriptCommand {
   enum class Kind {
-    Camera, Tf, TfPoint, TfMode, Select, Face, Shading, Mode, Samples, Dvr,
-    Precompute, WaitPrecompute, WaitFrames, Orbit, Screenshot, WindowShot, SaveTf, Quit
+    Camera,
+    Tf,
+    TfPoint,
+    TfMode,
+    Select,
+    Face,
+    Shading,
+    Mode,
+    Samples,
+    Dvr,
+    Precompute,
+    WaitPrecompute,
+    WaitFrames,
+    Orbit,
+    Screenshot,
+    WindowShot,
+    SaveTf,
+    Quit
   };
   Kind kind = Kind::Quit;
   std::string where;  // "script.txt:3", for messages
@@ -48,13 +64,13 @@ struct ScriptCommand {
   std::optional<float> az, el, zoom;
   std::optional<double> iso;
   std::optional<int> cones, lines;
-  std::string word;                // tf: name/path; tf-mode/select/face/mode: the value; screenshot/window-shot/save-tf: path
-  bool on = false;                 // shading, dvr
+  std::string word;  // tf: name/path; tf-mode/select/face/mode: the value; screenshot/window-shot/save-tf: path
+  bool on = false;   // shading, dvr
   TfCurve curve = TfCurve::Opacity;  // tf-point
-  double x = 0.0;                  // tf-point
-  std::vector<float> values;       // tf-point: A, or R G B
-  int count = 0;                   // wait-frames, orbit, samples
-  float degrees = 0.0f;            // orbit
+  double x = 0.0;                    // tf-point
+  std::vector<float> values;         // tf-point: A, or R G B
+  int count = 0;                     // wait-frames, orbit, samples
+  float degrees = 0.0f;              // orbit
 };
 
 struct Script {

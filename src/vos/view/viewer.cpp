@@ -34,8 +34,8 @@ IntensityRange data_range(const ViewerConfig& c) {
 
 bool same_view(const Camera& a, const Camera& b) {
   return a.azimuth_deg == b.azimuth_deg && a.elevation_deg == b.elevation_deg && a.zoom == b.zoom &&
-         a.target == b.target && a.radius == b.radius && a.width == b.width && a.height == b.height &&
-         a.up == b.up && a.orthographic == b.orthographic && a.fov_y_deg == b.fov_y_deg;
+         a.target == b.target && a.radius == b.radius && a.width == b.width && a.height == b.height && a.up == b.up &&
+         a.orthographic == b.orthographic && a.fov_y_deg == b.fov_y_deg;
 }
 
 std::string json_escape(const std::string& s) {

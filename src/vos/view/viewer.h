@@ -37,9 +37,9 @@
 #include <optional>
 #include <string>
 
-#include "vos/compose/transfer_function.h"
 #include "vos/compose/tf_json.h"
 #include "vos/compose/tf_presets.h"
+#include "vos/compose/transfer_function.h"
 #include "vos/core/volume.h"
 #include "vos/model/vos_model.h"
 #include "vos/render/camera.h"
@@ -51,10 +51,10 @@ namespace vos {
 // One line of the frame log (benchmarks and tests).
 struct FrameRecord {
   std::uint64_t frame = 0;
-  double t_ms = 0.0;         // end of this frame, since the window opened
-  double frame_ms = 0.0;     // this frame's work: events, UI, drawing, swap (not idle sleep)
-  bool vos_mode = false;     // drew VoS colours (false: plain surface, or nothing yet)
-  bool dvr = false;          // the DVR view is on
+  double t_ms = 0.0;                 // end of this frame, since the window opened
+  double frame_ms = 0.0;             // this frame's work: events, UI, drawing, swap (not idle sleep)
+  bool vos_mode = false;             // drew VoS colours (false: plain surface, or nothing yet)
+  bool dvr = false;                  // the DVR view is on
   std::uint64_t tf_revision = 0;     // the editor's
   std::uint64_t shown_revision = 0;  // the colours on screen
   double tf_latency_ms = -1.0;       // ≥ 0 in the first frame showing a revision: edit → this swap
@@ -70,24 +70,24 @@ struct FrameRecord {
 struct ViewerConfig {
   // What to show: a model, or a volume with precompute parameters (run in the background).
   std::shared_ptr<const VosModel> model;
-  std::string model_path;                      // for the `vos render` line the UI shows
-  std::shared_ptr<const Volume> volume;        // the scan, or --volume for DVR and the histogram
+  std::string model_path;                // for the `vos render` line the UI shows
+  std::shared_ptr<const Volume> volume;  // the scan, or --volume for DVR and the histogram
   std::string volume_name;
   std::optional<PrecomputeParams> precompute;  // vos view SCAN: start with these
   TransferFunction tf;                         // initial TF, resolved as vos render does
   std::string tf_source;                       // where it came from: a preset name or a path
   TfLoadOptions tf_load;                       // how presets and files land (as vos render --range/--rescale)
   RenderOptions render;
-  Camera camera;  // fov, ortho, up and the initial --az/--el/--zoom (target/radius: from the mesh)
-  int width = 1280, height = 800;              // window size
+  Camera camera;                   // fov, ortho, up and the initial --az/--el/--zoom (target/radius: from the mesh)
+  int width = 1280, height = 800;  // window size
   std::optional<Script> script;
-  bool dvr = false;       // start with the side-by-side DVR view (needs a volume)
-  bool show_ui = true;    // the panel (Tab toggles)
-  bool vsync = true;      // interactive use; a script always runs without vsync
-  std::string frame_log;  // write one JSON line per frame to this file ("" = none)
+  bool dvr = false;                                  // start with the side-by-side DVR view (needs a volume)
+  bool show_ui = true;                               // the panel (Tab toggles)
+  bool vsync = true;                                 // interactive use; a script always runs without vsync
+  std::string frame_log;                             // write one JSON line per frame to this file ("" = none)
   std::function<void(const FrameRecord&)> on_frame;  // called after every frame (in-process benchmarks)
-  double script_timeout_s = 600.0;  // a waiting script command (screenshot, wait-precompute) gives up
-  int background_nice = 10;  // nice increment of the precompute worker (the DVR worker: half of it)
+  double script_timeout_s = 600.0;                   // a waiting script command (screenshot, wait-precompute) gives up
+  int background_nice = 10;                      // nice increment of the precompute worker (the DVR worker: half of it)
   std::string screenshot_path = "vos-view.png";  // default of the P key / button
   std::string tf_save_path = "vos-view-tf.json";
 };

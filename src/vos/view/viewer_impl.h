@@ -40,6 +40,7 @@ public:
   void finish();                                  // resolve (MSAA) and unbind
   void blit_into_window(int x, int y) const;      // the last picture to the default framebuffer at (x, y)
   bool valid() const { return resolve_fbo_ != 0; }
+
 private:
   void release();
   unsigned fbo_ = 0, color_ = 0, depth_ = 0, resolve_fbo_ = 0, resolve_color_ = 0, resolve_depth_ = 0;
@@ -81,13 +82,13 @@ struct State {
   RenderOptions render;
 
   // What is on the GPU.
-  std::shared_ptr<const VosModel> model;           // with samples; null until a scan's cast is done
+  std::shared_ptr<const VosModel> model;                  // with samples; null until a scan's cast is done
   std::shared_ptr<const PrecomputeJob::Surface> preview;  // a scan's plain surface before the cast
   bool have_mesh = false;
   std::size_t vertices = 0, triangles = 0;
-  LineColors colors;                               // the last colours taken (storage reused)
+  LineColors colors;  // the last colours taken (storage reused)
   bool colors_uploaded = false;
-  std::uint64_t shown_revision = 0;                // TF revision of the colours on the GPU
+  std::uint64_t shown_revision = 0;  // TF revision of the colours on the GPU
   std::uint64_t submitted_revision = 0;
   std::deque<std::pair<std::uint64_t, Clock::time_point>> edit_times;  // revision → when edited
   double last_latency_ms = -1.0;
@@ -109,8 +110,8 @@ struct State {
   Rect vos_view, dvr_view;
   int panel_width = 420;
   bool show_ui = true;
-  int drag_button = -1;   // mouse button dragging the camera, -1 none
-  bool camera_moving = false;   // changed this frame (drag, wheel, script)
+  int drag_button = -1;        // mouse button dragging the camera, -1 none
+  bool camera_moving = false;  // changed this frame (drag, wheel, script)
   int frames_since_motion = 1000;
   int redraw_frames = 2;  // frames to draw before idling (ImGui needs a frame after input)
 
@@ -122,7 +123,7 @@ struct State {
   std::uint64_t initial_tf_revision = 0;  // the editor's revision at start (cfg.tf_source unchanged)
   std::uint64_t saved_tf_revision = 0;    // the revision last saved to saved_tf_path
   std::string saved_tf_path, saved_model_path;
-  std::string message;                    // status line (last action, last error)
+  std::string message;  // status line (last action, last error)
   Clock::time_point message_time;
 
   // Script.
@@ -130,7 +131,7 @@ struct State {
   int wait_frames = 0;
   int orbit_frames = 0;
   float orbit_step = 0.0f;
-  bool waiting = false;   // a command waits for a worker (screenshot, wait-precompute)
+  bool waiting = false;  // a command waits for a worker (screenshot, wait-precompute)
   Clock::time_point wait_started;
   bool script_done = false;
   std::string window_shot_path;  // set by `window-shot`: read back after ImGui drew, before the swap
@@ -158,7 +159,7 @@ struct State {
   Camera view_camera() const;  // the VoS view's camera (its size in pixels)
   Image screenshot();          // what vos render writes for this view
   void save_screenshot(const std::string& path);
-  bool settled() const;        // the model loaded and the current TF's colours uploaded
+  bool settled() const;  // the model loaded and the current TF's colours uploaded
   bool workers_busy() const;
   void note(const std::string& text);
   std::string render_command() const;  // the equivalent `vos render …` line

@@ -50,12 +50,12 @@ void State::step_script() {
           else editor.set_opacity_at(c.curve, c.x, c.values[0]);
           break;
         case Kind::TfMode:
-          editor.set_mode(c.word == "position" ? OpacityMode::Position
+          editor.set_mode(c.word == "position"  ? OpacityMode::Position
                           : c.word == "product" ? OpacityMode::Product
                                                 : OpacityMode::Intensity);
           break;
         case Kind::Select:
-          render.selection = c.word == "blend" ? LineSelection::Blend
+          render.selection = c.word == "blend"  ? LineSelection::Blend
                              : c.word == "soft" ? LineSelection::Soft
                                                 : LineSelection::Nearest;
           break;
@@ -77,9 +77,11 @@ void State::step_script() {
         }
         case Kind::WaitPrecompute:
           if (!job) fail(c, "wait-precompute: no precompute (the viewer opened a model)");
-          if (job->status().state == PrecomputeJob::State::Running || job->status().state == PrecomputeJob::State::Idle ||
+          if (job->status().state == PrecomputeJob::State::Running ||
+              job->status().state == PrecomputeJob::State::Idle ||
               (job->status().state == PrecomputeJob::State::Done && (preview || !model))) {
-            if (timed_out()) fail(c, "wait-precompute: still running after " + std::to_string(int(cfg.script_timeout_s)) + " s");
+            if (timed_out())
+              fail(c, "wait-precompute: still running after " + std::to_string(int(cfg.script_timeout_s)) + " s");
             return;  // look again next frame
           }
           if (job->status().state == PrecomputeJob::State::Failed) fail(c, "precompute failed: " + job->status().error);
@@ -101,14 +103,18 @@ void State::step_script() {
         }
         case Kind::Screenshot:
           if (!settled()) {
-            if (timed_out()) fail(c, "screenshot: the picture did not settle within " + std::to_string(int(cfg.script_timeout_s)) + " s");
+            if (timed_out())
+              fail(c,
+                   "screenshot: the picture did not settle within " + std::to_string(int(cfg.script_timeout_s)) + " s");
             return;
           }
           save_screenshot(c.word);
           break;
         case Kind::WindowShot:
           if (!settled()) {
-            if (timed_out()) fail(c, "window-shot: the picture did not settle within " + std::to_string(int(cfg.script_timeout_s)) + " s");
+            if (timed_out())
+              fail(c, "window-shot: the picture did not settle within " + std::to_string(int(cfg.script_timeout_s)) +
+                          " s");
             return;
           }
           window_shot_path = c.word;  // written at the end of this frame

@@ -21,8 +21,8 @@
 namespace vos {
 namespace {
 
-#define VOS_REQUIRE_VIEW_DISPLAY()                                                              \
-  if (!std::getenv("VOS_VIEW_TEST_DISPLAY"))                                                   \
+#define VOS_REQUIRE_VIEW_DISPLAY()           \
+  if (!std::getenv("VOS_VIEW_TEST_DISPLAY")) \
   GTEST_SKIP() << "needs a display: run through CTest (test view_window runs it under xvfb-run)"
 
 std::shared_ptr<const VosModel> fruit_model() {
@@ -88,11 +88,13 @@ TEST(ViewerWindow, ScriptedTfEditShowsWithinBoundedFrames) {
   const std::string before = (dir / "before.png").string(), after = (dir / "after.png").string();
   std::vector<FrameRecord> frames;
   // The pulp (~100) made opaque red: a large visible change.
-  run_viewer(config("screenshot " + before + "\n"
-                    "tf-point opacity 100 1\n"
-                    "tf-point color 100 1 0 0\n"
-                    "wait-frames 20\n"
-                    "screenshot " + after + "\nquit\n",
+  run_viewer(config("screenshot " + before +
+                        "\n"
+                        "tf-point opacity 100 1\n"
+                        "tf-point color 100 1 0 0\n"
+                        "wait-frames 20\n"
+                        "screenshot " +
+                        after + "\nquit\n",
                     &frames));
   // The frame of the edit and the first frame showing it.
   std::size_t edit = 0, shown = 0;
@@ -155,7 +157,9 @@ TEST(ViewerWindow, ScanShowsTheSurfaceFirstThenVoSAndReRuns) {
       "wait-frames 2\n"
       "precompute --cones 2 --lines 4\n"
       "wait-precompute\n"
-      "screenshot " + (testing::temp_dir() / "scan.png").string() + "\n"
+      "screenshot " +
+      (testing::temp_dir() / "scan.png").string() +
+      "\n"
       "quit\n");
   std::vector<FrameRecord> frames;
   c.on_frame = [&](const FrameRecord& r) { frames.push_back(r); };
@@ -196,8 +200,10 @@ TEST(ViewerWindow, AStillViewIsDrawnOnceAndReusedUntilItChanges) {
   VOS_REQUIRE_VIEW_DISPLAY();
   const auto dir = testing::temp_dir();
   std::vector<FrameRecord> frames;
-  run_viewer(config("screenshot " + (dir / "a.png").string() + "\nwait-frames 10\ncamera --az 50\nwait-frames 3\n"
-                    "tf-point opacity 100 1\nscreenshot " + (dir / "b.png").string() + "\nwait-frames 3\nquit\n",
+  run_viewer(config("screenshot " + (dir / "a.png").string() +
+                        "\nwait-frames 10\ncamera --az 50\nwait-frames 3\n"
+                        "tf-point opacity 100 1\nscreenshot " +
+                        (dir / "b.png").string() + "\nwait-frames 3\nquit\n",
                     &frames));
   // After the first screenshot nothing changes for 10 frames: at most one of them draws.
   std::size_t first_settled = 0;

@@ -8,9 +8,9 @@
 #include <cstdint>
 #include <filesystem>
 
-#include "vos/core/error.h"
 #include "vos/compose/tf_json.h"
 #include "vos/compose/tf_presets.h"
+#include "vos/core/error.h"
 #include "vos/model/model_file.h"
 #include "vos/view/viewer_impl.h"
 
@@ -104,8 +104,8 @@ void State::draw_ui() {
     const ImVec2 p1(float(dvr_view.x + dvr_view.w) * sx, float(dvr_view.y + dvr_view.h) * sy);
     if (dvr_texture && dvr_error.empty())
       bg->AddImage(reinterpret_cast<ImTextureID>(static_cast<std::intptr_t>(dvr_texture)), p0, p1);
-    const char* label = !dvr_error.empty() ? dvr_error.c_str()
-                        : !dvr_texture     ? "DVR: rendering..."
+    const char* label = !dvr_error.empty()              ? dvr_error.c_str()
+                        : !dvr_texture                  ? "DVR: rendering..."
                         : dvr_info && dvr_info->reduced ? "DVR (reduced while moving)"
                                                         : "DVR (vos dvr)";
     bg->AddText(ImVec2(p0.x + 8.0f, p0.y + 6.0f), IM_COL32(230, 230, 230, 255), label);
@@ -118,9 +118,9 @@ void State::draw_ui() {
   const float panel = float(std::min(panel_width, fb.x / 2)) * sx;
   ImGui::SetNextWindowPos(ImVec2(float(ws.x) - panel, 0.0f));
   ImGui::SetNextWindowSize(ImVec2(panel, float(ws.y)));
-  ImGui::Begin("vos view", nullptr,
-               ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse |
-                   ImGuiWindowFlags_NoTitleBar);
+  ImGui::Begin(
+      "vos view", nullptr,
+      ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse | ImGuiWindowFlags_NoTitleBar);
   const float width = ImGui::GetContentRegionAvail().x;
   ImGui::Text("%s", cfg.model ? cfg.model_path.c_str() : cfg.volume_name.c_str());
   if (!message.empty() && std::chrono::duration<double>(Clock::now() - message_time).count() < 8.0)
@@ -165,7 +165,8 @@ void State::draw_ui() {
       }
       int target = int(ui_params.target_vertices);
       ImGui::SetNextItemWidth(140.0f);
-      if (ImGui::InputInt("target vertices (0: all)", &target, 1000, 10000)) ui_params.target_vertices = std::uint32_t(std::max(0, target));
+      if (ImGui::InputInt("target vertices (0: all)", &target, 1000, 10000))
+        ui_params.target_vertices = std::uint32_t(std::max(0, target));
       if (ImGui::Button("Apply (re-run)")) {
         try {
           start_precompute(ui_params);
@@ -201,8 +202,9 @@ void State::draw_ui() {
     int sel = int(render.selection);
     ImGui::SetNextItemWidth(110.0f);
     if (ImGui::Combo("lines", &sel, kSelections, 3)) render.selection = LineSelection(sel);
-    help_marker("nearest: the observation line closest to the view (the paper)\n"
-                "blend: bilinear over the cone x azimuth grid\nsoft: soft-max over all lines");
+    help_marker(
+        "nearest: the observation line closest to the view (the paper)\n"
+        "blend: bilinear over the cone x azimuth grid\nsoft: soft-max over all lines");
     ImGui::SameLine();
     int face = int(render.face);
     ImGui::SetNextItemWidth(100.0f);
@@ -213,7 +215,12 @@ void State::draw_ui() {
     for (int i = 0; i < 4; ++i)
       if (kSampleCounts[i] == render.samples) si = i;
     ImGui::SetNextItemWidth(70.0f);
-    if (ImGui::Combo("MSAA (M)", &si, "1\0" "2\0" "4\0" "8\0")) render.samples = kSampleCounts[si];
+    if (ImGui::Combo("MSAA (M)", &si,
+                     "1\0"
+                     "2\0"
+                     "4\0"
+                     "8\0"))
+      render.samples = kSampleCounts[si];
     ImGui::SameLine();
     if (cfg.volume) {
       ImGui::Checkbox("DVR (D)", &dvr_on);
@@ -294,7 +301,8 @@ void State::draw_ui() {
     }
     draw_tf_editor(editor, histogram, tf_panel, width);
     glm::vec3 surface = editor.tf().surface_color;
-    if (ImGui::ColorEdit3("surface colour", &surface.x, ImGuiColorEditFlags_NoInputs)) editor.set_surface_color(surface);
+    if (ImGui::ColorEdit3("surface colour", &surface.x, ImGuiColorEditFlags_NoInputs))
+      editor.set_surface_color(surface);
     ImGui::SameLine();
     bool blend = editor.tf().blend_surface;
     if (ImGui::Checkbox("blend surface", &blend)) editor.set_blend_surface(blend);
@@ -341,7 +349,8 @@ void State::draw_ui() {
       const std::uint64_t mesh_bytes = model->mesh.vertex_count() * 24 + model->mesh.triangle_count() * 12;
       ImGui::Text("model %.1f MiB (samples %.1f MiB)", mib(s.byte_size() + mesh_bytes), mib(s.byte_size()));
     }
-    if (dvr_info && dvr_on) ImGui::Text("DVR %.0f ms at %dx%d", dvr_info->ms, dvr_info->camera.width, dvr_info->camera.height);
+    if (dvr_info && dvr_on)
+      ImGui::Text("DVR %.0f ms at %dx%d", dvr_info->ms, dvr_info->camera.width, dvr_info->camera.height);
     ImGui::TextDisabled("%s", window->renderer().c_str());
     ImGui::TextDisabled("drag: orbit | wheel, right drag: zoom | middle (shift) drag: pan");
     ImGui::TextDisabled("R reset | P screenshot | Tab panel | V VoS/surface | D DVR | M MSAA | Esc quit");
