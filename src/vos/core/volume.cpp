@@ -32,6 +32,8 @@ std::string_view to_string(VoxelType t) {
   return "?";
 }
 
+std::string_view to_string(IntensityUnit u) { return u == IntensityUnit::Hounsfield ? "HU" : "unknown"; }
+
 VoxelType parse_voxel_type(std::string_view name, std::string_view what) {
   std::string n(name);
   std::transform(n.begin(), n.end(), n.begin(), [](unsigned char c) { return std::tolower(c); });
@@ -76,6 +78,8 @@ Volume Volume::clone() const {
   v.range_ = range_;
   v.range_valid_ = range_valid_;
   v.orientation_note = orientation_note;
+  v.modality = modality;
+  v.unit = unit;
   if (count_) {
     v.data_ = std::make_unique_for_overwrite<std::byte[]>(byte_size());
     std::memcpy(v.data_.get(), data_.get(), byte_size());

@@ -7,9 +7,18 @@
 // 256 MiB, not 1 GiB of floats. Real-world values are slope·raw + intercept (NIfTI's
 // scl_slope/scl_inter; identity for everything else); value ranges are given in real units.
 //
-// World space: position(i,j,k) = origin + (i,j,k)·spacing, in millimetres. Orientation
-// matrices of the source formats are not applied (the axes stay the grid's axes); readers
-// report them in `orientation_note` so `vos info` can tell the user.
+// World space: position(i,j,k) = origin + (i,j,k)·spacing, in millimetres, in the patient
+// frame LPS (DICOM's and ITK's): +x towards the patient's Left, +y Posterior, +z Superior.
+// The readers (io/read_volume.h) permute and flip the voxels of every format so that grid
+// axis i runs along +x, j along +y and k along +z (io/orientation.h says how, and how oblique
+// scans are handled). In vos's default camera (render/camera.h: up +z, eye on the −y side)
+// the patient is then upright, faces the viewer, and the patient's left is on the viewer's
+// right. Volumes without orientation (raw files, phantoms) are taken to be LPS already.
+//
+// Intensity: `unit` says whether real values are Hounsfield units. Only a reader that is told
+// so sets Hounsfield (DICOM CT; see io/volume_summary.h for the heuristic hint offered for
+// other files); `modality` is the DICOM-style modality ("CT", "MR", ...) where a file states
+// it, else empty.
 #include <cstddef>
 #include <cstdint>
 #include <memory>
@@ -31,6 +40,9 @@ VoxelType parse_voxel_type(std::string_view name, std::string_view what = "voxel
 
 // Largest volume we agree to allocate (voxels); bigger headers are refused as absurd.
 inline constexpr std::uint64_t kMaxVoxels = 4ull << 30;  // 4 Gi voxels
+
+enum class IntensityUnit : std::uint8_t { Unknown, Hounsfield };
+std::string_view to_string(IntensityUnit u);  // "unknown", "HU"
 
 struct ValueRange {
   double min = 0.0;
@@ -92,8 +104,10 @@ public:
   // Must be called after the voxels were written through data()/bytes() if range() was used.
   void invalidate_range() { range_valid_ = false; }
 
-  // Text for `vos info` about what the reader dropped (orientation, units); may be empty.
+  // Text for `vos info` about what the reader did or dropped (orientation, units); may be empty.
   std::string orientation_note;
+  std::string modality;                          // "CT", "MR", ... or empty (unknown)
+  IntensityUnit unit = IntensityUnit::Unknown;   // Hounsfield only where the file says so
 
 private:
   glm::ivec3 dims_{0};
