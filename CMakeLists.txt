@@ -41,6 +41,9 @@ find_path(GLM_INCLUDE_DIR glm/glm.hpp REQUIRED)
 # reader itself is ours (see src/vos/io/nifti_reader.cpp for why).
 find_path(NIFTI_INCLUDE_DIR nifti1.h PATH_SUFFIXES nifti REQUIRED)
 find_package(meshoptimizer CONFIG REQUIRED)
+# DICOM (src/vos/io/dicom_*.cpp) through Debian's libgdcm-dev; GDCM's VTK bindings are not used.
+set(GDCM_SKIP_USE_VTK ON)
+find_package(GDCM CONFIG REQUIRED)
 
 if(VOS_BUILD_TESTS)
   enable_testing()

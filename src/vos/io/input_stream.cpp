@@ -11,6 +11,7 @@
 #include <zlib.h>
 
 #include "vos/core/error.h"
+#include "vos/core/regular_file.h"
 
 namespace vos::io {
 
@@ -29,19 +30,10 @@ std::uint64_t InputStream::skip(std::uint64_t n) {
 
 // ---------------------------------------------------------------------------------------------
 FileStream::FileStream(std::string path) : InputStream(std::move(path)) {
-  fd_ = ::open(path_.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd_ < 0) throw Error(path_, std::string("cannot open: ") + std::strerror(errno));
-  struct stat st {};
-  if (::fstat(fd_, &st) != 0) {
-    const int e = errno;
-    ::close(fd_);
-    throw Error(path_, std::string("cannot stat: ") + std::strerror(e));
-  }
-  if (!S_ISREG(st.st_mode)) {
-    ::close(fd_);
-    throw Error(path_, S_ISDIR(st.st_mode) ? "is a directory, not a volume file" : "not a regular file");
-  }
-  size_ = static_cast<std::uint64_t>(st.st_size);
+  // Regular files only, checked before and after open() so that a FIFO never blocks.
+  const RegularFile f = open_regular_file(path_);
+  fd_ = f.fd;
+  size_ = f.size;
 #ifdef POSIX_FADV_SEQUENTIAL
   ::posix_fadvise(fd_, 0, 0, POSIX_FADV_SEQUENTIAL);
 #endif
@@ -82,6 +74,33 @@ void FileStream::seek(std::uint64_t offset) {
   if (::lseek(fd_, static_cast<off_t>(offset), SEEK_SET) < 0)
     throw Error(path_, std::string("seek error: ") + std::strerror(errno));
   position_ = offset;
+}
+
+bool FileStream::skip_lines(std::uint64_t lines) {
+  if (lines == 0) return true;
+  unsigned char buf[64 * 1024];
+  const std::uint64_t start = position_;
+  std::uint64_t offset = start;
+  for (;;) {
+    const ssize_t got = ::pread(fd_, buf, sizeof buf, static_cast<off_t>(offset));
+    if (got < 0) {
+      if (errno == EINTR) continue;
+      throw Error(path_, std::string("read error: ") + std::strerror(errno));
+    }
+    if (got == 0) return false;
+    const unsigned char* p = buf;
+    const unsigned char* end = buf + got;
+    while (p < end) {
+      const void* nl = std::memchr(p, '\n', std::size_t(end - p));
+      if (!nl) break;
+      p = static_cast<const unsigned char*>(nl) + 1;
+      if (--lines == 0) {
+        seek(offset + std::uint64_t(p - buf));
+        return true;
+      }
+    }
+    offset += std::uint64_t(got);
+  }
 }
 
 bool FileStream::starts_with_gzip() {
@@ -156,6 +175,7 @@ std::size_t InflateStream::read(void* dst, std::size_t n) {
         inflateReset(&zs);
       } else {
         done_ = true;
+        count_trailing();
       }
     } else if (rc == Z_BUF_ERROR) {
       // No progress possible: needs more input (loop refills, or reports truncation).
@@ -166,6 +186,22 @@ std::size_t InflateStream::read(void* dst, std::size_t n) {
   }
   position_ += done;
   return done;
+}
+
+// After the last member: the rest of the compressed input. Zero padding (tape blocks) is
+// what gzip(1) ignores too; any other byte makes the whole rest "trailing garbage".
+void InflateStream::count_trailing() {
+  z_stream& zs = z_->zs;
+  bool nonzero = false;
+  std::uint64_t n = 0;
+  for (;;) {
+    for (uInt i = 0; i < zs.avail_in; ++i) nonzero |= zs.next_in[i] != 0;
+    n += zs.avail_in;
+    zs.avail_in = 0;
+    if (!refill()) break;
+  }
+  trailing_bytes_ = n;
+  trailing_garbage_ = nonzero;
 }
 
 std::uint64_t InflateStream::drain() {

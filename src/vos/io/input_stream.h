@@ -44,7 +44,8 @@ protected:
 
 class FileStream final : public InputStream {
 public:
-  // Opens a regular file for reading; throws vos::Error("<path>", "cannot open: <reason>").
+  // Opens a regular file for reading (core/regular_file.h: a FIFO, device or folder is refused
+  // without blocking); throws vos::Error("<path>", "cannot open: <reason>" | "is a FIFO ...").
   explicit FileStream(std::string path);
   ~FileStream() override;
   FileStream(const FileStream&) = delete;
@@ -57,6 +58,9 @@ public:
   std::uint64_t size() const { return size_; }
   // True if the file starts with the gzip magic bytes 1f 8b (position is unchanged).
   bool starts_with_gzip();
+  // Skips past `lines` newline characters from the current position, reading 64 KiB at a
+  // time (never one byte per read()). Returns false if the file ends first.
+  bool skip_lines(std::uint64_t lines);
 
 private:
   int fd_ = -1;
@@ -81,16 +85,22 @@ public:
   bool truncated() const { return truncated_; }
   // Size of the compressed input, where known (the limit, or what was left of a plain file).
   std::optional<std::uint64_t> compressed_size() const { return compressed_total_; }
+  // Bytes of compressed input after the end of the last stream (known once the stream has
+  // ended), and whether any of them is not zero (zero padding is tolerated, as gzip does).
+  std::uint64_t trailing_bytes() const { return trailing_bytes_; }
+  bool trailing_garbage() const { return trailing_garbage_; }
 
 private:
   bool refill();
+  void count_trailing();
   InputStream& source_;
   std::optional<std::uint64_t> limit_, compressed_total_;
   std::uint64_t consumed_ = 0;
   std::vector<unsigned char> in_;
   struct ZState;
   ZState* z_ = nullptr;
-  bool source_done_ = false, done_ = false, truncated_ = false;
+  bool source_done_ = false, done_ = false, truncated_ = false, trailing_garbage_ = false;
+  std::uint64_t trailing_bytes_ = 0;
 };
 
 // Reads exactly n bytes or throws "<path>: truncated: ..." naming `what` (e.g. "NIfTI header").

@@ -8,16 +8,17 @@
 //                       MET_INT, MET_UINT, MET_DOUBLE converted; others refused
 //   ElementSpacing      spacing (ElementSize if there is no ElementSpacing)
 //   Offset / Position / Origin   origin
-//   TransformMatrix / Rotation / Orientation   triple i = direction of grid axis i (as ITK
-//                       reads it); described in the note, not applied
-//   AnatomicalOrientation        noted
+//   TransformMatrix / Rotation / Orientation   triple i = direction of grid axis i in LPS
+//                       (as ITK reads it); applied by read_volume (io/orientation.h)
+//   AnatomicalOrientation        noted (ITK ignores it too: TransformMatrix decides)
+//   Modality            MET_MOD_CT -> Volume::modality "CT" (MR, NM, US, OTHER likewise)
 //   BinaryDataByteOrderMSB / ElementByteOrderMSB   True = big-endian
 //   BinaryData          must be True (ASCII data refused)
 //   CompressedData      True = zlib stream; CompressedDataSize bounds it when given
 //   HeaderSize          bytes to skip in a detached data file; -1 = the data is the last
 //                       bytes of the file (uncompressed only)
-//   ElementDataFile     LOCAL or one file name relative to the header (LIST and
-//                       printf-style lists refused)
+//   ElementDataFile     LOCAL or one file name relative to the header, inside its folder
+//                       (policy: io/read_volume.h); LIST and printf-style lists refused
 #include <cmath>
 #include <optional>
 
@@ -25,6 +26,7 @@
 #include "vos/io/input_stream.h"
 #include "vos/io/orientation.h"
 #include "vos/io/read_volume.h"
+#include "vos/io/reader_impl.h"
 #include "vos/io/text_util.h"
 #include "vos/io/voxel_io.h"
 
@@ -55,7 +57,7 @@ bool parse_bool(const std::string& v, const std::string& path, std::string_view 
 }  // namespace
 
 namespace {
-Volume read_metaimage_impl(const std::string& path, ReadInfo* info) {
+Volume read_metaimage_impl(const std::string& path, const ReadOptions& opt, ReadInfo& info, io::Geometry& geo) {
   io::FileStream file(path);
   // Stops at ElementDataFile, or early at a line that cannot be a header line (binary data).
   const io::HeaderLines header = io::read_header_lines(file, [](std::string_view line) {
@@ -65,7 +67,7 @@ Volume read_metaimage_impl(const std::string& path, ReadInfo* info) {
   });
 
   std::optional<std::string> k_object, k_ndims, k_dimsize, k_type, k_spacing, k_size, k_offset, k_matrix,
-      k_anat, k_msb, k_binary, k_compressed, k_csize, k_hsize, k_file, k_channels;
+      k_anat, k_msb, k_binary, k_compressed, k_csize, k_hsize, k_file, k_channels, k_modality;
   for (std::size_t n = 0; n < header.lines.size(); ++n) {
     const std::string& line = header.lines[n];
     if (io::trim(line).empty()) continue;
@@ -92,6 +94,7 @@ Volume read_metaimage_impl(const std::string& path, ReadInfo* info) {
     else if (key == "headersize") k_hsize = value;
     else if (key == "elementdatafile") k_file = value;
     else if (key == "elementnumberofchannels") k_channels = value;
+    else if (key == "modality") k_modality = value;
   }
   if (!header.terminated)
     throw Error(path, "not a complete MetaImage header: no ElementDataFile line");
@@ -137,15 +140,27 @@ Volume read_metaimage_impl(const std::string& path, ReadInfo* info) {
       origin[a] = o[std::size_t(a)];
     }
   }
-  std::string orient;
   if (k_matrix && ndims == 3) {
     // Each consecutive triple is the direction of one grid axis (ITK's MetaImageIO reads
-    // TransformMatrix[3i..3i+2] as the direction of axis i).
+    // TransformMatrix[3i..3i+2] as the direction of axis i), in LPS.
     const auto m = io::parse_doubles(*k_matrix, path, "TransformMatrix", 9);
     glm::dmat3 dirs;
-    for (int c = 0; c < 3; ++c)
+    bool ok = true;
+    for (int c = 0; c < 3; ++c) {
       for (int r = 0; r < 3; ++r) dirs[c][r] = m[std::size_t(c * 3 + r)];
-    orient = io::describe_axes(dirs, io::kLpsSpace, "TransformMatrix");
+      const double n = glm::length(dirs[c]);
+      if (!std::isfinite(n) || n <= 0.0) ok = false;
+      else dirs[c] /= n;
+    }
+    geo.source = "TransformMatrix";
+    geo.space = "LPS";
+    if (ok) geo.code = io::orientation_code(dirs, io::kLpsSpace);
+    if (ok && std::fabs(glm::determinant(dirs)) > 1e-6) {
+      geo.oriented = true;
+      geo.axes = dirs;
+    } else {
+      throw Error(path, "TransformMatrix: '" + *k_matrix + "' has degenerate axes");
+    }
   }
 
   // Locate the data.
@@ -157,8 +172,9 @@ Volume read_metaimage_impl(const std::string& path, ReadInfo* info) {
   } else {
     const auto tokens = io::split_blanks(*k_file);
     if (io::lower(tokens[0]) == "list" || k_file->find('%') != std::string::npos)
-      throw Error(path, "ElementDataFile: multi-file lists are not supported ('" + *k_file + "')");
-    data_name = io::resolve_beside(path, *k_file);
+      throw Error(path, "ElementDataFile: '" + *k_file +
+                            "': multi-file data (LIST or a printf-style pattern) is not supported; give one data file");
+    data_name = io::resolve_data_file(path, *k_file, opt.data_files, "ElementDataFile");
     try {
       detached.emplace(data_name);
     } catch (const Error& e) {
@@ -200,32 +216,39 @@ Volume read_metaimage_impl(const std::string& path, ReadInfo* info) {
     io::check_available(data, need, what);
   }
 
+  io::check_volume_memory(path, opt, dims, io::stored_type(*src), "the voxels");
   Volume v(dims, io::stored_type(*src), spacing, origin, path);
   io::read_voxels(z ? static_cast<io::InputStream&>(*z) : data, *src, big_endian, v);
   if (z) io::finish_compressed(*z);
-  io::add_note(v, orient);
   if (k_anat) io::add_note(v, "AnatomicalOrientation " + *k_anat);
+  if (k_modality) {
+    std::string m = *k_modality;
+    if (io::lower(m).rfind("met_mod_", 0) == 0) m = m.substr(8);
+    for (char& c : m) c = static_cast<char>(c >= 'a' && c <= 'z' ? c - 32 : c);
+    if (m != "UNKNOWN" && !m.empty()) v.modality = m;
+  }
   if (*src != io::source_type(v.type()))
     io::add_note(v, std::string(io::to_string(*src)) + " voxels stored as " + std::string(to_string(v.type())));
   io::check_finite(v, path);
 
-  if (info) {
-    *info = ReadInfo{};
-    info->format = VolumeFormat::MetaImage;
-    info->stored_type = std::string(io::to_string(*src)) +
-                        (io::source_size(*src) > 1 ? (big_endian ? " big-endian" : " little-endian") : "");
-    info->converted = *src != io::source_type(v.type());
-    info->compressed = compressed;
-    info->file_bytes = file.size() + (detached ? detached->size() : 0);
-    info->data_file = data_name;
-  }
+  info.format = VolumeFormat::MetaImage;
+  info.stored_type = std::string(io::to_string(*src)) +
+                     (io::source_size(*src) > 1 ? (big_endian ? " big-endian" : " little-endian") : "");
+  info.converted = *src != io::source_type(v.type());
+  info.compressed = compressed;
+  info.file_bytes = file.size() + (detached ? detached->size() : 0);
+  info.data_file = data_name;
   return v;
 }
 
 }  // namespace
 
-Volume read_metaimage(const std::string& path, ReadInfo* info) {
-  return io::with_path(path, [&] { return read_metaimage_impl(path, info); });
+}  // namespace vos
+
+namespace vos::io {
+
+Volume read_metaimage_grid(const std::string& path, const ReadOptions& opt, ReadInfo& info, Geometry& geo) {
+  return with_path(path, [&] { return read_metaimage_impl(path, opt, info, geo); });
 }
 
-}  // namespace vos
+}  // namespace vos::io

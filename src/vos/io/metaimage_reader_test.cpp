@@ -36,14 +36,22 @@ TEST(MetaImageReader, DetachedMhdRoundTrip) {
   EXPECT_EQ(vol.spacing(), glm::dvec3(0.8, 0.9, 1.2));
   EXPECT_EQ(vol.origin(), glm::dvec3(-1.5, 2, 30));
   for (std::size_t i = 0; i < v.size(); ++i) ASSERT_EQ(vol.data<std::int16_t>()[i], v[i]);
-  EXPECT_NE(vol.orientation_note.find("orientation LPS in LPS (TransformMatrix)"), std::string::npos)
-      << vol.orientation_note;
+  EXPECT_EQ(info.orientation, "LPS");
+  EXPECT_EQ(info.orientation_source, "TransformMatrix");
+  EXPECT_EQ(info.orientation_applied, "none (already LPS)");
   EXPECT_NE(vol.orientation_note.find("AnatomicalOrientation RAI"), std::string::npos);
   // Triple i is the direction of axis i: axis 0 along +y (P in LPS), axis 1 along -x (R).
   testing::write_text(p, mhd("MET_SHORT", "6 5 4", "TransformMatrix = 0 1 0 -1 0 0 0 0 1\n", "scan data.raw"));
-  const Volume rot = read_volume(p);
-  EXPECT_NE(rot.orientation_note.find("orientation PRS in LPS (TransformMatrix; not applied"), std::string::npos)
-      << rot.orientation_note;
+  ReadInfo rinfo;
+  const Volume rot = read_volume(p, ReadOptions{}, &rinfo);
+  EXPECT_EQ(rinfo.orientation, "PRS");
+  EXPECT_EQ(rinfo.orientation_applied, "axes permuted (i,j,k -> y,x,z), flipped x to LPS");
+  // Output x (L) runs along old -j, output y (P) along old +i.
+  EXPECT_EQ(rot.dims(), glm::ivec3(5, 6, 4));
+  for (int z = 0; z < 4; ++z)
+    for (int y = 0; y < 6; ++y)
+      for (int x = 0; x < 5; ++x)
+        ASSERT_EQ(rot.value(x, y, z), vol.value(y, 4 - x, z)) << x << "," << y << "," << z;
 }
 
 TEST(MetaImageReader, InlineMhaBigEndianFloatWithElementSize) {
@@ -156,7 +164,7 @@ TEST(MetaImageReader, TruncatedLyingAbsurdOverflowUnknownUnreadable) {
   testing::write_text(h, mhd("MET_UCHAR", "2 2 2", "", "nothere.raw"));
   VOS_EXPECT_ERROR(read_volume(h), h, "nothere.raw: cannot open");
   testing::write_text(h, mhd("MET_UCHAR", "2 2 2", "", "slice%03d.raw 1 10 1"));
-  VOS_EXPECT_ERROR(read_volume(h), h, "multi-file lists");
+  VOS_EXPECT_ERROR(read_volume(h), h, "multi-file data");
   VOS_EXPECT_ERROR(read_volume((dir / "none.mhd").string()), (dir / "none.mhd").string(), "cannot open");
 }
 

@@ -19,10 +19,13 @@
 //  * vox_offset: a whole byte offset >= sizeof_hdr; the data must fit in the file.
 //  * scl_slope = 0 or non-finite means "no scaling" (the standard's rule); otherwise
 //    Volume::set_rescale(slope, inter).
-//  * Spacing = |pixdim[1..3]| converted to mm from xyzt_units (m, mm, micron); origin =
-//    qoffset (qform_code > 0), else the sform translation (sform_code > 0), else 0. The
-//    rotation is not applied; the orientation ("LAS", "RAS", oblique...) goes into
-//    Volume::orientation_note.
+//  * Orientation: the sform when sform_code > 0 (as nibabel and FSL choose), else the
+//    qform when qform_code > 0, else none (the grid is taken as LPS, "method 1" of
+//    nifti1.h). Its axes and translation are RAS; they are converted to LPS and the voxels
+//    permuted/flipped to LPS by read_volume (io/orientation.h). Spacing = |pixdim[1..3]| (as
+//    ITK reads it; the sform's column lengths only where pixdim is unusable), converted to
+//    mm from xyzt_units (m, mm, micron); origin = the chosen transform's translation (in
+//    LPS), else 0.
 #include <cmath>
 #include <cstddef>
 #include <cstring>
@@ -34,6 +37,7 @@
 #include "vos/io/input_stream.h"
 #include "vos/io/orientation.h"
 #include "vos/io/read_volume.h"
+#include "vos/io/reader_impl.h"
 #include "vos/io/voxel_io.h"
 
 static_assert(sizeof(nifti_1_header) == 348, "NIfTI-1 header must be 348 bytes");
@@ -195,7 +199,7 @@ constexpr const char* kSupported =
 }  // namespace
 
 namespace {
-Volume read_nifti_impl(const std::string& path, ReadInfo* info) {
+Volume read_nifti_impl(const std::string& path, const ReadOptions& opt, ReadInfo& info, io::Geometry& geo) {
   io::FileStream file(path);
   const bool gz = file.starts_with_gzip();
   std::optional<io::InflateStream> z;
@@ -280,23 +284,59 @@ Volume read_nifti_impl(const std::string& path, ReadInfo* info) {
     }
   }
   glm::dvec3 origin(0.0);
-  std::string orient;
-  if (f.qform_code > 0) {
+  std::string orient_note, sform_note;
+  glm::dmat3 axes(1.0);
+  bool have_axes = false;
+  if (f.sform_code > 0) {
+    origin = glm::dvec3(f.srow[0][3], f.srow[1][3], f.srow[2][3]) * unit;
+    glm::dvec3 cols[3];
+    for (int c = 0; c < 3; ++c) cols[c] = glm::dvec3(f.srow[0][c], f.srow[1][c], f.srow[2][c]);
+    have_axes = true;
+    for (int c = 0; c < 3; ++c) {
+      const double n = glm::length(cols[c]);
+      if (!std::isfinite(n) || n <= 0.0) {
+        have_axes = false;
+        continue;
+      }
+      axes[c] = cols[c] / n;
+      // Spacing stays pixdim's (as ITK reads NIfTI); the sform's column length stands in
+      // only where pixdim is unusable, and a disagreement is noted.
+      if (c < rank && !(std::fabs(f.pixdim[c + 1]) > 0.0 && std::isfinite(f.pixdim[c + 1]))) spacing[c] = n * unit;
+      else if (c < rank && std::fabs(n * unit - spacing[c]) > 0.01 * spacing[c])
+        sform_note = "sform column lengths differ from pixdim: pixdim used for the spacing";
+    }
+    geo.source = "sform code " + std::to_string(f.sform_code);
+    if (have_axes) spacing_note.clear();  // the sform gave the spacing pixdim lacks
+  } else if (f.qform_code > 0) {
     origin = glm::dvec3(f.qx, f.qy, f.qz) * unit;
     const double qfac = f.pixdim[0] < 0.0 ? -1.0 : 1.0;
-    orient = io::describe_axes(io::quaternion_axes(f.qb, f.qc, f.qd, qfac), io::kRasSpace,
-                               "qform code " + std::to_string(f.qform_code));
-  } else if (f.sform_code > 0) {
-    origin = glm::dvec3(f.srow[0][3], f.srow[1][3], f.srow[2][3]) * unit;
-    glm::dmat3 m;
-    for (int c = 0; c < 3; ++c)
-      m[c] = glm::dvec3(f.srow[0][c], f.srow[1][c], f.srow[2][c]);
-    orient = io::describe_axes(m, io::kRasSpace, "sform code " + std::to_string(f.sform_code));
+    axes = io::quaternion_axes(f.qb, f.qc, f.qd, qfac);
+    have_axes = true;
+    for (int c = 0; c < 3; ++c) {
+      const double n = glm::length(axes[c]);
+      if (!std::isfinite(n) || n <= 0.0) have_axes = false;
+      else axes[c] /= n;
+    }
+    geo.source = "qform code " + std::to_string(f.qform_code);
   } else {
-    orient = "no qform/sform: orientation unknown";
+    orient_note = "no qform/sform: orientation unknown, the grid is taken as LPS";
   }
   for (int i = 0; i < 3; ++i)
     if (!std::isfinite(origin[i])) origin[i] = 0.0;
+  if (have_axes) {
+    geo.space = "RAS";
+    geo.code = io::orientation_code(axes, io::kRasSpace);
+    if (std::fabs(glm::determinant(axes)) > 1e-6) {
+      geo.oriented = true;
+      geo.axes = axes;
+      io::to_lps(io::kRasSpace, geo.axes);
+    } else {
+      orient_note = geo.source + ": degenerate axes, orientation not applied";
+    }
+  } else if (!geo.source.empty()) {
+    orient_note = geo.source + ": degenerate axes, orientation not applied";
+  }
+  io::to_lps(io::kRasSpace, origin);
 
   // Allocation only after everything that can be checked against the file was checked.
   if (gz) {
@@ -310,6 +350,7 @@ Volume read_nifti_impl(const std::string& path, ReadInfo* info) {
   io::check_available(in, need, io::dims_text(std::span<const std::int64_t>(f.dim + 1, std::size_t(rank))) + " " +
                                     dt->name + " voxels");
 
+  io::check_volume_memory(path, opt, dims, io::stored_type(dt->src), "the voxels");
   Volume v(dims, io::stored_type(dt->src), spacing, origin, path);
   const bool big_endian = swap != io::host_is_big_endian();
   io::read_voxels(in, dt->src, big_endian, v);
@@ -319,28 +360,30 @@ Volume read_nifti_impl(const std::string& path, ReadInfo* info) {
     const double inter = std::isfinite(f.scl_inter) ? f.scl_inter : 0.0;
     if (f.scl_slope != 1.0 || inter != 0.0) v.set_rescale(f.scl_slope, inter);
   }
-  io::add_note(v, orient);
+  io::add_note(v, orient_note);
+  io::add_note(v, sform_note);
   io::add_note(v, unit_note);
   if (!spacing_note.empty()) io::add_note(v, spacing_note + ": spacing 1 used");
   if (dt->src != io::source_type(v.type()))
     io::add_note(v, std::string(dt->name) + " voxels stored as " + std::string(to_string(v.type())));
   io::check_finite(v, path);
 
-  if (info) {
-    *info = ReadInfo{};
-    info->format = version == 1 ? VolumeFormat::Nifti1 : VolumeFormat::Nifti2;
-    info->stored_type = std::string(dt->name) + (dt->bits > 8 ? (big_endian ? " big-endian" : " little-endian") : "");
-    info->converted = dt->src != io::source_type(v.type());
-    info->compressed = gz;
-    info->file_bytes = file.size();
-  }
+  info.format = version == 1 ? VolumeFormat::Nifti1 : VolumeFormat::Nifti2;
+  info.stored_type = std::string(dt->name) + (dt->bits > 8 ? (big_endian ? " big-endian" : " little-endian") : "");
+  info.converted = dt->src != io::source_type(v.type());
+  info.compressed = gz;
+  info.file_bytes = file.size();
   return v;
 }
 
 }  // namespace
 
-Volume read_nifti(const std::string& path, ReadInfo* info) {
-  return io::with_path(path, [&] { return read_nifti_impl(path, info); });
+}  // namespace vos
+
+namespace vos::io {
+
+Volume read_nifti_grid(const std::string& path, const ReadOptions& opt, ReadInfo& info, Geometry& geo) {
+  return with_path(path, [&] { return read_nifti_impl(path, opt, info, geo); });
 }
 
-}  // namespace vos
+}  // namespace vos::io

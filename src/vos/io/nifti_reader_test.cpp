@@ -39,17 +39,20 @@ TEST(NiftiReader, Nifti1BothByteOrdersRoundTrip) {
     const auto p = (dir / (be ? "be.nii" : "le.nii")).string();
     testing::write_file(p, nifti_file(s, v));
     ReadInfo info;
-    const Volume vol = read_volume(p, {}, info);
+    ReadOptions grid;  // the grid as stored: this test is about parsing, not orientation
+    grid.reorient = false;
+    const Volume vol = read_volume(p, grid, &info);
     EXPECT_EQ(info.format, VolumeFormat::Nifti1);
     EXPECT_EQ(info.stored_type, be ? "int16 big-endian" : "int16 little-endian");
     EXPECT_EQ(vol.dims(), glm::ivec3(6, 5, 4));
     EXPECT_EQ(vol.type(), VoxelType::Int16);
     EXPECT_EQ(vol.spacing(), glm::dvec3(0.5, 0.75, 2.5));
-    EXPECT_EQ(vol.origin(), glm::dvec3(-10, 20.5, 3));
+    EXPECT_EQ(vol.origin(), glm::dvec3(10, -20.5, 3));  // RAS (-10, 20.5, 3) in LPS
     EXPECT_EQ(vol.slope(), 1.0);
     for (std::size_t i = 0; i < v.size(); ++i) ASSERT_EQ(vol.data<std::int16_t>()[i], v[i]) << i;
-    EXPECT_NE(vol.orientation_note.find("orientation RAS in RAS (qform code 1)"), std::string::npos)
-        << vol.orientation_note;
+    EXPECT_EQ(info.orientation, "RAS");
+    EXPECT_EQ(info.orientation_space, "RAS");
+    EXPECT_EQ(info.orientation_source, "qform code 1");
   }
 }
 
@@ -75,13 +78,16 @@ TEST(NiftiReader, Nifti2BothByteOrdersAndGzip) {
       const auto p = (dir / (std::string(be ? "be" : "le") + (gz ? ".nii.gz" : ".nii"))).string();
       testing::write_file(p, gz ? testing::gzip_bytes(file) : file);
       ReadInfo info;
-      const Volume vol = read_volume(p, {}, info);
+      ReadOptions grid;
+      grid.reorient = false;
+      const Volume vol = read_volume(p, grid, &info);
       EXPECT_EQ(info.format, VolumeFormat::Nifti2);
       EXPECT_EQ(info.compressed, gz);
       EXPECT_EQ(detect_volume_format(p), VolumeFormat::Nifti2);
       EXPECT_EQ(vol.dims(), glm::ivec3(7, 3, 9));
       EXPECT_EQ(vol.spacing(), glm::dvec3(1.25, 1.5, 1.75));
-      EXPECT_EQ(vol.origin(), glm::dvec3(5, 6, 7));  // from the sform: no qform
+      EXPECT_EQ(vol.origin(), glm::dvec3(-5, -6, 7));  // the sform's RAS (5, 6, 7) in LPS: no qform
+      EXPECT_EQ(info.orientation_source, "sform code 2");
       for (std::size_t i = 0; i < v.size(); ++i) ASSERT_EQ(vol.data<float>()[i], v[i]) << i;
     }
   }
@@ -152,13 +158,17 @@ TEST(NiftiReader, OrientationUnitsAndConvertedTypes) {
   s.qoffset[0] = 0.5;
   const auto p = (dir / "o.nii").string();
   testing::write_file(p, nifti_file(s, std::vector<std::uint8_t>(8, 4)));
-  const Volume v = read_volume(p);
-  EXPECT_NE(v.orientation_note.find("orientation LAS in RAS"), std::string::npos) << v.orientation_note;
-  EXPECT_NE(v.orientation_note.find("not applied"), std::string::npos);
+  ReadInfo oinfo;
+  const Volume v = read_volume(p, ReadOptions{}, &oinfo);
+  EXPECT_EQ(oinfo.orientation, "LAS");
+  EXPECT_EQ(oinfo.orientation_applied, "flipped y to LPS");
   EXPECT_NE(v.orientation_note.find("metres"), std::string::npos);
   EXPECT_NEAR(v.spacing().x, 1.0, 1e-6);
   EXPECT_NEAR(v.spacing().z, 3.0, 1e-6);
-  EXPECT_NEAR(v.origin().x, 500.0, 1e-3);
+  // qoffset x = 0.5 m Right = -500 mm in LPS; the y flip starts the grid at the old last row,
+  // 2 mm further anterior (LPS y -2).
+  EXPECT_NEAR(v.origin().x, -500.0, 1e-3);
+  EXPECT_NEAR(v.origin().y, -2.0, 1e-6);
 
   // int8 -> int16 exactly, int32 and float64 -> float32.
   s = {};

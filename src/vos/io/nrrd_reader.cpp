@@ -11,15 +11,20 @@
 //   encoding                  raw, gzip (gz); others (bzip2, ascii, hex) are refused
 //   endian                    little/big; required for multi-byte types
 //   space directions          spacing = Euclidean norm of each axis vector ("none" -> 1);
-//                             the orientation is described, not applied
+//                             with an anatomical `space` (RAS, LAS, LPS and their -time
+//                             forms) they orient the grid (applied, io/orientation.h)
 //   spacings                  used when there are no space directions (NaN -> 1, noted)
-//   space origin              origin
-//   space                     the world space for the orientation note
-//   data file / datafile      one detached file, relative to the header (LIST and
-//                             printf-style file lists are refused)
+//   space origin              origin (converted to LPS with the space)
+//   space                     the world space of directions and origin
+//   data file / datafile      one detached file, relative to the header and inside its
+//                             folder (policy: io/read_volume.h); LIST and printf-style
+//                             file lists are refused
 //   line skip, byte skip      lines / bytes before the data; byte skip -1 (raw only) means
 //                             "the data is the last bytes of the file"; for gzip, byte
-//                             skip counts decompressed bytes, as the spec says
+//                             skip counts decompressed bytes, as the spec says. Line skip
+//                             scans 64 KiB blocks (io::FileStream::skip_lines).
+// Data after the voxels (raw: bytes beyond sizes·type; gzip: decompressed bytes beyond them
+// or bytes after the stream) is an error: such a file does not say what it claims.
 #include <cmath>
 #include <optional>
 
@@ -27,6 +32,7 @@
 #include "vos/io/input_stream.h"
 #include "vos/io/orientation.h"
 #include "vos/io/read_volume.h"
+#include "vos/io/reader_impl.h"
 #include "vos/io/text_util.h"
 #include "vos/io/voxel_io.h"
 
@@ -98,7 +104,7 @@ const io::WorldSpace* world_space(const std::string& space) {
 }  // namespace
 
 namespace {
-Volume read_nrrd_impl(const std::string& path, ReadInfo* info) {
+Volume read_nrrd_impl(const std::string& path, const ReadOptions& opt, ReadInfo& info, io::Geometry& geo) {
   io::FileStream file(path);
   bool first = true;
   bool magic_ok = false;
@@ -123,6 +129,15 @@ Volume read_nrrd_impl(const std::string& path, ReadInfo* info) {
     if (line[0] == '#') continue;
     if (line.find(":=") != std::string::npos) continue;  // key/value pair
     const std::size_t colon = line.find(':');
+    // "data file: LIST" is followed by file names, one per line, not by fields: say what
+    // is unsupported rather than tripping over the first name.
+    if (colon != std::string::npos) {
+      const std::string f = io::lower(io::trim(std::string_view(line).substr(0, colon)));
+      const auto v = io::split_blanks(io::trim(std::string_view(line).substr(colon + 1)));
+      if ((f == "data file" || f == "datafile") && !v.empty() && io::lower(v[0]) == "list")
+        throw Error(path, "data file: '" + std::string(io::trim(std::string_view(line).substr(colon + 1))) +
+                              "': multi-file data (LIST or a printf-style pattern) is not supported; give one data file");
+    }
     if (colon == std::string::npos)
       throw Error(path, "header line " + std::to_string(n + 1) + ": expected 'field: value', got '" + line + "'");
     const std::string field = io::lower(io::trim(std::string_view(line).substr(0, colon)));
@@ -184,7 +199,6 @@ Volume read_nrrd_impl(const std::string& path, ReadInfo* info) {
   }
   glm::dvec3 spacing(1.0), origin(0.0);
   std::vector<std::string> notes;
-  std::string orient;
   if (f_directions) {
     const auto vecs = parse_vectors(*f_directions, path, "space directions", space_dim);
     if (vecs.size() != std::size_t(dimension))
@@ -201,10 +215,20 @@ Volume read_nrrd_impl(const std::string& path, ReadInfo* info) {
       if (!std::isfinite(n) || n <= 0.0)
         throw Error(path, "space directions: axis " + std::to_string(a) + " has zero or non-finite length");
       spacing[a] = n;
-      axes[a] = *vecs[std::size_t(a)];
+      axes[a] = *vecs[std::size_t(a)] / n;
     }
-    if (all && space_dim == 3)
-      orient = io::describe_axes(axes, space ? *space : io::kXyzSpace, "space directions");
+    if (all && space_dim == 3 && dimension == 3) {
+      geo.space = space ? std::string(space->name) : "scanner xyz";
+      geo.code = io::orientation_code(axes, space ? *space : io::kXyzSpace);
+      geo.source = "space directions";
+      glm::dmat3 lps = axes;
+      if (space && io::to_lps(*space, lps) && std::fabs(glm::determinant(lps)) > 1e-6) {
+        geo.oriented = true;
+        geo.axes = lps;
+      } else if (!space) {
+        notes.push_back("space directions without an anatomical space: orientation not applied");
+      }
+    }
   } else if (f_spacings) {
     const auto tokens = io::split_blanks(*f_spacings);
     if (tokens.size() != std::size_t(dimension))
@@ -228,8 +252,9 @@ Volume read_nrrd_impl(const std::string& path, ReadInfo* info) {
     origin = *vecs[0];
     for (int i = 0; i < 3; ++i)
       if (!std::isfinite(origin[i])) throw Error(path, "space origin: components must be finite");
+    if (space) io::to_lps(*space, origin);
   }
-  if (!space_name.empty() && orient.empty()) notes.push_back("space " + space_name);
+  if (!space_name.empty() && !space) notes.push_back("space " + space_name);
 
   // Locate the data.
   std::int64_t byte_skip = 0, line_skip = 0;
@@ -245,8 +270,10 @@ Volume read_nrrd_impl(const std::string& path, ReadInfo* info) {
     const auto tokens = io::split_blanks(*f_data_file);
     if (tokens.empty()) throw Error(path, "data file: empty");
     if (io::lower(tokens[0]) == "list" || f_data_file->find('%') != std::string::npos)
-      throw Error(path, "data file: multi-file lists are not supported ('" + *f_data_file + "')");
-    data_name = io::resolve_beside(path, *f_data_file);
+      throw Error(path, "data file: '" + *f_data_file +
+                            "': multi-file data (LIST or a printf-style pattern) is not supported; "
+                            "give one data file");
+    data_name = io::resolve_data_file(path, *f_data_file, opt.data_files, "data file");
     try {
       detached.emplace(data_name);
     } catch (const Error& e) {
@@ -259,16 +286,9 @@ Volume read_nrrd_impl(const std::string& path, ReadInfo* info) {
   }
   io::FileStream& data = detached ? *detached : file;
 
-  // line skip: whole lines of the data file before the data.
-  if (line_skip > 0) {
-    unsigned char c;
-    std::int64_t lines = 0;
-    while (lines < line_skip) {
-      if (data.read(&c, 1) != 1)
-        throw Error(path, "truncated: line skip " + std::to_string(line_skip) + " runs past the end of the data");
-      if (c == '\n') ++lines;
-    }
-  }
+  // line skip: whole lines of the data file before the data, found 64 KiB at a time.
+  if (line_skip > 0 && !data.skip_lines(std::uint64_t(line_skip)))
+    throw Error(path, "truncated: line skip " + std::to_string(line_skip) + " runs past the end of the data");
   const std::uint64_t need = std::uint64_t(dims.x) * std::uint64_t(dims.y) * std::uint64_t(dims.z) * io::source_size(*src);
   const std::string what = io::dims_text(sizes) + " " + std::string(io::to_string(*src)) + " voxels";
   if (!gzip) {
@@ -279,6 +299,10 @@ Volume read_nrrd_impl(const std::string& path, ReadInfo* info) {
       data.seek(data.position() + std::uint64_t(byte_skip));
     }
     io::check_available(data, need, what);
+    if (const std::uint64_t left = *data.remaining(); left > need)
+      throw Error(path, "size mismatch: " + what + " need " + std::to_string(need) + " bytes, the " +
+                            (detached ? "data file" : "attached data") + " has " + std::to_string(left) +
+                            " (" + std::to_string(left - need) + " more)");
   }
   std::optional<io::InflateStream> z;
   if (gzip) {
@@ -288,32 +312,37 @@ Volume read_nrrd_impl(const std::string& path, ReadInfo* info) {
       throw Error(path, "truncated: byte skip " + std::to_string(byte_skip) + " runs past the end of the data");
   }
 
+  io::check_volume_memory(path, opt, dims, io::stored_type(*src), "the voxels");
   Volume v(dims, io::stored_type(*src), spacing, origin, path);
   io::read_voxels(z ? static_cast<io::InputStream&>(*z) : data, *src, big_endian, v);
-  if (z) io::finish_compressed(*z);
-  io::add_note(v, orient);
+  if (z) {
+    if (const std::uint64_t extra = io::finish_compressed(*z))
+      throw Error(path, "size mismatch: " + what + " need " + std::to_string(need) +
+                            " bytes, the decompressed data has " + std::to_string(extra) + " more");
+  }
   for (const auto& n : notes) io::add_note(v, n);
   if (*src != io::source_type(v.type()))
     io::add_note(v, std::string(io::to_string(*src)) + " voxels stored as " + std::string(to_string(v.type())));
   io::check_finite(v, path);
 
-  if (info) {
-    *info = ReadInfo{};
-    info->format = VolumeFormat::Nrrd;
-    info->stored_type = std::string(io::to_string(*src)) +
-                        (io::source_size(*src) > 1 ? (big_endian ? " big-endian" : " little-endian") : "");
-    info->converted = *src != io::source_type(v.type());
-    info->compressed = gzip;
-    info->file_bytes = file.size() + (detached ? detached->size() : 0);
-    info->data_file = data_name;
-  }
+  info.format = VolumeFormat::Nrrd;
+  info.stored_type = std::string(io::to_string(*src)) +
+                     (io::source_size(*src) > 1 ? (big_endian ? " big-endian" : " little-endian") : "");
+  info.converted = *src != io::source_type(v.type());
+  info.compressed = gzip;
+  info.file_bytes = file.size() + (detached ? detached->size() : 0);
+  info.data_file = data_name;
   return v;
 }
 
 }  // namespace
 
-Volume read_nrrd(const std::string& path, ReadInfo* info) {
-  return io::with_path(path, [&] { return read_nrrd_impl(path, info); });
+}  // namespace vos
+
+namespace vos::io {
+
+Volume read_nrrd_grid(const std::string& path, const ReadOptions& opt, ReadInfo& info, Geometry& geo) {
+  return with_path(path, [&] { return read_nrrd_impl(path, opt, info, geo); });
 }
 
-}  // namespace vos
+}  // namespace vos::io

@@ -91,14 +91,24 @@ TEST(NrrdReader, SpaceDirectionsGiveSpacingOriginAndOrientation) {
       "space: left-posterior-superior\nspace directions: (1.2,1.6,0) (0, -0.5, 0) (0,0,3)\n"
       "space origin: (10.5,-20,30.25)\n\n";
   testing::write_file(p, testing::concat(testing::to_bytes(header("uint8", "2 2 2", extra, "raw", "")), Bytes(8, 3)));
-  const Volume v = read_volume(p);
+  ReadInfo info;
+  ReadOptions grid;
+  grid.reorient = false;
+  const Volume v = read_volume(p, grid, &info);
   EXPECT_DOUBLE_EQ(v.spacing().x, 2.0);
   EXPECT_DOUBLE_EQ(v.spacing().y, 0.5);
   EXPECT_DOUBLE_EQ(v.spacing().z, 3.0);
   EXPECT_EQ(v.origin(), glm::dvec3(10.5, -20, 30.25));
   // (1.2,1.6,0) is dominated by +y (Posterior in LPS), oblique; -y is Anterior.
-  EXPECT_NE(v.orientation_note.find("orientation PAS, oblique in LPS"), std::string::npos) << v.orientation_note;
-  EXPECT_NE(v.orientation_note.find("not applied"), std::string::npos) << v.orientation_note;
+  EXPECT_EQ(info.orientation, "PAS");
+  EXPECT_EQ(info.orientation_space, "LPS");
+  // Reoriented: i stays on x (0.6 of it; j takes y), j is flipped; 53.13 degrees left out.
+  ReadInfo rinfo;
+  const Volume r = read_volume(p, ReadOptions{}, &rinfo);
+  EXPECT_EQ(rinfo.orientation_applied, "flipped y to LPS");
+  EXPECT_NEAR(rinfo.oblique_deg, 53.13, 0.01);
+  EXPECT_NE(r.orientation_note.find("oblique"), std::string::npos) << r.orientation_note;
+  EXPECT_EQ(r.origin(), glm::dvec3(10.5, -20.5, 30.25));
 
   // A non-spatial "none" axis is allowed and gets spacing 1.
   testing::write_file(p, testing::concat(testing::to_bytes(header("uint8", "2 2 2",
@@ -187,7 +197,7 @@ TEST(NrrdReader, TruncatedLyingAbsurdOverflowUnknownUnreadable) {
   testing::write_text(nh, header("uchar", "2 2 2", "data file: missing.raw\n"));
   VOS_EXPECT_ERROR(read_volume(nh), nh, "missing.raw: cannot open");
   testing::write_text(nh, header("uchar", "2 2 2", "data file: LIST\n"));
-  VOS_EXPECT_ERROR(read_volume(nh), nh, "multi-file lists");
+  VOS_EXPECT_ERROR(read_volume(nh), nh, "multi-file data");
 }
 
 TEST(NrrdReader, FloatNanIsRefused) {

@@ -11,6 +11,7 @@
 #include "vos/core/error.h"
 #include "vos/io/input_stream.h"
 #include "vos/io/read_volume.h"
+#include "vos/io/reader_impl.h"
 #include "vos/io/text_util.h"
 #include "vos/io/voxel_io.h"
 
@@ -58,7 +59,8 @@ std::optional<RawName> parse_raw_name(std::string_view path) {
 }
 
 namespace {
-Volume read_raw_impl(const std::string& path, const RawOptions& raw, ReadInfo* info) {
+Volume read_raw_impl(const std::string& path, const ReadOptions& opt, ReadInfo& info) {
+  const RawOptions& raw = opt.raw;
   io::FileStream file(path);  // an unreadable path is the first thing to report
   const auto name = parse_raw_name(path);
   std::int64_t dims[3];
@@ -92,13 +94,10 @@ Volume read_raw_impl(const std::string& path, const RawOptions& raw, ReadInfo* i
   const std::uint64_t need = std::uint64_t(d.x) * std::uint64_t(d.y) * std::uint64_t(d.z) * voxel_size(type);
   const std::string what = io::dims_text(dims) + " " + std::string(to_string(type));
   const bool gz = file.starts_with_gzip();
-  if (info) {
-    *info = ReadInfo{};
-    info->format = VolumeFormat::Raw;
-    info->stored_type = std::string(to_string(type)) + (voxel_size(type) > 1 ? (big_endian ? " big-endian" : " little-endian") : "");
-    info->compressed = gz;
-    info->file_bytes = file.size();
-  }
+  info.format = VolumeFormat::Raw;
+  info.stored_type = std::string(to_string(type)) + (voxel_size(type) > 1 ? (big_endian ? " big-endian" : " little-endian") : "");
+  info.compressed = gz;
+  info.file_bytes = file.size();
   const std::string header_note =
       raw.header_bytes ? " + " + std::to_string(raw.header_bytes) + " header bytes" : std::string();
   if (!gz) {
@@ -108,6 +107,7 @@ Volume read_raw_impl(const std::string& path, const RawOptions& raw, ReadInfo* i
                             " needs " + std::to_string(need) + " bytes" + header_note + ", file has " +
                             std::to_string(file.size()));
     file.seek(raw.header_bytes);
+    io::check_volume_memory(path, opt, d, type, "the voxels");
     Volume v(d, type, spacing, glm::dvec3(0.0), path);
     io::read_voxels(file, io::source_type(type), big_endian, v);
     io::check_finite(v, path);
@@ -118,6 +118,7 @@ Volume read_raw_impl(const std::string& path, const RawOptions& raw, ReadInfo* i
   if (z.skip(raw.header_bytes) != raw.header_bytes)
     throw Error(path, "truncated: the decompressed data is shorter than the " + std::to_string(raw.header_bytes) +
                           " header bytes to skip");
+  io::check_volume_memory(path, opt, d, type, "the voxels");
   Volume v(d, type, spacing, glm::dvec3(0.0), path);
   io::read_voxels(z, io::source_type(type), big_endian, v);
   if (const std::uint64_t extra = io::finish_compressed(z))
@@ -129,8 +130,13 @@ Volume read_raw_impl(const std::string& path, const RawOptions& raw, ReadInfo* i
 
 }  // namespace
 
-Volume read_raw(const std::string& path, const RawOptions& raw, ReadInfo* info) {
-  return io::with_path(path, [&] { return read_raw_impl(path, raw, info); });
+}  // namespace vos
+
+namespace vos::io {
+
+// Raw data states no orientation: the grid is taken as LPS (geo stays unoriented).
+Volume read_raw_grid(const std::string& path, const ReadOptions& opt, ReadInfo& info, Geometry&) {
+  return with_path(path, [&] { return read_raw_impl(path, opt, info); });
 }
 
-}  // namespace vos
+}  // namespace vos::io

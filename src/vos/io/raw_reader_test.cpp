@@ -191,8 +191,9 @@ TEST(RawReader, UnreadablePaths) {
   const auto missing = (dir / "none_2x2x2_uint8.raw").string();
   VOS_EXPECT_ERROR(read_volume(missing), missing, "cannot open");
   std::filesystem::create_directory(dir / "d_2x2x2_uint8.raw");
+  // A folder is read as DICOM; an empty one says so.
   VOS_EXPECT_ERROR(read_volume((dir / "d_2x2x2_uint8.raw").string()), (dir / "d_2x2x2_uint8.raw").string(),
-                   "directory");
+                   "is a folder with no DICOM image");
 }
 
 TEST(RawReader, FloatNanAndInfinityAreRefused) {

@@ -122,7 +122,9 @@ TEST(SharedData, BigEndianNiftiIsVoxelIdenticalToItsRawTwin) {
   VOS_REQUIRE_SHARED_DATA(nii, "anatomical_33x41x25_int16be.nii");
   VOS_REQUIRE_SHARED_DATA(raw, "anatomical_33x41x25_int16.raw");
   ReadInfo info;
-  const Volume a = read_volume(nii, {}, info);
+  ReadOptions grid;  // as stored: the raw twin has no orientation
+  grid.reorient = false;
+  const Volume a = read_volume(nii, grid, &info);
   const Volume b = read_volume(raw);
   EXPECT_EQ(info.stored_type, "int16 big-endian");
   ASSERT_EQ(a.dims(), b.dims());
@@ -130,8 +132,17 @@ TEST(SharedData, BigEndianNiftiIsVoxelIdenticalToItsRawTwin) {
   ASSERT_EQ(a.byte_size(), b.byte_size());
   EXPECT_EQ(std::memcmp(a.bytes().data(), b.bytes().data(), a.byte_size()), 0);
   EXPECT_EQ(content_hash(a.clone()), content_hash(a));
-  EXPECT_NE(a.orientation_note.find("orientation LAS"), std::string::npos) << a.orientation_note;
+  EXPECT_EQ(info.orientation, "LAS");
   EXPECT_GT(a.range().max, 0);
+  // Reoriented to LPS: the anterior-pointing j axis is flipped, nothing else changes.
+  ReadInfo rinfo;
+  const Volume c = read_volume(nii, ReadOptions{}, &rinfo);
+  EXPECT_EQ(rinfo.orientation_applied, "flipped y to LPS");
+  ASSERT_EQ(c.dims(), b.dims());
+  const glm::ivec3 d = b.dims();
+  for (int z = 0; z < d.z; ++z)
+    for (int y = 0; y < d.y; ++y)
+      for (int x = 0; x < d.x; ++x) ASSERT_EQ(c.value(x, y, z), b.value(x, d.y - 1 - y, z));
 }
 
 TEST(SharedData, EightBitStentIsTheRoundedSixteenBitStent) {

@@ -1,5 +1,7 @@
 #include "vos/io/volume_summary.h"
 
+#include <cmath>
+
 #include <gtest/gtest.h>
 
 #include "vos/core/error.h"
@@ -78,8 +80,8 @@ TEST(DescribeVolume, NamesEveryField) {
   const std::string text = describe_volume(v, "spheres.nii.gz", &info);
   for (const char* want : {"file         spheres.nii.gz", "NIfTI-1, compressed, 12,345 bytes on disk",
                            "64 x 64 x 64 = 262,144 voxels", "type         uint8\n", "spacing      0.5 x 0.5 x 2 mm",
-                           "origin       1, 2, 3 mm", "extent       31.5 x 31.5 x 126 mm", "memory       262,144 bytes (256.0 KiB)",
-                           "range        0 .. 200", "notes        orientation not stated", "histogram    16 bins of 13 values, linear bars"})
+                           "origin       1, 2, 3 mm (LPS)", "extent       31.5 x 31.5 x 126 mm", "memory       262,144 bytes (256.0 KiB)",
+                           "range        0 .. 200", "orientation  not stated; applied: ", "histogram    16 bins of 13 values, linear bars"})
     EXPECT_NE(text.find(want), std::string::npos) << "missing '" << want << "' in\n" << text;
   // One row per bin, all counts summing to the voxel count; the largest bin has the full bar.
   // (0..200 in 16 bins: 13 whole values each, 0..12 .. 195..207; the background bin is the peak.)
@@ -105,6 +107,139 @@ TEST(Formatting, CommasAndHumanBytes) {
   EXPECT_EQ(human_bytes(812), "812 bytes");
   EXPECT_EQ(human_bytes(256 << 20), "256.0 MiB");
   EXPECT_EQ(human_bytes(std::uint64_t(3) << 29), "1.5 GiB");
+}
+
+// ---- percentiles, units, iso suggestions ------------------------------------------------------
+
+// A two-material volume: 70 % at `a`, 30 % at `b`, plus a few outliers.
+Volume two_materials(double a, double b, VoxelType type = VoxelType::Int16) {
+  Volume v(glm::ivec3(20, 10, 10), type);
+  v.visit([&](auto* p) {
+    using T = std::remove_pointer_t<decltype(p)>;
+    for (std::size_t i = 0; i < v.voxel_count(); ++i) {
+      const double noise = double(int(i * 2654435761u % 21) - 10);  // -10..10
+      p[i] = static_cast<T>((i % 10 < 7 ? a : b) + noise);
+    }
+    if (std::is_signed_v<T>) {
+      p[0] = static_cast<T>(a - 2000);  // outliers that must not move the suggestions
+      p[1] = static_cast<T>(b + 2000);
+    }
+  });
+  v.invalidate_range();
+  return v;
+}
+
+TEST(Percentiles, ExactOnIntegersWithRescale) {
+  Volume v(glm::ivec3(10, 10, 1), VoxelType::UInt16);
+  for (int i = 0; i < 100; ++i) v.data<std::uint16_t>()[i] = std::uint16_t(i);
+  v.invalidate_range();
+  v.set_rescale(2.0, -1000.0);
+  const double want[] = {0, 0.5, 1, 50, 99.5, 100};
+  const auto q = value_percentiles(v, want);
+  EXPECT_EQ(q[0], -1000);      // rank 1 -> 0
+  EXPECT_EQ(q[1], -1000);      // ceil(0.5) = rank 1
+  EXPECT_EQ(q[2], -1000);      // rank 1
+  EXPECT_EQ(q[3], 2 * 49 - 1000);
+  EXPECT_EQ(q[4], 2 * 99 - 1000);
+  EXPECT_EQ(q[5], 2 * 99 - 1000);
+  v.set_rescale(-1.0, 0.0);    // a negative slope reverses the order
+  const auto r = value_percentiles(v, want);
+  EXPECT_EQ(r[0], -99);
+  EXPECT_EQ(r[5], 0);
+}
+
+TEST(Percentiles, FloatWithinBinPrecisionAndThreadIndependent) {
+  Volume v(glm::ivec3(100, 100, 10), VoxelType::Float32);
+  for (std::size_t i = 0; i < v.voxel_count(); ++i) v.data<float>()[i] = float(i) / float(v.voxel_count());
+  v.invalidate_range();
+  const double want[] = {0.5, 50, 99.5};
+  const auto q = value_percentiles(v, want);
+  EXPECT_NEAR(q[0], 0.005, 2e-5);
+  EXPECT_NEAR(q[1], 0.5, 2e-5);
+  EXPECT_NEAR(q[2], 0.995, 2e-5);
+  std::vector<double> one;
+  {
+    ThreadLimit l(1);
+    one = value_percentiles(v, want);
+  }
+  EXPECT_EQ(one, q);
+}
+
+TEST(IntensityProfile, HounsfieldOnlyWhenTheVolumeSaysSoLikelyAsAHint) {
+  Volume ct = two_materials(-1000, 40);
+  IntensityProfile p = intensity_profile(ct);
+  EXPECT_FALSE(p.hounsfield);
+  EXPECT_TRUE(p.likely_hounsfield);  // air near -1000: looks like HU
+  EXPECT_GE(p.p_low, -1010);
+  EXPECT_LE(p.p_high, 50);
+  ct.unit = IntensityUnit::Hounsfield;
+  EXPECT_TRUE(intensity_profile(ct).hounsfield);
+  EXPECT_FALSE(intensity_profile(two_materials(20, 200, VoxelType::UInt8)).likely_hounsfield);
+}
+
+TEST(IsoSuggestions, OtsuAndValleySitBetweenTheMaterialsAtHalfValues) {
+  const Volume v = two_materials(50, 180, VoxelType::UInt8);
+  const auto s = suggest_iso_values(v);
+  ASSERT_FALSE(s.empty());
+  bool otsu = false, valley = false;
+  for (const auto& x : s) {
+    EXPECT_EQ(x.iso - std::floor(x.iso), 0.5) << x.iso;  // integer data: x.5
+    if (x.why.find("Otsu") != std::string::npos && x.why.find("3-class") == std::string::npos) {
+      otsu = true;
+      EXPECT_GT(x.iso, 65);
+      EXPECT_LT(x.iso, 165);
+    }
+    if (x.why.find("valley between modes") != std::string::npos) {
+      valley = true;
+      EXPECT_GT(x.iso, 65);
+      EXPECT_LT(x.iso, 165);
+    }
+    EXPECT_EQ(x.why.find("HU"), std::string::npos);  // not HU-like data
+  }
+  EXPECT_TRUE(otsu);
+  EXPECT_TRUE(valley);
+}
+
+TEST(IsoSuggestions, HounsfieldDataGetsSkinAndBone) {
+  Volume v = two_materials(-1000, 700);
+  v.unit = IntensityUnit::Hounsfield;
+  const auto s = suggest_iso_values(v);
+  std::vector<std::string> whys;
+  for (const auto& x : s) whys.push_back(std::to_string(x.iso) + " " + x.why);
+  auto has = [&](double iso, const std::string& why) {
+    for (const auto& x : s)
+      if (x.iso == iso && x.why == why) return true;
+    return false;
+  };
+  EXPECT_TRUE(has(-500.5, "skin (HU)")) << ::testing::PrintToString(whys);
+  EXPECT_TRUE(has(299.5, "bone (HU)")) << ::testing::PrintToString(whys);
+  // Unknown unit but HU-looking values: the presets are offered with a caveat.
+  v.unit = IntensityUnit::Unknown;
+  bool caveat = false;
+  for (const auto& x : suggest_iso_values(v)) caveat |= x.why == "skin (if the values are HU)";
+  EXPECT_TRUE(caveat);
+}
+
+TEST(DescribeVolume, ShowsUnitsPercentilesAndIsoValues) {
+  Volume v = two_materials(-1000, 40);
+  v.unit = IntensityUnit::Hounsfield;
+  v.modality = "CT";
+  ReadInfo info;
+  info.format = VolumeFormat::Dicom;
+  info.transfer_syntax = "JPEG Lossless SV1 (1.2.840.10008.1.2.4.70)";
+  info.series_number = 201;
+  info.series_description = "STD BRAIN 5MM";
+  info.series_uid = "1.2.3";
+  info.orientation = "LPS";
+  info.orientation_space = "LPS";
+  info.orientation_source = "ImageOrientationPatient";
+  info.orientation_applied = "none (already LPS)";
+  const std::string t = describe_volume(v, "dir", &info);
+  for (const char* want : {"format       DICOM, JPEG Lossless SV1", "series       201 'STD BRAIN 5MM', UID 1.2.3",
+                           "modality     CT", "units        Hounsfield (DICOM CT)", "percentiles  0.5% ",
+                           "iso values   ", "skin (HU)", "orientation  LPS in LPS (ImageOrientationPatient); applied: none",
+                           "range        -3000 .. 2040 HU"})
+    EXPECT_NE(t.find(want), std::string::npos) << "missing '" << want << "' in\n" << t;
 }
 
 }  // namespace

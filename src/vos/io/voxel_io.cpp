@@ -265,6 +265,9 @@ std::uint64_t finish_compressed(InflateStream& z) {
   if (z.truncated())
     throw Error(z.path(), "truncated: the compressed data stops before the end of its stream (" +
                               std::to_string(z.position()) + " bytes decompressed)");
+  if (z.trailing_garbage())
+    throw Error(z.path(), std::to_string(z.trailing_bytes()) +
+                              " bytes of trailing garbage after the end of the compressed stream");
   return extra;
 }
 

@@ -58,7 +58,8 @@ void read_voxels(InputStream& in, SourceType src, bool big_endian, Volume& out);
 
 // After the voxels of a compressed stream: reads the rest, so that zlib verifies the
 // stream's check value, and returns how many decompressed bytes followed the voxels.
-// Throws "<path>: truncated: ..." if the compressed stream was cut off.
+// Throws "<path>: truncated: ..." if the compressed stream was cut off, and "<path>: N bytes
+// of trailing garbage ..." if anything but zero padding follows its end.
 std::uint64_t finish_compressed(InflateStream& z);
 
 // Reverses the byte order of every `elem`-byte element (2, 4 or 8), in place, in parallel.

@@ -1,0 +1,433 @@
+#include "vos/io/dicom_reader.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+
+#include <sys/stat.h>
+
+#include <gdcmReader.h>
+#include <gdcmWriter.h>
+#include <gtest/gtest.h>
+
+#include "test_data.h"
+#include "vos/core/parallel.h"
+#include "vos/io/dicom_test_util.h"
+#include "vos/io/io_test_util.h"
+#include "vos/io/read_volume.h"
+
+namespace vos {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::DicomSlice;
+using testing::temp_dir;
+
+// "f3" (built by append: GCC 12's -Wrestrict misfires on "f" + std::to_string(i)).
+std::string numbered(const char* prefix, int i) {
+  std::string s(prefix);
+  s.append(std::to_string(i));
+  return s;
+}
+
+// Writes slices k = 0..n-1 at z = zs[k], in a file order that is not the slice order.
+void write_series(const fs::path& dir, const std::vector<double>& zs, DicomSlice base = {}) {
+  fs::create_directories(dir);
+  const int n = int(zs.size());
+  for (int k = 0; k < n; ++k) {
+    DicomSlice s = base;
+    s.position = base.position + glm::dvec3(0, 0, zs[std::size_t(k)]);
+    s.pixels = testing::slice_pixels(s.rows, s.columns, k);
+    s.instance = n - k;  // instance numbers backwards too
+    const int name = (k * 7 + 3) % n;  // a permutation of 0..n-1 for n not a multiple of 7
+    testing::write_dicom(dir / numbered("f", name), s);
+  }
+}
+
+std::vector<double> steps(int n, double step) {
+  std::vector<double> z;
+  for (int k = 0; k < n; ++k) z.push_back(step * k);
+  return z;
+}
+
+void expect_slices(const Volume& v, int n, double slope = 1.0, double intercept = -1024.0) {
+  ASSERT_EQ(v.dims(), glm::ivec3(8, 6, n));
+  for (int k = 0; k < n; ++k)
+    for (int y = 0; y < 6; ++y)
+      for (int x = 0; x < 8; ++x)
+        ASSERT_EQ(v.value(x, y, k), slope * (40 * k + 3 * x + 5 * y - 600) + intercept) << x << "," << y << "," << k;
+}
+
+TEST(DicomReader, FolderIsOrderedByPositionWithRescaleSpacingAndUnits) {
+  const auto dir = temp_dir() / "series";
+  write_series(dir, steps(5, 2.5));
+  { std::ofstream(dir / "README.txt") << "not DICOM\n"; }
+  ReadInfo info;
+  const Volume v = read_volume(dir.string(), ReadOptions{}, &info);
+  expect_slices(v, 5);
+  EXPECT_EQ(v.type(), VoxelType::Int16);
+  EXPECT_EQ(v.intercept(), -1024.0);
+  EXPECT_EQ(v.spacing(), glm::dvec3(0.25, 0.5, 2.5));  // columns, rows, from the positions
+  EXPECT_EQ(v.origin(), glm::dvec3(0, 0, 0));
+  EXPECT_EQ(v.modality, "CT");
+  EXPECT_EQ(v.unit, IntensityUnit::Hounsfield);
+  EXPECT_EQ(info.format, VolumeFormat::Dicom);
+  EXPECT_EQ(info.series_description, "TEST SERIES");
+  EXPECT_EQ(info.series_number, 1);
+  EXPECT_EQ(info.skipped_files, 1u);
+  EXPECT_EQ(info.orientation, "LPS");
+  EXPECT_EQ(info.orientation_applied, "none (already LPS)");
+  EXPECT_EQ(detect_volume_format(dir.string()), VolumeFormat::Dicom);
+  // A single file reads its whole series (from its folder).
+  const Volume one = read_volume((dir / "f0").string());
+  expect_slices(one, 5);
+}
+
+TEST(DicomReader, IdenticalForAnyThreadCount) {
+  const auto dir = temp_dir() / "series";
+  write_series(dir, steps(9, 1.0));
+  const Volume a = read_volume(dir.string());
+  Volume b;
+  {
+    ThreadLimit one(1);
+    b = read_volume(dir.string());
+  }
+  ASSERT_EQ(a.byte_size(), b.byte_size());
+  EXPECT_EQ(std::memcmp(a.bytes().data(), b.bytes().data(), a.byte_size()), 0);
+}
+
+TEST(DicomReader, CompressedAndBigEndianTransferSyntaxes) {
+  const auto root = temp_dir();
+  const std::pair<gdcm::TransferSyntax::TSType, const char*> syntaxes[] = {
+      {gdcm::TransferSyntax::ImplicitVRLittleEndian, "Implicit VR Little Endian"},
+      {gdcm::TransferSyntax::ExplicitVRBigEndian, "Explicit VR Big Endian"},
+      {gdcm::TransferSyntax::JPEGLosslessProcess14_1, "JPEG Lossless SV1"},
+      {gdcm::TransferSyntax::JPEGLSLossless, "JPEG-LS Lossless"},
+      {gdcm::TransferSyntax::JPEG2000Lossless, "JPEG 2000 Lossless"},
+      {gdcm::TransferSyntax::RLELossless, "RLE Lossless"},
+  };
+  for (const auto& [ts, name] : syntaxes) {
+    DicomSlice base;
+    base.syntax = ts;
+    const auto dir = root / name;
+    write_series(dir, steps(4, 1.5), base);
+    ReadInfo info;
+    const Volume v = read_volume(dir.string(), ReadOptions{}, &info);
+    expect_slices(v, 4);
+    EXPECT_NE(info.transfer_syntax.find(name), std::string::npos) << info.transfer_syntax;
+  }
+  // Lossy JPEG baseline on 8-bit data: decodes, close to the original.
+  DicomSlice b8;
+  b8.eight_bit = true;
+  b8.intercept = 0;
+  b8.syntax = gdcm::TransferSyntax::JPEGBaselineProcess1;
+  const auto dir = root / "jpeg8";
+  fs::create_directories(dir);
+  for (int k = 0; k < 3; ++k) {
+    DicomSlice s = b8;
+    s.position.z = k;
+    s.pixels.assign(48, std::int16_t(100 + 20 * k));
+    testing::write_dicom(dir / numbered("s", k), s);
+  }
+  const Volume j = read_volume(dir.string());
+  EXPECT_EQ(j.type(), VoxelType::UInt8);
+  EXPECT_NEAR(j.value(3, 3, 2), 140, 3);
+}
+
+TEST(DicomReader, SeveralSeriesInOneFolderAreListedAndChosen) {
+  const auto dir = temp_dir() / "mixed";
+  DicomSlice a, b;
+  a.series_uid = "1.2.3.100";
+  a.series_number = 3;
+  a.description = "BONE";
+  b.series_uid = "1.2.3.200";
+  b.series_number = 7;
+  b.description = "SOFT";
+  b.intercept = 0;
+  write_series(dir / "a", steps(3, 1.0), a);
+  write_series(dir / "b", steps(4, 2.0), b);
+  const auto list = list_dicom_series(dir.string());
+  ASSERT_EQ(list.size(), 2u);
+  EXPECT_EQ(list[0].number, 3);
+  EXPECT_EQ(list[0].files, 3u);
+  EXPECT_EQ(list[1].description, "SOFT");
+  VOS_EXPECT_ERROR(read_volume(dir.string()), dir.string(),
+                   "holds 2 DICOM series; choose one with --series NUMBER|UID: 3 'BONE' (CT, 3 images, 8x6, UID "
+                   "1.2.3.100); 7 'SOFT'");
+  ReadOptions o;
+  o.series = "7";
+  expect_slices(read_volume(dir.string(), o), 4, 1.0, 0.0);
+  o.series = "1.2.3.100";
+  ReadInfo info;
+  expect_slices(read_volume(dir.string(), o, &info), 3);
+  EXPECT_EQ(info.series.size(), 2u);
+  o.series = "9";
+  VOS_EXPECT_ERROR(read_volume(dir.string(), o), dir.string(), "--series 9: no such series");
+}
+
+TEST(DicomReader, UnevenSpacingIsResampledOrRefused) {
+  const auto dir = temp_dir() / "uneven";
+  write_series(dir, {0.0, 1.0, 2.0, 4.0, 5.0});  // a missing slice at z = 3
+  ReadInfo info;
+  const Volume v = read_volume(dir.string(), ReadOptions{}, &info);
+  ASSERT_EQ(v.dims(), glm::ivec3(8, 6, 6));
+  EXPECT_DOUBLE_EQ(v.spacing().z, 1.0);
+  EXPECT_NE(info.dicom_note.find("uneven slice spacing (1 .. 2 mm) resampled to 6 slices of 1 mm"), std::string::npos)
+      << info.dicom_note;
+  for (int y = 0; y < 6; ++y)
+    for (int x = 0; x < 8; ++x) {
+      EXPECT_EQ(v.value(x, y, 2), 40 * 2 + 3 * x + 5 * y - 600 - 1024);
+      // z = 3 lies halfway between input slices 2 and 3 (values 80 and 120 apart by 40).
+      EXPECT_EQ(v.value(x, y, 3), 40 * 2 + 20 + 3 * x + 5 * y - 600 - 1024);
+      EXPECT_EQ(v.value(x, y, 4), 40 * 3 + 3 * x + 5 * y - 600 - 1024);
+    }
+  ReadOptions strict;
+  strict.dicom_resample = false;
+  VOS_EXPECT_ERROR(read_volume(dir.string(), strict), dir.string(),
+                   "uneven slice spacing (1 .. 2 mm): refused, resampling is off");
+}
+
+TEST(DicomReader, GantryTiltIsCorrectedOrRefused) {
+  const auto dir = temp_dir() / "tilt";
+  fs::create_directories(dir);
+  // Each slice 2 mm higher and one row (0.5 mm) further along the column direction: the
+  // stack is sheared by atan(0.5 / 2) = 14.04 degrees. The content is fixed in the patient:
+  // pixel (x, r) of slice k shows world row r + k.
+  const int n = 4;
+  for (int k = 0; k < n; ++k) {
+    DicomSlice s;
+    s.position = glm::dvec3(0, 0.5 * k, 2.0 * k);
+    s.pixels.resize(48);
+    for (int r = 0; r < 6; ++r)
+      for (int x = 0; x < 8; ++x) s.pixels[std::size_t(r * 8 + x)] = std::int16_t(10 * (r + k) + x);
+    testing::write_dicom(dir / numbered("t", k), s);
+  }
+  ReadInfo info;
+  const Volume v = read_volume(dir.string(), ReadOptions{}, &info);
+  ASSERT_EQ(v.dims(), glm::ivec3(8, 6, n));
+  EXPECT_NE(info.dicom_note.find("gantry tilt of 14.04 degrees corrected"), std::string::npos) << info.dicom_note;
+  EXPECT_DOUBLE_EQ(v.spacing().z, 2.0);
+  const double fill = -1024;  // the smallest value of the series (0 stored)
+  for (int k = 0; k < n; ++k)
+    for (int r = 0; r < 6; ++r)
+      for (int x = 0; x < 8; ++x) {
+        // Corrected voxel (x, r, k) lies at world row r: stored row r - k of slice k.
+        const double want = r - k >= 0 ? 10 * r + x - 1024 : fill;
+        ASSERT_EQ(v.value(x, r, k), want) << x << "," << r << "," << k;
+      }
+  ReadOptions strict;
+  strict.dicom_resample = false;
+  VOS_EXPECT_ERROR(read_volume(dir.string(), strict), dir.string(),
+                   "gantry tilt of 14.04 degrees (the slices are sheared): refused, resampling is off");
+}
+
+TEST(DicomReader, CoronalSeriesComesOutInLps) {
+  const auto dir = temp_dir() / "coronal";
+  DicomSlice base;
+  base.row_dir = {1, 0, 0};   // columns run to the patient's left
+  base.col_dir = {0, 0, -1};  // rows run downwards (inferior)
+  fs::create_directories(dir);
+  // Slices along the normal row x col = (0, 1, 0): posterior.
+  for (int k = 0; k < 3; ++k) {
+    DicomSlice s = base;
+    s.position = glm::dvec3(0, 3.0 * k, 0);
+    s.pixels = testing::slice_pixels(6, 8, k);
+    testing::write_dicom(dir / numbered("c", k), s);
+  }
+  ReadInfo info;
+  const Volume v = read_volume(dir.string(), ReadOptions{}, &info);
+  EXPECT_EQ(info.orientation, "LIP");
+  EXPECT_EQ(info.orientation_applied, "axes permuted (i,j,k -> x,z,y), flipped z to LPS");
+  ASSERT_EQ(v.dims(), glm::ivec3(8, 3, 6));
+  EXPECT_EQ(v.spacing(), glm::dvec3(0.25, 3.0, 0.5));
+  for (int z = 0; z < 6; ++z)
+    for (int y = 0; y < 3; ++y)
+      for (int x = 0; x < 8; ++x)  // LPS z up = stored row 5 - z; y = slice
+        ASSERT_EQ(v.value(x, y, z), 40 * y + 3 * x + 5 * (5 - z) - 600 - 1024);
+  EXPECT_NEAR(v.origin().z, -2.5, 1e-9);  // the bottom row: 5 rows of 0.5 mm below the first
+}
+
+TEST(DicomReader, SlopesThatDifferPerSliceGiveFloat) {
+  const auto dir = temp_dir() / "slopes";
+  fs::create_directories(dir);
+  for (int k = 0; k < 3; ++k) {
+    DicomSlice s;
+    s.position.z = k;
+    s.slope = 1.0 + k;
+    s.intercept = -100.0 * k;
+    s.pixels = testing::slice_pixels(6, 8, k);
+    testing::write_dicom(dir / numbered("s", k), s);
+  }
+  const Volume v = read_volume(dir.string());
+  EXPECT_EQ(v.type(), VoxelType::Float32);
+  for (int k = 0; k < 3; ++k) EXPECT_EQ(v.value(2, 1, k), (1.0 + k) * (40 * k + 6 + 5 - 600) - 100.0 * k);
+}
+
+TEST(DicomReader, MrIsNotHounsfield) {
+  const auto dir = temp_dir() / "mr";
+  DicomSlice b;
+  b.modality = "MR";
+  b.intercept = 0;
+  write_series(dir, steps(3, 1.0), b);
+  const Volume v = read_volume(dir.string());
+  EXPECT_EQ(v.modality, "MR");
+  EXPECT_EQ(v.unit, IntensityUnit::Unknown);
+}
+
+// ---- bad input: one line naming the file, nothing returned ---------------------------------
+
+TEST(DicomReader, BadSeriesNameTheFileAndTheProblem) {
+  const auto root = temp_dir();
+  {  // truncated slice
+    const auto dir = root / "trunc";
+    write_series(dir, steps(3, 1.0));
+    fs::resize_file(dir / "f1", fs::file_size(dir / "f1") - 10);
+    VOS_EXPECT_ERROR(read_volume(dir.string()), (dir / "f1").string(), "truncated: the pixel data needs 96 bytes");
+  }
+  {  // mixed sizes
+    const auto dir = root / "sizes";
+    write_series(dir, steps(3, 1.0));
+    DicomSlice s;
+    s.rows = 4;
+    s.position.z = 3;
+    s.pixels = testing::slice_pixels(4, 8, 3);
+    testing::write_dicom(dir / "odd", s);
+    VOS_EXPECT_ERROR(read_volume(dir.string()), (dir / "odd").string(), "mixed sizes in one series: 8x4, but");
+  }
+  {  // mixed orientations
+    const auto dir = root / "orient";
+    write_series(dir, steps(3, 1.0));
+    DicomSlice s;
+    s.row_dir = {0, 1, 0};
+    s.col_dir = {-1, 0, 0};
+    s.position.z = 3;
+    s.pixels = testing::slice_pixels(6, 8, 3);
+    testing::write_dicom(dir / "turned", s);
+    VOS_EXPECT_ERROR(read_volume(dir.string()), (dir / "turned").string(), "mixed orientations in one series");
+  }
+  {  // missing pixel data
+    const auto dir = root / "nopixels";
+    write_series(dir, steps(3, 1.0));
+    gdcm::Reader r;
+    r.SetFileName((dir / "f2").string().c_str());
+    ASSERT_TRUE(r.Read());
+    r.GetFile().GetDataSet().Remove(gdcm::Tag(0x7fe0, 0x0010));
+    gdcm::Writer w;
+    w.SetFile(r.GetFile());
+    w.SetFileName((dir / "f2").string().c_str());
+    ASSERT_TRUE(w.Write());
+    VOS_EXPECT_ERROR(read_volume(dir.string()), (dir / "f2").string(), "no pixel data");
+  }
+  {  // unknown transfer syntax: the UID patched in place (same length)
+    const auto dir = root / "syntax";
+    write_series(dir, steps(2, 1.0));
+    const auto p = dir / "f1";
+    std::ifstream in(p, std::ios::binary);
+    std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    in.close();
+    const std::string uid("1.2.840.10008.1.2.1\0", 20);
+    const auto at = bytes.find(uid);
+    ASSERT_NE(at, std::string::npos);
+    bytes.replace(at, uid.size(), std::string("1.2.840.99999.7.7.7\0", 20));
+    std::ofstream(p, std::ios::binary) << bytes;
+    VOS_EXPECT_ERROR(read_volume(dir.string()), p.string(), "unknown transfer syntax '1.2.840.99999.7.7.7'");
+  }
+  {  // a folder with no DICOM
+    const auto dir = root / "nodicom";
+    fs::create_directories(dir);
+    { std::ofstream(dir / "a.txt") << "hello"; }
+    { std::ofstream(dir / "b.bin") << std::string(300, 'x'); }
+    VOS_EXPECT_ERROR(read_volume(dir.string()), dir.string(), "is a folder with no DICOM image (2 files looked at");
+  }
+  {  // a file with the DICM magic and garbage after it
+    const auto dir = root / "broken";
+    write_series(dir, steps(2, 1.0));
+    std::string junk(128, '\0');
+    junk += "DICM";
+    junk += std::string(64, '\xff');
+    std::ofstream(dir / "junk.dcm", std::ios::binary) << junk;
+    VOS_EXPECT_ERROR(read_volume(dir.string()), (dir / "junk.dcm").string(), "not a readable DICOM file");
+  }
+  {  // two slices at one position (two acquisitions in one series)
+    const auto dir = root / "dup";
+    write_series(dir, {0.0, 1.0, 1.0, 2.0});
+    VOS_EXPECT_ERROR(read_volume(dir.string()), dir.string(), "lie at the same slice position");
+  }
+}
+
+TEST(DicomReader, FifoInTheFolderIsSkippedWithoutBlocking) {
+  const auto dir = temp_dir() / "fifo";
+  write_series(dir, steps(3, 1.0));
+  ASSERT_EQ(::mkfifo((dir / "pipe").string().c_str(), 0600), 0);
+  expect_slices(read_volume(dir.string()), 3);
+}
+
+TEST(DicomReader, MemoryLimitRefusesBeforeDecoding) {
+  const auto dir = temp_dir() / "big";
+  write_series(dir, steps(3, 1.0));
+  ReadOptions o;
+  o.max_memory = 100;  // bytes; the volume needs 288
+  VOS_EXPECT_ERROR(read_volume(dir.string(), o), dir.string(), "needs 288 bytes for 8x6x3 int16 voxels");
+}
+
+// ---- the shared Philips series ---------------------------------------------------------------
+
+TEST(SharedData, DicomPhantomSeriesReadsWithDirfileSkipped) {
+  VOS_REQUIRE_SHARED_DATA(dir, "dicom/ct_head_phantom_philips_5mm");
+  ReadInfo info;
+  const Volume v = read_volume(dir, ReadOptions{}, &info);
+  EXPECT_EQ(v.dims(), glm::ivec3(512, 512, 28));
+  EXPECT_NEAR(v.spacing().x, 0.451172, 1e-6);
+  EXPECT_NEAR(v.spacing().z, 5.0, 1e-6);
+  EXPECT_EQ(v.range().min, -1024);
+  EXPECT_EQ(v.range().max, 782);  // MANIFEST.md
+  EXPECT_EQ(v.unit, IntensityUnit::Hounsfield);
+  EXPECT_EQ(info.skipped_files, 1u);  // DIRFILE
+  EXPECT_EQ(info.series_description, "STD BRAIN 5MM");
+  // The DIRFILE itself (a DICOMDIR whose references do not exist here) reads its folder.
+  ReadInfo dinfo;
+  const Volume d = read_volume(dir + "/DIRFILE", ReadOptions{}, &dinfo);
+  EXPECT_EQ(d.dims(), v.dims());
+  EXPECT_EQ(std::memcmp(d.bytes().data(), v.bytes().data(), v.byte_size()), 0);
+}
+
+// The reference: Debian's dcm2niix run at test time; both results in LPS must agree voxel for
+// voxel (real values), with the same spacing and origin.
+void compare_with_dcm2niix(const std::string& series) {
+  if (std::system("command -v dcm2niix > /dev/null 2>&1") != 0) GTEST_SKIP() << "dcm2niix is not installed";
+  const auto out = temp_dir();
+  const std::string cmd = "dcm2niix -o '" + out.string() + "' -f ref -z n -b n '" + series + "' > /dev/null 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  const Volume ref = read_volume((out / "ref.nii").string());
+  const Volume v = read_volume(series);
+  ASSERT_EQ(v.dims(), ref.dims());
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_NEAR(v.spacing()[i], ref.spacing()[i], 1e-4);
+    EXPECT_NEAR(v.origin()[i], ref.origin()[i], 1e-3);
+  }
+  const glm::ivec3 d = v.dims();
+  std::size_t off = 0;
+  v.visit([&](const auto* p) {
+    ref.visit([&](const auto* q) {
+      for (std::size_t i = 0; i < v.voxel_count(); ++i)
+        if (v.slope() * double(p[i]) + v.intercept() != ref.slope() * double(q[i]) + ref.intercept()) ++off;
+    });
+  });
+  EXPECT_EQ(off, 0u) << "of " << d.x * d.y * d.z;
+}
+
+TEST(SharedData, DicomPhantom5mmMatchesDcm2niix) {
+  VOS_REQUIRE_SHARED_DATA(dir, "dicom/ct_head_phantom_philips_5mm");
+  compare_with_dcm2niix(dir);
+}
+
+TEST(SharedData, DicomPhantom1mmMatchesDcm2niix) {
+  VOS_REQUIRE_SHARED_DATA(dir, "dicom/ct_head_phantom_philips_1mm");
+  compare_with_dcm2niix(dir);
+}
+
+}  // namespace
+}  // namespace vos

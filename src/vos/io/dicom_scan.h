@@ -1,0 +1,79 @@
+#pragma once
+// DICOM, part 1: finding the files of a series and reading their headers (through GDCM).
+//
+// Inputs (io/dicom_reader.h decides what to do with the result):
+//   a folder     every regular file below it (sub-folders to depth 8, symbolic links to
+//                folders not followed, so a link loop cannot hang the scan);
+//   a DICOMDIR   (Media Storage Directory Storage, whatever its name — the shared series'
+//                `DIRFILE` is one): the files its IMAGE records reference; if none of them
+//                exists (a copied folder whose layout the DICOMDIR no longer describes) the
+//                DICOMDIR's own folder is scanned instead;
+//   one file     that file's series: the files of its folder with its SeriesInstanceUID
+//                (a multi-frame file is its own series).
+// Non-regular entries (FIFOs, sockets, devices) are skipped without being opened.
+//
+// Per file (in parallel, results in file-name order so the outcome never depends on the
+// thread count): the first 132 bytes decide whether it can be DICOM ("DICM" at 128, or a
+// part-10-less file starting with group 0008 or 0002); anything else is skipped as
+// "not DICOM". GDCM then reads the header up to the pixel data — never the pixel data
+// itself — through a stream on a descriptor from open_regular_file(). Files that parse but
+// are not images (a DICOMDIR, structured reports, presentation states: no Rows/Columns, or
+// a Media Storage Directory SOP class) are skipped as "not an image". A file with the "DICM"
+// magic that GDCM cannot parse, or whose transfer syntax is unknown, is an error naming the
+// file: it claims to be DICOM and is broken.
+//
+// Values are parsed here from the raw element bytes (DS/IS/CS/UI/LO strings, US binary in
+// host order as GDCM hands them over) with whole-token checks, never through asserting
+// accessors, so a malformed header gives an error message rather than an abort.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+namespace vos::io {
+
+// What one file's header says (only the fields vos uses).
+struct DicomHeader {
+  std::string path;
+  std::uint64_t file_size = 0;
+  std::string series_uid, series_description, modality, sop_class, transfer_syntax, photometric, rescale_type;
+  std::int64_t series_number = -1, instance_number = -1, acquisition_number = -1;
+  int rows = 0, columns = 0, frames = 1, samples_per_pixel = 1;
+  int bits_allocated = 0, bits_stored = 0, pixel_representation = 0;
+  bool has_position = false, has_orientation = false, has_pixel_spacing = false, has_pixel_data = false;
+  glm::dvec3 position{0.0};        // ImagePositionPatient: LPS mm of the first pixel's centre
+  glm::dvec3 row_dir{1, 0, 0};     // ImageOrientationPatient[0..2]: direction of increasing column index
+  glm::dvec3 col_dir{0, 1, 0};     // ImageOrientationPatient[3..5]: direction of increasing row index
+  double row_spacing = 1.0;        // PixelSpacing[0]: between rows (along col_dir)
+  double column_spacing = 1.0;     // PixelSpacing[1]: between columns (along row_dir)
+  double slope = 1.0, intercept = 0.0;
+  double gantry_tilt = 0.0;        // (0018,1120), degrees, as stated
+  std::uint64_t pixel_data_offset = 0;    // where the pixel data element starts
+  std::uint64_t pixel_data_length = 0;    // its stated length (0xFFFFFFFF: encapsulated)
+};
+
+// Outcome of scanning an input.
+struct DicomScan {
+  std::vector<DicomHeader> images;   // every image file found, in path order
+  std::size_t skipped = 0;           // files that are not DICOM or not images
+  std::string only_series;           // set when the input was one file: its SeriesInstanceUID
+  bool single_file = false;          // the input was one (multi-frame or single) file
+  std::string note;                  // e.g. "DICOMDIR references no existing file: its folder was scanned"
+};
+
+// Throws vos::Error naming the input or the file at fault. An input with no DICOM image
+// is an error ("<path>: no DICOM image found (N files looked at)").
+DicomScan scan_dicom(const std::string& path);
+
+// True if the file starts like DICOM ("DICM" at byte 128). Reads 132 bytes; false on any error.
+bool has_dicom_magic(const std::string& path);
+
+// A transfer syntax UID's name, e.g. "JPEG Lossless (1.2.840.10008.1.2.4.70)".
+std::string transfer_syntax_name(const std::string& uid);
+bool transfer_syntax_is_compressed(const std::string& uid);
+
+// Silences GDCM's own warning/error printing (vos reports errors itself). Idempotent.
+void quiet_gdcm();
+
+}  // namespace vos::io
