@@ -68,8 +68,29 @@ RawOptions RawFlags::options() const {
   return o;
 }
 
+ReadOptions RawFlags::read_options() const {
+  ReadOptions o;
+  o.raw = options();
+  if (!crop.empty()) o.crop = parse_crop(crop, "--crop");
+  o.series = series;
+  o.dicom_resample = !no_resample;
+  o.data_files = any_data_file ? DataFilePolicy::Anywhere : DataFilePolicy::BesideHeader;
+  return o;
+}
+
 std::shared_ptr<RawFlags> add_raw_options(CLI::App* sub) {
   auto flags = std::make_shared<RawFlags>();
+  auto* in = sub->add_option_group("Input", "Which part of the input to read (every format)");
+  in->add_option("--crop", flags->crop,
+                 "Region of interest X0:X1,Y0:Y1,Z0:Z1: voxel ranges (half-open, empty = to the edge, e.g. "
+                 "100:400,:,20:) of the volume in LPS, or patient millimetres with an 'mm' suffix "
+                 "(-80:80,-120:60,0:mm)");
+  in->add_option("--series", flags->series,
+                 "DICOM: the series to read, by SeriesNumber or SeriesInstanceUID (vos info FOLDER lists them)");
+  in->add_flag("--no-resample", flags->no_resample,
+               "DICOM: refuse gantry tilt and uneven slice spacing instead of resampling them (default: resample)");
+  in->add_flag("--allow-any-data-file", flags->any_data_file,
+               "NRRD/MetaImage: let a header name a detached data file outside its own folder (default: refused)");
   auto* g = sub->add_option_group("Raw data", "For headerless .raw files (NRRD, NIfTI and MetaImage carry their own)");
   g->add_option("--dims", flags->dims, "Grid size X,Y,Z or XxYxZ (default: from a NAME_XxYxZ_TYPE.raw file name)");
   g->add_option("--type", flags->type, "Voxel type: uint8, int16, uint16 or float32 (default: from the file name)");
@@ -80,8 +101,8 @@ std::shared_ptr<RawFlags> add_raw_options(CLI::App* sub) {
 }
 
 std::string input_help() {
-  return std::string("Volume file: .raw/.raw.gz (NAME_XxYxZ_TYPE.raw, or give --dims/--type), .nrrd/.nhdr, "
-                     ".nii/.nii.gz, .mhd/.mha; or a built-in phantom: ") +
+  return std::string("Volume: a DICOM folder, DICOMDIR or file (.dcm), .raw/.raw.gz (NAME_XxYxZ_TYPE.raw, or give "
+                     "--dims/--type), .nrrd/.nhdr, .nii/.nii.gz, .mhd/.mha; or a built-in phantom: ") +
          kPhantomNames + " (optionally :SIZE, e.g. phantom:fruit:128)";
 }
 
@@ -124,11 +145,15 @@ Volume make_phantom(std::string_view input) {
 Volume load_volume_arg(const std::string& input, const RawFlags& raw, ReadInfo* info) {
   if (is_phantom(input)) {
     if (raw.any()) throw Error(input, "--dims/--type/--spacing/--big-endian/--header-bytes do not apply to phantoms");
-    return make_phantom(input);
+    if (!raw.series.empty()) throw Error(input, "--series applies to DICOM input, not to phantoms");
+    Volume v = make_phantom(input);
+    if (!raw.crop.empty()) {
+      const VoxelBox box = crop_box(v, parse_crop(raw.crop, "--crop"), input);
+      v = crop(v, box);
+    }
+    return v;
   }
-  const RawOptions options = raw.options();
-  if (info) return read_volume(input, options, *info);
-  return read_volume(input, options);
+  return read_volume(input, raw.read_options(), info);
 }
 
 }  // namespace vos::cmd

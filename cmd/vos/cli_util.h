@@ -5,8 +5,10 @@
 //  * add_input_argument() declares the positional volume input with a help text that lists
 //    the formats and the built-in phantom names;
 //  * add_raw_options() declares the raw-data flags (--dims, --type, --spacing, --big-endian,
-//    --header-bytes) in a "Raw data" group; RawFlags::options() turns them into
-//    vos::RawOptions, throwing vos::Error("--flag", "...") on a malformed value;
+//    --header-bytes) in a "Raw data" group and the input flags every reading command shares
+//    (--crop, --series, --no-resample, --allow-any-data-file) in an "Input" group;
+//    RawFlags::options() turns the raw ones into vos::RawOptions, read_options() all of them
+//    into vos::ReadOptions, throwing vos::Error("--flag", "...") on a malformed value;
 //  * load_volume_arg() loads either a file (vos::read_volume) or a built-in phantom,
 //    "phantom:NAME[:SIZE]", so every command also runs without any data file.
 //
@@ -34,8 +36,16 @@ struct RawFlags {
   bool big_endian = false;
   std::uint64_t header_bytes = 0;
 
+  // The input flags of every reading command (io/read_volume.h, io/crop.h, io/dicom_reader.h).
+  std::string crop;             // "X0:X1,Y0:Y1,Z0:Z1" voxels, or the same ending in "mm"
+  std::string series;           // DICOM SeriesNumber or SeriesInstanceUID
+  bool no_resample = false;     // DICOM: refuse gantry tilt / uneven spacing instead of resampling
+  bool any_data_file = false;   // detached data files anywhere, not only beside their header
+
+  // Raw-data flags only (phantoms and files with headers refuse them).
   bool any() const { return !dims.empty() || !type.empty() || !spacing.empty() || big_endian || header_bytes; }
-  RawOptions options() const;  // throws vos::Error naming the flag
+  RawOptions options() const;        // throws vos::Error naming the flag
+  ReadOptions read_options() const;  // everything above; throws vos::Error naming the flag
 };
 
 // Declares the raw flags on `sub`; the returned flags are filled in by parsing (keep the
@@ -62,8 +72,9 @@ bool is_phantom(std::string_view input);
 // Throws vos::Error naming the input on an unknown name or a bad size.
 Volume make_phantom(std::string_view input);
 
-// Loads a volume file or a phantom. Raw flags given together with a phantom are an error.
-// `info` (optional) is filled for files; for phantoms it is left untouched.
+// Loads a volume file or a phantom. Raw flags (and --series) given together with a phantom
+// are an error; --crop applies to phantoms too. `info` (optional) is filled for files; for
+// phantoms it is left untouched.
 Volume load_volume_arg(const std::string& input, const RawFlags& raw, ReadInfo* info = nullptr);
 
 // Parsers behind RawFlags::options(), exposed for other flags of the same shape.

@@ -1,6 +1,9 @@
-// vos info FILE — what a volume is: format, dims, type (and how it was stored), spacing,
-// origin, extent, memory, value range, rescale, what the reader did not apply (orientation,
-// units, type conversion), and a text histogram to choose iso values from.
+// vos info FILE|FOLDER — what a volume is: format, DICOM series, modality, dims, type (and
+// how it was stored), spacing, origin, extent, orientation (stored and applied), memory,
+// value range, rescale, units (Hounsfield or unknown), robust percentiles, suggested iso
+// values, notes, and a text histogram to choose iso values from.
+// A DICOM folder holding several series is listed (number, description, modality, images,
+// size, UID) instead: choose one with --series.
 //
 // The output goes to stdout and does not depend on --quiet or on the thread count.
 #include <cstdio>
@@ -9,6 +12,7 @@
 
 #include "cli_util.h"
 #include "commands.h"
+#include "vos/io/dicom_reader.h"
 #include "vos/io/read_volume.h"
 #include "vos/io/volume_summary.h"
 #include "vos/model/model_file.h"
@@ -36,6 +40,18 @@ void run_info(const InfoArgs& args) {
   options.bins = args.bins;
   options.log_bars = args.log_bars;
   if (!is_phantom(args.input) && is_model_file(args.input)) return print_model_info(args.input);  // a .vos model
+  if (!is_phantom(args.input) && args.raw->series.empty() && is_dicom_input(args.input)) {
+    std::size_t skipped = 0;
+    const auto series = list_dicom_series(args.input, &skipped);
+    if (series.size() > 1) {
+      std::printf("file         %s\nformat       DICOM, %zu series (%zu other files skipped)\n", args.input.c_str(),
+                  series.size(), skipped);
+      for (const DicomSeriesSummary& s : series) std::printf("series       %s\n", describe_series(s).c_str());
+      std::printf("choose one   vos info %s --series NUMBER|UID\n", args.input.c_str());
+      std::fflush(stdout);
+      return;
+    }
+  }
   ReadInfo info;
   const bool phantom = is_phantom(args.input);
   const Volume v = load_volume_arg(args.input, *args.raw, phantom ? nullptr : &info);

@@ -1,7 +1,8 @@
 // vos precompute INPUT --iso V [--cones N] [--lines M] [--filter gradient|log] [--log-sigma S]
 //                      [--threshold LO:HI | --percentile P:Q | --all-voxels]
 //                      [--ray-end first|last] [--outside-tolerance D] [--inside above|below]
-//                      [--largest-component] [--target-vertices N | --decimate R] [--smooth N]
+//                      [--largest-component | --component N] [--close-boundary]
+//                      [--target-vertices N | --decimate R] [--smooth N]
 //                      [--stagger | --no-stagger] -o model.vos
 // The VoS pre-visualization: high-pass filter, iso-surface (optionally simplified and
 // smoothed), observation lines, ray casting into the sample store, written as a .vos model.
@@ -90,9 +91,12 @@ void run_precompute(const PrecomputeArgs& a) {
   }
   std::printf("\n            %llu voxels inside the surface, %llu voxels kept by the filter\n",
               static_cast<unsigned long long>(cv.inside_voxels), static_cast<unsigned long long>(cv.kept_voxels));
-  std::printf("surface     iso %g (inside %s%s): %zu vertices, %zu triangles", params.iso,
-              params.inside_above ? "above" : "below", params.largest_component ? ", largest component" : "",
-              tm.surface_vertices, tm.surface_triangles);
+  const std::string kept = params.largest_component ? ", largest component"
+                           : params.component >= 0 ? ", component " + std::to_string(params.component)
+                                                   : std::string();
+  std::printf("surface     iso %g (inside %s%s%s): %zu vertices, %zu triangles", params.iso,
+              params.inside_above ? "above" : "below", kept.c_str(),
+              params.close_boundary ? ", closed at the volume border" : "", tm.surface_vertices, tm.surface_triangles);
   if (m.mesh.vertex_count() != tm.surface_vertices || params.smooth_iterations)
     std::printf(" -> %zu vertices, %zu triangles", m.mesh.vertex_count(), m.mesh.triangle_count());
   std::printf("\n");

@@ -1,18 +1,25 @@
-// vos surface FILE --iso V [-o out.ply] [--inside above|below] [--largest-component]
-//                          [--close-boundary]
+// vos surface FILE --iso V [-o out.ply] [--inside above|below]
+//                          [--largest-component | --component N] [--close-boundary]
+// Lists the connected components of the whole surface (the ten largest: id, vertices,
+// triangles, closed or not, bounding box in voxels and in mm, the volume each encloses and
+// its share of the volume's box), numbered as --component N (here and in vos precompute)
+// takes them.
 // Extracts the iso-surface and reports what it is — vertices, triangles, connected
 // components, whether it is a closed 2-manifold, its Euler characteristic — and where the time
 // went (load, the extraction passes, components, topology, PLY write). An iso value that gives
 // no surface is an error naming the input and the value range; no file is written then.
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "cli_util.h"
 #include "commands.h"
 #include "vos/core/error.h"
 #include "vos/core/parallel.h"
+#include "vos/surface/component_stats.h"
 #include "vos/surface/components.h"
 #include "vos/surface/iso_surface.h"
 #include "vos/surface/mesh_topology.h"
@@ -28,6 +35,7 @@ struct SurfaceArgs {
   std::string output;
   std::string inside = "above";
   bool largest = false;
+  std::int64_t component = -1;
   bool close_boundary = false;
 };
 
@@ -45,8 +53,8 @@ void run_surface(const SurfaceArgs& a) {
   IsoSurfaceOptions opt;
   opt.iso = a.iso;
   opt.inside_above = a.inside != "below";
-  opt.largest_component = a.largest;
   opt.close_boundary = a.close_boundary;
+  if (a.largest && a.component >= 0) throw Error("--component", "cannot be combined with --largest-component: choose one");
   IsoSurfaceTiming tm;
   IsoSurfaceWorkspace ws;
   Mesh m;
@@ -59,9 +67,21 @@ void run_surface(const SurfaceArgs& a) {
     throw Error(a.input, msg);
   }
 
+  // Components of the whole surface (the numbering --component uses), then the one kept.
   t = clock::now();
-  const MeshComponents comps = label_components(m);
+  const MeshComponents all = label_components(m);
+  const std::vector<ComponentSummary> summary = summarize_components(m, all, v);
   const double label_ms = ms_since(t);
+  t = clock::now();
+  if (a.largest) keep_largest_component(m);
+  if (a.component >= 0) {
+    try {
+      keep_component(m, std::uint32_t(std::min<std::int64_t>(a.component, 0xFFFFFFFFll)));
+    } catch (const ParamError& e) {
+      throw Error(a.input, "--component: " + e.problem());
+    }
+  }
+  tm.components_ms = ms_since(t);
   t = clock::now();
   MeshTopology topo;
   build_topology(m, topo);
@@ -88,7 +108,42 @@ void run_surface(const SurfaceArgs& a) {
   std::printf("vertices    %zu\n", m.vertex_count());
   std::printf("triangles   %zu\n", m.triangle_count());
   std::printf("edges       %zu\n", topo.edge_count());
-  std::printf("components  %u%s\n", comps.count, a.largest ? " (largest component kept)" : "");
+  std::printf("components  %u%s\n", all.count,
+              a.largest ? " (largest component kept)"
+              : a.component >= 0 ? (" (component " + std::to_string(a.component) + " kept)").c_str()
+                                 : "");
+  {
+    // The ten largest, by triangles (ties: lower id).
+    std::vector<const ComponentSummary*> order;
+    for (const auto& s : summary) order.push_back(&s);
+    std::stable_sort(order.begin(), order.end(),
+                     [](const ComponentSummary* x, const ComponentSummary* y) { return x->triangles > y->triangles; });
+    std::printf("  %4s %10s %10s  %-6s %-26s %-44s %s\n", "id", "vertices", "triangles", "closed", "voxels x, y, z",
+                "mm (LPS)", "encloses");
+    const std::size_t shown = std::min<std::size_t>(order.size(), 10);
+    for (std::size_t i = 0; i < shown; ++i) {
+      const ComponentSummary& s = *order[i];
+      char vox[96], mm[128];
+      std::snprintf(vox, sizeof vox, "%d..%d, %d..%d, %d..%d", s.min_voxel.x, s.max_voxel.x, s.min_voxel.y, s.max_voxel.y,
+                    s.min_voxel.z, s.max_voxel.z);
+      std::snprintf(mm, sizeof mm, "(%.1f, %.1f, %.1f) .. (%.1f, %.1f, %.1f)", s.min_mm.x, s.min_mm.y, s.min_mm.z,
+                    s.max_mm.x, s.max_mm.y, s.max_mm.z);
+      // Closed components enclose a volume (outward normals) or a cavity (normals inward:
+      // an air pocket inside tissue); an open one is cut by the volume border.
+      char encl[128];
+      if (!s.closed) std::snprintf(encl, sizeof encl, "open at the border (--close-boundary closes it)");
+      else if (s.enclosed_mm3 >= 0)
+        std::snprintf(encl, sizeof encl, "%.4g mm3 (%.2f%% of the volume)", s.enclosed_mm3, 100.0 * s.fraction);
+      else std::snprintf(encl, sizeof encl, "a cavity of %.4g mm3", -s.enclosed_mm3);
+      std::printf("  %4u %10zu %10zu  %-6s %-26s %-44s %s\n", s.id, s.vertices, s.triangles, s.closed ? "yes" : "no", vox,
+                  mm, encl);
+    }
+    if (order.size() > shown) {
+      std::size_t tri = 0;
+      for (std::size_t i = shown; i < order.size(); ++i) tri += order[i]->triangles;
+      std::printf("  ... and %zu smaller components (%zu triangles in all)\n", order.size() - shown, tri);
+    }
+  }
   std::printf("closed      %s (boundary edges %zu, non-manifold edges %zu)\n", closed ? "yes" : "no",
               count_boundary_edges(topo), count_nonmanifold_edges(topo));
   std::printf("euler       %lld\n", euler_characteristic(m, topo));
@@ -103,7 +158,7 @@ void run_surface(const SurfaceArgs& a) {
   std::printf("    count + prefix    %9.2f\n", tm.count_ms);
   std::printf("    vertices+normals  %9.2f\n", tm.vertices_ms);
   std::printf("    triangles         %9.2f\n", tm.triangles_ms);
-  if (a.largest) std::printf("  largest component   %9.2f\n", tm.components_ms);
+  if (a.largest || a.component >= 0) std::printf("  keep component      %9.2f\n", tm.components_ms);
   std::printf("  label components    %9.2f\n", label_ms);
   std::printf("  topology + check    %9.2f\n", topo_ms);
   if (!a.output.empty()) std::printf("  write PLY           %9.2f\n", write_ms);
@@ -121,7 +176,12 @@ Command add_surface_command(CLI::App& app) {
   sub->add_option("-o,--output", args->output, "Write the surface as binary PLY (positions, normals)");
   sub->add_option("--inside", args->inside, "Which side is inside: above (default; CT tissue) or below")
       ->check(CLI::IsMember({"above", "below"}));
-  sub->add_flag("--largest-component", args->largest, "Keep only the largest connected component (drops specks)");
+  auto* largest =
+      sub->add_flag("--largest-component", args->largest, "Keep only the largest connected component (drops specks)");
+  sub->add_option("--component", args->component,
+                  "Keep only connected component N, as listed (the same numbering as vos precompute --component)")
+      ->check(CLI::Range(std::int64_t(0), std::int64_t(0xFFFFFFFFll)))
+      ->excludes(largest);
   sub->add_flag("--close-boundary", args->close_boundary,
                 "Treat outside the volume as outside, so surfaces cut by the volume border are closed");
   return {sub, [args] { run_surface(*args); }};

@@ -9,6 +9,7 @@
 
 #include "vos/core/atomic_file.h"
 #include "vos/core/error.h"
+#include "vos/core/regular_file.h"
 
 namespace vos {
 
@@ -136,8 +137,7 @@ void SectionWriter::write(const std::string& path, const FileKind& kind, std::ui
 
 SectionReader::SectionReader(const std::string& path, const FileKind& kind, std::uint32_t max_version)
     : path_(path) {
-  file_ = std::fopen(path.c_str(), "rb");
-  if (!file_) throw Error(path, std::string("cannot open: ") + std::strerror(errno));
+  file_ = fopen_regular(path);  // a FIFO or device is refused, never blocks (core/regular_file.h)
   if (std::fseek(file_, 0, SEEK_END) != 0) fail("cannot seek");
   const long sz = std::ftell(file_);
   if (sz < 0) fail("cannot determine the file size");
@@ -238,8 +238,12 @@ std::vector<std::byte> SectionReader::read_bytes(const SectionEntry& e) {
 }
 
 bool has_magic(const std::string& path, const FileKind& kind) {
-  std::FILE* f = std::fopen(path.c_str(), "rb");
-  if (!f) return false;
+  std::FILE* f = nullptr;
+  try {
+    f = fopen_regular(path);  // a FIFO is "not a model", never a hang
+  } catch (const Error&) {
+    return false;
+  }
   char b[8];
   const bool ok = std::fread(b, 1, 8, f) == 8 && std::memcmp(b, kind.magic, 8) == 0;
   std::fclose(f);

@@ -144,38 +144,6 @@ void check_series(const std::vector<const DicomHeader*>& files) {
   }
 }
 
-// Decodes one file with GDCM into `dst` (rows × columns × frames pixels of its stored
-// scalar type, i.e. bits_allocated/8 bytes each). Returns an error message or "".
-std::string decode(const DicomHeader& h, std::byte* dst, std::size_t bytes) {
-  try {
-    io::FdInputStream in(h.path);
-    gdcm::ImageReader r;
-    r.SetStream(in);
-    if (!r.Read()) return h.path + ": cannot read its pixel data (GDCM could not parse the file)";
-    const gdcm::Image& im = r.GetImage();
-    const gdcm::PixelFormat& pf = im.GetPixelFormat();
-    if (int(im.GetDimension(0)) != h.columns || int(im.GetDimension(1)) != h.rows)
-      return h.path + ": the decoded image is " + std::to_string(im.GetDimension(0)) + "x" +
-             std::to_string(im.GetDimension(1)) + ", its header says " + std::to_string(h.columns) + "x" +
-             std::to_string(h.rows);
-    if (pf.GetSamplesPerPixel() != 1) return h.path + ": decoded to colour pixels, expected grey-scale";
-    if (im.GetBufferLength() != bytes)
-      return h.path + ": decoded pixel data has " + std::to_string(im.GetBufferLength()) + " bytes, expected " +
-             std::to_string(bytes) + " (" + std::to_string(h.columns) + "x" + std::to_string(h.rows) + " " +
-             stored_text(h) + ")";
-    if (!im.GetBuffer(reinterpret_cast<char*>(dst)))
-      return h.path + ": cannot decode its pixel data (" + io::transfer_syntax_name(h.transfer_syntax) +
-             "; truncated or corrupt)";
-  } catch (const Error& e) {
-    return e.what();
-  } catch (const std::exception& e) {
-    return h.path + ": cannot decode its pixel data (" + e.what() + ")";
-  } catch (...) {
-    return h.path + ": cannot decode its pixel data";
-  }
-  return {};
-}
-
 // Stored pixels of one slice (`raw`, bits_allocated/8 bytes each) -> Volume voxels.
 template <class D> void convert_slice(const DicomHeader& h, const std::byte* raw, D* out, std::size_t n, double slope,
                                       double intercept) {
@@ -362,10 +330,10 @@ Volume read_dicom_grid(const std::string& path, const ReadOptions& opt, ReadInfo
         const DicomHeader& h = *files[order[k]];
         std::byte* slot = stack.bytes().data() + k * slice_voxels * voxel_size(type);
         if (direct) {
-          errors[k] = decode(h, slot, raw_bytes);
+          errors[k] = decode_pixels(h, slot, raw_bytes);
         } else {
           tmp.resize(raw_bytes);
-          errors[k] = decode(h, tmp.data(), raw_bytes);
+          errors[k] = decode_pixels(h, tmp.data(), raw_bytes);
           if (errors[k].empty())
             stack.visit([&](auto* p) { convert_slice(h, tmp.data(), p + k * slice_voxels, slice_voxels, h.slope, h.intercept); });
         }

@@ -15,6 +15,7 @@
 
 #include "test_data.h"
 #include "vos/core/parallel.h"
+#include "vos/io/dicom_scan.h"
 #include "vos/io/dicom_test_util.h"
 #include "vos/io/io_test_util.h"
 #include "vos/io/read_volume.h"
@@ -275,6 +276,46 @@ TEST(DicomReader, MrIsNotHounsfield) {
   const Volume v = read_volume(dir.string());
   EXPECT_EQ(v.modality, "MR");
   EXPECT_EQ(v.unit, IntensityUnit::Unknown);
+}
+
+// The direct (pread) decode of native little-endian data equals GDCM's, including the
+// clean-up of bits above BitsStored (12 of 16 here, garbage in the top nibble).
+TEST(DicomReader, DirectDecodeEqualsGdcmIncludingHighBitCleanup) {
+  const auto dir = temp_dir() / "bits";
+  fs::create_directories(dir);
+  for (int sign = 0; sign < 2; ++sign) {
+    DicomSlice s;
+    s.unsigned_pixels = sign == 0;
+    s.pixels.resize(48);
+    for (int i = 0; i < 48; ++i) s.pixels[std::size_t(i)] = std::int16_t(std::uint16_t(0xA000 | ((i * 389) & 0x0fff)));
+    s.position.z = sign;
+    const auto p = dir / (sign ? "signed" : "unsigned");
+    testing::write_dicom(p, s);
+    // BitsStored 16 -> 12, HighBit 15 -> 11, patched in the explicit-VR-little-endian bytes.
+    std::ifstream in(p, std::ios::binary);
+    std::string b((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    in.close();
+    const std::string stored("\x28\x00\x01\x01US\x02\x00\x10\x00", 10), high("\x28\x00\x02\x01US\x02\x00\x0f\x00", 10);
+    ASSERT_NE(b.find(stored), std::string::npos);
+    ASSERT_NE(b.find(high), std::string::npos);
+    b[b.find(stored) + 8] = '\x0c';
+    b[b.find(high) + 8] = '\x0b';
+    std::ofstream(p, std::ios::binary) << b;
+  }
+  const io::DicomScan scan = io::scan_dicom(dir.string());
+  ASSERT_EQ(scan.images.size(), 2u);
+  for (const io::DicomHeader& h : scan.images) {
+    EXPECT_EQ(h.bits_stored, 12);
+    std::vector<std::uint16_t> a(48), g(48);
+    EXPECT_EQ(io::decode_pixels(h, reinterpret_cast<std::byte*>(a.data()), 96, true), "");
+    EXPECT_EQ(io::decode_pixels(h, reinterpret_cast<std::byte*>(g.data()), 96, false), "");
+    EXPECT_EQ(a, g) << h.path;
+    for (int i = 0; i < 48; ++i) {
+      const int v12 = (i * 389) & 0x0fff;
+      const int want = h.pixel_representation && (v12 & 0x800) ? v12 - 4096 : v12;
+      ASSERT_EQ(h.pixel_representation ? int(std::int16_t(a[std::size_t(i)])) : int(a[std::size_t(i)]), want) << i;
+    }
+  }
 }
 
 // ---- bad input: one line naming the file, nothing returned ---------------------------------

@@ -1,6 +1,7 @@
 #include "vos/io/dicom_scan.h"
 
 #include <algorithm>
+#include <cerrno>
 #include <atomic>
 #include <charconv>
 #include <cmath>
@@ -15,6 +16,9 @@
 #include <unistd.h>
 
 #include <gdcmDataSet.h>
+#include <gdcmImage.h>
+#include <gdcmImageReader.h>
+#include <gdcmPixelFormat.h>
 #include <gdcmFile.h>
 #include <gdcmReader.h>
 #include <gdcmSequenceOfItems.h>
@@ -270,6 +274,7 @@ FileResult read_header(const std::string& path) {
     h.bits_allocated = ushort(ds, 0x0028, 0x0100).value_or(0);
     h.bits_stored = ushort(ds, 0x0028, 0x0101).value_or(h.bits_allocated);
     h.pixel_representation = ushort(ds, 0x0028, 0x0103).value_or(0);
+    h.high_bit = ushort(ds, 0x0028, 0x0102).value_or(h.bits_stored - 1);
 
     const auto ipp = numbers(ds, 0x0020, 0x0032, "ImagePositionPatient", path);
     if (!ipp.empty()) {
@@ -379,7 +384,85 @@ DicomScan collect(const std::string& input, const std::vector<std::string>& file
   return s;
 }
 
+std::string stored_name(const DicomHeader& h) {
+  return std::string(h.pixel_representation ? "int" : "uint") + std::to_string(h.bits_allocated);
+}
+
+// Decoding through gdcm::ImageReader (any transfer syntax GDCM knows).
+std::string decode_with_gdcm(const DicomHeader& h, std::byte* dst, std::size_t bytes) {
+  try {
+    FdInputStream in(h.path);
+    gdcm::ImageReader r;
+    r.SetStream(in);
+    if (!r.Read()) return h.path + ": cannot read its pixel data (GDCM could not parse the file)";
+    const gdcm::Image& im = r.GetImage();
+    const gdcm::PixelFormat& pf = im.GetPixelFormat();
+    if (int(im.GetDimension(0)) != h.columns || int(im.GetDimension(1)) != h.rows)
+      return h.path + ": the decoded image is " + std::to_string(im.GetDimension(0)) + "x" +
+             std::to_string(im.GetDimension(1)) + ", its header says " + std::to_string(h.columns) + "x" +
+             std::to_string(h.rows);
+    if (pf.GetSamplesPerPixel() != 1) return h.path + ": decoded to colour pixels, expected grey-scale";
+    if (im.GetBufferLength() != bytes)
+      return h.path + ": decoded pixel data has " + std::to_string(im.GetBufferLength()) + " bytes, expected " +
+             std::to_string(bytes) + " (" + std::to_string(h.columns) + "x" + std::to_string(h.rows) + " " +
+             stored_name(h) + ")";
+    if (!im.GetBuffer(reinterpret_cast<char*>(dst)))
+      return h.path + ": cannot decode its pixel data (" + transfer_syntax_name(h.transfer_syntax) +
+             "; truncated or corrupt)";
+  } catch (const Error& e) {
+    return e.what();
+  } catch (const std::exception& e) {
+    return h.path + ": cannot decode its pixel data (" + e.what() + ")";
+  } catch (...) {
+    return h.path + ": cannot decode its pixel data";
+  }
+  return {};
+}
+
+
+
+// Clears (unsigned) or sign-extends (signed) the bits above BitsStored, in place.
+template <class U> void clean_high_bits(U* p, std::size_t n, int bits_stored, bool is_signed) {
+  const U mask = U((U(1) << bits_stored) - 1);
+  const U sign = U(U(1) << (bits_stored - 1));
+  for (std::size_t i = 0; i < n; ++i) {
+    U v = U(p[i] & mask);
+    if (is_signed && (v & sign)) v = U(v | U(~mask));
+    p[i] = v;
+  }
+}
+
 }  // namespace
+
+std::string decode_pixels(const DicomHeader& h, std::byte* dst, std::size_t bytes, bool direct) {
+  const bool native = h.transfer_syntax == "1.2.840.10008.1.2" || h.transfer_syntax == "1.2.840.10008.1.2.1";
+  const bool simple = (h.bits_allocated == 8 || h.bits_allocated == 16) && h.bits_stored >= 1 &&
+                      h.bits_stored <= h.bits_allocated && h.high_bit == h.bits_stored - 1;
+  if (!(direct && native && simple && h.pixel_data_length != 0xffffffffu && h.pixel_data_length >= bytes))
+    return decode_with_gdcm(h, dst, bytes);
+  try {
+    const RegularFile f = open_regular_file(h.path);
+    std::size_t done = 0;
+    while (done < bytes) {
+      const ssize_t got = ::pread(f.fd, dst + done, bytes - done, static_cast<off_t>(h.pixel_data_offset + done));
+      if (got < 0 && errno == EINTR) continue;
+      if (got <= 0) break;
+      done += std::size_t(got);
+    }
+    ::close(f.fd);
+    if (done < bytes)
+      return h.path + ": truncated: the pixel data needs " + std::to_string(bytes) + " bytes from byte " +
+             std::to_string(h.pixel_data_offset) + ", the file has " + std::to_string(h.pixel_data_offset + done);
+  } catch (const Error& e) {
+    return e.what();
+  }
+  if (h.bits_stored < h.bits_allocated) {
+    const bool s = h.pixel_representation != 0;
+    if (h.bits_allocated == 16) clean_high_bits(reinterpret_cast<std::uint16_t*>(dst), bytes / 2, h.bits_stored, s);
+    else clean_high_bits(reinterpret_cast<std::uint8_t*>(dst), bytes, h.bits_stored, s);
+  }
+  return {};
+}
 
 bool has_dicom_magic(const std::string& path) { return sniff(path) == Kind::Part10; }
 

@@ -40,7 +40,7 @@ struct DicomHeader {
   std::string series_uid, series_description, modality, sop_class, transfer_syntax, photometric, rescale_type;
   std::int64_t series_number = -1, instance_number = -1, acquisition_number = -1;
   int rows = 0, columns = 0, frames = 1, samples_per_pixel = 1;
-  int bits_allocated = 0, bits_stored = 0, pixel_representation = 0;
+  int bits_allocated = 0, bits_stored = 0, high_bit = 0, pixel_representation = 0;
   bool has_position = false, has_orientation = false, has_pixel_spacing = false, has_pixel_data = false;
   glm::dvec3 position{0.0};        // ImagePositionPatient: LPS mm of the first pixel's centre
   glm::dvec3 row_dir{1, 0, 0};     // ImageOrientationPatient[0..2]: direction of increasing column index
@@ -49,9 +49,20 @@ struct DicomHeader {
   double column_spacing = 1.0;     // PixelSpacing[1]: between columns (along row_dir)
   double slope = 1.0, intercept = 0.0;
   double gantry_tilt = 0.0;        // (0018,1120), degrees, as stated
-  std::uint64_t pixel_data_offset = 0;    // where the pixel data element starts
+  std::uint64_t pixel_data_offset = 0;    // where the pixel data value starts
   std::uint64_t pixel_data_length = 0;    // its stated length (0xFFFFFFFF: encapsulated)
 };
+
+// Decodes one file's pixels into `dst` (rows × columns × frames values of the stored
+// scalar type, `bytes` in all). Native little-endian data (implicit / explicit VR little
+// endian, 8 or 16 bits allocated, HighBit = BitsStored − 1) is read straight from the file
+// into `dst` with one pread() — GDCM would allocate, fill and copy a buffer per slice, which
+// on these machines costs more than the read (fresh pages fault at ~10 µs each) — and bits
+// above BitsStored are cleared (unsigned) or sign-extended (signed), as GDCM's overlay
+// cleanup does. Everything else (big endian, compressed, odd bit layouts) goes through
+// gdcm::ImageReader. `direct` false forces GDCM (tests compare both). Returns "" or a
+// one-line error naming the file.
+std::string decode_pixels(const DicomHeader& h, std::byte* dst, std::size_t bytes, bool direct = true);
 
 // Outcome of scanning an input.
 struct DicomScan {

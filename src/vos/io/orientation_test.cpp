@@ -124,20 +124,32 @@ std::string vec(glm::dvec3 v) {
 
 void write_nrrd(const std::string& path, const Stored& s, bool ras) {
   const glm::dvec3 f = ras ? glm::dvec3(-1, -1, 1) : glm::dvec3(1.0);
-  std::string h = "NRRD0004\ntype: ushort\ndimension: 3\nsizes: " + std::to_string(s.dims.x) + " " +
-                  std::to_string(s.dims.y) + " " + std::to_string(s.dims.z) + "\nencoding: raw\nendian: little\n" +
-                  "space: " + (ras ? "right-anterior-superior" : "left-posterior-superior") + "\nspace directions:";
-  for (int c = 0; c < 3; ++c) h += " " + vec(f * s.dirs[c] * s.spacing[c]);
-  h += "\nspace origin: " + vec(f * s.origin) + "\n\n";
+  // Built by appending (GCC 12's -Wrestrict misfires on "literal" + std::to_string()).
+  std::string h = "NRRD0004\ntype: ushort\ndimension: 3\nsizes: ";
+  h += std::to_string(s.dims.x) + " " + std::to_string(s.dims.y) + " " + std::to_string(s.dims.z);
+  h += "\nencoding: raw\nendian: little\nspace: ";
+  h += ras ? "right-anterior-superior" : "left-posterior-superior";
+  h += "\nspace directions:";
+  for (int c = 0; c < 3; ++c) {
+    h += ' ';
+    h += vec(f * s.dirs[c] * s.spacing[c]);
+  }
+  h += "\nspace origin: ";
+  h += vec(f * s.origin);
+  h += "\n\n";
   testing::write_file(path, testing::concat(testing::to_bytes(h), testing::pack(s.voxels, false)));
 }
 
 void write_mha(const std::string& path, const Stored& s) {
   char b[512];
-  std::string h = "ObjectType = Image\nNDims = 3\nDimSize = " + std::to_string(s.dims.x) + " " + std::to_string(s.dims.y) +
-                  " " + std::to_string(s.dims.z) + "\nElementType = MET_USHORT\nTransformMatrix =";
+  std::string h = "ObjectType = Image\nNDims = 3\nDimSize = ";
+  h += std::to_string(s.dims.x) + " " + std::to_string(s.dims.y) + " " + std::to_string(s.dims.z);
+  h += "\nElementType = MET_USHORT\nTransformMatrix =";
   for (int c = 0; c < 3; ++c)
-    for (int r = 0; r < 3; ++r) h += " " + std::to_string(int(s.dirs[c][r]));
+    for (int r = 0; r < 3; ++r) {
+      h += ' ';
+      h += std::to_string(int(s.dirs[c][r]));
+    }
   std::snprintf(b, sizeof b, "\nOffset = %.17g %.17g %.17g\nElementSpacing = %.17g %.17g %.17g\nElementDataFile = LOCAL\n",
                 s.origin.x, s.origin.y, s.origin.z, s.spacing.x, s.spacing.y, s.spacing.z);
   h += b;

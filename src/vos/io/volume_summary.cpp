@@ -380,8 +380,8 @@ std::string describe_volume(const Volume& v, const std::string& name, const Read
       if (info->series.size() > 1) sr += "  (" + std::to_string(info->series.size()) + " series in the input)";
       line("series", sr);
       if (info->skipped_files)
-        line("skipped", with_commas(info->skipped_files) + " file" + (info->skipped_files == 1 ? "" : "s") +
-                            " that are not DICOM images (e.g. a DICOMDIR)");
+        line("skipped", with_commas(info->skipped_files) + (info->skipped_files == 1 ? " file that is" : " files that are") +
+                          " not a DICOM image (e.g. a DICOMDIR)");
     }
   } else {
     line("format", "built-in phantom");

@@ -22,7 +22,9 @@ std::string describe_model(const VosModel& m) {
     << fmt(m.source_spacing.y) << "," << fmt(m.source_spacing.z) << " mm  range " << fmt(m.source_min) << ".."
     << fmt(m.source_max) << "  hash " << buf << "\n";
   o << "surface     iso " << fmt(p.iso) << " (inside " << (p.inside_above ? "above" : "below") << ")"
-    << (p.largest_component ? ", largest component" : "") << "  " << m.mesh.vertex_count() << " vertices, "
+    << (p.largest_component ? ", largest component" : "")
+    << (p.component >= 0 ? ", component " + std::to_string(p.component) : std::string())
+    << (p.close_boundary ? ", closed at the volume border" : "") << "  " << m.mesh.vertex_count() << " vertices, "
     << m.mesh.triangle_count() << " triangles";
   if (p.target_vertices) o << "  (simplified to target " << p.target_vertices << ")";
   else if (p.decimate < 1.0) o << "  (decimated " << fmt(p.decimate) << ")";

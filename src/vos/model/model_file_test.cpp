@@ -7,6 +7,8 @@
 #include <fstream>
 #include <numbers>
 
+#include <sys/stat.h>
+
 #include <gtest/gtest.h>
 
 #include "test_data.h"
@@ -371,6 +373,25 @@ TEST(ModelFile, Version1FilesStillLoad) {
     ADD_FAILURE() << "a version-1 record without threshold_lo loaded";
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("threshold_lo"), std::string::npos) << e.what();
+  }
+}
+
+// Issue #14 item 2: a FIFO given as a model used to block in open() for ever.
+TEST(ModelFile, FifoIsRefusedWithoutBlocking) {
+  const auto dir = std::filesystem::temp_directory_path() / "vos_model_fifo";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const std::string fifo = (dir / "m.vos").string();
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  EXPECT_FALSE(is_model_file(fifo));
+  for (int which = 0; which < 2; ++which) {
+    try {
+      if (which == 0) load_model(fifo);
+      else inspect_model(fifo);
+      ADD_FAILURE() << "a FIFO loaded";
+    } catch (const Error& e) {
+      EXPECT_EQ(std::string(e.what()), fifo + ": is a FIFO (named pipe), not a regular file");
+    }
   }
 }
 

@@ -33,8 +33,20 @@ ParamTable<P> make_table() {
   };
   v.push_back(inside);
 
-  v.push_back(switch_param<P>("largest_component", "Keep only the largest connected surface component",
-                              &P::largest_component));
+  Param<P> largest = switch_param<P>("largest_component", "Keep only the largest connected surface component",
+                                     &P::largest_component);
+  largest.excludes = {"component"};
+  v.push_back(largest);
+  Param<P> comp = integer_param<P>("component",
+                                   "Keep only connected surface component N, numbered as `vos surface` lists them "
+                                   "(-1: all)",
+                                   &P::component, -1, 0xFFFFFFFFll, "N");
+  comp.excludes = {"largest_component"};
+  comp.help_default = "all components";
+  v.push_back(comp);
+  v.push_back(switch_param<P>("close_boundary",
+                              "Treat outside the volume as outside, so surfaces cut by the volume border are closed",
+                              &P::close_boundary));
   v.push_back(integer_param<P>("cones", "Cones per vertex, opening angles (2j+1)*90/(2n) degrees", &P::cones, 1, 256));
   v.push_back(integer_param<P>("lines_per_cone", "Observation lines per cone", &P::lines_per_cone, 1, 256, "M"));
   v.push_back(switch_param<P>("staggered", "Turn odd cones by half an azimuth step", &P::staggered));
@@ -111,6 +123,9 @@ ParamTable<P> make_table() {
 
 void validate_precompute_params(const PrecomputeParams& p) {
   if (!std::isfinite(p.iso)) throw ParamError("iso", "must be a finite number");
+  if (p.component < -1 || p.component > 0xFFFFFFFFll) throw ParamError("component", "must be -1 (all) or a component number");
+  if (p.component >= 0 && p.largest_component)
+    throw ParamError("component", "cannot be combined with largest_component: choose one");
   if (p.cones < 1 || p.cones > 256) throw ParamError("cones", "must be in 1..256, got " + std::to_string(p.cones));
   if (p.lines_per_cone < 1 || p.lines_per_cone > 256)
     throw ParamError("lines_per_cone", "must be in 1..256, got " + std::to_string(p.lines_per_cone));

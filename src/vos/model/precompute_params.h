@@ -21,6 +21,8 @@ struct PrecomputeParams {
   double iso = 0.0;
   bool inside_above = true;
   bool largest_component = false;
+  std::int64_t component = -1;     // keep only this surface component (vos surface's numbering); -1: all
+  bool close_boundary = false;     // outside the volume counts as outside: surfaces cut by the border are closed
   int cones = 3;
   int lines_per_cone = 8;
   bool staggered = false;

@@ -77,6 +77,8 @@ VosModel precompute(const Volume& v, const CastVolume& cv, const PrecomputeParam
   iso.iso = params.iso;
   iso.inside_above = params.inside_above;
   iso.largest_component = params.largest_component;
+  iso.component = params.component;
+  iso.close_boundary = params.close_boundary;
   Mesh mesh = iso_surface(v, iso);
   t.surface_ms = ms_since(t0);
   t.surface_vertices = mesh.vertex_count();

@@ -1,6 +1,9 @@
 #include "vos/surface/components.h"
 
 #include <numeric>
+#include <string>
+
+#include "vos/core/error.h"
 
 namespace vos {
 namespace {
@@ -101,6 +104,17 @@ std::uint32_t keep_largest_component(Mesh& m) {
     keep[t] = c.vertex_component[m.triangles[t].x] == best;
   filter_triangles(m, keep);
   return c.count;
+}
+
+void keep_component(Mesh& m, std::uint32_t id) {
+  const MeshComponents c = label_components(m);
+  if (id >= c.count)
+    throw ParamError("component", "the surface has " + std::to_string(c.count) + " component" + (c.count == 1 ? "" : "s") +
+                                      " (0.." + std::to_string(c.count ? c.count - 1 : 0) + "), not " + std::to_string(id) +
+                                      "; vos surface lists them");
+  std::vector<std::uint8_t> keep(m.triangles.size());
+  for (std::size_t t = 0; t < m.triangles.size(); ++t) keep[t] = c.vertex_component[m.triangles[t].x] == id;
+  filter_triangles(m, keep);
 }
 
 }  // namespace vos

@@ -24,6 +24,10 @@ MeshComponents label_components(const Mesh& m);
 // Returns the number of components the mesh had.
 std::uint32_t keep_largest_component(Mesh& m);
 
+// Keeps only component `id` as label_components() numbers them (the numbering `vos surface`
+// lists). Throws vos::ParamError("component", ...) if the mesh has no such component.
+void keep_component(Mesh& m, std::uint32_t id);
+
 // Keeps the triangles whose flag is set and the vertices they use (order preserved).
 void filter_triangles(Mesh& m, const std::vector<std::uint8_t>& keep_triangle);
 

@@ -502,9 +502,16 @@ void iso_surface(const Volume& v, const IsoSurfaceOptions& opt, IsoSurfaceWorksp
   } else {
     v.visit([&](const auto* vox) { extract(v, vox, opt, ws, out, tm); });
   }
+  if (opt.largest_component && opt.component >= 0)
+    throw ParamError("component", "cannot be combined with largest_component: choose one");
+  if (opt.component > 0xFFFFFFFFll) throw ParamError("component", "is out of range");
   if (opt.largest_component && !out.empty()) {
     const auto tc = Clock::now();
     keep_largest_component(out);
+    tm.components_ms = ms_since(tc);
+  } else if (opt.component >= 0 && !out.empty()) {
+    const auto tc = Clock::now();
+    keep_component(out, std::uint32_t(opt.component));
     tm.components_ms = ms_since(tc);
   }
   tm.total_ms = ms_since(t0);

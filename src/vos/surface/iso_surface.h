@@ -34,6 +34,9 @@ struct IsoSurfaceOptions {
   bool inside_above = true;    // interior = voxels with value >= iso (CT: tissue inside air)
   bool largest_component = false;
   bool close_boundary = false;  // treat outside-the-volume as outside: all surfaces closed
+  // Keep only this connected component (label_components() numbering of the whole surface,
+  // as `vos surface` lists it); -1: all. Not together with largest_component.
+  std::int64_t component = -1;
 };
 
 struct IsoSurfaceTiming {

@@ -1,0 +1,64 @@
+#include "vos/surface/component_stats.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace vos {
+
+std::vector<ComponentSummary> summarize_components(const Mesh& m, const MeshComponents& c, const Volume& v) {
+  std::vector<ComponentSummary> out(c.count);
+  const double inf = std::numeric_limits<double>::infinity();
+  for (std::uint32_t i = 0; i < c.count; ++i) {
+    out[i].id = i;
+    out[i].vertices = c.vertex_count[i];
+    out[i].triangles = c.triangle_count[i];
+    out[i].min_mm = glm::dvec3(inf);
+    out[i].max_mm = glm::dvec3(-inf);
+  }
+  for (std::size_t k = 0; k < m.positions.size(); ++k) {
+    ComponentSummary& s = out[c.vertex_component[k]];
+    const glm::dvec3 p(m.positions[k]);
+    s.min_mm = glm::min(s.min_mm, p);
+    s.max_mm = glm::max(s.max_mm, p);
+  }
+  // Signed volumes, and edge use counts for closedness: every undirected edge as a 64-bit key.
+  std::vector<double> vol(c.count, 0.0);
+  std::vector<std::uint64_t> edges;
+  edges.reserve(m.triangles.size() * 3);
+  for (const glm::uvec3& t : m.triangles) {
+    const glm::dvec3 a(m.positions[t.x]), b(m.positions[t.y]), d(m.positions[t.z]);
+    vol[c.vertex_component[t.x]] += glm::dot(a, glm::cross(b, d)) / 6.0;
+    const std::uint32_t idx[3] = {t.x, t.y, t.z};
+    for (int e = 0; e < 3; ++e) {
+      const std::uint64_t p = idx[e], q = idx[(e + 1) % 3];
+      edges.push_back(std::min(p, q) << 32 | std::max(p, q));
+    }
+  }
+  std::sort(edges.begin(), edges.end());
+  std::vector<bool> open(c.count, false);
+  for (std::size_t i = 0; i < edges.size();) {
+    std::size_t j = i;
+    while (j < edges.size() && edges[j] == edges[i]) ++j;
+    if (j - i != 2) open[c.vertex_component[std::uint32_t(edges[i] >> 32)]] = true;
+    i = j;
+  }
+  const glm::dvec3 box = glm::dvec3(glm::max(v.dims() - 1, glm::ivec3(1))) * v.spacing();
+  const double box_mm3 = box.x * box.y * box.z;
+  for (std::uint32_t i = 0; i < c.count; ++i) {
+    ComponentSummary& s = out[i];
+    s.enclosed_mm3 = vol[i];
+    s.fraction = box_mm3 > 0 ? vol[i] / box_mm3 : 0.0;
+    s.closed = s.triangles > 0 && !open[i];
+    if (s.vertices == 0) continue;
+    for (int a = 0; a < 3; ++a) {
+      const double lo = (s.min_mm[a] - v.origin()[a]) / v.spacing()[a];
+      const double hi = (s.max_mm[a] - v.origin()[a]) / v.spacing()[a];
+      s.min_voxel[a] = std::clamp(int(std::floor(lo)), 0, v.dims()[a] - 1);
+      s.max_voxel[a] = std::clamp(int(std::ceil(hi)), 0, v.dims()[a] - 1);
+    }
+  }
+  return out;
+}
+
+}  // namespace vos

@@ -1,0 +1,101 @@
+#include "vos/surface/component_stats.h"
+
+#include <cmath>
+#include <numbers>
+
+#include <gtest/gtest.h>
+
+#include "vos/core/error.h"
+#include "vos/surface/iso_surface.h"
+
+namespace vos {
+namespace {
+
+// Two balls (radius 10 and 5 voxels) in a 64 x 40 x 40 grid of 0.5 mm voxels.
+Volume two_balls() {
+  Volume v(glm::ivec3(64, 40, 40), VoxelType::Float32, glm::dvec3(0.5), glm::dvec3(-10, 0, 5));
+  for (int z = 0; z < 40; ++z)
+    for (int y = 0; y < 40; ++y)
+      for (int x = 0; x < 64; ++x) {
+        const double a = 10 - std::sqrt((x - 18.0) * (x - 18.0) + (y - 20.0) * (y - 20.0) + (z - 20.0) * (z - 20.0));
+        const double b = 5 - std::sqrt((x - 48.0) * (x - 48.0) + (y - 20.0) * (y - 20.0) + (z - 20.0) * (z - 20.0));
+        v.data<float>()[v.index(x, y, z)] = float(std::max(a, b));
+      }
+  v.invalidate_range();
+  return v;
+}
+
+TEST(ComponentStats, SizesBoundsAndEnclosedVolumes) {
+  const Volume v = two_balls();
+  IsoSurfaceOptions o;
+  o.iso = 0.0;
+  const Mesh m = iso_surface(v, o);
+  const MeshComponents c = label_components(m);
+  ASSERT_EQ(c.count, 2u);
+  const auto s = summarize_components(m, c, v);
+  ASSERT_EQ(s.size(), 2u);
+  const ComponentSummary& big = s[0].triangles > s[1].triangles ? s[0] : s[1];
+  const ComponentSummary& small = s[0].triangles > s[1].triangles ? s[1] : s[0];
+  EXPECT_TRUE(big.closed);
+  EXPECT_TRUE(small.closed);
+  // Radius 5 mm and 2.5 mm balls: 4/3 pi r^3 within a few percent (marching cubes is inside).
+  EXPECT_NEAR(big.enclosed_mm3, 4.0 / 3.0 * std::numbers::pi * 125.0, 0.05 * 523.6);
+  EXPECT_NEAR(small.enclosed_mm3, 4.0 / 3.0 * std::numbers::pi * 15.625, 0.08 * 65.45);
+  EXPECT_NEAR(big.min_mm.x, -10 + 0.5 * 8, 0.05);
+  EXPECT_NEAR(big.max_mm.x, -10 + 0.5 * 28, 0.05);
+  EXPECT_EQ(big.min_voxel.x, 8);
+  EXPECT_EQ(big.max_voxel.x, 28);
+  EXPECT_EQ(small.min_voxel.x, 43);
+  EXPECT_EQ(small.max_voxel.x, 53);
+  const double box = 63 * 0.5 * 39 * 0.5 * 39 * 0.5;
+  EXPECT_NEAR(big.fraction, big.enclosed_mm3 / box, 1e-12);
+  EXPECT_EQ(big.vertices + small.vertices, m.vertex_count());
+}
+
+TEST(ComponentStats, ComponentNumberKeepsThatComponentOnly) {
+  const Volume v = two_balls();
+  IsoSurfaceOptions o;
+  o.iso = 0.0;
+  const Mesh all = iso_surface(v, o);
+  const MeshComponents c = label_components(all);
+  for (std::uint32_t id = 0; id < c.count; ++id) {
+    o.component = id;
+    const Mesh one = iso_surface(v, o);
+    EXPECT_EQ(one.triangle_count(), c.triangle_count[id]);
+    EXPECT_EQ(one.vertex_count(), c.vertex_count[id]);
+  }
+  o.component = 2;
+  try {
+    iso_surface(v, o);
+    FAIL() << "no error";
+  } catch (const ParamError& e) {
+    EXPECT_EQ(e.param(), "component");
+    EXPECT_NE(std::string(e.what()).find("the surface has 2 components (0..1), not 2"), std::string::npos) << e.what();
+  }
+  o.component = 0;
+  o.largest_component = true;
+  EXPECT_THROW(iso_surface(v, o), ParamError);
+}
+
+TEST(ComponentStats, OpenComponentsAreMarked) {
+  // A slab cut by the volume border is open unless the boundary is closed.
+  Volume v(glm::ivec3(10, 10, 10), VoxelType::UInt8);
+  for (std::size_t i = 0; i < v.voxel_count(); ++i) v.data<std::uint8_t>()[i] = (i / 100) < 5 ? 100 : 0;
+  v.invalidate_range();
+  IsoSurfaceOptions o;
+  o.iso = 50.5;
+  Mesh m = iso_surface(v, o);
+  auto s = summarize_components(m, label_components(m), v);
+  ASSERT_EQ(s.size(), 1u);
+  EXPECT_FALSE(s[0].closed);
+  o.close_boundary = true;
+  m = iso_surface(v, o);
+  s = summarize_components(m, label_components(m), v);
+  ASSERT_EQ(s.size(), 1u);
+  EXPECT_TRUE(s[0].closed);
+  // z 0..4 inside plus the cap 1/128 outside and the crossing near 4.5: about half the box.
+  EXPECT_NEAR(s[0].fraction, 4.5 / 9.0, 0.02);
+}
+
+}  // namespace
+}  // namespace vos
