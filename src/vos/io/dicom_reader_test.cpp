@@ -9,7 +9,9 @@
 
 #include <sys/stat.h>
 
+#include <gdcmItem.h>
 #include <gdcmReader.h>
+#include <gdcmSequenceOfItems.h>
 #include <gdcmWriter.h>
 #include <gtest/gtest.h>
 
@@ -87,6 +89,65 @@ TEST(DicomReader, FolderIsOrderedByPositionWithRescaleSpacingAndUnits) {
   expect_slices(one, 5);
 }
 
+// A DICOMDIR names the files of its series; files it does not name are not read.
+TEST(DicomReader, DicomdirReadsTheFilesItReferences) {
+  const auto dir = temp_dir() / "media";
+  write_series(dir / "SUB", steps(4, 1.0));
+  DicomSlice other;  // an unreferenced second series beside the DICOMDIR
+  other.series_uid = "1.2.3.999";
+  write_series(dir / "OTHER", steps(2, 1.0), other);
+  gdcm::SmartPointer<gdcm::SequenceOfItems> sq = new gdcm::SequenceOfItems;
+  sq->SetLengthToUndefined();
+  for (int i = 0; i < 4; ++i) {
+    gdcm::Item item;
+    item.SetVLToUndefined();
+    gdcm::DataSet& nds = item.GetNestedDataSet();
+    const std::string type = "IMAGE ";
+    std::string id = "SUB\\";
+    id += numbered("f", i);
+    if (id.size() % 2) id += ' ';
+    gdcm::DataElement t(gdcm::Tag(0x0004, 0x1430));
+    t.SetVR(gdcm::VR::CS);
+    t.SetByteValue(type.data(), std::uint32_t(type.size()));
+    nds.Insert(t);
+    gdcm::DataElement r(gdcm::Tag(0x0004, 0x1500));
+    r.SetVR(gdcm::VR::CS);
+    r.SetByteValue(id.data(), std::uint32_t(id.size()));
+    nds.Insert(r);
+    sq->AddItem(item);
+  }
+  gdcm::Writer w;
+  gdcm::DataElement de(gdcm::Tag(0x0004, 0x1220));
+  de.SetVR(gdcm::VR::SQ);
+  de.SetValue(*sq);
+  de.SetVLToUndefined();
+  w.GetFile().GetDataSet().Insert(de);
+  // The meta group by hand: GDCM cannot derive it from a data set without a SOP class.
+  gdcm::FileMetaInformation& meta = w.GetFile().GetHeader();
+  auto put = [&](std::uint16_t e, gdcm::VR vr, std::string v) {
+    if (v.size() % 2) v += '\0';
+    gdcm::DataElement m(gdcm::Tag(0x0002, e));
+    m.SetVR(vr);
+    m.SetByteValue(v.data(), std::uint32_t(v.size()));
+    meta.Replace(m);
+  };
+  put(0x0001, gdcm::VR::OB, std::string("\0\1", 2));
+  put(0x0002, gdcm::VR::UI, "1.2.840.10008.1.3.10");
+  put(0x0003, gdcm::VR::UI, "1.2.826.0.1.3680043.9.9999.77");
+  put(0x0010, gdcm::VR::UI, "1.2.840.10008.1.2.1");
+  meta.SetDataSetTransferSyntax(gdcm::TransferSyntax::ExplicitVRLittleEndian);
+  w.CheckFileMetaInformationOff();
+  w.SetFileName((dir / "DICOMDIR").string().c_str());
+  ASSERT_TRUE(w.Write());
+  EXPECT_EQ(detect_volume_format((dir / "DICOMDIR").string()), VolumeFormat::Dicom);
+  ReadInfo info;
+  const Volume v = read_volume((dir / "DICOMDIR").string(), ReadOptions{}, &info);
+  expect_slices(v, 4);
+  EXPECT_EQ(info.series.size(), 1u);  // the OTHER series is not referenced
+  // The folder itself holds both series.
+  EXPECT_EQ(list_dicom_series(dir.string()).size(), 2u);
+}
+
 TEST(DicomReader, IdenticalForAnyThreadCount) {
   const auto dir = temp_dir() / "series";
   write_series(dir, steps(9, 1.0));
@@ -136,6 +197,30 @@ TEST(DicomReader, CompressedAndBigEndianTransferSyntaxes) {
   const Volume j = read_volume(dir.string());
   EXPECT_EQ(j.type(), VoxelType::UInt8);
   EXPECT_NEAR(j.value(3, 3, 2), 140, 3);
+}
+
+// GDCM's codecs run on several threads at once (one reader per slice): the result must not
+// depend on it.
+TEST(DicomReader, ParallelCompressedDecodeIsIdenticalToSerial) {
+  const auto root = temp_dir();
+  for (auto ts : {gdcm::TransferSyntax::JPEGLosslessProcess14_1, gdcm::TransferSyntax::JPEGLSLossless,
+                  gdcm::TransferSyntax::JPEG2000Lossless, gdcm::TransferSyntax::RLELossless}) {
+    DicomSlice base;
+    base.syntax = ts;
+    base.rows = 24;
+    base.columns = 32;
+    const auto dir = root / numbered("ts", int(ts));
+    write_series(dir, steps(23, 1.0), base);
+    const Volume a = read_volume(dir.string());
+    Volume b;
+    {
+      ThreadLimit one(1);
+      b = read_volume(dir.string());
+    }
+    ASSERT_EQ(a.byte_size(), b.byte_size());
+    EXPECT_EQ(std::memcmp(a.bytes().data(), b.bytes().data(), a.byte_size()), 0) << int(ts);
+    EXPECT_EQ(a.value(31, 23, 22), 40 * 22 + 3 * 31 + 5 * 23 - 600 - 1024);
+  }
 }
 
 TEST(DicomReader, SeveralSeriesInOneFolderAreListedAndChosen) {

@@ -11,14 +11,14 @@
 namespace vos {
 namespace {
 
-// Two balls (radius 10 and 5 voxels) in a 64 x 40 x 40 grid of 0.5 mm voxels.
+// Two balls (radius 10.3 and 5.3 voxels) in a 64 x 40 x 40 grid of 0.5 mm voxels.
 Volume two_balls() {
   Volume v(glm::ivec3(64, 40, 40), VoxelType::Float32, glm::dvec3(0.5), glm::dvec3(-10, 0, 5));
   for (int z = 0; z < 40; ++z)
     for (int y = 0; y < 40; ++y)
       for (int x = 0; x < 64; ++x) {
-        const double a = 10 - std::sqrt((x - 18.0) * (x - 18.0) + (y - 20.0) * (y - 20.0) + (z - 20.0) * (z - 20.0));
-        const double b = 5 - std::sqrt((x - 48.0) * (x - 48.0) + (y - 20.0) * (y - 20.0) + (z - 20.0) * (z - 20.0));
+        const double a = 10.3 - std::sqrt((x - 18.0) * (x - 18.0) + (y - 20.0) * (y - 20.0) + (z - 20.0) * (z - 20.0));
+        const double b = 5.3 - std::sqrt((x - 48.0) * (x - 48.0) + (y - 20.0) * (y - 20.0) + (z - 20.0) * (z - 20.0));
         v.data<float>()[v.index(x, y, z)] = float(std::max(a, b));
       }
   v.invalidate_range();
@@ -38,15 +38,16 @@ TEST(ComponentStats, SizesBoundsAndEnclosedVolumes) {
   const ComponentSummary& small = s[0].triangles > s[1].triangles ? s[1] : s[0];
   EXPECT_TRUE(big.closed);
   EXPECT_TRUE(small.closed);
-  // Radius 5 mm and 2.5 mm balls: 4/3 pi r^3 within a few percent (marching cubes is inside).
-  EXPECT_NEAR(big.enclosed_mm3, 4.0 / 3.0 * std::numbers::pi * 125.0, 0.05 * 523.6);
-  EXPECT_NEAR(small.enclosed_mm3, 4.0 / 3.0 * std::numbers::pi * 15.625, 0.08 * 65.45);
-  EXPECT_NEAR(big.min_mm.x, -10 + 0.5 * 8, 0.05);
-  EXPECT_NEAR(big.max_mm.x, -10 + 0.5 * 28, 0.05);
-  EXPECT_EQ(big.min_voxel.x, 8);
-  EXPECT_EQ(big.max_voxel.x, 28);
-  EXPECT_EQ(small.min_voxel.x, 43);
-  EXPECT_EQ(small.max_voxel.x, 53);
+  // Radius 5.15 mm and 2.65 mm balls: 4/3 pi r^3 within a few percent (marching cubes cuts corners).
+  const double vb = 4.0 / 3.0 * std::numbers::pi * std::pow(5.15, 3), vs = 4.0 / 3.0 * std::numbers::pi * std::pow(2.65, 3);
+  EXPECT_NEAR(big.enclosed_mm3, vb, 0.05 * vb);
+  EXPECT_NEAR(small.enclosed_mm3, vs, 0.08 * vs);
+  EXPECT_NEAR(big.min_mm.x, -10 + 0.5 * 7.7, 0.05);  // the crossing at voxel x = 18 - 10.3
+  EXPECT_NEAR(big.max_mm.x, -10 + 0.5 * 28.3, 0.05);
+  EXPECT_EQ(big.min_voxel.x, 7);  // rounded outwards
+  EXPECT_EQ(big.max_voxel.x, 29);
+  EXPECT_EQ(small.min_voxel.x, 42);
+  EXPECT_EQ(small.max_voxel.x, 54);
   const double box = 63 * 0.5 * 39 * 0.5 * 39 * 0.5;
   EXPECT_NEAR(big.fraction, big.enclosed_mm3 / box, 1e-12);
   EXPECT_EQ(big.vertices + small.vertices, m.vertex_count());
