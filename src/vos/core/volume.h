@@ -19,9 +19,11 @@
 // so sets Hounsfield (DICOM CT; see io/volume_summary.h for the heuristic hint offered for
 // other files); `modality` is the DICOM-style modality ("CT", "MR", ...) where a file states
 // it, else empty.
+#include <atomic>
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <mutex>
 #include <span>
 #include <string>
 #include <string_view>
@@ -99,10 +101,14 @@ public:
   glm::dvec3 extent() const { return glm::dvec3(dims_ - 1) * spacing_; }
 
   // Min/max over all voxels in real units; computed (in parallel) on first call and cached.
-  // Throws vos::Error if a float volume holds NaN or infinity.
+  // Throws vos::Error if a float volume holds NaN or infinity. Safe to call from several
+  // threads at once: the first computes (under a lock, in an isolated task arena so the
+  // computing thread cannot pick up an outer task that calls range() again), the others wait
+  // and read the cached value.
   ValueRange range() const;
-  // Must be called after the voxels were written through data()/bytes() if range() was used.
-  void invalidate_range() { range_valid_ = false; }
+  // Must be called after the voxels were written through data()/bytes() if range() was used
+  // (not concurrently with range()).
+  void invalidate_range() { range_cache_->valid.store(false, std::memory_order_release); }
 
   // Text for `vos info` about what the reader did or dropped (orientation, units); may be empty.
   std::string orientation_note;
@@ -119,8 +125,13 @@ private:
   std::size_t count_ = 0;
   // unique_ptr<byte[]> rather than vector<byte>: no zero-fill, so a reader touches each page once.
   std::unique_ptr<std::byte[]> data_;
-  mutable ValueRange range_{};
-  mutable bool range_valid_ = false;
+  // The cached range. Behind a pointer so that Volume stays movable (a mutex is not).
+  struct RangeCache {
+    std::mutex mutex;
+    std::atomic<bool> valid{false};
+    ValueRange value{};
+  };
+  std::unique_ptr<RangeCache> range_cache_ = std::make_unique<RangeCache>();
 };
 
 template <class F> decltype(auto) Volume::visit(F&& f) const {
