@@ -18,13 +18,21 @@ TEST(Error, ControlBytesAreEscaped) {
 }
 
 TEST(Error, Utf8KeptInvalidBytesAndC1ControlsEscaped) {
-  EXPECT_STREQ(Error("caf\xc3\xa9.nii", "ok").what(), "caf\xc3\xa9.nii: ok");          // é kept
-  EXPECT_STREQ(Error("\xe2\x82\xac", "x").what(), "\xe2\x82\xac: x");                 // € kept
-  EXPECT_STREQ(Error("a\xff" "b", "x").what(), "a\\xffb: x");                          // not UTF-8
-  EXPECT_STREQ(Error("a\xc2\x9b" "2J", "x").what(), "a\\u009b2J: x");                  // C1 CSI
-  EXPECT_STREQ(Error("\xc0\xaf", "x").what(), "\\xc0\\xaf: x");                        // overlong '/'
-  EXPECT_STREQ(Error("\xed\xa0\x80", "x").what(), "\\xed\\xa0\\x80: x");              // surrogate
-  EXPECT_STREQ(Error("\xe2\x82", "x").what(), "\\xe2\\x82: x");                        // cut short
+  EXPECT_STREQ(Error("caf\xc3\xa9.nii", "ok").what(), "caf\xc3\xa9.nii: ok");  // é kept
+  EXPECT_STREQ(Error("\xe2\x82\xac", "x").what(), "\xe2\x82\xac: x");          // € kept
+  EXPECT_STREQ(Error("a\xff"
+                     "b",
+                     "x")
+                   .what(),
+               "a\\xffb: x");  // not UTF-8
+  EXPECT_STREQ(Error("a\xc2\x9b"
+                     "2J",
+                     "x")
+                   .what(),
+               "a\\u009b2J: x");                                          // C1 CSI
+  EXPECT_STREQ(Error("\xc0\xaf", "x").what(), "\\xc0\\xaf: x");           // overlong '/'
+  EXPECT_STREQ(Error("\xed\xa0\x80", "x").what(), "\\xed\\xa0\\x80: x");  // surrogate
+  EXPECT_STREQ(Error("\xe2\x82", "x").what(), "\\xe2\\x82: x");           // cut short
 }
 
 TEST(Error, EscapingIsIdempotentSoWrappingStaysTheSame) {

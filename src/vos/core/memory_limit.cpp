@@ -100,7 +100,8 @@ std::uint64_t parse_memory_size(std::string_view text, std::string_view flag) {
   while (!t.empty() && t.back() == ' ') t.remove_suffix(1);
   double v = 0;
   const auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
-  const std::string bad = "expected a size like 512M, 4G, 1.5GiB, 2000000 (bytes) or 80%, got '" + std::string(text) + "'";
+  const std::string bad =
+      "expected a size like 512M, 4G, 1.5GiB, 2000000 (bytes) or 80%, got '" + std::string(text) + "'";
   if (ec != std::errc() || !std::isfinite(v) || v < 0) throw Error(flag, bad);
   std::string unit(end, t.data() + t.size());
   for (char& c : unit) c = static_cast<char>(c >= 'a' && c <= 'z' ? c - 32 : c);

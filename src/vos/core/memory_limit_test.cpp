@@ -22,7 +22,8 @@ TEST(MemoryLimit, CheckRefusesBeyondTheLimitWithOneLine) {
     check_memory("a.nii", std::uint64_t(3) << 30, std::uint64_t(1) << 30, "1024x1024x1536 int16 voxels");
     FAIL() << "no error";
   } catch (const Error& e) {
-    EXPECT_STREQ(e.what(), "a.nii: needs 3.0 GiB for 1024x1024x1536 int16 voxels, more than the memory limit of 1.0 GiB");
+    EXPECT_STREQ(e.what(),
+                 "a.nii: needs 3.0 GiB for 1024x1024x1536 int16 voxels, more than the memory limit of 1.0 GiB");
   }
   // The default limit (0) is the available memory: an exabyte never fits.
   try {

@@ -1,8 +1,8 @@
 #include "vos/io/crop.h"
 
 #include <charconv>
-#include <cstdio>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <vector>
 
@@ -51,8 +51,10 @@ CropSpec parse_crop(std::string_view text, std::string_view flag) {
       parts.push_back(t.substr(start, i - start));
       start = i + 1;
     }
-  const std::string usage = "expected X0:X1,Y0:Y1,Z0:Z1 (voxels; empty bounds allowed, e.g. '100:400,:,20:') or "
-                            "the same in patient millimetres ending in 'mm', got '" + s.text + "'";
+  const std::string usage =
+      "expected X0:X1,Y0:Y1,Z0:Z1 (voxels; empty bounds allowed, e.g. '100:400,:,20:') or "
+      "the same in patient millimetres ending in 'mm', got '" +
+      s.text + "'";
   if (parts.size() != 3) throw Error(flag, usage);
   for (int a = 0; a < 3; ++a) {
     const std::string_view p = parts[std::size_t(a)];

@@ -51,7 +51,8 @@ TEST(Crop, VoxelBoxKeepsValuesAndWorldPositions) {
   for (int z = 0; z < 3; ++z)
     for (int y = 0; y < 4; ++y)
       for (int x = 0; x < 3; ++x) ASSERT_EQ(c.value(x, y, z), v.value(x + 2, y, z + 3));
-  VOS_EXPECT_ERROR(crop_box(v, parse_crop("0:11,:,:"), "scan.nii"), "scan.nii", "axis x range 0:11 is outside the volume's 0:10");
+  VOS_EXPECT_ERROR(crop_box(v, parse_crop("0:11,:,:"), "scan.nii"), "scan.nii",
+                   "axis x range 0:11 is outside the volume's 0:10");
   VOS_EXPECT_ERROR(crop_box(v, parse_crop(":,8:,:"), "scan.nii"), "scan.nii", "axis y range 8:8 is outside");
 }
 
@@ -60,7 +61,8 @@ TEST(Crop, MillimetreBoxKeepsVoxelCentresInsideAndClips) {
   const VoxelBox box = crop_box(v, parse_crop("-1.5:0,-100:100,103:108mm"), "v");
   EXPECT_EQ(box.lo, glm::ivec3(1, 0, 2));
   EXPECT_EQ(box.hi, glm::ivec3(5, 8, 5));  // x -1.5..0 -> 1..4; y clipped; z 104, 106, 108
-  VOS_EXPECT_ERROR(crop_box(v, parse_crop("50:60,:,:mm"), "v.nii"), "v.nii", "keeps no voxel: the volume spans -2 .. 2.5 mm");
+  VOS_EXPECT_ERROR(crop_box(v, parse_crop("50:60,:,:mm"), "v.nii"), "v.nii",
+                   "keeps no voxel: the volume spans -2 .. 2.5 mm");
 }
 
 TEST(Crop, ReadVolumeCropsAfterReorienting) {

@@ -89,7 +89,8 @@ namespace {
 template <class T> T to_type(double v) {
   if constexpr (std::is_integral_v<T>) {
     const double r = std::nearbyint(v);
-    return static_cast<T>(std::clamp(r, double(std::numeric_limits<T>::lowest()), double(std::numeric_limits<T>::max())));
+    return static_cast<T>(
+        std::clamp(r, double(std::numeric_limits<T>::lowest()), double(std::numeric_limits<T>::max())));
   } else {
     return static_cast<T>(v);
   }

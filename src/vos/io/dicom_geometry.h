@@ -33,12 +33,12 @@ namespace vos::io {
 
 struct StackGeometry {
   glm::dvec3 row_dir{1, 0, 0}, col_dir{0, 1, 0}, normal{0, 0, 1};
-  std::vector<double> z;            // slice positions along the normal (ascending), mm
-  std::vector<glm::dvec2> shift;    // in-plane offset of each slice from the first: (columns, rows), in pixels
+  std::vector<double> z;          // slice positions along the normal (ascending), mm
+  std::vector<glm::dvec2> shift;  // in-plane offset of each slice from the first: (columns, rows), in pixels
   double column_spacing = 1, row_spacing = 1;  // mm, along row_dir and col_dir
   double mean_step = 1, min_step = 1, max_step = 1;
   bool uniform = true, tilted = false;
-  double tilt_deg = 0;              // angle between the stack direction and the normal
+  double tilt_deg = 0;  // angle between the stack direction and the normal
 };
 
 // Sorts `order` (indices into positions) by position along the normal and analyses the

@@ -81,8 +81,8 @@ const Series& choose_series(const std::string& path, const std::vector<Series>& 
                             " series; choose one by UID: " + series_list(all));
   } else {
     if (all.size() == 1) return all.front();
-    throw Error(path, "holds " + std::to_string(all.size()) + " DICOM series; choose one with --series NUMBER|UID: " +
-                          series_list(all));
+    throw Error(path, "holds " + std::to_string(all.size()) +
+                          " DICOM series; choose one with --series NUMBER|UID: " + series_list(all));
   }
   return *match.front();
 }
@@ -107,9 +107,10 @@ void check_series(const std::vector<const DicomHeader*>& files) {
   const DicomHeader& a = *files.front();
   for (const DicomHeader* h : files) {
     if (h->samples_per_pixel != 1)
-      throw Error(h->path, "has " + std::to_string(h->samples_per_pixel) +
-                               " samples per pixel (" + h->photometric + "): only grey-scale images are volumes");
-    if (h->photometric == "PALETTE COLOR") throw Error(h->path, "is a PALETTE COLOR image: only grey-scale images are volumes");
+      throw Error(h->path, "has " + std::to_string(h->samples_per_pixel) + " samples per pixel (" + h->photometric +
+                               "): only grey-scale images are volumes");
+    if (h->photometric == "PALETTE COLOR")
+      throw Error(h->path, "is a PALETTE COLOR image: only grey-scale images are volumes");
     if (h->rows != a.rows || h->columns != a.columns)
       throw Error(h->path, "mixed sizes in one series: " + std::to_string(h->columns) + "x" + std::to_string(h->rows) +
                                ", but " + a.path + " is " + std::to_string(a.columns) + "x" + std::to_string(a.rows));
@@ -118,7 +119,8 @@ void check_series(const std::vector<const DicomHeader*>& files) {
                                stored_text(a));
     if (h->has_orientation != a.has_orientation || glm::length(h->row_dir - a.row_dir) > 1e-3 ||
         glm::length(h->col_dir - a.col_dir) > 1e-3)
-      throw Error(h->path, "mixed orientations in one series: its ImageOrientationPatient differs from " + a.path + "'s");
+      throw Error(h->path,
+                  "mixed orientations in one series: its ImageOrientationPatient differs from " + a.path + "'s");
     if (std::fabs(h->row_spacing - a.row_spacing) > 1e-4 * a.row_spacing ||
         std::fabs(h->column_spacing - a.column_spacing) > 1e-4 * a.column_spacing)
       throw Error(h->path, "mixed pixel spacing in one series: it differs from " + a.path + "'s");
@@ -145,8 +147,8 @@ void check_series(const std::vector<const DicomHeader*>& files) {
 }
 
 // Stored pixels of one slice (`raw`, bits_allocated/8 bytes each) -> Volume voxels.
-template <class D> void convert_slice(const DicomHeader& h, const std::byte* raw, D* out, std::size_t n, double slope,
-                                      double intercept) {
+template <class D>
+void convert_slice(const DicomHeader& h, const std::byte* raw, D* out, std::size_t n, double slope, double intercept) {
   auto put = [&](auto* p) {
     for (std::size_t i = 0; i < n; ++i) {
       if constexpr (std::is_same_v<D, float>) out[i] = float(slope * double(p[i]) + intercept);
@@ -156,8 +158,12 @@ template <class D> void convert_slice(const DicomHeader& h, const std::byte* raw
   const bool s = h.pixel_representation != 0;
   switch (h.bits_allocated) {
     case 8: s ? put(reinterpret_cast<const std::int8_t*>(raw)) : put(reinterpret_cast<const std::uint8_t*>(raw)); break;
-    case 16: s ? put(reinterpret_cast<const std::int16_t*>(raw)) : put(reinterpret_cast<const std::uint16_t*>(raw)); break;
-    default: s ? put(reinterpret_cast<const std::int32_t*>(raw)) : put(reinterpret_cast<const std::uint32_t*>(raw)); break;
+    case 16:
+      s ? put(reinterpret_cast<const std::int16_t*>(raw)) : put(reinterpret_cast<const std::uint16_t*>(raw));
+      break;
+    default:
+      s ? put(reinterpret_cast<const std::int32_t*>(raw)) : put(reinterpret_cast<const std::uint32_t*>(raw));
+      break;
   }
 }
 
@@ -286,14 +292,14 @@ Volume read_dicom_grid(const std::string& path, const ReadOptions& opt, ReadInfo
     if (!first.has_orientation) notes.push_back("no ImageOrientationPatient: axial slices assumed");
     if (!first.has_pixel_spacing) notes.push_back("no PixelSpacing: 1 mm used in the slice");
     std::vector<std::size_t> order;
-    const StackGeometry g =
-        analyse_stack(positions, first.row_dir, first.col_dir, first.column_spacing, first.row_spacing, order, names, path);
+    const StackGeometry g = analyse_stack(positions, first.row_dir, first.col_dir, first.column_spacing,
+                                          first.row_spacing, order, names, path);
     const OutputGrid grid = output_grid(g);
     if (grid.resample && !opt.dicom_resample) {
       char buf[256];
       if (g.tilted)
-        std::snprintf(buf, sizeof buf, "gantry tilt of %.2f degrees (the slices are sheared): refused, resampling is off",
-                      g.tilt_deg);
+        std::snprintf(buf, sizeof buf,
+                      "gantry tilt of %.2f degrees (the slices are sheared): refused, resampling is off", g.tilt_deg);
       else
         std::snprintf(buf, sizeof buf, "uneven slice spacing (%.4g .. %.4g mm): refused, resampling is off", g.min_step,
                       g.max_step);
@@ -301,8 +307,10 @@ Volume read_dicom_grid(const std::string& path, const ReadOptions& opt, ReadInfo
     }
     if (grid.slices > 8 * int(files.size()) + 8) {
       char buf[256];
-      std::snprintf(buf, sizeof buf, "slice spacing varies from %.4g to %.4g mm: a regular grid would need %d slices "
-                                     "for %zu files", g.min_step, g.max_step, grid.slices, files.size());
+      std::snprintf(buf, sizeof buf,
+                    "slice spacing varies from %.4g to %.4g mm: a regular grid would need %d slices "
+                    "for %zu files",
+                    g.min_step, g.max_step, grid.slices, files.size());
       throw Error(path, buf);
     }
     const int nx = first.columns, ny = first.rows, nz = int(files.size());
@@ -312,7 +320,8 @@ Volume read_dicom_grid(const std::string& path, const ReadOptions& opt, ReadInfo
     for (const DicomHeader* h : files) same_rescale &= h->slope == first.slope && h->intercept == first.intercept;
     const VoxelType type = same_rescale ? stored : VoxelType::Float32;
     if (!same_rescale) notes.push_back("RescaleSlope/Intercept differ between slices: values converted to float32");
-    const bool direct = type == stored && first.bits_allocated != 32 && !(first.bits_allocated == 8 && first.pixel_representation);
+    const bool direct =
+        type == stored && first.bits_allocated != 32 && !(first.bits_allocated == 8 && first.pixel_representation);
     const glm::dvec3 spacing(g.column_spacing, g.row_spacing, nz > 1 ? grid.step : 1.0);
     const glm::dvec3 origin = positions[order[0]];
     const glm::ivec3 stack_dims(nx, ny, nz), out_dims(nx, ny, grid.slices);
@@ -324,21 +333,24 @@ Volume read_dicom_grid(const std::string& path, const ReadOptions& opt, ReadInfo
     const std::size_t slice_voxels = std::size_t(nx) * std::size_t(ny);
     const std::size_t raw_bytes = slice_voxels * std::size_t(first.bits_allocated / 8);
     std::vector<std::string> errors(files.size());
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, files.size(), 1), [&](const tbb::blocked_range<std::size_t>& r) {
-      std::vector<std::byte> tmp;
-      for (std::size_t k = r.begin(); k < r.end(); ++k) {
-        const DicomHeader& h = *files[order[k]];
-        std::byte* slot = stack.bytes().data() + k * slice_voxels * voxel_size(type);
-        if (direct) {
-          errors[k] = decode_pixels(h, slot, raw_bytes);
-        } else {
-          tmp.resize(raw_bytes);
-          errors[k] = decode_pixels(h, tmp.data(), raw_bytes);
-          if (errors[k].empty())
-            stack.visit([&](auto* p) { convert_slice(h, tmp.data(), p + k * slice_voxels, slice_voxels, h.slope, h.intercept); });
-        }
-      }
-    });
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, files.size(), 1),
+                      [&](const tbb::blocked_range<std::size_t>& r) {
+                        std::vector<std::byte> tmp;
+                        for (std::size_t k = r.begin(); k < r.end(); ++k) {
+                          const DicomHeader& h = *files[order[k]];
+                          std::byte* slot = stack.bytes().data() + k * slice_voxels * voxel_size(type);
+                          if (direct) {
+                            errors[k] = decode_pixels(h, slot, raw_bytes);
+                          } else {
+                            tmp.resize(raw_bytes);
+                            errors[k] = decode_pixels(h, tmp.data(), raw_bytes);
+                            if (errors[k].empty())
+                              stack.visit([&](auto* p) {
+                                convert_slice(h, tmp.data(), p + k * slice_voxels, slice_voxels, h.slope, h.intercept);
+                              });
+                          }
+                        }
+                      });
     throw_first(errors);
     stack.invalidate_range();
     if (same_rescale && (first.slope != 1.0 || first.intercept != 0.0)) stack.set_rescale(first.slope, first.intercept);

@@ -44,7 +44,7 @@ void write_series(const fs::path& dir, const std::vector<double>& zs, DicomSlice
     DicomSlice s = base;
     s.position = base.position + glm::dvec3(0, 0, zs[std::size_t(k)]);
     s.pixels = testing::slice_pixels(s.rows, s.columns, k);
-    s.instance = n - k;  // instance numbers backwards too
+    s.instance = n - k;                // instance numbers backwards too
     const int name = (k * 7 + 3) % n;  // a permutation of 0..n-1 for n not a multiple of 7
     testing::write_dicom(dir / numbered("f", name), s);
   }

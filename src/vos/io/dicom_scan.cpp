@@ -1,8 +1,8 @@
 #include "vos/io/dicom_scan.h"
 
 #include <algorithm>
-#include <cerrno>
 #include <atomic>
+#include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstring>
@@ -16,10 +16,10 @@
 #include <unistd.h>
 
 #include <gdcmDataSet.h>
+#include <gdcmFile.h>
 #include <gdcmImage.h>
 #include <gdcmImageReader.h>
 #include <gdcmPixelFormat.h>
-#include <gdcmFile.h>
 #include <gdcmReader.h>
 #include <gdcmSequenceOfItems.h>
 #include <gdcmTag.h>
@@ -228,8 +228,7 @@ FileResult read_header(const std::string& path) {
         const std::string ts = meta_transfer_syntax(path);
         if (!ts.empty() && gdcm::TransferSyntax::GetTSType(ts.c_str()) == gdcm::TransferSyntax::TS_END)
           r.error = path + ": unknown transfer syntax '" + ts + "' (GDCM cannot decode it)";
-        else
-          r.error = path + ": not a readable DICOM file (GDCM cannot parse its header)";
+        else r.error = path + ": not a readable DICOM file (GDCM cannot parse its header)";
       }
       return r;
     }
@@ -278,7 +277,8 @@ FileResult read_header(const std::string& path) {
 
     const auto ipp = numbers(ds, 0x0020, 0x0032, "ImagePositionPatient", path);
     if (!ipp.empty()) {
-      if (ipp.size() != 3) throw Error(path, "ImagePositionPatient (0020,0032): expected 3 numbers, got " + std::to_string(ipp.size()));
+      if (ipp.size() != 3)
+        throw Error(path, "ImagePositionPatient (0020,0032): expected 3 numbers, got " + std::to_string(ipp.size()));
       h.has_position = true;
       h.position = glm::dvec3(ipp[0], ipp[1], ipp[2]);
     }
@@ -320,8 +320,9 @@ FileResult read_header(const std::string& path) {
       in.read(reinterpret_cast<char*>(lenb), 4);
       if (in.good()) {
         const bool be = ts == gdcm::TransferSyntax::ExplicitVRBigEndian;
-        std::uint32_t len = be ? (std::uint32_t(lenb[0]) << 24 | std::uint32_t(lenb[1]) << 16 | std::uint32_t(lenb[2]) << 8 | lenb[3])
-                               : (std::uint32_t(lenb[3]) << 24 | std::uint32_t(lenb[2]) << 16 | std::uint32_t(lenb[1]) << 8 | lenb[0]);
+        std::uint32_t len =
+            be ? (std::uint32_t(lenb[0]) << 24 | std::uint32_t(lenb[1]) << 16 | std::uint32_t(lenb[2]) << 8 | lenb[3])
+               : (std::uint32_t(lenb[3]) << 24 | std::uint32_t(lenb[2]) << 16 | std::uint32_t(lenb[1]) << 8 | lenb[0]);
         h.has_pixel_data = len != 0;
         h.pixel_data_offset = std::uint64_t(pos);
         h.pixel_data_length = len;
@@ -418,8 +419,6 @@ std::string decode_with_gdcm(const DicomHeader& h, std::byte* dst, std::size_t b
   }
   return {};
 }
-
-
 
 // Clears (unsigned) or sign-extends (signed) the bits above BitsStored, in place.
 template <class U> void clean_high_bits(U* p, std::size_t n, int bits_stored, bool is_signed) {

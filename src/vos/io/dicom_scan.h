@@ -42,15 +42,15 @@ struct DicomHeader {
   int rows = 0, columns = 0, frames = 1, samples_per_pixel = 1;
   int bits_allocated = 0, bits_stored = 0, high_bit = 0, pixel_representation = 0;
   bool has_position = false, has_orientation = false, has_pixel_spacing = false, has_pixel_data = false;
-  glm::dvec3 position{0.0};        // ImagePositionPatient: LPS mm of the first pixel's centre
-  glm::dvec3 row_dir{1, 0, 0};     // ImageOrientationPatient[0..2]: direction of increasing column index
-  glm::dvec3 col_dir{0, 1, 0};     // ImageOrientationPatient[3..5]: direction of increasing row index
-  double row_spacing = 1.0;        // PixelSpacing[0]: between rows (along col_dir)
-  double column_spacing = 1.0;     // PixelSpacing[1]: between columns (along row_dir)
+  glm::dvec3 position{0.0};     // ImagePositionPatient: LPS mm of the first pixel's centre
+  glm::dvec3 row_dir{1, 0, 0};  // ImageOrientationPatient[0..2]: direction of increasing column index
+  glm::dvec3 col_dir{0, 1, 0};  // ImageOrientationPatient[3..5]: direction of increasing row index
+  double row_spacing = 1.0;     // PixelSpacing[0]: between rows (along col_dir)
+  double column_spacing = 1.0;  // PixelSpacing[1]: between columns (along row_dir)
   double slope = 1.0, intercept = 0.0;
-  double gantry_tilt = 0.0;        // (0018,1120), degrees, as stated
-  std::uint64_t pixel_data_offset = 0;    // where the pixel data value starts
-  std::uint64_t pixel_data_length = 0;    // its stated length (0xFFFFFFFF: encapsulated)
+  double gantry_tilt = 0.0;             // (0018,1120), degrees, as stated
+  std::uint64_t pixel_data_offset = 0;  // where the pixel data value starts
+  std::uint64_t pixel_data_length = 0;  // its stated length (0xFFFFFFFF: encapsulated)
 };
 
 // Decodes one file's pixels into `dst` (rows × columns × frames values of the stored
@@ -66,11 +66,11 @@ std::string decode_pixels(const DicomHeader& h, std::byte* dst, std::size_t byte
 
 // Outcome of scanning an input.
 struct DicomScan {
-  std::vector<DicomHeader> images;   // every image file found, in path order
-  std::size_t skipped = 0;           // files that are not DICOM or not images
-  std::string only_series;           // set when the input was one file: its SeriesInstanceUID
-  bool single_file = false;          // the input was one (multi-frame or single) file
-  std::string note;                  // e.g. "DICOMDIR references no existing file: its folder was scanned"
+  std::vector<DicomHeader> images;  // every image file found, in path order
+  std::size_t skipped = 0;          // files that are not DICOM or not images
+  std::string only_series;          // set when the input was one file: its SeriesInstanceUID
+  bool single_file = false;         // the input was one (multi-frame or single) file
+  std::string note;                 // e.g. "DICOMDIR references no existing file: its folder was scanned"
 };
 
 // Throws vos::Error naming the input or the file at fault. An input with no DICOM image

@@ -13,8 +13,8 @@
 #include <gdcmImageChangeTransferSyntax.h>
 #include <gdcmImageWriter.h>
 #include <gdcmTransferSyntax.h>
-#include <glm/glm.hpp>
 #include <gtest/gtest.h>
+#include <glm/glm.hpp>
 
 namespace vos::testing {
 
@@ -41,7 +41,7 @@ inline void write_dicom(const std::filesystem::path& path, const DicomSlice& s) 
   im.SetNumberOfDimensions(2);
   const unsigned int dims[2] = {unsigned(s.columns), unsigned(s.rows)};
   im.SetDimensions(dims);
-  im.SetPixelFormat(gdcm::PixelFormat(s.eight_bit ? gdcm::PixelFormat::UINT8
+  im.SetPixelFormat(gdcm::PixelFormat(s.eight_bit         ? gdcm::PixelFormat::UINT8
                                       : s.unsigned_pixels ? gdcm::PixelFormat::UINT16
                                                           : gdcm::PixelFormat::INT16));
   im.SetPhotometricInterpretation(gdcm::PhotometricInterpretation::MONOCHROME2);

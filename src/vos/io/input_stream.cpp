@@ -181,7 +181,8 @@ std::size_t InflateStream::read(void* dst, std::size_t n) {
       // No progress possible: needs more input (loop refills, or reports truncation).
       if (zs.avail_in != 0) throw Error(path_, "corrupt compressed data (zlib made no progress)");
     } else if (rc != Z_OK) {
-      throw Error(path_, std::string("corrupt compressed data (") + (zs.msg ? std::string(zs.msg) : "zlib error " + std::to_string(rc)) + ")");
+      throw Error(path_, std::string("corrupt compressed data (") +
+                             (zs.msg ? std::string(zs.msg) : "zlib error " + std::to_string(rc)) + ")");
     }
   }
   position_ += done;
@@ -220,8 +221,8 @@ void read_exact(InputStream& in, void* dst, std::size_t n, const char* what) {
   const std::uint64_t start = in.position();
   const std::size_t got = in.read(dst, n);
   if (got != n)
-    throw Error(in.path(), std::string("truncated: ") + what + " needs " + std::to_string(n) +
-                               " bytes from byte " + std::to_string(start) + ", " +
+    throw Error(in.path(), std::string("truncated: ") + what + " needs " + std::to_string(n) + " bytes from byte " +
+                               std::to_string(start) + ", " +
                                (in.compressed() ? "the decompressed data has " : "the file has ") +
                                std::to_string(got));
 }

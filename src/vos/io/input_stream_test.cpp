@@ -44,8 +44,7 @@ TEST(FileStream, ReadsSeeksAndKnowsWhatIsLeft) {
 
 TEST(FileStream, UnreadablePathsNameThePath) {
   const auto dir = temp_dir();
-  VOS_EXPECT_ERROR(FileStream((dir / "missing.raw").string()), (dir / "missing.raw").string(),
-                   "No such file");
+  VOS_EXPECT_ERROR(FileStream((dir / "missing.raw").string()), (dir / "missing.raw").string(), "No such file");
   VOS_EXPECT_ERROR(FileStream(dir.string()), dir.string(), "directory");
 }
 
@@ -203,7 +202,8 @@ TEST(VoxelIo, ConvertsStoredTypesThroughTheBounceBuffer) {
   testing::write_file(dir / "f64big", testing::pack(vd, false));
   FileStream fb((dir / "f64big").string());
   Volume volb(glm::ivec3(2, 2, 2), VoxelType::Float32);
-  VOS_EXPECT_ERROR(read_voxels(fb, SourceType::Float64, false, volb), (dir / "f64big").string(), "does not fit float32");
+  VOS_EXPECT_ERROR(read_voxels(fb, SourceType::Float64, false, volb), (dir / "f64big").string(),
+                   "does not fit float32");
 }
 
 TEST(VoxelIo, SwapInPlaceIsIdenticalForAnyThreadCount) {
@@ -216,7 +216,8 @@ TEST(VoxelIo, SwapInPlaceIsIdenticalForAnyThreadCount) {
   }
   swap_bytes(std::as_writable_bytes(std::span(b)), 2);
   EXPECT_EQ(a, b);
-  for (std::size_t i = 0; i < a.size(); i += 1001) EXPECT_EQ(a[i], __builtin_bswap16(static_cast<std::uint16_t>(i * 7919)));
+  for (std::size_t i = 0; i < a.size(); i += 1001)
+    EXPECT_EQ(a[i], __builtin_bswap16(static_cast<std::uint16_t>(i * 7919)));
   std::vector<std::uint32_t> c = {0x01020304u, 0xa0b0c0d0u};
   swap_bytes(std::as_writable_bytes(std::span(c)), 4);
   EXPECT_EQ(c[0], 0x04030201u);

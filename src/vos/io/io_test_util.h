@@ -92,12 +92,12 @@ template <class F> std::string error_of(F&& f) {
   return {};
 }
 
-#define VOS_EXPECT_ERROR(stmt, path, text)                                                    \
-  do {                                                                                        \
-    const std::string vos_msg_ = ::vos::testing::error_of([&] { (void)(stmt); });            \
+#define VOS_EXPECT_ERROR(stmt, path, text)                                                     \
+  do {                                                                                         \
+    const std::string vos_msg_ = ::vos::testing::error_of([&] { (void)(stmt); });              \
     EXPECT_NE(vos_msg_.find(std::string(path)), std::string::npos) << "message: " << vos_msg_; \
-    EXPECT_NE(vos_msg_.find(text), std::string::npos) << "message: " << vos_msg_;           \
-    EXPECT_EQ(vos_msg_.find('\n'), std::string::npos) << "message: " << vos_msg_;            \
+    EXPECT_NE(vos_msg_.find(text), std::string::npos) << "message: " << vos_msg_;              \
+    EXPECT_EQ(vos_msg_.find('\n'), std::string::npos) << "message: " << vos_msg_;              \
   } while (0)
 
 // A NIfTI header (and the 4 extension bytes for NIfTI-1), written field by field at the
@@ -107,8 +107,8 @@ struct NiftiSpec {
   std::vector<std::int64_t> dim = {2, 2, 2};  // dim[1..]
   int datatype = 2;                           // DT_UINT8
   int bitpix = 8;
-  double pixdim[4] = {1.0, 1.0, 1.0, 1.0};    // pixdim[0] = qfac
-  double vox_offset = -1;                     // default: 352 (v1) / 544 (v2)
+  double pixdim[4] = {1.0, 1.0, 1.0, 1.0};  // pixdim[0] = qfac
+  double vox_offset = -1;                   // default: 352 (v1) / 544 (v2)
   double scl_slope = 0.0, scl_inter = 0.0;
   int qform_code = 0, sform_code = 0;
   double quatern[3] = {0, 0, 0};
@@ -143,7 +143,8 @@ inline Bytes nifti_header(const NiftiSpec& s) {
     for (int i = 0; i < 3; ++i) put<float>(h, 256 + 4 * std::size_t(i), float(s.quatern[i]), be);
     for (int i = 0; i < 3; ++i) put<float>(h, 268 + 4 * std::size_t(i), float(s.qoffset[i]), be);
     for (int r = 0; r < 3; ++r)
-      for (int c = 0; c < 4; ++c) put<float>(h, 280 + 16 * std::size_t(r) + 4 * std::size_t(c), float(s.srow[r][c]), be);
+      for (int c = 0; c < 4; ++c)
+        put<float>(h, 280 + 16 * std::size_t(r) + 4 * std::size_t(c), float(s.srow[r][c]), be);
     const std::string m = s.magic.empty() ? std::string("n+1") : s.magic;
     std::memcpy(h.data() + 344, m.c_str(), std::min<std::size_t>(4, m.size() + 1));
     if (static_cast<std::size_t>(off) > h.size()) h.resize(static_cast<std::size_t>(off), 0);

@@ -66,8 +66,8 @@ Volume read_metaimage_impl(const std::string& path, const ReadOptions& opt, Read
     return io::lower(io::trim(line.substr(0, eq))) == "elementdatafile";
   });
 
-  std::optional<std::string> k_object, k_ndims, k_dimsize, k_type, k_spacing, k_size, k_offset, k_matrix,
-      k_anat, k_msb, k_binary, k_compressed, k_csize, k_hsize, k_file, k_channels, k_modality;
+  std::optional<std::string> k_object, k_ndims, k_dimsize, k_type, k_spacing, k_size, k_offset, k_matrix, k_anat, k_msb,
+      k_binary, k_compressed, k_csize, k_hsize, k_file, k_channels, k_modality;
   for (std::size_t n = 0; n < header.lines.size(); ++n) {
     const std::string& line = header.lines[n];
     if (io::trim(line).empty()) continue;
@@ -96,8 +96,7 @@ Volume read_metaimage_impl(const std::string& path, const ReadOptions& opt, Read
     else if (key == "elementnumberofchannels") k_channels = value;
     else if (key == "modality") k_modality = value;
   }
-  if (!header.terminated)
-    throw Error(path, "not a complete MetaImage header: no ElementDataFile line");
+  if (!header.terminated) throw Error(path, "not a complete MetaImage header: no ElementDataFile line");
   if (k_object && io::lower(*k_object) != "image")
     throw Error(path, "ObjectType: '" + *k_object + "' is not supported (only Image)");
   for (auto [k, name] : {std::pair{&k_ndims, "NDims"}, {&k_dimsize, "DimSize"}, {&k_type, "ElementType"}})
@@ -182,7 +181,8 @@ Volume read_metaimage_impl(const std::string& path, const ReadOptions& opt, Read
     }
   }
   io::FileStream& data = detached ? *detached : file;
-  const std::uint64_t need = std::uint64_t(dims.x) * std::uint64_t(dims.y) * std::uint64_t(dims.z) * io::source_size(*src);
+  const std::uint64_t need =
+      std::uint64_t(dims.x) * std::uint64_t(dims.y) * std::uint64_t(dims.z) * io::source_size(*src);
   const std::string what = io::dims_text(sizes) + " " + std::string(io::to_string(*src)) + " voxels";
 
   std::int64_t header_size = 0;

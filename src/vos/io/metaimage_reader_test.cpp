@@ -50,25 +50,24 @@ TEST(MetaImageReader, DetachedMhdRoundTrip) {
   EXPECT_EQ(rot.dims(), glm::ivec3(5, 6, 4));
   for (int z = 0; z < 4; ++z)
     for (int y = 0; y < 6; ++y)
-      for (int x = 0; x < 5; ++x)
-        ASSERT_EQ(rot.value(x, y, z), vol.value(y, 4 - x, z)) << x << "," << y << "," << z;
+      for (int x = 0; x < 5; ++x) ASSERT_EQ(rot.value(x, y, z), vol.value(y, 4 - x, z)) << x << "," << y << "," << z;
 }
 
 TEST(MetaImageReader, InlineMhaBigEndianFloatWithElementSize) {
   const auto dir = temp_dir();
   const auto v = testing::pattern<float>(4 * 3 * 2, 0.25, -7.0);
   const auto p = (dir / "inline.mha").string();
-  testing::write_file(p, testing::concat(testing::to_bytes(mhd("MET_FLOAT", "4 3 2",
-                                                               "ElementByteOrderMSB = True\nElementSize = 2 3 4\n",
-                                                               "LOCAL")),
-                                         testing::pack(v, true)));
+  testing::write_file(
+      p, testing::concat(
+             testing::to_bytes(mhd("MET_FLOAT", "4 3 2", "ElementByteOrderMSB = True\nElementSize = 2 3 4\n", "LOCAL")),
+             testing::pack(v, true)));
   const Volume vol = read_volume(p);
   EXPECT_EQ(vol.spacing(), glm::dvec3(2, 3, 4));  // ElementSize when there is no ElementSpacing
   for (std::size_t i = 0; i < v.size(); ++i) ASSERT_EQ(vol.data<float>()[i], v[i]);
   // MET_USHORT and MET_UCHAR too.
   const auto u = testing::pattern<std::uint16_t>(24, 60.0);
-  testing::write_file(p, testing::concat(testing::to_bytes(mhd("MET_USHORT", "4 3 2", "", "LOCAL")),
-                                         testing::pack(u, false)));
+  testing::write_file(
+      p, testing::concat(testing::to_bytes(mhd("MET_USHORT", "4 3 2", "", "LOCAL")), testing::pack(u, false)));
   const Volume vu = read_volume(p);
   EXPECT_EQ(vu.type(), VoxelType::UInt16);
   for (std::size_t i = 0; i < u.size(); ++i) ASSERT_EQ(vu.data<std::uint16_t>()[i], u[i]);
@@ -79,11 +78,12 @@ TEST(MetaImageReader, CompressedInlineAndDetached) {
   const auto v = testing::pattern<std::uint8_t>(32 * 32 * 16);
   const Bytes z = testing::zlib_bytes(testing::pack(v, false));
   const auto p = (dir / "c.mha").string();
-  testing::write_file(p, testing::concat(testing::to_bytes(mhd("MET_UCHAR", "32 32 16",
-                                                               "CompressedData = True\nCompressedDataSize = " +
-                                                                   std::to_string(z.size()) + "\n",
-                                                               "LOCAL")),
-                                         z));
+  testing::write_file(
+      p,
+      testing::concat(testing::to_bytes(mhd(
+                          "MET_UCHAR", "32 32 16",
+                          "CompressedData = True\nCompressedDataSize = " + std::to_string(z.size()) + "\n", "LOCAL")),
+                      z));
   ReadInfo info;
   const Volume a = read_volume(p, {}, info);
   EXPECT_TRUE(info.compressed);
@@ -95,7 +95,8 @@ TEST(MetaImageReader, CompressedInlineAndDetached) {
   const Volume b = read_volume(h);
   EXPECT_EQ(std::memcmp(a.bytes().data(), b.bytes().data(), a.byte_size()), 0);
   // A CompressedDataSize larger than the file is a lie.
-  testing::write_text(h, mhd("MET_UCHAR", "32 32 16", "CompressedData = True\nCompressedDataSize = 999999\n", "c.zraw"));
+  testing::write_text(h,
+                      mhd("MET_UCHAR", "32 32 16", "CompressedData = True\nCompressedDataSize = 999999\n", "c.zraw"));
   VOS_EXPECT_ERROR(read_volume(h), h, "CompressedDataSize is 999999");
   // A CompressedDataSize that cuts the stream short.
   testing::write_text(h, mhd("MET_UCHAR", "32 32 16", "CompressedData = True\nCompressedDataSize = 100\n", "c.zraw"));
@@ -136,11 +137,12 @@ TEST(MetaImageReader, TruncatedLyingAbsurdOverflowUnknownUnreadable) {
   testing::write_file(p, testing::concat(testing::to_bytes(mhd("MET_USHORT", "4 4 4", "", "LOCAL")), Bytes(100, 1)));
   VOS_EXPECT_ERROR(read_volume(p), p, "truncated: 4x4x4 uint16 voxels need 128 bytes");
   VOS_EXPECT_ERROR(read_volume(p), p, "the file has 100");
-  testing::write_file(p, testing::concat(testing::to_bytes(mhd("MET_FLOAT", "1000 1000 1000", "", "LOCAL")),
-                                         Bytes(100, 1)));
+  testing::write_file(
+      p, testing::concat(testing::to_bytes(mhd("MET_FLOAT", "1000 1000 1000", "", "LOCAL")), Bytes(100, 1)));
   VOS_EXPECT_ERROR(read_volume(p), p, "truncated");
-  testing::write_file(p, testing::concat(testing::to_bytes(mhd("MET_FLOAT", "1000 1000 1000", "CompressedData = True\n", "LOCAL")),
-                                         testing::zlib_bytes(Bytes(100, 1))));
+  testing::write_file(
+      p, testing::concat(testing::to_bytes(mhd("MET_FLOAT", "1000 1000 1000", "CompressedData = True\n", "LOCAL")),
+                         testing::zlib_bytes(Bytes(100, 1))));
   VOS_EXPECT_ERROR(read_volume(p), p, "cannot hold");
   testing::write_text(p, mhd("MET_UCHAR", "100000 100000 100000", "", "LOCAL"));
   VOS_EXPECT_ERROR(read_volume(p), p, "exceed the limit");
@@ -173,7 +175,8 @@ TEST(MetaImageReader, FloatInfinityIsRefused) {
   std::vector<float> v(8, 1.0f);
   v[1] = INFINITY;
   const auto p = (dir / "inf.mha").string();
-  testing::write_file(p, testing::concat(testing::to_bytes(mhd("MET_FLOAT", "2 2 2", "", "LOCAL")), testing::pack(v, false)));
+  testing::write_file(
+      p, testing::concat(testing::to_bytes(mhd("MET_FLOAT", "2 2 2", "", "LOCAL")), testing::pack(v, false)));
   VOS_EXPECT_ERROR(read_volume(p), p, "voxel (1,0,0) is infinite");
 }
 

@@ -247,8 +247,7 @@ Volume read_nifti_impl(const std::string& path, const ReadOptions& opt, ReadInfo
   const DatatypeInfo* dt = nullptr;
   for (const auto& d : kDatatypes)
     if (d.code == f.datatype) dt = &d;
-  if (!dt)
-    throw Error(path, "unknown NIfTI datatype " + std::to_string(f.datatype) + " (" + kSupported + ")");
+  if (!dt) throw Error(path, "unknown NIfTI datatype " + std::to_string(f.datatype) + " (" + kSupported + ")");
   if (!dt->supported)
     throw Error(path, "NIfTI datatype " + std::to_string(f.datatype) + " (" + dt->name + ") is not supported (" +
                           kSupported + ")");
@@ -259,16 +258,22 @@ Volume read_nifti_impl(const std::string& path, const ReadOptions& opt, ReadInfo
   // Where the voxels start.
   const double off = f.vox_offset;
   if (!std::isfinite(off) || off < double(hdr_size) || off > 9.0e15 || off != std::floor(off))
-    throw Error(path, "vox_offset " + std::to_string(off) + " is invalid (a whole byte offset >= " +
-                          std::to_string(hdr_size) + " is required)");
+    throw Error(path, "vox_offset " + std::to_string(off) +
+                          " is invalid (a whole byte offset >= " + std::to_string(hdr_size) + " is required)");
   const auto data_offset = static_cast<std::uint64_t>(off);
 
   // Spacing and origin, in millimetres.
   double unit = 1.0;
   std::string unit_note;
   switch (f.xyzt_units & 0x07) {
-    case NIFTI_UNITS_METER: unit = 1000.0; unit_note = "spatial units metres, converted to mm"; break;
-    case NIFTI_UNITS_MICRON: unit = 0.001; unit_note = "spatial units microns, converted to mm"; break;
+    case NIFTI_UNITS_METER:
+      unit = 1000.0;
+      unit_note = "spatial units metres, converted to mm";
+      break;
+    case NIFTI_UNITS_MICRON:
+      unit = 0.001;
+      unit_note = "spatial units microns, converted to mm";
+      break;
     default: break;  // mm, or unknown (taken as mm)
   }
   glm::dvec3 spacing(1.0);
@@ -347,8 +352,9 @@ Volume read_nifti_impl(const std::string& path, const ReadOptions& opt, ReadInfo
     file.seek(data_offset);
   }
   const std::uint64_t need = std::uint64_t(dims.x) * std::uint64_t(dims.y) * std::uint64_t(dims.z) * (dt->bits / 8);
-  io::check_available(in, need, io::dims_text(std::span<const std::int64_t>(f.dim + 1, std::size_t(rank))) + " " +
-                                    dt->name + " voxels");
+  io::check_available(
+      in, need,
+      io::dims_text(std::span<const std::int64_t>(f.dim + 1, std::size_t(rank))) + " " + dt->name + " voxels");
 
   io::check_volume_memory(path, opt, dims, io::stored_type(dt->src), "the voxels");
   Volume v(dims, io::stored_type(dt->src), spacing, origin, path);

@@ -220,8 +220,8 @@ TEST(NiftiReader, TruncatedLyingAbsurdOverflowUnknownUnreadable) {
   VOS_EXPECT_ERROR(read_volume(pgz), pgz, "truncated");
   // A gzip stream that holds plausibly many bytes but fewer than promised.
   s.dim = {64, 64, 64};
-  testing::write_file(pgz, testing::gzip_bytes(testing::concat(testing::nifti_header(s),
-                                                               testing::pattern<std::uint8_t>(100000))));
+  testing::write_file(
+      pgz, testing::gzip_bytes(testing::concat(testing::nifti_header(s), testing::pattern<std::uint8_t>(100000))));
   VOS_EXPECT_ERROR(read_volume(pgz), pgz, "the decompressed data has 100000");
   // Absurd (NIfTI-1 shorts cannot overflow 64 bits, but can exceed the limit) and overflowing (NIfTI-2).
   s.dim = {32767, 32767, 32767};

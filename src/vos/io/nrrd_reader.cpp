@@ -121,8 +121,8 @@ Volume read_nrrd_impl(const std::string& path, const ReadOptions& opt, ReadInfo&
   if (!magic_ok) throw Error(path, "not a NRRD file (the first line must be 'NRRD000<version>')");
 
   // Collect fields.
-  std::optional<std::string> f_dimension, f_type, f_sizes, f_encoding, f_endian, f_spacings, f_directions,
-      f_origin, f_space, f_space_dim, f_byte_skip, f_line_skip, f_data_file;
+  std::optional<std::string> f_dimension, f_type, f_sizes, f_encoding, f_endian, f_spacings, f_directions, f_origin,
+      f_space, f_space_dim, f_byte_skip, f_line_skip, f_data_file;
   for (std::size_t n = 1; n < header.lines.size(); ++n) {
     const std::string& line = header.lines[n];
     if (line.empty()) break;
@@ -135,8 +135,9 @@ Volume read_nrrd_impl(const std::string& path, const ReadOptions& opt, ReadInfo&
       const std::string f = io::lower(io::trim(std::string_view(line).substr(0, colon)));
       const auto v = io::split_blanks(io::trim(std::string_view(line).substr(colon + 1)));
       if ((f == "data file" || f == "datafile") && !v.empty() && io::lower(v[0]) == "list")
-        throw Error(path, "data file: '" + std::string(io::trim(std::string_view(line).substr(colon + 1))) +
-                              "': multi-file data (LIST or a printf-style pattern) is not supported; give one data file");
+        throw Error(path,
+                    "data file: '" + std::string(io::trim(std::string_view(line).substr(colon + 1))) +
+                        "': multi-file data (LIST or a printf-style pattern) is not supported; give one data file");
     }
     if (colon == std::string::npos)
       throw Error(path, "header line " + std::to_string(n + 1) + ": expected 'field: value', got '" + line + "'");
@@ -156,8 +157,8 @@ Volume read_nrrd_impl(const std::string& path, const ReadOptions& opt, ReadInfo&
     else if (field == "line skip" || field == "lineskip") f_line_skip = value;
     else if (field == "data file" || field == "datafile") f_data_file = value;
   }
-  for (auto [f, name] : {std::pair{&f_dimension, "dimension"}, {&f_type, "type"}, {&f_sizes, "sizes"},
-                         {&f_encoding, "encoding"}})
+  for (auto [f, name] :
+       {std::pair{&f_dimension, "dimension"}, {&f_type, "type"}, {&f_sizes, "sizes"}, {&f_encoding, "encoding"}})
     if (!*f) throw Error(path, std::string("missing required NRRD field '") + name + "'");
 
   const std::int64_t dimension = io::parse_int(*f_dimension, path, "dimension");
@@ -232,8 +233,8 @@ Volume read_nrrd_impl(const std::string& path, const ReadOptions& opt, ReadInfo&
   } else if (f_spacings) {
     const auto tokens = io::split_blanks(*f_spacings);
     if (tokens.size() != std::size_t(dimension))
-      throw Error(path, "spacings: expected " + std::to_string(dimension) + " values, got " +
-                            std::to_string(tokens.size()));
+      throw Error(path,
+                  "spacings: expected " + std::to_string(dimension) + " values, got " + std::to_string(tokens.size()));
     for (int a = 0; a < std::min<int>(3, int(dimension)); ++a) {
       const std::string t = io::lower(tokens[std::size_t(a)]);
       if (t == "nan") {
@@ -241,8 +242,7 @@ Volume read_nrrd_impl(const std::string& path, const ReadOptions& opt, ReadInfo&
         continue;
       }
       const double s = std::fabs(io::parse_double(t, path, "spacings"));
-      if (!std::isfinite(s) || s <= 0.0)
-        throw Error(path, "spacings: '" + t + "' must be finite and non-zero");
+      if (!std::isfinite(s) || s <= 0.0) throw Error(path, "spacings: '" + t + "' must be finite and non-zero");
       spacing[a] = s;
     }
   }
@@ -289,7 +289,8 @@ Volume read_nrrd_impl(const std::string& path, const ReadOptions& opt, ReadInfo&
   // line skip: whole lines of the data file before the data, found 64 KiB at a time.
   if (line_skip > 0 && !data.skip_lines(std::uint64_t(line_skip)))
     throw Error(path, "truncated: line skip " + std::to_string(line_skip) + " runs past the end of the data");
-  const std::uint64_t need = std::uint64_t(dims.x) * std::uint64_t(dims.y) * std::uint64_t(dims.z) * io::source_size(*src);
+  const std::uint64_t need =
+      std::uint64_t(dims.x) * std::uint64_t(dims.y) * std::uint64_t(dims.z) * io::source_size(*src);
   const std::string what = io::dims_text(sizes) + " " + std::string(io::to_string(*src)) + " voxels";
   if (!gzip) {
     if (byte_skip == -1) {
@@ -301,8 +302,8 @@ Volume read_nrrd_impl(const std::string& path, const ReadOptions& opt, ReadInfo&
     io::check_available(data, need, what);
     if (const std::uint64_t left = *data.remaining(); left > need)
       throw Error(path, "size mismatch: " + what + " need " + std::to_string(need) + " bytes, the " +
-                            (detached ? "data file" : "attached data") + " has " + std::to_string(left) +
-                            " (" + std::to_string(left - need) + " more)");
+                            (detached ? "data file" : "attached data") + " has " + std::to_string(left) + " (" +
+                            std::to_string(left - need) + " more)");
   }
   std::optional<io::InflateStream> z;
   if (gzip) {

@@ -22,8 +22,9 @@ TEST(NrrdReader, AttachedRawRoundTripWithSpacings) {
   const auto dir = temp_dir();
   const auto v = testing::pattern<std::int16_t>(5 * 4 * 3, 31.0, -9000);
   const auto p = (dir / "a.nrrd").string();
-  testing::write_file(p, testing::concat(testing::to_bytes(header("short", "5 4 3", "spacings: 0.5 0.75 2.5\n"
-                                                                                   "key:=value: ignored\n\n")),
+  testing::write_file(p, testing::concat(testing::to_bytes(header("short", "5 4 3",
+                                                                  "spacings: 0.5 0.75 2.5\n"
+                                                                  "key:=value: ignored\n\n")),
                                          testing::pack(v, false)));
   ReadInfo info;
   const Volume vol = read_volume(p, {}, info);
@@ -111,10 +112,11 @@ TEST(NrrdReader, SpaceDirectionsGiveSpacingOriginAndOrientation) {
   EXPECT_EQ(r.origin(), glm::dvec3(10.5, -20.5, 30.25));
 
   // A non-spatial "none" axis is allowed and gets spacing 1.
-  testing::write_file(p, testing::concat(testing::to_bytes(header("uint8", "2 2 2",
-                                                                  "space dimension: 3\nspace directions: none (0,2,0) (0,0,4)\n\n",
-                                                                  "raw", "")),
-                                         Bytes(8, 3)));
+  testing::write_file(
+      p, testing::concat(
+             testing::to_bytes(
+                 header("uint8", "2 2 2", "space dimension: 3\nspace directions: none (0,2,0) (0,0,4)\n\n", "raw", "")),
+             Bytes(8, 3)));
   const Volume w = read_volume(p);
   EXPECT_EQ(w.spacing(), glm::dvec3(1, 2, 4));
 }
@@ -127,12 +129,18 @@ TEST(NrrdReader, TypeAliasesAndConversions) {
     VoxelType type;
     int bytes;
     bool is_float;
-  } cases[] = {{"uchar", VoxelType::UInt8, 1, false},          {"unsigned char", VoxelType::UInt8, 1, false},
-               {"uint8_t", VoxelType::UInt8, 1, false},        {"short", VoxelType::Int16, 2, false},
-               {"signed short int", VoxelType::Int16, 2, false}, {"int16_t", VoxelType::Int16, 2, false},
-               {"ushort", VoxelType::UInt16, 2, false},        {"unsigned short int", VoxelType::UInt16, 2, false},
-               {"float", VoxelType::Float32, 4, true},         {"signed char", VoxelType::Int16, 1, false},
-               {"int", VoxelType::Float32, 4, false},          {"uint32", VoxelType::Float32, 4, false},
+  } cases[] = {{"uchar", VoxelType::UInt8, 1, false},
+               {"unsigned char", VoxelType::UInt8, 1, false},
+               {"uint8_t", VoxelType::UInt8, 1, false},
+               {"short", VoxelType::Int16, 2, false},
+               {"signed short int", VoxelType::Int16, 2, false},
+               {"int16_t", VoxelType::Int16, 2, false},
+               {"ushort", VoxelType::UInt16, 2, false},
+               {"unsigned short int", VoxelType::UInt16, 2, false},
+               {"float", VoxelType::Float32, 4, true},
+               {"signed char", VoxelType::Int16, 1, false},
+               {"int", VoxelType::Float32, 4, false},
+               {"uint32", VoxelType::Float32, 4, false},
                {"double", VoxelType::Float32, 8, true}};
   for (const auto& c : cases) {
     const auto p = (dir / "t.nrrd").string();

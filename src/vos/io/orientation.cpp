@@ -138,7 +138,8 @@ template <class T> void flip_in_place(T* p, glm::ivec3 d, const std::array<bool,
   const std::size_t slice = nx * ny;
   if (flip[2]) {
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nz / 2), [&](const tbb::blocked_range<std::size_t>& r) {
-      for (std::size_t z = r.begin(); z < r.end(); ++z) std::swap_ranges(p + z * slice, p + (z + 1) * slice, p + (nz - 1 - z) * slice);
+      for (std::size_t z = r.begin(); z < r.end(); ++z)
+        std::swap_ranges(p + z * slice, p + (z + 1) * slice, p + (nz - 1 - z) * slice);
     });
   }
   if (flip[0] || flip[1]) {
@@ -146,7 +147,8 @@ template <class T> void flip_in_place(T* p, glm::ivec3 d, const std::array<bool,
       for (std::size_t z = r.begin(); z < r.end(); ++z) {
         T* s = p + z * slice;
         if (flip[1])
-          for (std::size_t y = 0; y < ny / 2; ++y) std::swap_ranges(s + y * nx, s + (y + 1) * nx, s + (ny - 1 - y) * nx);
+          for (std::size_t y = 0; y < ny / 2; ++y)
+            std::swap_ranges(s + y * nx, s + (y + 1) * nx, s + (ny - 1 - y) * nx);
         if (flip[0])
           for (std::size_t y = 0; y < ny; ++y) std::reverse(s + y * nx, s + (y + 1) * nx);
       }

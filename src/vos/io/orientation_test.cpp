@@ -32,7 +32,8 @@ TEST(Orientation, CodesAndNearestAxes) {
   EXPECT_EQ(io::describe_axis_map(io::nearest_lps(glm::dmat3(1.0))), "none");
   // 10 degrees about z: still the identity map, with the angle reported.
   const double a = 10.0 * 3.14159265358979323846 / 180.0;
-  const glm::dmat3 r(glm::dvec3(std::cos(a), std::sin(a), 0), glm::dvec3(-std::sin(a), std::cos(a), 0), glm::dvec3(0, 0, 1));
+  const glm::dmat3 r(glm::dvec3(std::cos(a), std::sin(a), 0), glm::dvec3(-std::sin(a), std::cos(a), 0),
+                     glm::dvec3(0, 0, 1));
   EXPECT_TRUE(io::nearest_lps(r).identity());
   EXPECT_NEAR(io::residual_angle_deg(r, io::nearest_lps(r)), 10.0, 1e-9);
   // RAS -> LPS negates x and y.
@@ -60,8 +61,8 @@ struct Storage {
 struct Stored {
   glm::ivec3 dims;
   glm::dvec3 spacing;
-  glm::dmat3 dirs;     // LPS unit directions of the stored axes
-  glm::dvec3 origin;   // LPS position of stored voxel (0,0,0)
+  glm::dmat3 dirs;    // LPS unit directions of the stored axes
+  glm::dvec3 origin;  // LPS position of stored voxel (0,0,0)
   std::vector<std::uint16_t> voxels;
 };
 
@@ -150,7 +151,8 @@ void write_mha(const std::string& path, const Stored& s) {
       h += ' ';
       h += std::to_string(int(s.dirs[c][r]));
     }
-  std::snprintf(b, sizeof b, "\nOffset = %.17g %.17g %.17g\nElementSpacing = %.17g %.17g %.17g\nElementDataFile = LOCAL\n",
+  std::snprintf(b, sizeof b,
+                "\nOffset = %.17g %.17g %.17g\nElementSpacing = %.17g %.17g %.17g\nElementDataFile = LOCAL\n",
                 s.origin.x, s.origin.y, s.origin.z, s.spacing.x, s.spacing.y, s.spacing.z);
   h += b;
   testing::write_file(path, testing::concat(testing::to_bytes(h), testing::pack(s.voxels, false)));
@@ -198,7 +200,8 @@ TEST(Orientation, ObliqueScansUseTheNearestAxesAndReportTheRest) {
   Stored st = store(t, {{1, 0, 2}, {-1, 1, 1}});  // i along -y, j along +x: "AL S"
   // Turn the stored axes 12 degrees about z.
   const double a = 12.0 * 3.14159265358979323846 / 180.0;
-  const glm::dmat3 rot(glm::dvec3(std::cos(a), std::sin(a), 0), glm::dvec3(-std::sin(a), std::cos(a), 0), glm::dvec3(0, 0, 1));
+  const glm::dmat3 rot(glm::dvec3(std::cos(a), std::sin(a), 0), glm::dvec3(-std::sin(a), std::cos(a), 0),
+                       glm::dvec3(0, 0, 1));
   const glm::dvec3 origin = st.origin;
   st.dirs = rot * st.dirs;
   const auto p = (dir / "oblique.nii").string();
@@ -206,7 +209,8 @@ TEST(Orientation, ObliqueScansUseTheNearestAxesAndReportTheRest) {
   ReadInfo info;
   const Volume v = read_volume(p, ReadOptions{}, &info);
   EXPECT_NEAR(info.oblique_deg, 12.0, 1e-3);
-  EXPECT_NE(v.orientation_note.find("rotation of 12.00 degrees is not applied"), std::string::npos) << v.orientation_note;
+  EXPECT_NE(v.orientation_note.find("rotation of 12.00 degrees is not applied"), std::string::npos)
+      << v.orientation_note;
   ASSERT_EQ(v.dims(), t.dims);
   for (int z = 0; z < t.dims.z; ++z)
     for (int y = 0; y < t.dims.y; ++y)

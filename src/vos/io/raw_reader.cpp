@@ -25,8 +25,8 @@ std::optional<RawName> parse_raw_name(std::string_view path) {
   const auto last = name.rfind('_');
   if (last == std::string::npos || last == 0) return std::nullopt;
   const auto prev = name.rfind('_', last - 1);
-  const std::string_view dims_tok =
-      std::string_view(name).substr(prev == std::string::npos ? 0 : prev + 1, last - (prev == std::string::npos ? 0 : prev + 1));
+  const std::string_view dims_tok = std::string_view(name).substr(prev == std::string::npos ? 0 : prev + 1,
+                                                                  last - (prev == std::string::npos ? 0 : prev + 1));
   std::string type = io::lower(std::string_view(name).substr(last + 1));
   // dims token: digits 'x' digits 'x' digits
   RawName out;
@@ -95,7 +95,8 @@ Volume read_raw_impl(const std::string& path, const ReadOptions& opt, ReadInfo& 
   const std::string what = io::dims_text(dims) + " " + std::string(to_string(type));
   const bool gz = file.starts_with_gzip();
   info.format = VolumeFormat::Raw;
-  info.stored_type = std::string(to_string(type)) + (voxel_size(type) > 1 ? (big_endian ? " big-endian" : " little-endian") : "");
+  info.stored_type =
+      std::string(to_string(type)) + (voxel_size(type) > 1 ? (big_endian ? " big-endian" : " little-endian") : "");
   info.compressed = gz;
   info.file_bytes = file.size();
   const std::string header_note =
@@ -103,8 +104,8 @@ Volume read_raw_impl(const std::string& path, const ReadOptions& opt, ReadInfo& 
   if (!gz) {
     const std::uint64_t total = raw.header_bytes + need;
     if (file.size() != total)
-      throw Error(path, std::string(file.size() < total ? "truncated" : "size mismatch") + ": " + what +
-                            " needs " + std::to_string(need) + " bytes" + header_note + ", file has " +
+      throw Error(path, std::string(file.size() < total ? "truncated" : "size mismatch") + ": " + what + " needs " +
+                            std::to_string(need) + " bytes" + header_note + ", file has " +
                             std::to_string(file.size()));
     file.seek(raw.header_bytes);
     io::check_volume_memory(path, opt, d, type, "the voxels");

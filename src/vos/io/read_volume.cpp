@@ -105,7 +105,8 @@ void finish(const std::string& path, Volume& v, const io::Geometry& geo, const R
     info.orientation_applied = map.identity() ? "none (already LPS)" : io::describe_axis_map(map) + " to LPS";
     if (info.oblique_deg > 0.01) {
       char buf[160];
-      std::snprintf(buf, sizeof buf, "oblique: the nearest LPS axes were used, a rotation of %.2f degrees is not applied",
+      std::snprintf(buf, sizeof buf,
+                    "oblique: the nearest LPS axes were used, a rotation of %.2f degrees is not applied",
                     info.oblique_deg);
       io::add_note(v, buf);
     }
@@ -149,13 +150,15 @@ std::string resolve_data_file(const std::string& header_path, std::string_view n
   const fs::path joined = p.is_absolute() ? p : folder / p;
   if (policy == DataFilePolicy::Anywhere) return joined.string();
   const std::string hint = " (detached data must lie in the header's folder; --allow-any-data-file lifts this)";
-  if (p.is_absolute()) throw Error(header_path, std::string(field) + ": '" + std::string(name) + "' is an absolute path" + hint);
+  if (p.is_absolute())
+    throw Error(header_path, std::string(field) + ": '" + std::string(name) + "' is an absolute path" + hint);
   // Lexically first ("a/../../x" leaves the folder even if "a" does not exist) ...
   int depth = 0;
   for (const auto& part : p.lexically_normal()) {
     if (part == "..") --depth;
     else if (part != "." && !part.empty()) ++depth;
-    if (depth < 0) throw Error(header_path, std::string(field) + ": '" + std::string(name) + "' leaves the header's folder" + hint);
+    if (depth < 0)
+      throw Error(header_path, std::string(field) + ": '" + std::string(name) + "' leaves the header's folder" + hint);
   }
   // ... then after symbolic links, where the file exists (a missing file is reported by the open).
   std::error_code ec;
@@ -182,8 +185,9 @@ VolumeFormat detect_volume_format(const std::string& path, const RawOptions& raw
   }
   if (const auto f = format_from_content(path)) return *f;
   if ((raw.dims && raw.type) || parse_raw_name(path)) return VolumeFormat::Raw;
-  throw Error(path, "unrecognised volume format (expected a DICOM folder or file, .raw, .raw.gz, .nrrd, .nhdr, .nii, "
-                    ".nii.gz, .mhd or .mha; for headerless data give --dims and --type)");
+  throw Error(path,
+              "unrecognised volume format (expected a DICOM folder or file, .raw, .raw.gz, .nrrd, .nhdr, .nii, "
+              ".nii.gz, .mhd or .mha; for headerless data give --dims and --type)");
 }
 
 Volume read_volume_as(VolumeFormat f, const std::string& path, const ReadOptions& opt, ReadInfo* out_info) {
@@ -236,7 +240,9 @@ Volume read_raw(const std::string& path, const RawOptions& raw, ReadInfo* info) 
   return read_volume_as(VolumeFormat::Raw, path, o, info);
 }
 Volume read_nrrd(const std::string& path, ReadInfo* info) { return read_volume_as(VolumeFormat::Nrrd, path, {}, info); }
-Volume read_nifti(const std::string& path, ReadInfo* info) { return read_volume_as(VolumeFormat::Nifti1, path, {}, info); }
+Volume read_nifti(const std::string& path, ReadInfo* info) {
+  return read_volume_as(VolumeFormat::Nifti1, path, {}, info);
+}
 Volume read_metaimage(const std::string& path, ReadInfo* info) {
   return read_volume_as(VolumeFormat::MetaImage, path, {}, info);
 }

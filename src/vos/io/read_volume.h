@@ -45,11 +45,11 @@
 namespace vos {
 
 struct RawOptions {
-  std::optional<glm::ivec3> dims;        // overrides the file name
-  std::optional<VoxelType> type;         // overrides the file name
-  std::optional<glm::dvec3> spacing;     // default 1,1,1
+  std::optional<glm::ivec3> dims;     // overrides the file name
+  std::optional<VoxelType> type;      // overrides the file name
+  std::optional<glm::dvec3> spacing;  // default 1,1,1
   bool big_endian = false;
-  std::uint64_t header_bytes = 0;        // bytes to skip at the start
+  std::uint64_t header_bytes = 0;  // bytes to skip at the start
 };
 
 enum class DataFilePolicy : std::uint8_t { BesideHeader, Anywhere };
@@ -57,11 +57,11 @@ enum class DataFilePolicy : std::uint8_t { BesideHeader, Anywhere };
 // Everything a read can be told. Defaults are what `vos` uses.
 struct ReadOptions {
   RawOptions raw;
-  std::string series;              // DICOM: SeriesNumber or SeriesInstanceUID (empty: the only series)
-  bool dicom_resample = true;      // DICOM: resample gantry tilt / uneven slice spacing (false: refuse)
-  bool reorient = true;            // to LPS (false: grid axes as stored, as vos < 0.2 did)
-  std::optional<CropSpec> crop;    // region of interest, applied after the reorientation
-  std::uint64_t max_memory = 0;    // bytes one volume may need; 0: default_memory_limit()
+  std::string series;            // DICOM: SeriesNumber or SeriesInstanceUID (empty: the only series)
+  bool dicom_resample = true;    // DICOM: resample gantry tilt / uneven slice spacing (false: refuse)
+  bool reorient = true;          // to LPS (false: grid axes as stored, as vos < 0.2 did)
+  std::optional<CropSpec> crop;  // region of interest, applied after the reorientation
+  std::uint64_t max_memory = 0;  // bytes one volume may need; 0: default_memory_limit()
   DataFilePolicy data_files = DataFilePolicy::BesideHeader;
 };
 
@@ -109,12 +109,12 @@ struct ReadInfo {
   std::string crop;                 // the box kept, e.g. "x 10:200, y 0:512, z 3:28 (voxels)"; empty: none
 
   // DICOM (empty otherwise).
-  std::string transfer_syntax;                // e.g. "JPEG Lossless (1.2.840.10008.1.2.4.70)"
+  std::string transfer_syntax;  // e.g. "JPEG Lossless (1.2.840.10008.1.2.4.70)"
   std::string series_uid, series_description;
   std::int64_t series_number = -1;
-  std::vector<DicomSeriesSummary> series;     // every series seen in the folder
-  std::size_t skipped_files = 0;              // non-DICOM or non-image files ignored
-  std::string dicom_note;                     // what was resampled, e.g. "gantry tilt 15° corrected"
+  std::vector<DicomSeriesSummary> series;  // every series seen in the folder
+  std::size_t skipped_files = 0;           // non-DICOM or non-image files ignored
+  std::string dicom_note;                  // what was resampled, e.g. "gantry tilt 15° corrected"
 };
 
 Volume read_volume(const std::string& path, const ReadOptions& options, ReadInfo* info = nullptr);

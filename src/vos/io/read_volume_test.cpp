@@ -36,8 +36,9 @@ TEST(ReadVolume, RecognisesContentBehindOtherNames) {
   s.version = 2;
   testing::write_file(dir / "scan2.bin", testing::concat(testing::nifti_header(s), Bytes(8, 9)));
   testing::write_text(dir / "vol.hdr", "NRRD0005\ntype: uchar\ndimension: 3\nsizes: 2 2 2\nencoding: raw\n\n12345678");
-  testing::write_text(dir / "meta.txt", "ObjectType = Image\nNDims = 3\nDimSize = 2 2 2\nElementType = MET_UCHAR\n"
-                                        "ElementDataFile = LOCAL\nabcdefgh");
+  testing::write_text(dir / "meta.txt",
+                      "ObjectType = Image\nNDims = 3\nDimSize = 2 2 2\nElementType = MET_UCHAR\n"
+                      "ElementDataFile = LOCAL\nabcdefgh");
   EXPECT_EQ(detect_volume_format((dir / "scan.img").string()), VolumeFormat::Nifti1);
   EXPECT_EQ(detect_volume_format((dir / "scan.gz").string()), VolumeFormat::Nifti1);
   EXPECT_EQ(detect_volume_format((dir / "scan2.bin").string()), VolumeFormat::Nifti2);
@@ -168,7 +169,8 @@ TEST(SharedData, HalfResolutionChestIsTheBlockMeanOfTheFullOne) {
     for (int y = 0; y < 128; ++y)
       for (int x = 0; x < 128; ++x) {
         const double m = (f.value(2 * x, 2 * y, z) + f.value(2 * x + 1, 2 * y, z) + f.value(2 * x, 2 * y + 1, z) +
-                          f.value(2 * x + 1, 2 * y + 1, z)) / 4.0;
+                          f.value(2 * x + 1, 2 * y + 1, z)) /
+                         4.0;
         if (std::fabs(m - h.value(x, y, z)) > 1.0) ++off;
       }
   EXPECT_EQ(off, 0u);

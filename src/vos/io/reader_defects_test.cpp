@@ -70,24 +70,27 @@ TEST(ReaderDefects, NrrdLineSkipReadsInBlocks) {
   const auto dir = temp_dir();
   testing::write_text(dir / "d.dat", std::string(std::size_t(20) << 20, 'x'));
   const auto nh = (dir / "x.nhdr").string();
-  testing::write_text(nh, "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 2\nencoding: raw\nline skip: 1\n"
-                          "data file: d.dat\n");
+  testing::write_text(nh,
+                      "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 2\nencoding: raw\nline skip: 1\n"
+                      "data file: d.dat\n");
   const auto t0 = std::chrono::steady_clock::now();
   VOS_EXPECT_ERROR(read_volume(nh), nh, "line skip 1 runs past the end");
   EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(3));
   // The lines counted are the right ones: the data starts right after the third newline,
   // also when the newlines straddle a 64 KiB block boundary.
   testing::write_text(dir / "e.dat", "l1\nl2\nl3\nABCDEFGH");
-  testing::write_text(nh, "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 2\nencoding: raw\nline skip: 3\n"
-                          "data file: e.dat\n");
+  testing::write_text(nh,
+                      "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 2\nencoding: raw\nline skip: 3\n"
+                      "data file: e.dat\n");
   EXPECT_EQ(read_volume(nh).value(0, 0, 0), 'A');
   EXPECT_EQ(read_volume(nh).value(1, 1, 1), 'H');
   std::string far(65535, 'y');
   far += "\n\n";
   far += "12345678";
   testing::write_text(dir / "e.dat", far);
-  testing::write_text(nh, "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 2\nencoding: raw\nline skip: 2\n"
-                          "data file: e.dat\n");
+  testing::write_text(nh,
+                      "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 2\nencoding: raw\nline skip: 2\n"
+                      "data file: e.dat\n");
   EXPECT_EQ(read_volume(nh).value(0, 0, 0), '1');
 }
 
@@ -100,10 +103,12 @@ TEST(ReaderDefects, ValuesThatOverflowAfterScalingAreRefused) {
   s.bitpix = 16;
   s.scl_slope = 1e308;  // finite, but times 1000 it is not
   const auto p = (dir / "huge.nii").string();
-  testing::write_file(p, testing::concat(testing::nifti_header(s), testing::pack(std::vector<std::int16_t>(8, 1000), false)));
+  testing::write_file(
+      p, testing::concat(testing::nifti_header(s), testing::pack(std::vector<std::int16_t>(8, 1000), false)));
   VOS_EXPECT_ERROR(read_volume(p), p, "not finite in float arithmetic");
   s.scl_slope = 1e36;  // finite in double, beyond float range
-  testing::write_file(p, testing::concat(testing::nifti_header(s), testing::pack(std::vector<std::int16_t>(8, 1000), false)));
+  testing::write_file(
+      p, testing::concat(testing::nifti_header(s), testing::pack(std::vector<std::int16_t>(8, 1000), false)));
   VOS_EXPECT_ERROR(read_volume(p), p, "not finite in float arithmetic");
 }
 
@@ -131,7 +136,8 @@ TEST(ReaderDefects, NrrdDataLongerThanItsSizesIsRefused) {
   const auto p = (dir / "a.nrrd").string();
   const std::string h = "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 2\nencoding: raw\n\n";
   testing::write_file(p, testing::concat(testing::to_bytes(h), Bytes(9, 1)));
-  VOS_EXPECT_ERROR(read_volume(p), p, "size mismatch: 2x2x2 uint8 voxels need 8 bytes, the attached data has 9 (1 more)");
+  VOS_EXPECT_ERROR(read_volume(p), p,
+                   "size mismatch: 2x2x2 uint8 voxels need 8 bytes, the attached data has 9 (1 more)");
   testing::write_file(p, testing::concat(testing::to_bytes(h), Bytes(8, 1)));
   EXPECT_EQ(read_volume(p).value(1, 1, 1), 1);
   // gzip: decompressed bytes beyond the sizes.
@@ -175,9 +181,11 @@ TEST(ReaderDefects, DetachedDataMustStayInTheHeadersFolder) {
 TEST(ReaderDefects, MessagesNameTheFile) {
   const auto dir = temp_dir();
   const auto nh = (dir / "list.nhdr").string();
-  testing::write_text(nh, "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 2\nencoding: raw\ndata file: LIST\n"
-                          "a.raw\nb.raw\n");
-  VOS_EXPECT_ERROR(read_volume(nh), nh, "data file: 'LIST': multi-file data (LIST or a printf-style pattern) is not supported");
+  testing::write_text(nh,
+                      "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 2\nencoding: raw\ndata file: LIST\n"
+                      "a.raw\nb.raw\n");
+  VOS_EXPECT_ERROR(read_volume(nh), nh,
+                   "data file: 'LIST': multi-file data (LIST or a printf-style pattern) is not supported");
   // Control bytes from the header reach the message only escaped.
   const auto p = (dir / "esc.nrrd").string();
   testing::write_text(p, "NRRD0004\ntype: \x1b[2J\x07short\ndimension: 3\nsizes: 2 2 2\nencoding: raw\n\n");
@@ -193,7 +201,8 @@ TEST(ReaderDefects, VolumesBeyondTheMemoryLimitAreRefusedBeforeAllocating) {
   testing::write_file(p, Bytes(std::size_t(64 * 64 * 64 * 2), 1));
   ReadOptions o;
   o.max_memory = 100000;
-  VOS_EXPECT_ERROR(read_volume(p, o), p, "needs 512.0 KiB for 64x64x64 uint16 voxels (the voxels), more than the memory limit of 97.7 KiB");
+  VOS_EXPECT_ERROR(read_volume(p, o), p,
+                   "needs 512.0 KiB for 64x64x64 uint16 voxels (the voxels), more than the memory limit of 97.7 KiB");
   o.max_memory = 1 << 20;
   EXPECT_EQ(read_volume(p, o).dims(), glm::ivec3(64));
   // gzip: a 1 KB stream may claim a volume of a megabyte; the limit stops it before inflating.
@@ -202,7 +211,8 @@ TEST(ReaderDefects, VolumesBeyondTheMemoryLimitAreRefusedBeforeAllocating) {
   s.datatype = 512;
   s.bitpix = 16;
   const auto n = (dir / "big.nii.gz").string();
-  testing::write_file(n, testing::gzip_bytes(testing::concat(testing::nifti_header(s), Bytes(std::size_t(64 * 64 * 64 * 2), 0))));
+  testing::write_file(
+      n, testing::gzip_bytes(testing::concat(testing::nifti_header(s), Bytes(std::size_t(64 * 64 * 64 * 2), 0))));
   o.max_memory = 100000;
   VOS_EXPECT_ERROR(read_volume(n, o), n, "more than the memory limit");
 }

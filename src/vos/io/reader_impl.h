@@ -13,11 +13,11 @@
 namespace vos::io {
 
 struct Geometry {
-  bool oriented = false;    // false: no orientation stated, the grid is taken as LPS
-  glm::dmat3 axes{1.0};     // directions of grid axes i, j, k in LPS (columns, unit length)
-  std::string code;         // the file's own code, e.g. "RAS"
-  std::string space;        // the space of that code, e.g. "RAS"
-  std::string source;       // "sform code 4", "space directions", "TransformMatrix", ...
+  bool oriented = false;  // false: no orientation stated, the grid is taken as LPS
+  glm::dmat3 axes{1.0};   // directions of grid axes i, j, k in LPS (columns, unit length)
+  std::string code;       // the file's own code, e.g. "RAS"
+  std::string space;      // the space of that code, e.g. "RAS"
+  std::string source;     // "sform code 4", "space directions", "TransformMatrix", ...
 };
 
 Volume read_raw_grid(const std::string& path, const ReadOptions& opt, ReadInfo& info, Geometry& geo);

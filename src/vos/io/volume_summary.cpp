@@ -20,7 +20,8 @@ namespace {
 
 // Counts keys in [0, nkeys) produced by key(i) for every voxel, in parallel.
 template <class Key> std::vector<std::uint64_t> count_keys(std::size_t n, std::size_t nkeys, Key&& key) {
-  tbb::enumerable_thread_specific<std::vector<std::uint64_t>> local([nkeys] { return std::vector<std::uint64_t>(nkeys, 0); });
+  tbb::enumerable_thread_specific<std::vector<std::uint64_t>> local(
+      [nkeys] { return std::vector<std::uint64_t>(nkeys, 0); });
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, std::size_t(1) << 18),
                     [&](const tbb::blocked_range<std::size_t>& r) {
                       auto& c = local.local();
@@ -70,8 +71,9 @@ Histogram histogram(const Volume& v, int bins) {
       // Exact per-value table, then fold into bins.
       constexpr std::size_t nkeys = std::size_t(1) << (8 * sizeof(T));
       constexpr long long tmin = std::numeric_limits<T>::min();
-      const auto table = count_keys(v.voxel_count(), nkeys,
-                                    [&](std::size_t i) { return static_cast<std::size_t>(static_cast<long long>(p[i]) - tmin); });
+      const auto table = count_keys(v.voxel_count(), nkeys, [&](std::size_t i) {
+        return static_cast<std::size_t>(static_cast<long long>(p[i]) - tmin);
+      });
       for (std::size_t k = 0; k < nkeys; ++k)
         if (table[k]) h.counts[bin_of(slope * double(static_cast<long long>(k) + tmin) + inter)] += table[k];
     } else {
@@ -151,7 +153,8 @@ std::vector<double> percentiles_of(const std::vector<ValueCount>& vc, std::span<
 }
 
 bool integral_values(const Volume& v) {
-  return v.type() != VoxelType::Float32 && v.slope() == std::floor(v.slope()) && v.intercept() == std::floor(v.intercept());
+  return v.type() != VoxelType::Float32 && v.slope() == std::floor(v.slope()) &&
+         v.intercept() == std::floor(v.intercept());
 }
 
 }  // namespace
@@ -312,7 +315,8 @@ std::vector<IsoSuggestion> suggest_iso_values(const Volume& v, const IntensityPr
       if (iso > prof.range.min && iso < prof.range.max) out.push_back({iso, name + tag});
     }
   }
-  std::stable_sort(out.begin(), out.end(), [](const IsoSuggestion& a, const IsoSuggestion& b) { return a.iso < b.iso; });
+  std::stable_sort(out.begin(), out.end(),
+                   [](const IsoSuggestion& a, const IsoSuggestion& b) { return a.iso < b.iso; });
   std::vector<IsoSuggestion> merged;
   const double tol = 0.01 * std::max(hi - lo, 1e-12);
   for (auto& s : out) {
@@ -380,8 +384,9 @@ std::string describe_volume(const Volume& v, const std::string& name, const Read
       if (info->series.size() > 1) sr += "  (" + std::to_string(info->series.size()) + " series in the input)";
       line("series", sr);
       if (info->skipped_files)
-        line("skipped", with_commas(info->skipped_files) + (info->skipped_files == 1 ? " file that is" : " files that are") +
-                          " not a DICOM image (e.g. a DICOMDIR)");
+        line("skipped", with_commas(info->skipped_files) +
+                            (info->skipped_files == 1 ? " file that is" : " files that are") +
+                            " not a DICOM image (e.g. a DICOMDIR)");
     }
   } else {
     line("format", "built-in phantom");
@@ -390,7 +395,8 @@ std::string describe_volume(const Volume& v, const std::string& name, const Read
   line("dims", std::to_string(d.x) + " x " + std::to_string(d.y) + " x " + std::to_string(d.z) + " = " +
                    with_commas(v.voxel_count()) + " voxels");
   std::string type(to_string(v.type()));
-  if (info && !info->stored_type.empty() && info->stored_type != type) type += "  (stored as " + info->stored_type + ")";
+  if (info && !info->stored_type.empty() && info->stored_type != type)
+    type += "  (stored as " + info->stored_type + ")";
   line("type", type);
   line("spacing", num(s.x) + " x " + num(s.y) + " x " + num(s.z) + " mm");
   line("origin", num(o.x) + ", " + num(o.y) + ", " + num(o.z) + " mm (LPS)");
@@ -425,8 +431,9 @@ std::string describe_volume(const Volume& v, const std::string& name, const Read
   if (v.slope() != 1.0 || v.intercept() != 0.0)
     line("rescale", "value = " + num(v.slope()) + " * stored + " + num(v.intercept()));
   line("units", prof.hounsfield ? "Hounsfield (DICOM CT)"
-                : prof.likely_hounsfield ? "unknown; the values look like Hounsfield units (air near -1000), not assumed"
-                                         : "unknown");
+                : prof.likely_hounsfield
+                    ? "unknown; the values look like Hounsfield units (air near -1000), not assumed"
+                    : "unknown");
   line("percentiles", "0.5% " + num(prof.p_low) + unit + ", 99.5% " + num(prof.p_high) + unit);
   {
     const auto iso = suggest_iso_values(v, prof);
@@ -458,15 +465,15 @@ std::string describe_volume(const Volume& v, const std::string& name, const Read
   for (std::size_t i = 0; i < h.counts.size(); ++i) {
     const std::uint64_t c = h.counts[i];
     double frac = 0.0;
-    if (peak > 0)
-      frac = options.log_bars ? std::log1p(double(c)) / std::log1p(double(peak)) : double(c) / double(peak);
+    if (peak > 0) frac = options.log_bars ? std::log1p(double(c)) / std::log1p(double(peak)) : double(c) / double(peak);
     int len = static_cast<int>(std::lround(frac * bw));
     if (c > 0 && len == 0) len = 1;  // a non-empty bin is always visible
     char pct[32];
     std::snprintf(pct, sizeof pct, "%5.1f%%", total ? 100.0 * double(c) / double(total) : 0.0);
     std::string row(13, ' ');
     row += std::string(label_w - labels[i].size(), ' ') + labels[i] + " |" + std::string(std::size_t(len), '#') +
-           std::string(std::size_t(bw - len), ' ') + "| " + std::string(count_w - with_commas(c).size(), ' ') + with_commas(c) + "  " + pct;
+           std::string(std::size_t(bw - len), ' ') + "| " + std::string(count_w - with_commas(c).size(), ' ') +
+           with_commas(c) + "  " + pct;
     out += row + "\n";
   }
   return out;

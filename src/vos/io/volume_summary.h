@@ -23,7 +23,7 @@
 namespace vos {
 
 struct Histogram {
-  double lo = 0.0;     // bin i covers [lo + i·width, lo + (i+1)·width); the last also holds max
+  double lo = 0.0;  // bin i covers [lo + i·width, lo + (i+1)·width); the last also holds max
   double width = 1.0;
   bool integer_bins = false;  // bins hold whole values: bin i is lo + i·width .. lo + (i+1)·width - 1
   std::vector<std::uint64_t> counts;

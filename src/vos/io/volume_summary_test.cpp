@@ -78,10 +78,11 @@ TEST(DescribeVolume, NamesEveryField) {
   info.compressed = true;
   info.file_bytes = 12345;
   const std::string text = describe_volume(v, "spheres.nii.gz", &info);
-  for (const char* want : {"file         spheres.nii.gz", "NIfTI-1, compressed, 12,345 bytes on disk",
-                           "64 x 64 x 64 = 262,144 voxels", "type         uint8\n", "spacing      0.5 x 0.5 x 2 mm",
-                           "origin       1, 2, 3 mm (LPS)", "extent       31.5 x 31.5 x 126 mm", "memory       262,144 bytes (256.0 KiB)",
-                           "range        0 .. 200", "orientation  not stated; applied: ", "histogram    16 bins of 13 values, linear bars"})
+  for (const char* want :
+       {"file         spheres.nii.gz", "NIfTI-1, compressed, 12,345 bytes on disk", "64 x 64 x 64 = 262,144 voxels",
+        "type         uint8\n", "spacing      0.5 x 0.5 x 2 mm", "origin       1, 2, 3 mm (LPS)",
+        "extent       31.5 x 31.5 x 126 mm", "memory       262,144 bytes (256.0 KiB)", "range        0 .. 200",
+        "orientation  not stated; applied: ", "histogram    16 bins of 13 values, linear bars"})
     EXPECT_NE(text.find(want), std::string::npos) << "missing '" << want << "' in\n" << text;
   // One row per bin, all counts summing to the voxel count; the largest bin has the full bar.
   // (0..200 in 16 bins: 13 whole values each, 0..12 .. 195..207; the background bin is the peak.)
@@ -136,13 +137,13 @@ TEST(Percentiles, ExactOnIntegersWithRescale) {
   v.set_rescale(2.0, -1000.0);
   const double want[] = {0, 0.5, 1, 50, 99.5, 100};
   const auto q = value_percentiles(v, want);
-  EXPECT_EQ(q[0], -1000);      // rank 1 -> 0
-  EXPECT_EQ(q[1], -1000);      // ceil(0.5) = rank 1
-  EXPECT_EQ(q[2], -1000);      // rank 1
+  EXPECT_EQ(q[0], -1000);  // rank 1 -> 0
+  EXPECT_EQ(q[1], -1000);  // ceil(0.5) = rank 1
+  EXPECT_EQ(q[2], -1000);  // rank 1
   EXPECT_EQ(q[3], 2 * 49 - 1000);
   EXPECT_EQ(q[4], 2 * 99 - 1000);
   EXPECT_EQ(q[5], 2 * 99 - 1000);
-  v.set_rescale(-1.0, 0.0);    // a negative slope reverses the order
+  v.set_rescale(-1.0, 0.0);  // a negative slope reverses the order
   const auto r = value_percentiles(v, want);
   EXPECT_EQ(r[0], -99);
   EXPECT_EQ(r[5], 0);
@@ -235,10 +236,10 @@ TEST(DescribeVolume, ShowsUnitsPercentilesAndIsoValues) {
   info.orientation_source = "ImageOrientationPatient";
   info.orientation_applied = "none (already LPS)";
   const std::string t = describe_volume(v, "dir", &info);
-  for (const char* want : {"format       DICOM, JPEG Lossless SV1", "series       201 'STD BRAIN 5MM', UID 1.2.3",
-                           "modality     CT", "units        Hounsfield (DICOM CT)", "percentiles  0.5% ",
-                           "iso values   ", "skin (HU)", "orientation  LPS in LPS (ImageOrientationPatient); applied: none",
-                           "range        -3000 .. 2040 HU"})
+  for (const char* want :
+       {"format       DICOM, JPEG Lossless SV1", "series       201 'STD BRAIN 5MM', UID 1.2.3", "modality     CT",
+        "units        Hounsfield (DICOM CT)", "percentiles  0.5% ", "iso values   ", "skin (HU)",
+        "orientation  LPS in LPS (ImageOrientationPatient); applied: none", "range        -3000 .. 2040 HU"})
     EXPECT_NE(t.find(want), std::string::npos) << "missing '" << want << "' in\n" << t;
 }
 

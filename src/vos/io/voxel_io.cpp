@@ -105,14 +105,12 @@ glm::ivec3 checked_dims(const std::string& path, std::span<const std::int64_t> d
 
 namespace {
 
-[[noreturn]] void throw_truncated(const InputStream& in, std::uint64_t start, std::uint64_t need,
-                                  std::uint64_t have, std::string_view what, bool bound = false) {
+[[noreturn]] void throw_truncated(const InputStream& in, std::uint64_t start, std::uint64_t need, std::uint64_t have,
+                                  std::string_view what, bool bound = false) {
   std::string msg = "truncated: " + std::string(what) + " need " + std::to_string(need) + " bytes";
   if (start) msg += " from byte " + std::to_string(start);
-  if (bound)
-    msg += ", but " + std::to_string(have) + " bytes of compressed data cannot hold that much";
-  else
-    msg += std::string(in.compressed() ? ", the decompressed data has " : ", the file has ") + std::to_string(have);
+  if (bound) msg += ", but " + std::to_string(have) + " bytes of compressed data cannot hold that much";
+  else msg += std::string(in.compressed() ? ", the decompressed data has " : ", the file has ") + std::to_string(have);
   throw Error(in.path(), msg);
 }
 
@@ -159,8 +157,8 @@ template <class S, class D> std::size_t convert(const std::byte* in, D* out, std
   return count;
 }
 
-std::size_t convert_chunk(SourceType src, const std::byte* in, Volume& out, std::size_t first,
-                          std::size_t count, bool swap) {
+std::size_t convert_chunk(SourceType src, const std::byte* in, Volume& out, std::size_t first, std::size_t count,
+                          bool swap) {
   switch (src) {
     case SourceType::Int8: return convert<std::int8_t>(in, out.data<std::int16_t>() + first, count, swap);
     case SourceType::Int32: return convert<std::int32_t>(in, out.data<float>() + first, count, swap);
@@ -174,8 +172,7 @@ std::size_t convert_chunk(SourceType src, const std::byte* in, Volume& out, std:
 }  // namespace
 
 void check_available(const InputStream& in, std::uint64_t bytes, std::string_view what) {
-  if (const auto left = in.remaining(); left && *left < bytes)
-    throw_truncated(in, in.position(), bytes, *left, what);
+  if (const auto left = in.remaining(); left && *left < bytes) throw_truncated(in, in.position(), bytes, *left, what);
   if (const auto* z = dynamic_cast<const InflateStream*>(&in)) {
     if (const auto c = z->compressed_size(); c && bytes > max_inflated_size(*c))
       throw_truncated(in, in.position(), bytes, *c, what, /*bound=*/true);
@@ -250,8 +247,8 @@ void read_voxels(InputStream& in, SourceType src, bool big_endian, Volume& out) 
       const std::size_t ok = convert_chunk(src, bounce.data(), out, static_cast<std::size_t>(first), count, swap);
       if (ok != count) {
         const double bad = load<double>(bounce.data() + ok * 8, swap);
-        throw Error(in.path(), "float64 value " + std::to_string(bad) + " at voxel " +
-                                   std::to_string(first + ok) + " does not fit float32");
+        throw Error(in.path(), "float64 value " + std::to_string(bad) + " at voxel " + std::to_string(first + ok) +
+                                   " does not fit float32");
       }
       first += count;
       if (progress) progress->advance(got);
@@ -283,9 +280,8 @@ void check_finite(const Volume& v, const std::string& path) {
       const glm::ivec3 d = v.dims();
       const std::size_t x = i % std::size_t(d.x), y = (i / std::size_t(d.x)) % std::size_t(d.y),
                         z = i / (std::size_t(d.x) * std::size_t(d.y));
-      throw Error(path, "voxel (" + std::to_string(x) + "," + std::to_string(y) + "," + std::to_string(z) +
-                            ") is " + (std::isnan(p[i]) ? "NaN" : "infinite") +
-                            ": float data must be finite");
+      throw Error(path, "voxel (" + std::to_string(x) + "," + std::to_string(y) + "," + std::to_string(z) + ") is " +
+                            (std::isnan(p[i]) ? "NaN" : "infinite") + ": float data must be finite");
     }
     throw;
   }

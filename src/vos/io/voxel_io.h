@@ -36,8 +36,8 @@ enum class SourceType : std::uint8_t { Int8, UInt8, Int16, UInt16, Int32, UInt32
 
 std::size_t source_size(SourceType t);
 std::string_view to_string(SourceType t);
-VoxelType stored_type(SourceType t);   // the Volume type a stored type is kept as
-SourceType source_type(VoxelType t);   // the identity mapping for native types
+VoxelType stored_type(SourceType t);  // the Volume type a stored type is kept as
+SourceType source_type(VoxelType t);  // the identity mapping for native types
 
 // "64x64x93"
 std::string dims_text(std::span<const std::int64_t> dims);

@@ -39,7 +39,8 @@ TEST(ComponentStats, SizesBoundsAndEnclosedVolumes) {
   EXPECT_TRUE(big.closed);
   EXPECT_TRUE(small.closed);
   // Radius 5.15 mm and 2.65 mm balls: 4/3 pi r^3 within a few percent (marching cubes cuts corners).
-  const double vb = 4.0 / 3.0 * std::numbers::pi * std::pow(5.15, 3), vs = 4.0 / 3.0 * std::numbers::pi * std::pow(2.65, 3);
+  const double vb = 4.0 / 3.0 * std::numbers::pi * std::pow(5.15, 3),
+               vs = 4.0 / 3.0 * std::numbers::pi * std::pow(2.65, 3);
   EXPECT_NEAR(big.enclosed_mm3, vb, 0.05 * vb);
   EXPECT_NEAR(small.enclosed_mm3, vs, 0.08 * vs);
   EXPECT_NEAR(big.min_mm.x, -10 + 0.5 * 7.7, 0.05);  // the crossing at voxel x = 18 - 10.3
