@@ -352,6 +352,16 @@ TEST(DicomReader, SlopesThatDifferPerSliceGiveFloat) {
   for (int k = 0; k < 3; ++k) EXPECT_EQ(v.value(2, 1, k), (1.0 + k) * (40 * k + 6 + 5 - 600) - 100.0 * k);
 }
 
+TEST(DicomReader, SeriesNumbersThatAreNotWholeNumbersAreIgnored) {
+  const auto dir = temp_dir() / "number";
+  DicomSlice b;
+  b.series_number_text = "1e30";  // not an IS value; casting it to an integer would be undefined
+  write_series(dir, steps(2, 1.0), b);
+  ReadInfo info;
+  expect_slices(read_volume(dir.string(), ReadOptions{}, &info), 2);
+  EXPECT_EQ(info.series_number, -1);
+}
+
 TEST(DicomReader, MrIsNotHounsfield) {
   const auto dir = temp_dir() / "mr";
   DicomSlice b;

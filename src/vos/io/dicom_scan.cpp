@@ -260,9 +260,15 @@ FileResult read_header(const std::string& path) {
     h.modality = text(ds, 0x0008, 0x0060);
     h.photometric = text(ds, 0x0028, 0x0004);
     h.rescale_type = text(ds, 0x0028, 0x1054);
-    if (const auto v = number(ds, 0x0020, 0x0011, "SeriesNumber", path)) h.series_number = std::int64_t(*v);
-    if (const auto v = number(ds, 0x0020, 0x0013, "InstanceNumber", path)) h.instance_number = std::int64_t(*v);
-    if (const auto v = number(ds, 0x0020, 0x0012, "AcquisitionNumber", path)) h.acquisition_number = std::int64_t(*v);
+    // Integer strings (IS) that are not whole numbers in range are treated as absent: they
+    // only label the series, and a cast of 1e30 to an integer would be undefined.
+    const auto whole = [&](std::uint16_t g, std::uint16_t e, const char* name) -> std::int64_t {
+      const auto v = number(ds, g, e, name, path);
+      return v && *v == std::floor(*v) && std::fabs(*v) < 9.0e15 ? std::int64_t(*v) : -1;
+    };
+    h.series_number = whole(0x0020, 0x0011, "SeriesNumber");
+    h.instance_number = whole(0x0020, 0x0013, "InstanceNumber");
+    h.acquisition_number = whole(0x0020, 0x0012, "AcquisitionNumber");
     h.rows = *rows;
     h.columns = *cols;
     if (const auto v = number(ds, 0x0028, 0x0008, "NumberOfFrames", path)) {

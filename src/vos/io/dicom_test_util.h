@@ -29,6 +29,7 @@ struct DicomSlice {
   double slope = 1.0, intercept = -1024.0;
   std::string series_uid = "1.2.826.0.1.3680043.9.9999.1";
   int series_number = 1;
+  std::string series_number_text;  // written instead of series_number when set (bad values)
   std::string description = "TEST SERIES";
   std::string modality = "CT";
   int instance = 1;
@@ -79,7 +80,8 @@ inline void write_dicom(const std::filesystem::path& path, const DicomSlice& s) 
   put_string(0x0008, 0x0060, s.modality, gdcm::VR::CS);
   put_string(0x0008, 0x103e, s.description, gdcm::VR::LO);
   put_string(0x0020, 0x000e, s.series_uid, gdcm::VR::UI);
-  put_string(0x0020, 0x0011, std::to_string(s.series_number), gdcm::VR::IS);
+  put_string(0x0020, 0x0011, s.series_number_text.empty() ? std::to_string(s.series_number) : s.series_number_text,
+             gdcm::VR::IS);
   put_string(0x0020, 0x0013, std::to_string(s.instance), gdcm::VR::IS);
   if (s.syntax != gdcm::TransferSyntax::ExplicitVRLittleEndian) {
     gdcm::ImageChangeTransferSyntax c;
