@@ -22,8 +22,9 @@ TEST(NrrdReader, AttachedRawRoundTripWithSpacings) {
   const auto dir = temp_dir();
   const auto v = testing::pattern<std::int16_t>(5 * 4 * 3, 31.0, -9000);
   const auto p = (dir / "a.nrrd").string();
-  testing::write_file(p, testing::concat(testing::to_bytes(header("short", "5 4 3", "spacings: 0.5 0.75 2.5\n"
-                                                                                   "key:=value: ignored\n\n")),
+  testing::write_file(p, testing::concat(testing::to_bytes(header("short", "5 4 3",
+                                                                  "spacings: 0.5 0.75 2.5\n"
+                                                                  "key:=value: ignored\n\n")),
                                          testing::pack(v, false)));
   ReadInfo info;
   const Volume vol = read_volume(p, {}, info);
@@ -91,20 +92,31 @@ TEST(NrrdReader, SpaceDirectionsGiveSpacingOriginAndOrientation) {
       "space: left-posterior-superior\nspace directions: (1.2,1.6,0) (0, -0.5, 0) (0,0,3)\n"
       "space origin: (10.5,-20,30.25)\n\n";
   testing::write_file(p, testing::concat(testing::to_bytes(header("uint8", "2 2 2", extra, "raw", "")), Bytes(8, 3)));
-  const Volume v = read_volume(p);
+  ReadInfo info;
+  ReadOptions grid;
+  grid.reorient = false;
+  const Volume v = read_volume(p, grid, &info);
   EXPECT_DOUBLE_EQ(v.spacing().x, 2.0);
   EXPECT_DOUBLE_EQ(v.spacing().y, 0.5);
   EXPECT_DOUBLE_EQ(v.spacing().z, 3.0);
   EXPECT_EQ(v.origin(), glm::dvec3(10.5, -20, 30.25));
   // (1.2,1.6,0) is dominated by +y (Posterior in LPS), oblique; -y is Anterior.
-  EXPECT_NE(v.orientation_note.find("orientation PAS, oblique in LPS"), std::string::npos) << v.orientation_note;
-  EXPECT_NE(v.orientation_note.find("not applied"), std::string::npos) << v.orientation_note;
+  EXPECT_EQ(info.orientation, "PAS");
+  EXPECT_EQ(info.orientation_space, "LPS");
+  // Reoriented: i stays on x (0.6 of it; j takes y), j is flipped; 53.13 degrees left out.
+  ReadInfo rinfo;
+  const Volume r = read_volume(p, ReadOptions{}, &rinfo);
+  EXPECT_EQ(rinfo.orientation_applied, "flipped y to LPS");
+  EXPECT_NEAR(rinfo.oblique_deg, 53.13, 0.01);
+  EXPECT_NE(r.orientation_note.find("oblique"), std::string::npos) << r.orientation_note;
+  EXPECT_EQ(r.origin(), glm::dvec3(10.5, -20.5, 30.25));
 
   // A non-spatial "none" axis is allowed and gets spacing 1.
-  testing::write_file(p, testing::concat(testing::to_bytes(header("uint8", "2 2 2",
-                                                                  "space dimension: 3\nspace directions: none (0,2,0) (0,0,4)\n\n",
-                                                                  "raw", "")),
-                                         Bytes(8, 3)));
+  testing::write_file(
+      p, testing::concat(
+             testing::to_bytes(
+                 header("uint8", "2 2 2", "space dimension: 3\nspace directions: none (0,2,0) (0,0,4)\n\n", "raw", "")),
+             Bytes(8, 3)));
   const Volume w = read_volume(p);
   EXPECT_EQ(w.spacing(), glm::dvec3(1, 2, 4));
 }
@@ -117,12 +129,18 @@ TEST(NrrdReader, TypeAliasesAndConversions) {
     VoxelType type;
     int bytes;
     bool is_float;
-  } cases[] = {{"uchar", VoxelType::UInt8, 1, false},          {"unsigned char", VoxelType::UInt8, 1, false},
-               {"uint8_t", VoxelType::UInt8, 1, false},        {"short", VoxelType::Int16, 2, false},
-               {"signed short int", VoxelType::Int16, 2, false}, {"int16_t", VoxelType::Int16, 2, false},
-               {"ushort", VoxelType::UInt16, 2, false},        {"unsigned short int", VoxelType::UInt16, 2, false},
-               {"float", VoxelType::Float32, 4, true},         {"signed char", VoxelType::Int16, 1, false},
-               {"int", VoxelType::Float32, 4, false},          {"uint32", VoxelType::Float32, 4, false},
+  } cases[] = {{"uchar", VoxelType::UInt8, 1, false},
+               {"unsigned char", VoxelType::UInt8, 1, false},
+               {"uint8_t", VoxelType::UInt8, 1, false},
+               {"short", VoxelType::Int16, 2, false},
+               {"signed short int", VoxelType::Int16, 2, false},
+               {"int16_t", VoxelType::Int16, 2, false},
+               {"ushort", VoxelType::UInt16, 2, false},
+               {"unsigned short int", VoxelType::UInt16, 2, false},
+               {"float", VoxelType::Float32, 4, true},
+               {"signed char", VoxelType::Int16, 1, false},
+               {"int", VoxelType::Float32, 4, false},
+               {"uint32", VoxelType::Float32, 4, false},
                {"double", VoxelType::Float32, 8, true}};
   for (const auto& c : cases) {
     const auto p = (dir / "t.nrrd").string();
@@ -187,7 +205,7 @@ TEST(NrrdReader, TruncatedLyingAbsurdOverflowUnknownUnreadable) {
   testing::write_text(nh, header("uchar", "2 2 2", "data file: missing.raw\n"));
   VOS_EXPECT_ERROR(read_volume(nh), nh, "missing.raw: cannot open");
   testing::write_text(nh, header("uchar", "2 2 2", "data file: LIST\n"));
-  VOS_EXPECT_ERROR(read_volume(nh), nh, "multi-file lists");
+  VOS_EXPECT_ERROR(read_volume(nh), nh, "multi-file data");
 }
 
 TEST(NrrdReader, FloatNanIsRefused) {
