@@ -100,4 +100,11 @@ private:
   std::string param_, problem_;
 };
 
+// Thrown by a long operation its caller asked to stop (vos view cancels a background
+// precompute when the user changes its parameters): "<what>: cancelled".
+class Cancelled : public Error {
+public:
+  explicit Cancelled(std::string_view what) : Error(what, "cancelled") {}
+};
+
 }  // namespace vos
