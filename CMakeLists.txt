@@ -14,7 +14,7 @@ endif()
 
 option(VOS_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(VOS_BUILD_BENCH "Build the benchmark programs" ON)
-option(VOS_WITH_VTK "Compare against VTK 9 in the benchmarks (optional, needs libvtk9-dev)" OFF)
+option(VOS_WITH_VTK "Compare against VTK 9 in the benchmarks and the transfer-function tests (optional, needs libvtk9-dev)" OFF)
 option(VOS_NATIVE "Tune for the build machine (-march=native)" OFF)
 set(VOS_SANITIZE "" CACHE STRING
     "Sanitizers for our code and tests (-fsanitize=...): address,undefined | thread | empty for none")
@@ -40,6 +40,10 @@ find_package(TBB REQUIRED)
 find_package(ZLIB REQUIRED)
 find_package(PNG REQUIRED)
 find_package(nlohmann_json REQUIRED)
+# Transfer-function files: jsoncpp (the JSON parser VTK/ParaView read presets with), pugixml (Slicer XML).
+find_package(jsoncpp CONFIG REQUIRED)
+find_package(pugixml CONFIG REQUIRED)
+find_package(TinyGLTF CONFIG REQUIRED)  # mesh export (glTF 2.0)
 find_package(CLI11 CONFIG REQUIRED)
 pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy)
 pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)
@@ -58,10 +62,17 @@ endif()
 # The pipeline, bottom to top (cmake/VosStages.cmake: each folder's vos.module declares its
 # level and dependencies, and a stage can include only what it declares).
 include(cmake/VosStages.cmake)
-vos_add_stages(core io phantom surface model previs compose render quality)
+vos_add_stages(core io phantom surface model previs compose render quality exchange)
 target_compile_definitions(vos_core PUBLIC GLM_FORCE_XYZW_ONLY GLM_ENABLE_EXPERIMENTAL)
 target_include_directories(vos_core SYSTEM PUBLIC ${GLM_INCLUDE_DIR})
 target_include_directories(vos_io PRIVATE ${NIFTI_INCLUDE_DIR})
+if(VOS_WITH_VTK AND VOS_BUILD_TESTS)
+  # Transfer functions compared with VTK's own vtkColorTransferFunction (skipped without VTK).
+  find_package(VTK REQUIRED COMPONENTS CommonCore CommonDataModel RenderingCore)
+  target_link_libraries(vos_compose_tests PRIVATE ${VTK_LIBRARIES})
+  target_compile_definitions(vos_compose_tests PRIVATE VOS_HAVE_VTK=1)
+  vtk_module_autoinit(TARGETS vos_compose_tests MODULES ${VTK_LIBRARIES})
+endif()
 if(VOS_BUILD_TESTS)
   add_test(NAME layering COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
                                  -P ${CMAKE_SOURCE_DIR}/cmake/check_layering.cmake)

@@ -68,7 +68,12 @@ Command add_dvr_command(CLI::App& app) {
               const VosModel m = load_model(o->frame, nullptr, &stored);
               box = bounds(m.mesh);
             }
-            const TransferFunction tf = resolve_tf(o->tf, r.min, r.max, stored, o->frame, &tf_source);
+            TfContext tc = tf_context(v);
+            tc.stored_json = stored;
+            tc.stored_what = o->frame;
+            const ResolvedTf resolved = resolve_tf(o->tf, tc);
+            const TransferFunction& tf = resolved.tf;
+            tf_source = resolved.source + (resolved.placement.empty() ? "" : ", " + resolved.placement);
             DvrRenderer dvr(v, dopt);
             dvr.set_transfer_function(tf);
             const glm::ivec3 d = v.dims();

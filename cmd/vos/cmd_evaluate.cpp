@@ -179,8 +179,9 @@ Command add_evaluate_command(CLI::App& app) {
             const Volume volume = load_source_volume(o->volume, *o->raw, model);
             const CastVolume cv = prepare_cast(volume, model.params);
             std::string tf_source;
-            const TransferFunction tf =
-                resolve_tf(o->tf, model.source_min, model.source_max, stored_tf, o->model, &tf_source);
+            const ResolvedTf resolved = resolve_tf(o->tf, tf_context(model, stored_tf, o->model));
+            const TransferFunction& tf = resolved.tf;
+            tf_source = resolved.source + (resolved.placement.empty() ? "" : ", " + resolved.placement);
             const Bounds box = bounds(model.mesh);
             std::vector<Camera> cams;
             for (int i = 0; i < o->views; ++i) cams.push_back(orbit_view(o->camera, box, i, o->views));

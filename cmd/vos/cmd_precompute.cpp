@@ -21,7 +21,9 @@
 #include "cli_util.h"
 #include "commands.h"
 #include "param_flags.h"
+#include "vos/compose/tf_params.h"
 #include "vos/core/error.h"
+#include "vos/core/params.h"
 #include "vos/core/parallel.h"
 #include "vos/model/describe_model.h"
 #include "vos/model/model_file.h"
@@ -136,6 +138,13 @@ void print_model_info(const std::string& path) {
               info.format_version, double(info.file_size) / (1024.0 * 1024.0));
   const std::string text = describe_model(m);
   std::fwrite(text.data(), 1, text.size(), stdout);
+  // Which transfer-function placement applies to this model's data (compose/tf_placement.h).
+  const IntensityInfo data = intensity_info(m);
+  std::printf("intensity   unit %s, robust range %s\n", data.hounsfield ? "HU (Hounsfield)" : "unknown (not marked HU)",
+              data.has_percentiles() ? (format_number(data.p_low) + " .. " + format_number(data.p_high) +
+                                        " (0.5 % .. 99.5 % percentiles)").c_str()
+                                     : "not recorded (model from an older vos)");
+  for (const std::string& line : describe_placement(data)) std::printf("placement   %s\n", line.c_str());
   std::printf("composed    %s\n", info.has_colors ? "yes (line colours stored)" : "no");
   std::printf("transfer    %s\n", info.has_transfer_function
                                       ? ("stored (" + std::to_string(tf.size()) + " bytes of JSON)").c_str()

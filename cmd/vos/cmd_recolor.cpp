@@ -3,25 +3,30 @@
 // (atomically; the output may be the input file).
 //
 //   vos recolor model.vos --tf FILE|PRESET [-o out.vos] [--tf-name NAME] [--range LO,HI]
-//               [--rescale] [--mode intensity|position|product] [--termination A]
+//               [--no-rescale] [--mode intensity|position|product] [--termination A]
 //               [--no-blend] [--surface-color R,G,B] [--save-tf FILE]
 //
-// Built-in presets (ct-soft-tissue, ct-bone, mri, fruit) are normalised and placed on the
-// model's intensity range (preset_range_for(source_min, source_max): [0,255] for 8-bit data,
-// else the volume's [min,max]); --range overrides that. A file's intensities are used as
-// they are, unless --rescale maps its first..last point onto the range (ParaView's "rescale
-// to data range"). The overrides (--mode, --termination, ...) change the transfer function
-// that is stored, so the model records exactly what was composed.
+// The transfer function is resolved and placed on the model's intensity information as every
+// command does it (tf_flags.h, compose/tf_placement.h): ParaView presets rescaled to the data
+// range, vos presets on preset_range_for, Hounsfield presets as they are on HU data and by
+// robust percentiles elsewhere. The overrides (--mode, --termination, ...) change the transfer
+// function that is stored, so the model records exactly what was composed (as data values: a
+// stored TF is used as it is by later commands). Every output is checked before any is
+// written, and both are written atomically.
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "commands.h"
+#include "tf_flags.h"
 #include "vos/compose/compose.h"
 #include "vos/compose/tf_json.h"
 #include "vos/compose/transfer_function.h"
+#include "vos/core/atomic_file.h"
 #include "vos/core/error.h"
 #include "vos/model/model_file.h"
 
@@ -38,35 +43,25 @@ const char* mode_text(OpacityMode m) {
   return "?";
 }
 
+void check_output_folder(const std::string& path, const char* flag) {
+  const auto dir = std::filesystem::path(path).parent_path();
+  if (!dir.empty() && !std::filesystem::is_directory(dir))
+    throw Error(flag, path + ": output folder " + dir.string() + " does not exist");
+}
+
 }  // namespace
 
 Command add_recolor_command(CLI::App& app) {
   auto* sub = app.add_subcommand("recolor", "Recompose a .vos model's colours with a transfer function (no recasting)");
   struct Opts {
-    std::string model, output, tf, tf_name, mode, save_tf;
-    std::vector<double> range;
-    std::vector<float> surface;
-    float termination = -1.0f;
-    bool rescale = false, no_blend = false;
+    std::string model, output, save_tf;
+    TfFlags tf;
   };
   auto o = std::make_shared<Opts>();
   sub->add_option("model", o->model, "Model file (.vos) from `vos precompute`")->required();
-  sub->add_option("--tf", o->tf, "Transfer-function JSON file (ParaView preset format) or built-in preset name "
-                                 "(ct-soft-tissue, ct-bone, mri, fruit)")
-      ->required();
   sub->add_option("-o,--output", o->output, "Output model (default: rewrite the input; written atomically)");
-  sub->add_option("--tf-name", o->tf_name, "Preset to pick from a file holding several (default: the first)");
-  sub->add_option("--range", o->range, "Intensity range LO,HI for built-in presets (and --rescale)")
-      ->expected(2)
-      ->delimiter(',');
-  sub->add_flag("--rescale", o->rescale, "Map the file's first..last control point onto the range");
-  sub->add_option("--mode", o->mode, "Opacity by: intensity, position or product (default: from the TF)")
-      ->check(CLI::IsMember({"intensity", "position", "product"}));
-  sub->add_option("--termination", o->termination, "Early ray termination once A >= this, in (0,1] (default: TF, 0.99)");
-  sub->add_flag("--no-blend", o->no_blend, "Do not blend the rays over the surface colour");
-  sub->add_option("--surface-color", o->surface, "Surface colour R,G,B in [0,1] (default: TF)")
-      ->expected(3)
-      ->delimiter(',');
+  add_tf_flags(sub, o->tf, /*with_overrides=*/true);
+  o->tf.options->at("tf")->required();
   sub->add_option("--save-tf", o->save_tf, "Also write the transfer function used as JSON");
 
   return {sub, [o] {
@@ -79,48 +74,32 @@ Command add_recolor_command(CLI::App& app) {
             const VosModel model = load_model(o->model);
             const auto t1 = clock::now();
 
-            TfLoadOptions lo;
-            if (!o->range.empty()) {
-              if (!(o->range[1] > o->range[0])) throw Error("--range", "needs LO < HI");
-              lo.range = {o->range[0], o->range[1]};
-            } else {
-              lo.range = preset_range_for(model.source_min, model.source_max);
-            }
-            lo.rescale_file = o->rescale;
-            lo.preset_name = o->tf_name;
-            TransferFunction tf = load_transfer_function(o->tf, lo);
-            if (!o->mode.empty())
-              tf.mode = o->mode == "position" ? OpacityMode::Position
-                        : o->mode == "product" ? OpacityMode::Product
-                                               : OpacityMode::Intensity;
-            if (o->termination >= 0.0f) tf.termination = o->termination;
-            if (o->no_blend) tf.blend_surface = false;
-            if (!o->surface.empty()) tf.surface_color = glm::vec3(o->surface[0], o->surface[1], o->surface[2]);
-            // Overrides are checked like a file's fields, but named by their flags.
-            if (!o->mode.empty() && tf.mode != OpacityMode::Intensity && tf.position_opacity.empty())
-              throw Error("--mode", std::string(mode_text(tf.mode)) + " needs position opacity points (vosPositionOpacity in " + o->tf + ")");
-            if (o->termination >= 0.0f && !(tf.termination > 0.0f && tf.termination <= 1.0f))
-              throw Error("--termination", "must be in (0, 1]");
-            for (int c = 0; c < 3; ++c)
-              if (!o->surface.empty() && !(tf.surface_color[c] >= 0.0f && tf.surface_color[c] <= 1.0f))
-                throw Error("--surface-color", "components must be in [0, 1]");
-            tf.validate(o->tf);
+            const ResolvedTf r = resolve_tf(o->tf, tf_context(model, std::string(), o->model));
+            const TransferFunction& tf = r.tf;
+            // Both outputs are checked before either is written: a failure leaves both as they were.
+            check_output_folder(out_path, "-o");
 
             ComposeStats stats;
             const LineColors colors = compose(model.samples, tf, {}, &stats);
             const std::string tf_json = to_json(tf);
             const auto t2 = clock::now();
+            // The TF file is staged (temp file written) before the model is replaced and committed
+            // after it, so a failure of either leaves both outputs as they were.
+            std::optional<AtomicFile> tf_file;
+            if (!o->save_tf.empty()) {
+              tf_file.emplace(o->save_tf);
+              tf_file->write(tf_json.data(), tf_json.size());
+            }
             save_model(model, out_path, &colors, &tf_json);
-            if (!o->save_tf.empty()) save_transfer_function(o->save_tf, tf);
+            if (tf_file) tf_file->commit();
             const auto t3 = clock::now();
 
             std::printf("model %s: %u vertices x %u lines, %llu samples (load %.1f ms)\n", o->model.c_str(),
                         model.samples.vertex_count, model.samples.lines_per_vertex,
                         (unsigned long long)stats.samples, ms(t0, t1));
-            std::printf("transfer function \"%s\": opacity by %s, termination %.3g, surface blend %s, "
-                        "intensity range [%g, %g]\n",
-                        tf.name.c_str(), mode_text(tf.mode), double(tf.termination), tf.blend_surface ? "on" : "off",
-                        lo.range.lo, lo.range.hi);
+            std::printf("transfer function \"%s\" (%s; %s): opacity by %s, termination %.3g, surface blend %s\n",
+                        tf.name.c_str(), r.source.c_str(), r.placement.c_str(), mode_text(tf.mode),
+                        double(tf.termination), tf.blend_surface ? "on" : "off");
             std::printf("compose %.2f ms (table bake %.3f ms): %llu rays (%llu empty, %llu terminated early), "
                         "%llu samples composed (%.1f%%), %.3g samples/s, mean alpha %.3f\n",
                         stats.total_ms, stats.bake_ms, (unsigned long long)stats.rays,

@@ -88,8 +88,9 @@ Command add_reference_command(CLI::App& app) {
             const auto t1 = clock::now();
             const ExactReference ref(model.mesh, cv);
             std::string tf_source;
-            const TransferFunction tf =
-                resolve_tf(o->tf, model.source_min, model.source_max, stored_tf, o->input, &tf_source);
+            const ResolvedTf resolved = resolve_tf(o->tf, tf_context(model, stored_tf, o->input));
+            const TransferFunction& tf = resolved.tf;
+            tf_source = resolved.source + (resolved.placement.empty() ? "" : ", " + resolved.placement);
             const ReferenceTables tables = make_reference_tables(tf, cv);
             std::printf("surface: %zu vertices, %zu triangles (load + prepare %.1f ms, BVH %.1f ms, depth %d); "
                         "transfer function %s\n",

@@ -2,14 +2,14 @@
 // line that best matches the direction to the viewer (paper §3.2), or the plain shaded
 // iso-surface (--mode surface) for comparison.
 //
-//   vos render model.vos [--tf FILE|PRESET [--tf-name N] [--range LO,HI] [--rescale]]
+//   vos render model.vos [--tf FILE|PRESET [--tf-name N] [--range LO,HI] [--no-rescale]]
 //              [--az A --el E --zoom Z --size WxH --ortho --up AXIS --fov F]
 //              [--mode vos|surface] [--select nearest|blend|soft] [--face average|smooth]
 //              [--shading auto|on|off] [--sharpness K] [--samples N] [--background R,G,B[,A]]
 //              [--orbit N] [--egl-device auto|surfaceless|INDEX] -o out.png
 //
-// Colours: with --tf the stored samples are recomposed with that transfer function (presets
-// land on the model's intensity range exactly as in `vos recolor`); without it the colours
+// Colours: with --tf the stored samples are recomposed with that transfer function (placed on
+// the model's intensity information exactly as in `vos recolor`, tf_flags.h); without it the colours
 // stored by `vos recolor` are used; a model without stored colours is composed with the
 // transfer function stored in it, or else the ct-soft-tissue preset (a note says so).
 // --orbit N renders N views, azimuth advanced by 360°/N each, into out_000.png, out_001.png, …
@@ -23,10 +23,9 @@
 #include <vector>
 
 #include "camera_flags.h"
+#include "tf_flags.h"
 #include "commands.h"
 #include "vos/compose/compose.h"
-#include "vos/compose/tf_json.h"
-#include "vos/compose/transfer_function.h"
 #include "vos/core/error.h"
 #include "vos/model/model_file.h"
 #include "vos/render/gl_context.h"
@@ -38,11 +37,9 @@ namespace vos::cmd {
 Command add_render_command(CLI::App& app) {
   auto* sub = app.add_subcommand("render", "Render a .vos model (VoS or plain surface) to PNG");
   struct Opts {
-    std::string model, output, tf, tf_name, mode = "vos", select = "nearest", face = "average",
-                                           shading = "auto", device;
-    std::vector<double> range;
+    std::string model, output, mode = "vos", select = "nearest", face = "average", shading = "auto", device;
     std::vector<float> background;
-    bool rescale = false;
+    TfFlags tf;
     float sharpness = 0.0f;
     int samples = 4, orbit = 0;
     CameraFlags camera;
@@ -50,13 +47,7 @@ Command add_render_command(CLI::App& app) {
   auto o = std::make_shared<Opts>();
   sub->add_option("model", o->model, "Model file (.vos) from `vos precompute`")->required();
   sub->add_option("-o,--output", o->output, "Output PNG (with --orbit: the numbered files' base name)")->required();
-  sub->add_option("--tf", o->tf, "Transfer function: JSON file (ParaView preset format) or built-in preset "
-                                 "(ct-soft-tissue, ct-bone, mri, fruit); default: the model's stored colours");
-  sub->add_option("--tf-name", o->tf_name, "Preset to pick from a file holding several");
-  sub->add_option("--range", o->range, "Intensity range LO,HI for built-in presets (default: from the model)")
-      ->expected(2)
-      ->delimiter(',');
-  sub->add_flag("--rescale", o->rescale, "Map a TF file's first..last point onto the range");
+  add_tf_flags(sub, o->tf);
   add_camera_flags(sub, o->camera);
   sub->add_option("--mode", o->mode, "vos (volume on surface) or surface (plain shaded iso-surface)")
       ->check(CLI::IsMember({"vos", "surface"}))
@@ -104,7 +95,6 @@ Command add_render_command(CLI::App& app) {
               ro.background = glm::vec4(o->background[0], o->background[1], o->background[2],
                                         o->background.size() == 4 ? o->background[3] : 1.0f);
             }
-            if (!o->range.empty() && !(o->range[1] > o->range[0])) throw Error("--range", "needs LO < HI");
 
             {  // fail before the expensive steps if the output folder does not exist
               const auto dir = std::filesystem::path(o->output).parent_path();
@@ -130,31 +120,16 @@ Command add_render_command(CLI::App& app) {
             const double context_ms = ms(tc, clock::now());
 
             if (ro.mode == RenderMode::VoS) {
-              const bool stored = colors.vertex_count > 0 && o->tf.empty();
+              const bool stored = colors.vertex_count > 0 && o->tf.choice.tf.empty();
               if (stored) {
                 std::printf("colours: stored in the model (from vos recolor)\n");
               } else {
-                TransferFunction tf;
-                std::string source;
-                TfLoadOptions lo;
-                lo.range = o->range.empty() ? preset_range_for(model.source_min, model.source_max)
-                                            : IntensityRange{o->range[0], o->range[1]};
-                lo.rescale_file = o->rescale;
-                lo.preset_name = o->tf_name;
-                if (!o->tf.empty()) {
-                  tf = load_transfer_function(o->tf, lo);
-                  source = o->tf;
-                } else if (!tf_json.empty()) {
-                  tf = from_json(tf_json, o->model + ": stored transfer function");
-                  source = "the model's stored transfer function";
-                } else {
-                  tf = load_transfer_function("ct-soft-tissue", lo);
-                  source = "ct-soft-tissue (default: the model holds no colours; give --tf)";
-                }
+                const ResolvedTf r = resolve_tf(o->tf, tf_context(model, tf_json, o->model));
                 ComposeStats stats;
-                compose_into(model.samples, tf, colors, {}, &stats);
-                std::printf("colours: composed with %s in %.1f ms (%llu samples)\n", source.c_str(),
-                            stats.total_ms, (unsigned long long)stats.samples_composed);
+                compose_into(model.samples, r.tf, colors, {}, &stats);
+                std::printf("colours: composed with %s%s in %.1f ms (%llu samples)\n", r.source.c_str(),
+                            r.placement.empty() ? "" : (", " + r.placement).c_str(), stats.total_ms,
+                            (unsigned long long)stats.samples_composed);
               }
             }
 

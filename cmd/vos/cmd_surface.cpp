@@ -1,4 +1,4 @@
-// vos surface FILE --iso V [-o out.ply] [--inside above|below] [--largest-component]
+// vos surface FILE --iso V [-o out.ply|.obj|.glb|.gltf] [--inside above|below] [--largest-component]
 //                          [--close-boundary]
 // Extracts the iso-surface and reports what it is — vertices, triangles, connected
 // components, whether it is a closed 2-manifold, its Euler characteristic — and where the time
@@ -16,7 +16,7 @@
 #include "vos/surface/components.h"
 #include "vos/surface/iso_surface.h"
 #include "vos/surface/mesh_topology.h"
-#include "vos/surface/ply.h"
+#include "vos/exchange/write_mesh.h"
 
 namespace vos::cmd {
 namespace {
@@ -38,6 +38,9 @@ double ms_since(std::chrono::steady_clock::time_point t0) {
 void run_surface(const SurfaceArgs& a) {
   using clock = std::chrono::steady_clock;
   const auto t_all = clock::now();
+  // The output's extension picks its format; an unknown one fails before any work (and never
+  // gets another format's bytes).
+  if (!a.output.empty()) mesh_format_for(a.output);
   auto t = clock::now();
   const Volume v = load_volume_arg(a.input, *a.raw);
   const double load_ms = ms_since(t);
@@ -70,13 +73,13 @@ void run_surface(const SurfaceArgs& a) {
   double write_ms = 0;
   if (!a.output.empty()) {
     t = clock::now();
-    PlyOptions po;
+    MeshWriteOptions wo;
     char iso_text[32];
     std::snprintf(iso_text, sizeof iso_text, "%g", a.iso);
-    po.comment = "vos surface " + a.input + " iso " + iso_text;
-    for (char& c : po.comment)
+    wo.comment = "vos surface " + a.input + " iso " + iso_text;
+    for (char& c : wo.comment)
       if (c == '\n' || c == '\r') c = ' ';
-    write_ply(a.output, m, po);
+    write_mesh(a.output, m, wo);
     write_ms = ms_since(t);
   }
 
@@ -106,7 +109,7 @@ void run_surface(const SurfaceArgs& a) {
   if (a.largest) std::printf("  largest component   %9.2f\n", tm.components_ms);
   std::printf("  label components    %9.2f\n", label_ms);
   std::printf("  topology + check    %9.2f\n", topo_ms);
-  if (!a.output.empty()) std::printf("  write PLY           %9.2f\n", write_ms);
+  if (!a.output.empty()) std::printf("  write %-13s %9.2f\n", std::string(to_string(mesh_format_for(a.output))).c_str(), write_ms);
   std::printf("  total               %9.2f\n", ms_since(t_all));
 }
 
@@ -118,7 +121,8 @@ Command add_surface_command(CLI::App& app) {
   add_input_argument(sub, args->input);
   args->raw = add_raw_options(sub);
   sub->add_option("--iso", args->iso, "Iso value in real units (on integer data prefer x.5, e.g. 59.5)")->required();
-  sub->add_option("-o,--output", args->output, "Write the surface as binary PLY (positions, normals)");
+  sub->add_option("-o,--output", args->output,
+                  "Write the surface (positions, normals) as .ply, .obj, .glb or .gltf, by the extension");
   sub->add_option("--inside", args->inside, "Which side is inside: above (default; CT tissue) or below")
       ->check(CLI::IsMember({"above", "below"}));
   sub->add_flag("--largest-component", args->largest, "Keep only the largest connected component (drops specks)");

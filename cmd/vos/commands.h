@@ -28,5 +28,6 @@ Command add_reference_command(CLI::App& app);
 Command add_dvr_command(CLI::App& app);
 Command add_compare_command(CLI::App& app);
 Command add_evaluate_command(CLI::App& app);
+Command add_export_command(CLI::App& app);
 
 }  // namespace vos::cmd

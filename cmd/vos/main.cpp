@@ -37,6 +37,7 @@ int main(int argc, char** argv) {
       vos::cmd::add_dvr_command(app),
       vos::cmd::add_compare_command(app),
       vos::cmd::add_evaluate_command(app),
+      vos::cmd::add_export_command(app),
   };
 
   try {

@@ -19,40 +19,6 @@ std::string hex(std::uint64_t h) {
 
 }  // namespace
 
-void add_tf_flags(CLI::App* sub, TfFlags& f) {
-  sub->add_option("--tf", f.tf,
-                  "Transfer function: JSON file (ParaView preset format) or built-in preset (ct-soft-tissue, ct-bone, "
-                  "mri, fruit); default: the model's stored one, else ct-soft-tissue");
-  sub->add_option("--tf-name", f.tf_name, "Preset to pick from a file holding several");
-  sub->add_option("--range", f.range, "Intensity range LO,HI for built-in presets (default: from the data)")
-      ->expected(2)
-      ->delimiter(',');
-  sub->add_flag("--rescale", f.rescale, "Map a TF file's first..last point onto the range");
-}
-
-TransferFunction resolve_tf(const TfFlags& f, double source_min, double source_max, const std::string& stored_json,
-                            const std::string& stored_what, std::string* source) {
-  TfLoadOptions lo;
-  if (!f.range.empty()) {
-    if (!(f.range[1] > f.range[0])) throw Error("--range", "needs LO < HI");
-    lo.range = {f.range[0], f.range[1]};
-  } else {
-    lo.range = preset_range_for(source_min, source_max);
-  }
-  lo.rescale_file = f.rescale;
-  lo.preset_name = f.tf_name;
-  if (!f.tf.empty()) {
-    if (source) *source = f.tf;
-    return load_transfer_function(f.tf, lo);
-  }
-  if (!stored_json.empty()) {
-    if (source) *source = "the transfer function stored in " + stored_what;
-    return from_json(stored_json, stored_what + ": stored transfer function");
-  }
-  if (source) *source = "ct-soft-tissue (default; give --tf)";
-  return load_transfer_function("ct-soft-tissue", lo);
-}
-
 glm::vec4 parse_background(const std::vector<float>& b, glm::vec4 fallback) {
   if (b.empty()) return fallback;
   if (b.size() != 3 && b.size() != 4) throw Error("--background", "expected R,G,B or R,G,B,A");

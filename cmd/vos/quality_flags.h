@@ -1,6 +1,6 @@
 #pragma once
 // Command-line pieces shared by the quality commands (vos reference, dvr, compare, evaluate):
-// transfer-function choice, background colours, the source volume of a model (checked by
+// background colours (the transfer-function flags are tf_flags.h), the source volume of a model (checked by
 // content hash), and the pre-visualization parameters `vos reference VOLUME` needs to build
 // the surface and the ray rules itself.
 #include <map>
@@ -12,27 +12,12 @@
 #include <glm/glm.hpp>
 
 #include "cli_util.h"
-#include "vos/compose/tf_json.h"
+#include "tf_flags.h"
 #include "vos/compose/transfer_function.h"
 #include "vos/core/volume.h"
 #include "vos/model/vos_model.h"
 
 namespace vos::cmd {
-
-// --tf FILE|PRESET, --tf-name, --range LO,HI, --rescale (as vos render / recolor).
-struct TfFlags {
-  std::string tf, tf_name;
-  std::vector<double> range;
-  bool rescale = false;
-};
-void add_tf_flags(CLI::App* sub, TfFlags& f);
-
-// The transfer function, by the same rule as `vos render`: --tf if given (presets placed on
-// the source's intensity range, or --range), else the TF stored in the model (`stored_json`,
-// may be empty), else the ct-soft-tissue preset. `source` receives a description.
-TransferFunction resolve_tf(const TfFlags& f, double source_min, double source_max,
-                            const std::string& stored_json, const std::string& stored_what,
-                            std::string* source = nullptr);
 
 // --background R,G,B[,A] in [0,1]; empty → `fallback`. Throws vos::Error("--background", …).
 glm::vec4 parse_background(const std::vector<float>& values, glm::vec4 fallback);

@@ -116,11 +116,7 @@ Tables bake(const SampleStore& st, const TransferFunction& tf, ComposeWorkspace:
   // Only codes whose intensity lies within the control points need evaluating; outside, every
   // function is clamped to its end value, so those entries are copies of the nearest evaluated
   // one (kept one code beyond the ends, so the copied entry is itself outside the points).
-  double x_lo = tf.color.front().x, x_hi = tf.color.back().x;
-  if (!tf.opacity.empty()) {
-    x_lo = std::min(x_lo, tf.opacity.front().x);
-    x_hi = std::max(x_hi, tf.opacity.back().x);
-  }
+  const auto [x_lo, x_hi] = tf.varying_range();
   auto code_of = [&](double x, bool up) {
     double c = (x - st.intensity_offset) / st.intensity_scale;
     c = up ? std::ceil(c) + 1.0 : std::floor(c) - 1.0;

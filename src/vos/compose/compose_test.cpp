@@ -12,6 +12,7 @@
 
 #include "vos/compose/composite.h"
 #include "vos/compose/tf_json.h"
+#include "vos/compose/tf_presets.h"
 #include "vos/core/error.h"
 #include "vos/core/parallel.h"
 #include "vos/phantom/phantom.h"

@@ -1,45 +1,58 @@
-// ParaView-compatible JSON, loading and saving of transfer functions (tf_json.h).
+// ParaView-compatible JSON of transfer functions (tf_json.h).
 #include "vos/compose/tf_json.h"
 
 #include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
-#include <fstream>
 #include <iterator>
 #include <sstream>
 
-#include <nlohmann/json.hpp>
-
+#include "vos/compose/tf_json_parse.h"
 #include "vos/core/atomic_file.h"
 #include "vos/core/error.h"
+#include "vos/core/params.h"
 
 namespace vos {
 
 namespace {
-using json = nlohmann::json;
 
 [[noreturn]] void fail(std::string_view what, std::string_view field, const std::string& problem) {
   throw Error(std::string(what) + ": " + std::string(field), problem);
 }
-}  // namespace
 
-// ---------------------------------------------------------------------------------------------
-// JSON
+// ---- writing ----------------------------------------------------------------------------------
 
-namespace {
-
-// Shortest decimal that reads back as the same float, as a double: writes 0.1f as 0.1.
-double float_for_json(float f) {
-  char buf[32];
-  auto r = std::to_chars(buf, buf + sizeof buf, f);
-  *r.ptr = '\0';
-  return std::strtod(buf, nullptr);
+// Shortest decimal that reads back as the same double ("0.1", "1e+300").
+std::string num(double v) {
+  char buf[40];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
+// A float written as the shortest decimal that reads back as the same float (0.1f as "0.1").
+std::string num(float v) {
+  char buf[40];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
 }
 
-std::string num(double v) { return json(v).dump(); }
-std::string num(float v) { return json(float_for_json(v)).dump(); }
+std::string quoted(std::string_view s) {
+  std::string o = "\"";
+  for (const char c : s) {
+    const auto u = static_cast<unsigned char>(c);
+    if (c == '"') o += "\\\"";
+    else if (c == '\\') o += "\\\\";
+    else if (c == '\n') o += "\\n";
+    else if (c == '\r') o += "\\r";
+    else if (c == '\t') o += "\\t";
+    else if (u < 0x20) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\u%04x", u);
+      o += buf;
+    } else o += c;
+  }
+  return o + "\"";
+}
 
 const char* mode_name(OpacityMode m) {
   switch (m) {
@@ -58,23 +71,38 @@ void write_points(std::ostringstream& o, const char* field, const std::vector<P>
   o << (pts.empty() ? "]" : "\n    ]");
 }
 
+std::string rgb_text(glm::vec3 c) { return num(c.x) + ", " + num(c.y) + ", " + num(c.z); }
+
 }  // namespace
 
 std::string to_json(const TransferFunction& tf) {
   std::ostringstream o;
-  o << "[\n  {\n    \"Name\": " << json(tf.name).dump();
-  o << ",\n    \"ColorSpace\": " << json(tf.color_space).dump();
-  write_points(o, "RGBPoints", tf.color, [](const ColorPoint& p) {
-    return num(p.x) + ", " + num(p.rgb.x) + ", " + num(p.rgb.y) + ", " + num(p.rgb.z);
-  });
+  o << "[\n  {\n    \"Name\": " << quoted(tf.name);
+  o << ",\n    \"ColorSpace\": " << quoted(to_string(tf.color_space));
+  if (tf.hsv_wrap) o << ",\n    \"HSVWrap\": true";
+  if (tf.log_scale) o << ",\n    \"UseLogScale\": true";
+  o << ",\n    \"NanColor\": [" << rgb_text(tf.nan_color) << "]";
+  if (tf.nan_opacity != 1.0f) o << ",\n    \"NanOpacity\": " << num(tf.nan_opacity);
+  if (tf.indexed) {
+    write_points(o, "IndexedColors", tf.color, [](const ColorPoint& p) { return rgb_text(p.rgb); });
+    if (!tf.annotations.empty())
+      write_points(o, "Annotations", tf.annotations,
+                   [](const Annotation& a) { return quoted(num(a.value)) + ", " + quoted(a.label); });
+  } else {
+    write_points(o, "RGBPoints", tf.color, [](const ColorPoint& p) { return num(p.x) + ", " + rgb_text(p.rgb); });
+    const bool shaped = std::any_of(tf.color.begin(), tf.color.end(),
+                                    [](const ColorPoint& p) { return p.midpoint != 0.5f || p.sharpness != 0.0f; });
+    if (shaped)
+      write_points(o, "vosRGBShape", tf.color,
+                   [](const ColorPoint& p) { return num(p.midpoint) + ", " + num(p.sharpness); });
+  }
   write_points(o, "Points", tf.opacity, [](const OpacityPoint& p) {
     return num(p.x) + ", " + num(p.alpha) + ", " + num(p.midpoint) + ", " + num(p.sharpness);
   });
   write_points(o, "vosPositionOpacity", tf.position_opacity,
                [](const OpacityPoint& p) { return num(p.x) + ", " + num(p.alpha); });
   o << ",\n    \"vosOpacityMode\": \"" << mode_name(tf.mode) << "\"";
-  o << ",\n    \"vosSurfaceColor\": [" << num(tf.surface_color.x) << ", " << num(tf.surface_color.y) << ", "
-    << num(tf.surface_color.z) << "]";
+  o << ",\n    \"vosSurfaceColor\": [" << rgb_text(tf.surface_color) << "]";
   o << ",\n    \"vosBlendSurface\": " << (tf.blend_surface ? "true" : "false");
   o << ",\n    \"vosTermination\": " << num(tf.termination);
   o << "\n  }\n]\n";
@@ -83,21 +111,20 @@ std::string to_json(const TransferFunction& tf) {
 
 namespace {
 
-const char* type_name(const json& v) { return v.type_name(); }
+// ---- reading ----------------------------------------------------------------------------------
 
-// A flat number array whose length is a multiple of `group`; empty allowed unless `required`.
-std::vector<double> number_array(std::string_view what, const json& obj, const char* field, std::size_t group,
-                                 const char* layout) {
-  const json& a = obj.at(field);
-  if (!a.is_array()) fail(what, field, std::string("expected an array, got ") + type_name(a));
+// A flat number array whose length is a multiple of `group`.
+std::vector<double> number_array(std::string_view what, const Json::Value& a, const char* field,
+                                 std::size_t group, const char* layout) {
+  if (!a.isArray()) fail(what, field, "expected an array, got " + json_kind(a));
   std::vector<double> v;
   v.reserve(a.size());
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    if (!a[i].is_number())
-      fail(what, std::string(field) + "[" + std::to_string(i) + "]",
-           std::string("expected a number, got ") + type_name(a[i]));
-    const double d = a[i].get<double>();
-    if (!std::isfinite(d)) fail(what, std::string(field) + "[" + std::to_string(i) + "]", "not a finite number");
+  for (Json::ArrayIndex i = 0; i < a.size(); ++i) {
+    const Json::Value& e = a[i];
+    const std::string at = std::string(field) + "[" + std::to_string(i) + "]";
+    if (!e.isNumeric()) fail(what, at, "expected a number, got " + json_kind(e));
+    const double d = e.asDouble();
+    if (!std::isfinite(d)) fail(what, at, "not a finite number");
     v.push_back(d);
   }
   if (v.size() % group != 0)
@@ -108,136 +135,170 @@ std::vector<double> number_array(std::string_view what, const json& obj, const c
 
 // Doubles that must fit a float field ([0,1] values) are range-checked by validate(); here we
 // only make sure the conversion cannot overflow to inf and slip past it.
-float as_float(double d) { return std::fabs(d) > 1e30 ? static_cast<float>(std::copysign(1e30, d)) : static_cast<float>(d); }
+float as_float(double d) {
+  return std::fabs(d) > 1e30 ? static_cast<float>(std::copysign(1e30, d)) : static_cast<float>(d);
+}
 
-TransferFunction parse_preset(const json& obj, std::string_view what) {
+// A colour component: values within 1e-6 of [0, 1] (rounding in other tools' exports) are
+// snapped into it; anything further out is left for validate() to refuse by name.
+float unit_component(double d) {
+  if (d < 0.0 && d > -1e-6) return 0.0f;
+  if (d > 1.0 && d < 1.0 + 1e-6) return 1.0f;
+  return as_float(d);
+}
+
+bool flag_value(std::string_view what, const Json::Value& v, const char* field) {
+  if (v.isBool()) return v.asBool();
+  if (v.isNumeric()) return v.asDouble() != 0.0;  // ParaView writes 0/1 for int properties
+  fail(what, field, "expected true, false, 0 or 1, got " + json_excerpt(v));
+}
+
+glm::vec3 rgb_field(std::string_view what, const Json::Value& v, const char* field) {
+  const auto c = number_array(what, v, field, 3, "r, g, b");
+  if (c.size() != 3) fail(what, field, "expected [r, g, b], got " + std::to_string(c.size()) + " numbers");
+  return {unit_component(c[0]), unit_component(c[1]), unit_component(c[2])};
+}
+
+double annotation_value(std::string_view what, const Json::Value& v, Json::ArrayIndex i) {
+  const std::string at = "Annotations[" + std::to_string(i) + "]";
+  if (v.isNumeric()) return v.asDouble();
+  if (!v.isString()) fail(what, at, "expected a value (string or number), got " + json_kind(v));
+  const std::string s = v.asString();
+  double d = 0.0;
+  const auto r = std::from_chars(s.data(), s.data() + s.size(), d);
+  if (s.empty() || r.ec != std::errc() || r.ptr != s.data() + s.size() || !std::isfinite(d))
+    fail(what, at, json_excerpt(v) + " is not a number (vos colours numeric intensities)");
+  return d;
+}
+
+TransferFunction parse_preset(const Json::Value& obj, std::string_view what) {
+  static const char* ours[] = {"vosPositionOpacity", "vosOpacityMode",  "vosSurfaceColor",
+                               "vosBlendSurface",    "vosTermination", "vosRGBShape"};
+  for (const std::string& k : obj.getMemberNames())
+    if (k.rfind("vos", 0) == 0 && std::find(std::begin(ours), std::end(ours), k) == std::end(ours))
+      fail(what, printable(k.substr(0, 60)),
+           "unknown field (ours are vosPositionOpacity, vosOpacityMode, vosSurfaceColor, vosBlendSurface, "
+           "vosTermination, vosRGBShape)");
   TransferFunction tf;
-  for (auto it = obj.begin(); it != obj.end(); ++it) {
-    const std::string& k = it.key();
-    static const char* known[] = {"vosPositionOpacity", "vosOpacityMode", "vosSurfaceColor", "vosBlendSurface",
-                                  "vosTermination"};
-    if (k.rfind("vos", 0) == 0 && std::find(std::begin(known), std::end(known), k) == std::end(known))
-      fail(what, k, "unknown field (ours are vosPositionOpacity, vosOpacityMode, vosSurfaceColor, "
-                    "vosBlendSurface, vosTermination)");
+  if (obj.isMember("Name")) {
+    if (!obj["Name"].isString()) fail(what, "Name", "expected a string, got " + json_kind(obj["Name"]));
+    tf.name = obj["Name"].asString();
   }
-  if (obj.contains("Name")) {
-    if (!obj["Name"].is_string()) fail(what, "Name", std::string("expected a string, got ") + type_name(obj["Name"]));
-    tf.name = obj["Name"].get<std::string>();
+  if (obj.isMember("ColorSpace")) {
+    const Json::Value& cs = obj["ColorSpace"];
+    if (!cs.isString() || !parse_color_space(cs.asString(), tf.color_space))
+      fail(what, "ColorSpace", json_excerpt(cs) + " is not one of " + std::string(color_space_list()));
   }
-  if (obj.contains("ColorSpace")) {
-    if (!obj["ColorSpace"].is_string())
-      fail(what, "ColorSpace", std::string("expected a string, got ") + type_name(obj["ColorSpace"]));
-    tf.color_space = obj["ColorSpace"].get<std::string>();
+  if (obj.isMember("HSVWrap")) tf.hsv_wrap = flag_value(what, obj["HSVWrap"], "HSVWrap");
+  if (obj.isMember("UseLogScale")) tf.log_scale = flag_value(what, obj["UseLogScale"], "UseLogScale");
+  if (obj.isMember("NanColor")) tf.nan_color = rgb_field(what, obj["NanColor"], "NanColor");
+  if (obj.isMember("NanOpacity")) {
+    const Json::Value& n = obj["NanOpacity"];
+    if (!n.isNumeric()) fail(what, "NanOpacity", "expected a number, got " + json_kind(n));
+    tf.nan_opacity = as_float(n.asDouble());
   }
-  if (!obj.contains("RGBPoints"))
-    fail(what, "RGBPoints", obj.contains("IndexedColors")
-                                ? "missing (categorical presets with only IndexedColors are not supported)"
-                                : "missing (a colour map needs [x, r, g, b, ...])");
-  const auto rgb = number_array(what, obj, "RGBPoints", 4, "x, r, g, b");
-  for (std::size_t i = 0; i < rgb.size(); i += 4)
-    tf.color.push_back({rgb[i], glm::vec3(as_float(rgb[i + 1]), as_float(rgb[i + 2]), as_float(rgb[i + 3]))});
-  if (obj.contains("Points")) {
-    const auto pts = number_array(what, obj, "Points", 4, "x, opacity, midpoint, sharpness");
+  if (obj.isMember("RGBPoints")) {
+    const auto rgb = number_array(what, obj["RGBPoints"], "RGBPoints", 4, "x, r, g, b");
+    for (std::size_t i = 0; i < rgb.size(); i += 4)
+      tf.color.push_back({rgb[i], {unit_component(rgb[i + 1]), unit_component(rgb[i + 2]), unit_component(rgb[i + 3])}});
+    if (obj.isMember("vosRGBShape")) {
+      const auto sh = number_array(what, obj["vosRGBShape"], "vosRGBShape", 2, "midpoint, sharpness");
+      if (sh.size() != 2 * tf.color.size())
+        fail(what, "vosRGBShape", std::to_string(sh.size() / 2) + " pairs for " + std::to_string(tf.color.size()) +
+                                      " RGBPoints points");
+      for (std::size_t i = 0; i < tf.color.size(); ++i)
+        tf.color[i].midpoint = as_float(sh[2 * i]), tf.color[i].sharpness = as_float(sh[2 * i + 1]);
+    }
+  } else if (obj.isMember("IndexedColors")) {
+    tf.indexed = true;
+    const auto rgb = number_array(what, obj["IndexedColors"], "IndexedColors", 3, "r, g, b");
+    for (std::size_t i = 0; i < rgb.size(); i += 3)
+      tf.color.push_back({double(i / 3), {unit_component(rgb[i]), unit_component(rgb[i + 1]), unit_component(rgb[i + 2])}});
+    if (obj.isMember("Annotations")) {
+      const Json::Value& a = obj["Annotations"];
+      if (!a.isArray() || a.size() % 2 != 0)
+        fail(what, "Annotations", "expected [value, label, ...] pairs, got " + json_kind(a));
+      for (Json::ArrayIndex i = 0; i < a.size(); i += 2) {
+        Annotation an{annotation_value(what, a[i], i), {}};
+        if (a[i + 1].isString()) an.label = a[i + 1].asString();
+        tf.annotations.push_back(std::move(an));
+      }
+    }
+  } else {
+    fail(what, "RGBPoints", "missing (a colour map needs RGBPoints [x, r, g, b, ...] or IndexedColors)");
+  }
+  if (obj.isMember("Points")) {
+    const auto pts = number_array(what, obj["Points"], "Points", 4, "x, opacity, midpoint, sharpness");
     for (std::size_t i = 0; i < pts.size(); i += 4)
       tf.opacity.push_back({pts[i], as_float(pts[i + 1]), as_float(pts[i + 2]), as_float(pts[i + 3])});
-  } else if (!tf.color.empty()) {
+  } else if (!tf.indexed && !tf.color.empty()) {
     // ParaView's default scalar opacity: a ramp over the colour map's range.
     tf.opacity = {{tf.color.front().x, 0.0f}, {tf.color.back().x, 1.0f}};
   }
-  if (obj.contains("vosPositionOpacity")) {
-    const auto pts = number_array(what, obj, "vosPositionOpacity", 2, "t, opacity");
+  if (obj.isMember("vosPositionOpacity")) {
+    const auto pts = number_array(what, obj["vosPositionOpacity"], "vosPositionOpacity", 2, "t, opacity");
     for (std::size_t i = 0; i < pts.size(); i += 2) tf.position_opacity.push_back({pts[i], as_float(pts[i + 1])});
   }
-  if (obj.contains("vosOpacityMode")) {
-    const json& m = obj["vosOpacityMode"];
-    const std::string s = m.is_string() ? m.get<std::string>() : std::string();
-    if (s == "intensity")
-      tf.mode = OpacityMode::Intensity;
-    else if (s == "position")
-      tf.mode = OpacityMode::Position;
-    else if (s == "product")
-      tf.mode = OpacityMode::Product;
-    else
-      fail(what, "vosOpacityMode", "expected \"intensity\", \"position\" or \"product\", got " + m.dump());
+  if (obj.isMember("vosOpacityMode")) {
+    const Json::Value& m = obj["vosOpacityMode"];
+    const std::string s = m.isString() ? m.asString() : std::string();
+    if (s == "intensity") tf.mode = OpacityMode::Intensity;
+    else if (s == "position") tf.mode = OpacityMode::Position;
+    else if (s == "product") tf.mode = OpacityMode::Product;
+    else fail(what, "vosOpacityMode", "expected \"intensity\", \"position\" or \"product\", got " + json_excerpt(m));
   }
-  if (obj.contains("vosSurfaceColor")) {
-    const auto c = number_array(what, obj, "vosSurfaceColor", 3, "r, g, b");
-    if (c.size() != 3) fail(what, "vosSurfaceColor", "expected [r, g, b], got " + std::to_string(c.size()) + " numbers");
-    tf.surface_color = glm::vec3(as_float(c[0]), as_float(c[1]), as_float(c[2]));
+  if (obj.isMember("vosSurfaceColor")) tf.surface_color = rgb_field(what, obj["vosSurfaceColor"], "vosSurfaceColor");
+  if (obj.isMember("vosBlendSurface")) {
+    const Json::Value& b = obj["vosBlendSurface"];
+    if (!b.isBool()) fail(what, "vosBlendSurface", "expected true or false, got " + json_excerpt(b));
+    tf.blend_surface = b.asBool();
   }
-  if (obj.contains("vosBlendSurface")) {
-    if (!obj["vosBlendSurface"].is_boolean())
-      fail(what, "vosBlendSurface", std::string("expected true or false, got ") + obj["vosBlendSurface"].dump());
-    tf.blend_surface = obj["vosBlendSurface"].get<bool>();
-  }
-  if (obj.contains("vosTermination")) {
-    const json& t = obj["vosTermination"];
-    if (!t.is_number()) fail(what, "vosTermination", std::string("expected a number, got ") + type_name(t));
-    tf.termination = as_float(t.get<double>());
+  if (obj.isMember("vosTermination")) {
+    const Json::Value& t = obj["vosTermination"];
+    if (!t.isNumeric()) fail(what, "vosTermination", "expected a number, got " + json_kind(t));
+    tf.termination = as_float(t.asDouble());
   }
   tf.validate(what);
   return tf;
 }
 
+std::string preset_name_of(const Json::Value& p) {
+  return p.isObject() && p.isMember("Name") && p["Name"].isString() ? p["Name"].asString() : std::string();
+}
+
 }  // namespace
 
 TransferFunction from_json(std::string_view text, std::string_view what, std::string_view preset_name) {
-  json root;
-  try {
-    root = json::parse(text.begin(), text.end());
-  } catch (const json::exception& e) {  // parse_error, or out_of_range for 1e999
-    std::string m = e.what();
-    if (auto p = m.find("] "); m.rfind("[json.exception", 0) == 0 && p != std::string::npos) m = m.substr(p + 2);
-    throw Error(what, "invalid JSON: " + m);
-  }
-  if (root.is_object()) {
-    if (!preset_name.empty() && root.value("Name", std::string()) != preset_name)
-      throw Error(what, "has no preset named \"" + std::string(preset_name) + "\" (it holds \"" +
-                            root.value("Name", std::string()) + "\")");
+  const Json::Value root = parse_json_text(text, what);
+  const std::string wanted = printable(preset_name.substr(0, 80));
+  if (root.isObject()) {
+    if (!preset_name.empty() && preset_name_of(root) != preset_name)
+      throw Error(what, "has no preset named \"" + wanted + "\" (it holds \"" +
+                            printable(preset_name_of(root).substr(0, 80)) + "\")");
     return parse_preset(root, what);
   }
-  if (!root.is_array())
-    throw Error(what, std::string("expected a preset object or an array of presets, got ") + root.type_name());
+  if (!root.isArray()) throw Error(what, "expected a preset object or an array of presets, got " + json_kind(root));
   if (root.empty()) throw Error(what, "holds an empty array of presets");
   std::string names;
-  for (std::size_t i = 0; i < root.size(); ++i) {
-    const json& p = root[i];
+  for (Json::ArrayIndex i = 0; i < root.size(); ++i) {
+    const Json::Value& p = root[i];
     const std::string at = std::string(what) + "[" + std::to_string(i) + "]";
-    if (!p.is_object()) throw Error(at, std::string("expected a preset object, got ") + p.type_name());
-    const std::string name = p.contains("Name") && p["Name"].is_string() ? p["Name"].get<std::string>() : "";
+    if (!p.isObject()) throw Error(at, "expected a preset object, got " + json_kind(p));
+    const std::string name = preset_name_of(p);
     if (preset_name.empty() || name == preset_name) return parse_preset(p, root.size() == 1 ? what : at);
-    if (names.size() < 200) names += (names.empty() ? "\"" : ", \"") + name + "\"";
+    if (names.size() < 200) names += (names.empty() ? "\"" : ", \"") + printable(name.substr(0, 60)) + "\"";
+    else if (names.back() != '.') names += ", ...";
   }
-  throw Error(what, "has no preset named \"" + std::string(preset_name) + "\" (it holds " + names + ")");
+  throw Error(what, "has no preset named \"" + wanted + "\" (it holds " + names + ")");
 }
 
-TransferFunction load_transfer_function(const std::string& path_or_preset_name, const TfLoadOptions& options) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  const fs::path p(path_or_preset_name);
-  if (fs::exists(p, ec)) {
-    if (fs::is_directory(p, ec)) throw Error(path_or_preset_name, "is a directory, not a transfer-function file");
-    const auto size = fs::file_size(p, ec);
-    if (ec) throw Error(path_or_preset_name, "cannot read: " + ec.message());
-    if (size > (64u << 20)) throw Error(path_or_preset_name, "is " + std::to_string(size) + " bytes; not a preset file");
-    std::ifstream in(p, std::ios::binary);
-    if (!in) throw Error(path_or_preset_name, "cannot open for reading");
-    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    if (in.bad()) throw Error(path_or_preset_name, "read error");
-    TransferFunction tf = from_json(text, path_or_preset_name, options.preset_name);
-    if (tf.name.empty()) tf.name = p.stem().string();
-    if (options.rescale_file) {
-      double lo = tf.color.front().x, hi = tf.color.back().x;
-      if (!tf.opacity.empty()) {
-        lo = std::min(lo, tf.opacity.front().x);
-        hi = std::max(hi, tf.opacity.back().x);
-      }
-      if (hi > lo) rescale_intensities(tf, {lo, hi}, options.range);
-    }
-    return tf;
-  }
-  if (is_builtin_preset(path_or_preset_name)) return builtin_preset(path_or_preset_name, options.range);
-  throw Error(path_or_preset_name, "no such file, and not a built-in preset (" + builtin_preset_list() + ")");
+std::vector<std::string> json_preset_names(std::string_view text, std::string_view what) {
+  const Json::Value root = parse_json_text(text, what);
+  std::vector<std::string> names;
+  if (root.isObject()) names.push_back(preset_name_of(root));
+  else if (root.isArray())
+    for (Json::ArrayIndex i = 0; i < root.size(); ++i) names.push_back(preset_name_of(root[i]));
+  return names;
 }
 
 void save_transfer_function(const std::string& path, const TransferFunction& tf) {

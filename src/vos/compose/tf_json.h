@@ -1,26 +1,36 @@
 #pragma once
-// Transfer functions as files: ParaView's colour-map preset JSON (plus our vos* fields),
-// loading a file or a built-in preset by name, and saving.
+// Transfer functions as ParaView colour-map preset JSON (plus our vos* fields): what ParaView's
+// "Export presets" writes and its ColorMaps.json (5.11 and 6.x) holds, read as ParaView reads
+// it (jsoncpp; comments and trailing commas accepted: tf_json_parse.h).
 //
-// JSON (ParaView colour-map preset object, plus our vos* fields; see to_json/from_json):
-//   "Name"        string
-//   "ColorSpace"  string, kept, not interpreted (see above)
-//   "RGBPoints"   [x, r, g, b, ...]           required, ≥ 1 point, r,g,b ∈ [0,1]
-//   "Points"      [x, a, midpoint, sharpness, ...]  intensity opacity, a/midpoint/sharpness ∈ [0,1].
-//                 Absent: ParaView's default, a ramp from 0 at the first RGBPoints x to 1 at the last.
-//   "vosPositionOpacity" [t, a, ...]          t, a ∈ [0,1]; required for position/product modes
+// Fields (ParaView's, then ours):
+//   "Name"          string
+//   "ColorSpace"    "RGB" | "HSV" | "Lab" | "Lab/CIEDE2000" | "Diverging" | "Step" (default RGB)
+//   "HSVWrap"       bool or 0/1 (default false: what ParaView applies when a preset omits it)
+//   "UseLogScale"   bool or 0/1 (default false)
+//   "NanColor"      [r, g, b]      "NanOpacity"  number        (defaults 1,1,0 and 1)
+//   "RGBPoints"     [x, r, g, b, ...]   a continuous map, ≥ 1 point, r,g,b ∈ [0,1]
+//   "IndexedColors" [r, g, b, ...]      a categorical map (used when RGBPoints is absent)
+//   "Annotations"   ["value", "label", ...] (strings or numbers) the categories of IndexedColors
+//   "Points"        [x, a, midpoint, sharpness, ...]  intensity opacity, each ∈ [0,1].
+//                   Absent: for a continuous map ParaView's default, a ramp from 0 at the first
+//                   RGBPoints x to 1 at the last; for a categorical map 1 on the categories.
+//   "vosRGBShape"   [midpoint, sharpness, ...] per RGBPoints point (written only when not all
+//                   0.5, 0: Slicer's .vp.json colour points have them, ParaView's have not)
+//   "vosPositionOpacity" [t, a, ...]    t, a ∈ [0,1]; required for position/product modes
 //   "vosOpacityMode"     "intensity" | "position" | "product"   (default "intensity")
-//   "vosSurfaceColor"    [r, g, b]            (default 0.85 grey)
-//   "vosBlendSurface"    bool                 (default true)
-//   "vosTermination"     number in (0, 1]     (default 0.99; 1 = compose until A reaches 1)
-// Other ParaView fields (NanColor, Creator, IndexedColors, ...) are ignored; an unknown field
-// starting with "vos" is refused (it is a typo of ours). A file may hold one preset object or
-// an array of them (ParaView's export format): pick one by Name, or the first.
-//
+//   "vosSurfaceColor"    [r, g, b]      (default 0.85 grey)
+//   "vosBlendSurface"    bool           (default true)
+//   "vosTermination"     number in (0, 1] (default 0.99; 1 = compose until A reaches 1)
+// Other ParaView fields (Creator, License, DefaultMap, Tags, ...) are ignored; an unknown field
+// starting with "vos" is refused (it is a typo of ours). A file may hold one preset object or an
+// array of them (ParaView's format): pick one by Name, or the first. Values of the wrong type are
+// described by kind, never echoed whole (tf_json_parse.h).
 #include <string>
 #include <string_view>
+#include <vector>
 
-#include "vos/compose/tf_presets.h"
+#include "vos/compose/tf_file.h"  // load_transfer_function() lived here before tf_file.h
 #include "vos/compose/transfer_function.h"
 
 namespace vos {
@@ -32,19 +42,10 @@ std::string to_json(const TransferFunction& tf);
 // empty), then validate()s it. `what` names the source in errors (a path, "model.vos: tf").
 TransferFunction from_json(std::string_view text, std::string_view what = "transfer function",
                            std::string_view preset_name = {});
+// The Name of every preset in the text (for listings; unnamed ones as "").
+std::vector<std::string> json_preset_names(std::string_view text, std::string_view what = "transfer function");
 
-struct TfLoadOptions {
-  IntensityRange range;        // where built-in presets land (see preset_range_for)
-  bool rescale_file = false;   // also map a file's [first x, last x] onto `range`
-                               // (ParaView's "apply preset, rescale to data range")
-  std::string preset_name;     // pick this preset from a file holding several
-};
-
-// `path_or_preset_name` names an existing file (read as JSON) or, failing that, a built-in
-// preset. Throws vos::Error naming it if it is neither, or if the file is unreadable/bad.
-TransferFunction load_transfer_function(const std::string& path_or_preset_name,
-                                        const TfLoadOptions& options = {});
-// Writes to_json(tf) atomically.
+// Writes to_json(tf) atomically (validating first).
 void save_transfer_function(const std::string& path, const TransferFunction& tf);
 
 }  // namespace vos

@@ -1,6 +1,8 @@
 // Tests of the ParaView-compatible JSON format and of loading files or presets by name.
 #include "vos/compose/tf_json.h"
 
+#include "vos/compose/tf_file.h"
+
 #include <filesystem>
 #include <fstream>
 
@@ -35,7 +37,13 @@ template <class F> void expect_error(F&& f, std::initializer_list<std::string> p
 TEST(TransferFunctionJson, RoundTripsEveryField) {
   TransferFunction tf = simple_tf();
   tf.name = "round \"trip\"";
-  tf.color_space = "Diverging";
+  tf.color_space = ColorSpace::Diverging;
+  tf.hsv_wrap = true;
+  tf.log_scale = true;
+  tf.nan_color = {0.5f, 0.25f, 0.0f};
+  tf.nan_opacity = 0.5f;
+  tf.color[2].midpoint = 0.3f;
+  tf.color[2].sharpness = 0.7f;
   tf.color[1].rgb = glm::vec3(0.1f, 0.7f, 0.3333333f);
   tf.color[1].x = 100.123456789012345;
   tf.opacity = {{-1024.5, 0.0f, 0.3f, 0.2f}, {0.0, 0.123f, 0.5f, 0.0f}, {3071.0, 1.0f, 0.5f, 1.0f}};
@@ -48,10 +56,16 @@ TEST(TransferFunctionJson, RoundTripsEveryField) {
   const TransferFunction back = from_json(text, "round-trip");
   EXPECT_EQ(back.name, tf.name);
   EXPECT_EQ(back.color_space, tf.color_space);
+  EXPECT_EQ(back.hsv_wrap, tf.hsv_wrap);
+  EXPECT_EQ(back.log_scale, tf.log_scale);
+  EXPECT_EQ(back.nan_color, tf.nan_color);
+  EXPECT_EQ(back.nan_opacity, tf.nan_opacity);
   ASSERT_EQ(back.color.size(), tf.color.size());
   for (std::size_t i = 0; i < tf.color.size(); ++i) {
     EXPECT_EQ(back.color[i].x, tf.color[i].x);
     EXPECT_EQ(back.color[i].rgb, tf.color[i].rgb);
+    EXPECT_EQ(back.color[i].midpoint, tf.color[i].midpoint);
+    EXPECT_EQ(back.color[i].sharpness, tf.color[i].sharpness);
   }
   ASSERT_EQ(back.opacity.size(), tf.opacity.size());
   for (std::size_t i = 0; i < tf.opacity.size(); ++i) {
@@ -97,7 +111,7 @@ const char* kParaViewFile = R"([
 TEST(TransferFunctionJson, ReadsParaViewPresetFiles) {
   const TransferFunction first = from_json(kParaViewFile, "presets.json");
   EXPECT_EQ(first.name, "Cool to Warm");
-  EXPECT_EQ(first.color_space, "Diverging");
+  EXPECT_EQ(first.color_space, ColorSpace::Diverging);
   ASSERT_EQ(first.color.size(), 3u);
   EXPECT_FLOAT_EQ(first.color[1].rgb.x, 0.865003f);
   // No "Points": ParaView's default ramp over the colour range.
@@ -123,17 +137,22 @@ TEST(TransferFunctionJson, ReadsParaViewPresetFiles) {
 TEST(TransferFunctionJson, RefusesMalformedInputNamingTheField) {
   const std::string w = "bad.json";
   auto parse = [&](const std::string& text) { return [text, w] { from_json(text, w); }; };
-  expect_error(parse("{\"RGBPoints\": [0, 1, 1, 1,]}"), {"bad.json", "invalid JSON", "line 1"});
+  expect_error(parse("{\"RGBPoints\": [0, 1, 1, 1}"), {"bad.json", "invalid JSON", "line 1"});
   expect_error(parse(""), {"bad.json", "invalid JSON"});
   expect_error(parse("42"), {"bad.json", "expected a preset object or an array"});
   expect_error(parse("[]"), {"bad.json", "empty array"});
   expect_error(parse("[3]"), {"bad.json[0]", "expected a preset object"});
   expect_error(parse("{\"Name\": \"x\"}"), {"bad.json: RGBPoints", "missing"});
-  expect_error(parse("{\"IndexedColors\": [1,0,0]}"), {"RGBPoints", "IndexedColors"});
+  expect_error(parse("{\"IndexedColors\": [1,0]}"), {"IndexedColors", "multiple of 3"});
+  expect_error(parse("{\"IndexedColors\": [1,0,0], \"Annotations\": [\"x\", \"y\"]}"),
+               {"Annotations[0]", "\"x\"", "not a number"});
+  expect_error(parse("{\"RGBPoints\": [0, 1, 1, 1], \"ColorSpace\": \"Lch\"}"), {"ColorSpace", "\"Lch\"", "Diverging"});
+  expect_error(parse("{\"RGBPoints\": [0, 1, 1, 1], \"HSVWrap\": \"yes\"}"), {"HSVWrap"});
+  expect_error(parse("{\"RGBPoints\": [0, 1, 1, 1], \"NanColor\": [1, 2, 0]}"), {"NanColor", "outside [0, 1]"});
   expect_error(parse("{\"RGBPoints\": {}}"), {"bad.json: RGBPoints", "expected an array"});
   expect_error(parse("{\"RGBPoints\": []}"), {"RGBPoints", "at least one"});
   expect_error(parse("{\"RGBPoints\": [0, 1, 1]}"), {"RGBPoints", "multiple of 4"});
-  expect_error(parse("{\"RGBPoints\": [0, 1, \"red\", 1]}"), {"RGBPoints[2]", "expected a number, got string"});
+  expect_error(parse("{\"RGBPoints\": [0, 1, \"red\", 1]}"), {"RGBPoints[2]", "expected a number, got a string"});
   expect_error(parse("{\"RGBPoints\": [5, 1, 1, 1, 4, 0, 0, 0]}"), {"RGBPoints", "point 1", "sorted"});
   expect_error(parse("{\"RGBPoints\": [0, 1, 1, 1.01]}"), {"RGBPoints", "blue 1.01", "[0, 1]"});
   expect_error(parse("{\"RGBPoints\": [0, 1, 1, 1], \"Points\": [0, 1, 0.5]}"), {"Points", "multiple of 4"});

@@ -12,36 +12,6 @@
 namespace vos {
 
 namespace {
-// Shortest round-trip text of a number (for messages).
-std::string fmt(double v) {
-  char buf[40];
-  auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
-}
-}  // namespace
-
-// ---------------------------------------------------------------------------------------------
-// Ranges and presets
-
-IntensityRange preset_range_for(double source_min, double source_max) {
-  if (!std::isfinite(source_min) || !std::isfinite(source_max) || source_max < source_min)
-    throw Error("intensity range", "[" + fmt(source_min) + ", " + fmt(source_max) + "] is not a valid range");
-  if (source_min >= 0.0 && source_max <= 255.0) return {0.0, 255.0};
-  if (source_max == source_min) return {source_min, source_min + 1.0};
-  return {source_min, source_max};
-}
-
-void rescale_intensities(TransferFunction& tf, IntensityRange from, IntensityRange to) {
-  if (!(from.hi > from.lo) || !std::isfinite(from.hi - from.lo))
-    throw Error("rescale", "source range [" + fmt(from.lo) + ", " + fmt(from.hi) + "] is empty");
-  if (!(to.hi > to.lo) || !std::isfinite(to.hi - to.lo))
-    throw Error("rescale", "target range [" + fmt(to.lo) + ", " + fmt(to.hi) + "] is empty");
-  const double k = (to.hi - to.lo) / (from.hi - from.lo);
-  for (auto& p : tf.color) p.x = to.lo + (p.x - from.lo) * k;
-  for (auto& p : tf.opacity) p.x = to.lo + (p.x - from.lo) * k;
-}
-
-namespace {
 
 struct PresetDef {
   const char* name;
@@ -132,7 +102,7 @@ std::string builtin_preset_list() {
   return s;
 }
 
-TransferFunction builtin_preset(std::string_view name, IntensityRange range) {
+TransferFunction builtin_preset_normalized(std::string_view name) {
   for (const auto& d : preset_defs()) {
     if (name != d.name) continue;
     TransferFunction tf;
@@ -140,21 +110,17 @@ TransferFunction builtin_preset(std::string_view name, IntensityRange range) {
     tf.color = d.color;
     tf.opacity = d.opacity;
     tf.surface_color = d.surface;
-    rescale_intensities(tf, {0.0, 1.0}, range);
-    // Keep the placed points readable (0.06·255 = 15.3, not 15.299999999999999): round to the
-    // decimal digit ~1e-9 of the range (moves a point by far less than an intensity step).
-    // Dividing by an exact power of ten gives the double nearest to the decimal value.
-    const int digits = std::clamp(9 - int(std::ceil(std::log10(range.hi - range.lo))), -22, 22);
-    const double p10 = std::pow(10.0, std::abs(digits));
-    auto tidy = [digits, p10](double x) {
-      return digits >= 0 ? std::round(x * p10) / p10 : std::round(x / p10) * p10;
-    };
-    for (auto& p : tf.color) p.x = tidy(p.x);
-    for (auto& p : tf.opacity) p.x = tidy(p.x);
-    tf.validate(tf.name);
     return tf;
   }
   throw Error(std::string(name), "unknown preset (built-in: " + builtin_preset_list() + ")");
+}
+
+TransferFunction builtin_preset(std::string_view name, IntensityRange range) {
+  IntensityInfo data;  // placement with an explicit range
+  PlacementOptions o;
+  o.has_range = true;
+  o.range = range;
+  return place_transfer_function(builtin_preset_normalized(name), TfUnits::Normalized, data, o, name).tf;
 }
 
 }  // namespace vos

@@ -1,6 +1,7 @@
 // Tests of TransferFunction evaluation and validation.
 #include "vos/compose/transfer_function.h"
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
@@ -67,15 +68,73 @@ TEST(TransferFunction, EmptyOpacityMeansOpaqueAndModesPickFactors) {
   EXPECT_FLOAT_EQ(tf.position_factor(0.5), 0.4f);
 }
 
-TEST(TransferFunction, EqualXMakesARightContinuousStep) {
+TEST(TransferFunction, EqualXMakesAStepLikeVtk) {
+  // VTK (with AllowDuplicateScalars, as ParaView): at exactly the repeated x the earlier point
+  // wins, just above it the later one (checked against VTK 9.1: 0.2 at 10, 0.8 just above).
   TransferFunction tf;
   tf.color = {{0.0, glm::vec3(0.0f)}, {10.0, glm::vec3(0.2f)}, {10.0, glm::vec3(0.8f)}, {20.0, glm::vec3(1.0f)}};
   tf.opacity = {{10.0, 0.0f}, {10.0, 1.0f}};
   tf.validate();
   EXPECT_FLOAT_EQ(tf.color_at(9.999).x, 0.2f * 9.999f / 10.0f);
-  EXPECT_FLOAT_EQ(tf.color_at(10.0).x, 0.8f);
+  EXPECT_FLOAT_EQ(tf.color_at(10.0).x, 0.2f);
+  EXPECT_NEAR(tf.color_at(10.0001).x, 0.800002f, 1e-6f);
   EXPECT_FLOAT_EQ(tf.opacity_at(9.5), 0.0f);
-  EXPECT_FLOAT_EQ(tf.opacity_at(10.0), 1.0f);
+  EXPECT_FLOAT_EQ(tf.opacity_at(10.0), 0.0f);
+  EXPECT_FLOAT_EQ(tf.opacity_at(10.5), 1.0f);
+}
+
+TEST(TransferFunction, LogScaleNanAndVaryingRange) {
+  TransferFunction tf;
+  tf.log_scale = true;
+  tf.color = {{1, {0, 0, 0}}, {10, {1, 0, 0}}, {1000, {1, 1, 1}}};
+  tf.opacity = {{1, 0.0f}, {10, 0.5f}, {1000, 1.0f}};
+  // Positions between points are measured in log10: 100 is half way from 10 to 1000.
+  EXPECT_NEAR(tf.color_at(100).y, 0.5f, 1e-6f);
+  EXPECT_NEAR(tf.color_at(std::sqrt(10.0)).x, 0.5f, 1e-6f);
+  EXPECT_NEAR(tf.opacity_at(100), 0.75f, 1e-6f);
+  // Values <= 0 are below the range (first colour), not NaN.
+  EXPECT_EQ(tf.color_at(0.0), glm::vec3(0.0f));
+  EXPECT_EQ(tf.color_at(-5.0), glm::vec3(0.0f));
+  // A first point <= 0 turns the log scale off, as in VTK.
+  tf.color[0].x = 0.0;
+  EXPECT_NEAR(tf.color_at(5.0).x, 0.5f, 1e-6f);
+  // NaN shows the NaN colour.
+  tf.nan_color = {0.5f, 0.0f, 0.0f};
+  tf.nan_opacity = 0.25f;
+  EXPECT_EQ(tf.color_at(std::nan("")), glm::vec3(0.5f, 0.0f, 0.0f));
+  EXPECT_EQ(tf.opacity_at(std::nan("")), 0.25f);
+  const auto [lo, hi] = tf.varying_range();
+  EXPECT_EQ(lo, 0.0);
+  EXPECT_EQ(hi, 1000.0);
+}
+
+TEST(TransferFunction, CategoricalMapsPickTheNearestAnnotation) {
+  TransferFunction tf;
+  tf.indexed = true;
+  tf.color = {{0, {1, 0, 0}}, {1, {0, 1, 0}}};
+  tf.annotations = {{2.0, "liver"}, {5.0, "bone"}, {9.0, "vessel"}};
+  tf.nan_color = {0.2f, 0.2f, 0.2f};
+  tf.nan_opacity = 0.0f;
+  tf.validate();
+  EXPECT_EQ(tf.color_at(2.0), glm::vec3(1, 0, 0));
+  EXPECT_EQ(tf.color_at(2.4), glm::vec3(1, 0, 0));  // interpolated samples take the nearest label
+  EXPECT_EQ(tf.color_at(5.0), glm::vec3(0, 1, 0));
+  EXPECT_EQ(tf.color_at(9.0), glm::vec3(1, 0, 0));  // annotation 2 of a 2-colour palette: colour 0
+  EXPECT_EQ(tf.color_at(3.6), glm::vec3(0.2f));     // no annotation within 0.5
+  EXPECT_EQ(tf.opacity_at(5.0), 1.0f);
+  EXPECT_EQ(tf.opacity_at(7.0), 0.0f);
+  const auto [lo, hi] = tf.varying_range();
+  EXPECT_EQ(lo, 1.5);
+  EXPECT_EQ(hi, 9.5);
+  // Without annotations the categories are 0..n-1; a tie goes to the lower one.
+  tf.annotations.clear();
+  EXPECT_EQ(tf.color_at(0.0), glm::vec3(1, 0, 0));
+  EXPECT_EQ(tf.color_at(0.5), glm::vec3(1, 0, 0));
+  EXPECT_EQ(tf.color_at(0.51), glm::vec3(0, 1, 0));
+  EXPECT_EQ(tf.color_at(-0.5), glm::vec3(1, 0, 0));
+  EXPECT_EQ(tf.color_at(1.6), glm::vec3(0.2f));
+  tf.annotations = {{1.0, "a"}, {1.0, "b"}};
+  EXPECT_THROW(tf.validate(), Error);
 }
 
 TEST(TransferFunction, ParaViewMidpointAndSharpnessFollowVtk) {

@@ -1,6 +1,8 @@
 #include "vos/model/model_record.h"
 
 #include <charconv>
+#include <cmath>
+#include <limits>
 #include <cstdio>
 #include <map>
 
@@ -38,6 +40,7 @@ std::string unescape(std::string_view s) {
 class Keys {
 public:
   Keys(std::map<std::string, std::string> kv, const std::string& what) : kv_(std::move(kv)), what_(what) {}
+  bool has(const char* key) const { return kv_.count(key) != 0; }
   const std::string& str(const char* key) const {
     auto it = kv_.find(key);
     if (it == kv_.end()) throw Error(what_, std::string("parameter '") + key + "' missing");
@@ -90,6 +93,11 @@ std::string model_record(const VosModel& m) {
        format_number(m.source_spacing.z) + "\n";
   o += "source_min=" + format_number(m.source_min) + "\n";
   o += "source_max=" + format_number(m.source_max) + "\n";
+  if (!m.source_unit.empty()) o += "source_unit=" + escape(m.source_unit) + "\n";
+  if (std::isfinite(m.source_p_low) && std::isfinite(m.source_p_high)) {
+    o += "source_p_low=" + format_number(m.source_p_low) + "\n";
+    o += "source_p_high=" + format_number(m.source_p_high) + "\n";
+  }
   o += write_record(precompute_param_table(), m.params);
   return o;
 }
@@ -108,6 +116,16 @@ void read_model_record(std::string_view text, std::uint32_t format_version, cons
   m.source_spacing = glm::dvec3(s[0], s[1], s[2]);
   m.source_min = r.num("source_min");
   m.source_max = r.num("source_max");
+  // Optional (see model_record.h).
+  m.source_unit = r.has("source_unit") ? unescape(r.str("source_unit")) : std::string();
+  if (r.has("source_p_low") && r.has("source_p_high")) {
+    m.source_p_low = r.num("source_p_low");
+    m.source_p_high = r.num("source_p_high");
+    if (!std::isfinite(m.source_p_low) || !std::isfinite(m.source_p_high) || m.source_p_high < m.source_p_low)
+      r.bad("source_p_high", r.str("source_p_high"));
+  } else {
+    m.source_p_low = m.source_p_high = std::numeric_limits<double>::quiet_NaN();
+  }
 
   const ParamTable<PrecomputeParams>& table = precompute_param_table();
   auto& kv = r.map();

@@ -1,8 +1,11 @@
 #pragma once
 // The PARM record of a .vos model: what the model was made from and how, as UTF-8
 // "key=value" lines — the source (source_name, source_hash, source_dims, source_spacing,
-// source_min, source_max) followed by write_record() of the pre-visualization parameter
-// table (model/precompute_params.h). Text, so `vos info` can print it as stored.
+// source_min, source_max, and when known source_unit, source_p_low, source_p_high) followed by
+// write_record() of the pre-visualization parameter table (model/precompute_params.h). Text, so
+// `vos info` can print it as stored. The three optional keys were added within format version 2
+// (unreleased); files without them (version 1, early version 2) load with the unit unknown and
+// no percentiles.
 // Values round-trip exactly (numbers in shortest round-trip form; names escape '\\', '\n'
 // and '\r').
 #include <cstdint>

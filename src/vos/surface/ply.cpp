@@ -34,7 +34,8 @@ void write_ply(const std::string& path, const Mesh& m, const PlyOptions& opt) {
   header += "element vertex " + std::to_string(m.vertex_count()) + "\n";
   header += "property float x\nproperty float y\nproperty float z\n";
   if (normals) header += "property float nx\nproperty float ny\nproperty float nz\n";
-  if (opt.colors) header += "property uchar red\nproperty uchar green\nproperty uchar blue\nproperty uchar alpha\n";
+  if (opt.colors) header += "property uchar red\nproperty uchar green\nproperty uchar blue\n";
+  if (opt.colors && opt.color_alpha) header += "property uchar alpha\n";
   header += "element face " + std::to_string(m.triangle_count()) + "\n";
   header += "property list uchar int vertex_indices\nend_header\n";
 
@@ -56,7 +57,8 @@ void write_ply(const std::string& path, const Mesh& m, const PlyOptions& opt) {
       for (int a = 0; a < 3; ++a) put32(buf, m.normals[v][a]);
     if (opt.colors) {
       const glm::u8vec4 c = (*opt.colors)[v];
-      buf.insert(buf.end(), {c.x, c.y, c.z, c.w});
+      buf.insert(buf.end(), {c.x, c.y, c.z});
+      if (opt.color_alpha) buf.push_back(c.w);
     }
     flush(false);
   }
