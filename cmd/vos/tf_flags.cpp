@@ -3,6 +3,7 @@
 #include <cstdio>
 
 #include "param_flags.h"
+#include "vos/io/volume_summary.h"
 
 namespace vos::cmd {
 
@@ -30,9 +31,12 @@ TfContext tf_context(const VosModel& model, const std::string& stored_json, cons
 
 TfContext tf_context(const Volume& volume) {
   TfContext c;
-  const ValueRange r = volume.range();
-  c.data.min = r.min;
-  c.data.max = r.max;
+  const IntensityProfile p = intensity_profile(volume);
+  c.data.min = p.range.min;
+  c.data.max = p.range.max;
+  c.data.p_low = p.p_low;
+  c.data.p_high = p.p_high;
+  c.data.hounsfield = p.hounsfield;
   return c;
 }
 

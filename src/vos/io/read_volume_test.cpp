@@ -36,8 +36,9 @@ TEST(ReadVolume, RecognisesContentBehindOtherNames) {
   s.version = 2;
   testing::write_file(dir / "scan2.bin", testing::concat(testing::nifti_header(s), Bytes(8, 9)));
   testing::write_text(dir / "vol.hdr", "NRRD0005\ntype: uchar\ndimension: 3\nsizes: 2 2 2\nencoding: raw\n\n12345678");
-  testing::write_text(dir / "meta.txt", "ObjectType = Image\nNDims = 3\nDimSize = 2 2 2\nElementType = MET_UCHAR\n"
-                                        "ElementDataFile = LOCAL\nabcdefgh");
+  testing::write_text(dir / "meta.txt",
+                      "ObjectType = Image\nNDims = 3\nDimSize = 2 2 2\nElementType = MET_UCHAR\n"
+                      "ElementDataFile = LOCAL\nabcdefgh");
   EXPECT_EQ(detect_volume_format((dir / "scan.img").string()), VolumeFormat::Nifti1);
   EXPECT_EQ(detect_volume_format((dir / "scan.gz").string()), VolumeFormat::Nifti1);
   EXPECT_EQ(detect_volume_format((dir / "scan2.bin").string()), VolumeFormat::Nifti2);
@@ -122,7 +123,9 @@ TEST(SharedData, BigEndianNiftiIsVoxelIdenticalToItsRawTwin) {
   VOS_REQUIRE_SHARED_DATA(nii, "anatomical_33x41x25_int16be.nii");
   VOS_REQUIRE_SHARED_DATA(raw, "anatomical_33x41x25_int16.raw");
   ReadInfo info;
-  const Volume a = read_volume(nii, {}, info);
+  ReadOptions grid;  // as stored: the raw twin has no orientation
+  grid.reorient = false;
+  const Volume a = read_volume(nii, grid, &info);
   const Volume b = read_volume(raw);
   EXPECT_EQ(info.stored_type, "int16 big-endian");
   ASSERT_EQ(a.dims(), b.dims());
@@ -130,8 +133,17 @@ TEST(SharedData, BigEndianNiftiIsVoxelIdenticalToItsRawTwin) {
   ASSERT_EQ(a.byte_size(), b.byte_size());
   EXPECT_EQ(std::memcmp(a.bytes().data(), b.bytes().data(), a.byte_size()), 0);
   EXPECT_EQ(content_hash(a.clone()), content_hash(a));
-  EXPECT_NE(a.orientation_note.find("orientation LAS"), std::string::npos) << a.orientation_note;
+  EXPECT_EQ(info.orientation, "LAS");
   EXPECT_GT(a.range().max, 0);
+  // Reoriented to LPS: the anterior-pointing j axis is flipped, nothing else changes.
+  ReadInfo rinfo;
+  const Volume c = read_volume(nii, ReadOptions{}, &rinfo);
+  EXPECT_EQ(rinfo.orientation_applied, "flipped y to LPS");
+  ASSERT_EQ(c.dims(), b.dims());
+  const glm::ivec3 d = b.dims();
+  for (int z = 0; z < d.z; ++z)
+    for (int y = 0; y < d.y; ++y)
+      for (int x = 0; x < d.x; ++x) ASSERT_EQ(c.value(x, y, z), b.value(x, d.y - 1 - y, z));
 }
 
 TEST(SharedData, EightBitStentIsTheRoundedSixteenBitStent) {
@@ -157,7 +169,8 @@ TEST(SharedData, HalfResolutionChestIsTheBlockMeanOfTheFullOne) {
     for (int y = 0; y < 128; ++y)
       for (int x = 0; x < 128; ++x) {
         const double m = (f.value(2 * x, 2 * y, z) + f.value(2 * x + 1, 2 * y, z) + f.value(2 * x, 2 * y + 1, z) +
-                          f.value(2 * x + 1, 2 * y + 1, z)) / 4.0;
+                          f.value(2 * x + 1, 2 * y + 1, z)) /
+                         4.0;
         if (std::fabs(m - h.value(x, y, z)) > 1.0) ++off;
       }
   EXPECT_EQ(off, 0u);

@@ -8,6 +8,7 @@
 
 #include "vos/core/check.h"
 #include "vos/core/error.h"
+#include "vos/io/volume_summary.h"
 #include "vos/previs/high_pass.h"
 #include "vos/surface/iso_surface.h"
 #include "vos/surface/simplify.h"
@@ -72,12 +73,23 @@ VosModel precompute(const Volume& v, const CastVolume& cv, const PrecomputeParam
   const ValueRange range = v.range();
   m.source_min = range.min;
   m.source_max = range.max;
+  // What transfer-function placement needs later, when only the model is at hand
+  // (compose/tf_placement.h): the unit and the robust percentiles of the values.
+  m.source_unit = v.unit == IntensityUnit::Hounsfield ? "HU" : "";
+  {
+    const double pct[2] = {0.5, 99.5};
+    const std::vector<double> p = value_percentiles(v, pct);
+    m.source_p_low = p[0];
+    m.source_p_high = p[1];
+  }
 
   auto t0 = Clock::now();
   IsoSurfaceOptions iso;
   iso.iso = params.iso;
   iso.inside_above = params.inside_above;
   iso.largest_component = params.largest_component;
+  iso.component = params.component;
+  iso.close_boundary = params.close_boundary;
   Mesh mesh = iso_surface(v, iso);
   t.surface_ms = ms_since(t0);
   t.surface_vertices = mesh.vertex_count();

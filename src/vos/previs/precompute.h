@@ -38,7 +38,8 @@ void validate_params(const PrecomputeParams& p);
 void check_iso(const Volume& v, const PrecomputeParams& p);
 
 // Throws vos::ParamError("iso", …) when the surface is empty. source_name/dims/spacing/
-// range/hash are filled from the volume (source_name left empty: the caller knows it).
+// range/hash, the unit and the 0.5 %/99.5 % percentiles are filled from the volume
+// (source_name left empty: the caller knows it).
 VosModel precompute(const Volume& v, const PrecomputeParams& params, PrecomputeTiming* timing = nullptr);
 
 // The same with a caller-provided CastVolume (e.g. reused across runs with different line
