@@ -10,6 +10,7 @@
 
 #include "vos/compose/tf_file.h"
 #include "vos/compose/tf_json.h"
+#include "vos/compose/tf_json_parse.h"
 #include "vos/compose/tf_placement.h"
 #include "vos/core/error.h"
 

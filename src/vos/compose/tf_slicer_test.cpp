@@ -80,7 +80,9 @@ TEST(SlicerPresets, EveryBuiltInIsValidAndTheCtOnesAreHounsfield) {
     EXPECT_NO_THROW(p.tf.validate(n));
     EXPECT_EQ(p.units == TfUnits::Hounsfield, n.rfind("CT-", 0) == 0) << n;
     // Air (-1000 HU) is transparent in every CT preset.
-    if (p.units == TfUnits::Hounsfield) EXPECT_EQ(p.tf.opacity_at(-1000.0), 0.0f) << n;
+    if (p.units == TfUnits::Hounsfield) {
+      EXPECT_EQ(p.tf.opacity_at(-1000.0), 0.0f) << n;
+    }
   }
   for (const char* n : {"CT-AAA", "CT-Bone", "CT-Soft-Tissue", "CT-Muscle", "CT-Lung", "MR-Default"})
     EXPECT_TRUE(is_slicer_preset(n)) << n;
