@@ -1,4 +1,4 @@
-// vos surface FILE --iso V [-o out.ply] [--inside above|below]
+// vos surface FILE --iso V [-o out.ply|.obj|.glb|.gltf] [--inside above|below]
 //                          [--largest-component | --component N] [--close-boundary]
 // Lists the connected components of the whole surface (the ten largest: id, vertices,
 // triangles, closed or not, bounding box in voxels and in mm, the volume each encloses and
@@ -6,7 +6,8 @@
 // takes them.
 // Extracts the iso-surface and reports what it is — vertices, triangles, connected
 // components, whether it is a closed 2-manifold, its Euler characteristic — and where the time
-// went (load, the extraction passes, components, topology, PLY write). An iso value that gives
+// went (load, the extraction passes, components, topology, mesh write; the output format
+// follows its extension: exchange/mesh_format.h). An iso value that gives
 // no surface is an error naming the input and the value range; no file is written then.
 #include <algorithm>
 #include <chrono>
@@ -23,7 +24,7 @@
 #include "vos/surface/components.h"
 #include "vos/surface/iso_surface.h"
 #include "vos/surface/mesh_topology.h"
-#include "vos/surface/ply.h"
+#include "vos/exchange/write_mesh.h"
 
 namespace vos::cmd {
 namespace {
@@ -46,6 +47,9 @@ double ms_since(std::chrono::steady_clock::time_point t0) {
 void run_surface(const SurfaceArgs& a) {
   using clock = std::chrono::steady_clock;
   const auto t_all = clock::now();
+  // The output's extension picks its format; an unknown one fails before any work (and never
+  // gets another format's bytes).
+  if (!a.output.empty()) mesh_format_for(a.output);
   auto t = clock::now();
   const Volume v = load_volume_arg(a.input, *a.raw);
   const double load_ms = ms_since(t);
@@ -90,13 +94,13 @@ void run_surface(const SurfaceArgs& a) {
   double write_ms = 0;
   if (!a.output.empty()) {
     t = clock::now();
-    PlyOptions po;
+    MeshWriteOptions wo;
     char iso_text[32];
     std::snprintf(iso_text, sizeof iso_text, "%g", a.iso);
-    po.comment = "vos surface " + a.input + " iso " + iso_text;
-    for (char& c : po.comment)
+    wo.comment = "vos surface " + a.input + " iso " + iso_text;
+    for (char& c : wo.comment)
       if (c == '\n' || c == '\r') c = ' ';
-    write_ply(a.output, m, po);
+    write_mesh(a.output, m, wo);
     write_ms = ms_since(t);
   }
 
@@ -161,19 +165,20 @@ void run_surface(const SurfaceArgs& a) {
   if (a.largest || a.component >= 0) std::printf("  keep component      %9.2f\n", tm.components_ms);
   std::printf("  label components    %9.2f\n", label_ms);
   std::printf("  topology + check    %9.2f\n", topo_ms);
-  if (!a.output.empty()) std::printf("  write PLY           %9.2f\n", write_ms);
+  if (!a.output.empty()) std::printf("  write %-13s %9.2f\n", std::string(to_string(mesh_format_for(a.output))).c_str(), write_ms);
   std::printf("  total               %9.2f\n", ms_since(t_all));
 }
 
 }  // namespace
 
 Command add_surface_command(CLI::App& app) {
-  auto* sub = app.add_subcommand("surface", "Extract an iso-surface: counts, topology, timings, optional PLY");
+  auto* sub = app.add_subcommand("surface", "Extract an iso-surface: counts, topology, timings, optional mesh file");
   auto args = std::make_shared<SurfaceArgs>();
   add_input_argument(sub, args->input);
   args->raw = add_raw_options(sub);
   sub->add_option("--iso", args->iso, "Iso value in real units (on integer data prefer x.5, e.g. 59.5)")->required();
-  sub->add_option("-o,--output", args->output, "Write the surface as binary PLY (positions, normals)");
+  sub->add_option("-o,--output", args->output,
+                  "Write the surface (positions, normals) as .ply, .obj, .glb or .gltf, by the extension");
   sub->add_option("--inside", args->inside, "Which side is inside: above (default; CT tissue) or below")
       ->check(CLI::IsMember({"above", "below"}));
   auto* largest =

@@ -29,5 +29,6 @@ Command add_dvr_command(CLI::App& app);
 Command add_compare_command(CLI::App& app);
 Command add_evaluate_command(CLI::App& app);
 Command add_view_command(CLI::App& app);
+Command add_export_command(CLI::App& app);
 
 }  // namespace vos::cmd

@@ -8,6 +8,7 @@
 
 #include "vos/core/check.h"
 #include "vos/core/error.h"
+#include "vos/io/volume_summary.h"
 #include "vos/previs/high_pass.h"
 #include "vos/surface/iso_surface.h"
 #include "vos/surface/simplify.h"
@@ -79,6 +80,15 @@ VosModel precompute(const Volume& v, const CastVolume& cv, const PrecomputeParam
   const ValueRange range = v.range();
   m.source_min = range.min;
   m.source_max = range.max;
+  // What transfer-function placement needs later, when only the model is at hand
+  // (compose/tf_placement.h): the unit and the robust percentiles of the values.
+  m.source_unit = v.unit == IntensityUnit::Hounsfield ? "HU" : "";
+  {
+    const double pct[2] = {0.5, 99.5};
+    const std::vector<double> p = value_percentiles(v, pct);
+    m.source_p_low = p[0];
+    m.source_p_high = p[1];
+  }
 
   stage(control, "surface");
   auto t0 = Clock::now();
