@@ -112,9 +112,11 @@ public:
   // A section that is an array of exactly `count` T (refused with a message otherwise),
   // read into `out` (huge-page advised when large).
   template <class T> void read_array(const SectionEntry& e, std::vector<T>& out, std::uint64_t count) {
-    if (e.size != count * sizeof(T))
+    // count is compared by division first: count * sizeof(T) wraps for a count near 2^64, and a
+    // wrapped product equal to e.size would pass and then ask resize() for exabytes.
+    if (count > e.size / sizeof(T) || e.size != count * sizeof(T))
       fail("section " + section_tag_name(e.tag) + " has " + std::to_string(e.size) + " bytes, expected " +
-           std::to_string(count * sizeof(T)));
+           std::to_string(count) + " x " + std::to_string(sizeof(T)));
     detail::resize_huge(out, count);
     read(e, out.data());
   }
