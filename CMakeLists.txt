@@ -16,6 +16,7 @@ option(VOS_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(VOS_BUILD_BENCH "Build the benchmark programs" ON)
 option(VOS_WITH_VTK "Compare against VTK 9 in the benchmarks (optional, needs libvtk9-dev)" OFF)
 option(VOS_NATIVE "Tune for the build machine (-march=native)" OFF)
+option(VOS_FUZZ "Build the libFuzzer targets in fuzz/ (clang only; see fuzz/README.md)" OFF)
 set(VOS_SANITIZE "" CACHE STRING
     "Sanitizers for our code and tests (-fsanitize=...): address,undefined | thread | empty for none")
 
@@ -32,6 +33,9 @@ if(VOS_SANITIZE)
   # Every report is fatal (no recovery), so a sanitizer finding fails the test that caused it.
   add_compile_options(-fsanitize=${VOS_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=${VOS_SANITIZE})
+endif()
+if(VOS_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link)  # libFuzzer's coverage feedback in every library
 endif()
 
 find_package(PkgConfig REQUIRED)
@@ -70,4 +74,7 @@ endif()
 add_subdirectory(cmd/vos)
 if(VOS_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(VOS_FUZZ)
+  add_subdirectory(fuzz)
 endif()

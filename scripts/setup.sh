@@ -10,7 +10,7 @@ packages=(
   nlohmann-json3-dev libcli11-dev libpng-dev zlib1g-dev
   libnifti2-dev libtbb-dev libmeshoptimizer-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  clang-14 clang-format
+  clang-14 clang-format libfuzzer-14-dev
 )
 if [[ "${1:-}" == "--with-vtk" ]]; then packages+=(libvtk9-dev xvfb); fi
 

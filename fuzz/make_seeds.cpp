@@ -1,0 +1,297 @@
+// Writes the seed corpora of the fuzz targets: small, valid inputs of every format, cut from
+// the shared scans (a 6x5x4 crop of each, or the scan's own header with its dims patched to
+// the crop) and built by hand where a format has variants the scans do not show (gzip, detached
+// data, big-endian, NIfTI-2, CompressedData, a .vos model with colours and a TF, every built-in
+// TF preset). Seeds stay small (< 2 KiB) so the fuzzers mutate headers, not voxel payloads.
+//
+//   make_seeds <shared data folder> <output folder>     -> <output>/<target>/<seed files>
+// Without the shared scans (absent folder) the crops come from a synthetic gradient instead.
+#include <nifti1.h>
+#include <nifti2.h>
+#include <zlib.h>
+
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "vos/compose/tf_json.h"
+#include "vos/compose/tf_presets.h"
+#include "vos/core/error.h"
+#include "vos/core/volume.h"
+#include "vos/io/read_volume.h"
+#include "vos/model/model_file.h"
+#include "vos/model/observation_lines.h"
+#include "vos/model/sample_store.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr int kX = 6, kY = 5, kZ = 4;
+const std::string kMarker = "\n@@DATA@@\n";
+
+fs::path g_out;
+
+void seed(const std::string& target, const std::string& name, const std::string& bytes) {
+  fs::create_directories(g_out / target);
+  std::ofstream(g_out / target / name, std::ios::binary) << bytes;
+}
+
+// A kX x kY x kZ crop from the middle of a volume, as little-endian bytes of its type.
+struct Crop {
+  vos::VoxelType type;
+  std::string le;  // little-endian voxel bytes
+  std::string be() const {
+    const std::size_t vs = vos::voxel_size(type);
+    std::string b = le;
+    for (std::size_t i = 0; i + vs <= b.size(); i += vs)
+      for (std::size_t j = 0; j < vs / 2; ++j) std::swap(b[i + j], b[i + vs - 1 - j]);
+    return b;
+  }
+};
+
+Crop crop_of(const vos::Volume& v) {
+  const glm::ivec3 d = v.dims(), o = glm::max(glm::ivec3(0), (d - glm::ivec3(kX, kY, kZ)) / 2);
+  const std::size_t vs = vos::voxel_size(v.type());
+  Crop c{v.type(), {}};
+  for (int z = 0; z < kZ; ++z)
+    for (int y = 0; y < kY; ++y)
+      for (int x = 0; x < kX; ++x) {
+        const auto* p =
+            reinterpret_cast<const char*>(v.bytes().data()) +
+            v.index(std::min(o.x + x, d.x - 1), std::min(o.y + y, d.y - 1), std::min(o.z + z, d.z - 1)) * vs;
+        c.le.append(p, vs);
+      }
+  return c;
+}
+
+Crop crop_or_gradient(const fs::path& data, const std::string& file, vos::VoxelType type) {
+  if (fs::exists(data / file)) {
+    try {
+      return crop_of(vos::read_volume((data / file).string()));
+    } catch (const vos::Error& e) {
+      std::fprintf(stderr, "make_seeds: %s (using a gradient)\n", e.what());
+    }
+  }
+  vos::Volume v(glm::ivec3(kX, kY, kZ), type);
+  for (int z = 0; z < kZ; ++z)
+    for (int y = 0; y < kY; ++y)
+      for (int x = 0; x < kX; ++x) {
+        const int g = 10 * x + 7 * y + 3 * z;
+        v.visit([&](auto* p) { p[v.index(x, y, z)] = static_cast<std::remove_reference_t<decltype(*p)>>(g); });
+      }
+  return crop_of(v);
+}
+
+// gzip (windowBits 31) or zlib (15) compression of `s`.
+std::string deflate(const std::string& s, int window_bits) {
+  z_stream z{};
+  if (deflateInit2(&z, 9, Z_DEFLATED, window_bits, 8, Z_DEFAULT_STRATEGY) != Z_OK) throw vos::Error("zlib", "init");
+  std::string out(deflateBound(&z, uLong(s.size())) + 32, '\0');
+  z.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(s.data()));
+  z.avail_in = uInt(s.size());
+  z.next_out = reinterpret_cast<Bytef*>(out.data());
+  z.avail_out = uInt(out.size());
+  deflate(&z, Z_FINISH);
+  out.resize(z.total_out);
+  deflateEnd(&z);
+  return out;
+}
+std::string gzip(const std::string& s) { return deflate(s, 31); }
+
+void raw_seeds(const Crop& u8, const Crop& i16, const Crop& f32) {
+  seed("raw", "u8", "ctchest_6x5x4_uint8.raw\n" + u8.le);
+  seed("raw", "i16", "headsq_6x5x4_int16.raw\n" + i16.le);
+  seed("raw", "i16be", "anatomical_6x5x4_int16be.raw\n" + i16.be());
+  seed("raw", "gz", "stent_6x5x4_uint8.raw.gz\n" + gzip(u8.le));
+  seed("raw", "f32", "ramp_6x5x4_float32.raw\n" + f32.le);
+}
+
+void nrrd_seeds(const Crop& u8, const Crop& i16) {
+  const std::string sizes = "sizes: 6 5 4\n";
+  seed("nrrd", "raw_u8",
+       "NRRD0004\n# crop of ctchest\ntype: uint8\ndimension: 3\n" + sizes + "spacings: 1 1 2.5\nencoding: raw\n\n" +
+           u8.le);
+  seed("nrrd", "gzip_i16",
+       "NRRD0005\ntype: short\ndimension: 3\n" + sizes +
+           "endian: little\nencoding: gzip\nspace: left-posterior-superior\n"
+           "space directions: (0.5,0,0) (0,0.5,0) (0,0,1)\nspace origin: (1,2,3)\n\n" +
+           gzip(i16.le));
+  seed("nrrd", "detached_be",
+       "NRRD0004\ntype: int16\ndimension: 3\n" + sizes +
+           "endian: big\nencoding: raw\nline skip: 1\nbyte skip: 0\ndata file: d\n" + kMarker + "a skipped line\n" +
+           i16.be());
+  seed("nrrd", "detached_list",
+       "NRRD0004\ntype: uint8\ndimension: 3\nsizes: 6 5 2\nencoding: raw\n"
+       "data file: LIST 2\nd\nd\n" +
+           kMarker + u8.le.substr(0, 60));
+  seed("nrrd", "kinds_4d",
+       "NRRD0004\ntype: unsigned char\ndimension: 4\nsizes: 1 6 5 4\n"
+       "kinds: scalar domain domain domain\nencoding: raw\n\n" +
+           u8.le);
+}
+
+void metaimage_seeds(const Crop& u8, const Crop& i16) {
+  const std::string head = "ObjectType = Image\nNDims = 3\nDimSize = 6 5 4\nElementSpacing = 1 1 2\n";
+  seed("metaimage", "mha_u8", head + "ElementType = MET_UCHAR\nElementDataFile = LOCAL\n" + u8.le);
+  seed("metaimage", "mha_zlib",
+       head +
+           "BinaryData = True\nBinaryDataByteOrderMSB = False\nCompressedData = True\n"
+           "CompressedDataSize = " +
+           std::to_string(deflate(i16.le, 15).size()) + "\nElementType = MET_SHORT\nElementDataFile = LOCAL\n" +
+           deflate(i16.le, 15));
+  seed("metaimage", "mhd_be",
+       head +
+           "Offset = 1 2 3\nTransformMatrix = 1 0 0 0 1 0 0 0 1\n"
+           "BinaryDataByteOrderMSB = True\nElementType = MET_SHORT\nElementDataFile = d" +
+           kMarker + i16.be());
+}
+
+template <class H> std::string bytes_of(const H& h) { return std::string(reinterpret_cast<const char*>(&h), sizeof h); }
+
+void nifti_seeds(const fs::path& data, const Crop& u8, const Crop& i16) {
+  nifti_1_header h{};
+  h.sizeof_hdr = 348;
+  h.dim[0] = 3;
+  h.dim[1] = kX;
+  h.dim[2] = kY;
+  h.dim[3] = kZ;
+  h.dim[4] = h.dim[5] = h.dim[6] = h.dim[7] = 1;
+  h.datatype = DT_UINT8;
+  h.bitpix = 8;
+  h.pixdim[0] = 1;
+  h.pixdim[1] = h.pixdim[2] = 1;
+  h.pixdim[3] = 2.5f;
+  h.vox_offset = 352;
+  h.scl_slope = 1;
+  h.xyzt_units = NIFTI_UNITS_MM;
+  h.qform_code = 1;
+  h.quatern_d = 1;
+  std::memcpy(h.magic, "n+1", 4);
+  const std::string ext(4, '\0');
+  seed("nifti", "n1_u8", bytes_of(h) + ext + u8.le);
+  seed("nifti", "n1_u8.gz", gzip(bytes_of(h) + ext + u8.le));
+  h.datatype = DT_INT16;
+  h.bitpix = 16;
+  h.scl_slope = 2;
+  h.scl_inter = -1000;
+  h.sform_code = 2;
+  h.srow_x[0] = 1;
+  h.srow_y[1] = 1;
+  h.srow_z[2] = 2.5f;
+  seed("nifti", "n1_i16_scaled", bytes_of(h) + ext + i16.le);
+
+  nifti_2_header h2{};
+  h2.sizeof_hdr = 540;
+  std::memcpy(h2.magic, "n+2\0\r\n\032\n", 8);
+  h2.datatype = DT_INT16;
+  h2.bitpix = 16;
+  h2.dim[0] = 3;
+  h2.dim[1] = kX;
+  h2.dim[2] = kY;
+  h2.dim[3] = kZ;
+  for (int i = 4; i < 8; ++i) h2.dim[i] = 1;
+  for (int i = 0; i < 4; ++i) h2.pixdim[i] = 1;
+  h2.vox_offset = 544;
+  h2.scl_slope = 1;
+  h2.xyzt_units = NIFTI_UNITS_MM;
+  seed("nifti", "n2_i16", bytes_of(h2) + ext + i16.le);
+
+  // The shared big-endian scan's own header (348 bytes + extension flag), dims patched to the crop.
+  const fs::path be = data / "anatomical_33x41x25_int16be.nii";
+  if (fs::exists(be)) {
+    std::ifstream in(be, std::ios::binary);
+    std::string hdr(352, '\0');
+    in.read(hdr.data(), 352);
+    if (in.gcount() == 352) {
+      const int dims[3] = {kX, kY, kZ};
+      for (int i = 0; i < 3; ++i) {
+        hdr[std::size_t(42 + 2 * i)] = char(dims[i] >> 8);
+        hdr[std::size_t(43 + 2 * i)] = char(dims[i] & 0xFF);
+      }
+      seed("nifti", "anatomical_be", hdr + i16.be());
+    }
+  }
+}
+
+// A small, valid model: a tetrahedron, 1 cone x 3 lines, a few samples per ray.
+void model_seeds() {
+  vos::VosModel m;
+  m.params.iso = 20.5;
+  m.params.cones = 1;
+  m.params.lines_per_cone = 3;
+  m.mesh.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  m.mesh.normals = {{-0.577f, -0.577f, -0.577f}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  m.mesh.triangles = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
+  m.lines = vos::make_observation_lines(1, 3, false);
+  vos::SampleStore& s = m.samples;
+  s.vertex_count = 4;
+  s.lines_per_vertex = 3;
+  s.intensity_offset = 0;
+  s.intensity_scale = 1;
+  s.vertex_offset.push_back(0);
+  for (std::uint32_t v = 0; v < 4; ++v) {
+    for (std::uint32_t l = 0; l < 3; ++l) {
+      const std::uint16_t n = std::uint16_t((v + l) % 3);
+      s.ray_count.push_back(n);
+      s.ray_length.push_back(vos::half_from_float(n ? 1.5f : 0.0f));
+      for (std::uint16_t i = 0; i < n; ++i) {
+        s.intensity.push_back(std::uint16_t(100 * (v + 1) + i));
+        s.position.push_back(std::uint8_t(80 * i));
+      }
+    }
+    s.vertex_offset.push_back(s.intensity.size());
+  }
+  m.source_name = "seed";
+  m.source_dims = glm::ivec3(4);
+  m.source_max = 255;
+  const fs::path dir = g_out / "model";
+  fs::create_directories(dir);
+  vos::save_model(m, (dir / "plain.vos").string());
+  vos::LineColors c;
+  c.vertex_count = 4;
+  c.lines_per_vertex = 3;
+  c.rgba.assign(12, {});
+  const std::string tf = vos::to_json(vos::builtin_preset("ct-bone"));
+  vos::save_model(m, (dir / "colors_tf.vos").string(), &c, &tf);
+}
+
+void tf_seeds() {
+  for (const std::string& name : vos::builtin_preset_names())
+    seed("tf_json", name, vos::to_json(vos::builtin_preset(name)));
+  seed("tf_json", "vos_fields",
+       R"({"Name":"x","ColorSpace":"RGB","RGBPoints":[0,0,0,0,100,1,0.5,0.25],)"
+       R"("Points":[0,0,0.5,0,100,1,0.5,0],"vosPositionOpacity":[0,1,1,0],"vosOpacityMode":"product",)"
+       R"("vosSurfaceColor":[0.9,0.9,0.9],"vosBlendSurface":false,"vosTermination":0.95})");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc != 3) {
+    std::fprintf(stderr, "usage: make_seeds <shared data folder> <output folder>\n");
+    return 2;
+  }
+  const fs::path data = argv[1];
+  g_out = argv[2];
+  try {
+    const Crop u8 = crop_or_gradient(data, "ctchest_64x64x64_uint8.raw", vos::VoxelType::UInt8);
+    const Crop i16 = crop_or_gradient(data, "headsq_64x64x93_int16.raw", vos::VoxelType::Int16);
+    const Crop f32 = crop_or_gradient(data, "no-float-scan", vos::VoxelType::Float32);
+    raw_seeds(u8, i16, f32);
+    nrrd_seeds(u8, i16);
+    metaimage_seeds(u8, i16);
+    nifti_seeds(data, u8, i16);
+    model_seeds();
+    tf_seeds();
+  } catch (const vos::Error& e) {
+    std::fprintf(stderr, "make_seeds: %s\n", e.what());
+    return 1;
+  }
+  std::printf("make_seeds: wrote %s\n", g_out.string().c_str());
+  return 0;
+}
