@@ -270,20 +270,25 @@ AtomicFile::~AtomicFile() {
 }
 
 void AtomicFile::write(const void* data, std::size_t n) {
+  if (!file_) throw Error(path_, "write after the file was finished");
   if (n && std::fwrite(data, 1, n, file_) != n)
     throw Error(path_, std::string("write failed: ") + std::strerror(errno));
 }
 
-void AtomicFile::commit() {
-  if (committed_) return;
-  const bool stream = direct();
+void AtomicFile::finish() {
+  if (!file_) return;
   // A stream cannot be fsync'ed (EINVAL on pipes and /dev/null); flushing is all there is.
-  if (std::fflush(file_) != 0 || (!stream && ::fsync(fileno(file_)) != 0))
+  if (std::fflush(file_) != 0 || (!direct() && ::fsync(fileno(file_)) != 0))
     throw Error(path_, std::string("write failed: ") + std::strerror(errno));
   const int rc = std::fclose(file_);
   file_ = nullptr;
   if (rc != 0) throw Error(path_, std::string("write failed: ") + std::strerror(errno));
-  if (stream) {
+}
+
+void AtomicFile::commit() {
+  if (committed_) return;
+  finish();
+  if (direct()) {
     committed_ = true;
     return;
   }

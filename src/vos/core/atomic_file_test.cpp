@@ -69,6 +69,27 @@ TEST(AtomicFile, CommitReplacesAndAnUncommittedWriterLeavesTheOldFile) {
   EXPECT_TRUE(temps_in(dir).empty());
 }
 
+TEST(AtomicFile, FinishClosesEarlyAndCommitOnlyRenames) {
+  const auto dir = testing::temp_dir();
+  const std::string out = dir / "late.bin";
+  spit(out, "old");
+  {
+    AtomicFile f(out);
+    f.write("new", 3);
+    f.finish();
+    EXPECT_THROW(f.write("x", 1), Error);
+    EXPECT_EQ(slurp(out), "old");
+    EXPECT_EQ(slurp(f.temp_path()), "new");
+  }  // finished but never committed: removed
+  EXPECT_EQ(slurp(out), "old");
+  EXPECT_TRUE(temps_in(dir).empty());
+  AtomicFile g(out);
+  g.write("newer", 5);
+  g.finish();
+  g.commit();
+  EXPECT_EQ(slurp(out), "newer");
+}
+
 // Defect 4: a device node or FIFO output was replaced by a regular file (as root, -o /dev/null
 // destroyed /dev/null). A private copy of the null device (mknod, root only) shows it safely.
 TEST(AtomicFile, CharacterDeviceIsWrittenDirectlyNeverReplaced) {
