@@ -54,8 +54,7 @@ std::string section_tag_name(std::uint32_t t) {
 std::uint64_t checksum64(const void* data, std::size_t n) {
   const auto* p = static_cast<const unsigned char*>(data);
   // Four independent lanes over 32-byte blocks keep four multiplies in flight.
-  std::uint64_t h[4] = {0x243F6A8885A308D3ull, 0x13198A2E03707344ull, 0xA4093822299F31D0ull,
-                        0x082EFA98EC4E6C89ull};
+  std::uint64_t h[4] = {0x243F6A8885A308D3ull, 0x13198A2E03707344ull, 0xA4093822299F31D0ull, 0x082EFA98EC4E6C89ull};
   std::size_t i = 0;
   for (; i + 32 <= n; i += 32)
     for (int j = 0; j < 4; ++j) {
@@ -134,8 +133,7 @@ void SectionWriter::write(const std::string& path, const FileKind& kind, std::ui
 
 // ---- reading ---------------------------------------------------------------------------------
 
-SectionReader::SectionReader(const std::string& path, const FileKind& kind, std::uint32_t max_version)
-    : path_(path) {
+SectionReader::SectionReader(const std::string& path, const FileKind& kind, std::uint32_t max_version) : path_(path) {
   file_ = std::fopen(path.c_str(), "rb");
   if (!file_) throw Error(path, std::string("cannot open: ") + std::strerror(errno));
   if (std::fseek(file_, 0, SEEK_END) != 0) fail("cannot seek");
@@ -166,8 +164,8 @@ SectionReader::SectionReader(const std::string& path, const FileKind& kind, std:
   }
   if (!header_ok || version_ == 0) fail("corrupted header (checksum mismatch)");
   if (file_size != size_)
-    fail((size_ < file_size ? "truncated: header says " : "unexpected size: header says ") +
-         std::to_string(file_size) + " bytes, file has " + std::to_string(size_));
+    fail((size_ < file_size ? "truncated: header says " : "unexpected size: header says ") + std::to_string(file_size) +
+         " bytes, file has " + std::to_string(size_));
   if (table_offset != kHeaderSize || count > kMaxSections) fail("corrupted header");
   const std::uint64_t table_bytes = std::uint64_t(count) * kEntrySize;
   if (table_offset + table_bytes > size_) fail("truncated section table");
@@ -188,9 +186,7 @@ SectionReader::SectionReader(const std::string& path, const FileKind& kind, std:
   if (next != size_) fail("corrupted section table (sections do not end at the file end)");
 }
 
-SectionReader::~SectionReader() {
-  if (file_) std::fclose(file_);
-}
+SectionReader::~SectionReader() = default;  // file_ closes itself
 
 void SectionReader::fail(const std::string& problem) const { throw Error(path_, problem); }
 

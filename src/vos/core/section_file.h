@@ -127,7 +127,24 @@ public:
 
 private:
   std::string path_;
-  std::FILE* file_ = nullptr;
+  // Owns the FILE*: closed when the reader goes, also when its constructor throws (a refused
+  // file used to leak its descriptor; a process that tries many files ran out of them).
+  struct OwnedFile {
+    std::FILE* f = nullptr;
+    OwnedFile() = default;
+    OwnedFile(const OwnedFile&) = delete;
+    OwnedFile& operator=(const OwnedFile&) = delete;
+    ~OwnedFile() {
+      if (f) std::fclose(f);
+    }
+    OwnedFile& operator=(std::FILE* p) {
+      if (f) std::fclose(f);
+      f = p;
+      return *this;
+    }
+    operator std::FILE*() const { return f; }
+  };
+  OwnedFile file_;
   std::uint64_t size_ = 0;
   std::uint32_t version_ = 0;
   std::vector<SectionEntry> entries_;

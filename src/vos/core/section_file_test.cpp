@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cstdint>
+#include <filesystem>
+#include <fstream>
 #include <limits>
 #include <string>
 #include <vector>
@@ -40,6 +42,28 @@ TEST(SectionFile, ArrayCountThatOverflowsTheByteSizeIsRefused) {
   const std::uint64_t wrapping = (std::uint64_t(1) << 63) + 2;  // x 2 bytes == 4 (mod 2^64)
   EXPECT_THROW(r.read_array(r.need(section_tag("ARRY")), back, wrapping), Error);
   EXPECT_THROW(r.read_array(r.need(section_tag("ARRY")), back, std::numeric_limits<std::uint64_t>::max()), Error);
+}
+
+int open_descriptors() {
+  int n = 0;
+  for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator("/proc/self/fd")) ++n;
+  return n;
+}
+
+// A file refused by the constructor (bad magic, truncated, corrupted header) leaked its FILE*:
+// the destructor does not run when a constructor throws.
+TEST(SectionFile, RefusedFilesDoNotLeakDescriptors) {
+  const auto dir = testing::temp_dir();
+  const std::string bad = dir / "bad.bin", good = dir / "good.bin";
+  { std::ofstream(bad) << "not a section file at all, but long enough to read a header from it........"; }
+  SectionWriter w;
+  w.write(good, kTestKind, 1);
+  const int before = open_descriptors();
+  for (int i = 0; i < 200; ++i) {
+    EXPECT_THROW(SectionReader(bad, kTestKind, 1), Error);
+    EXPECT_THROW(SectionReader(good, kTestKind, 0), Error);  // "written by a newer vos"
+  }
+  EXPECT_EQ(open_descriptors(), before);
 }
 
 }  // namespace
