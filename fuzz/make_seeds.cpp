@@ -24,7 +24,9 @@
 #include "vos/core/volume.h"
 #include "vos/io/read_volume.h"
 #include "vos/model/model_file.h"
+#include "vos/model/model_record.h"
 #include "vos/model/observation_lines.h"
+#include "vos/model/precompute_params.h"
 #include "vos/model/sample_store.h"
 
 namespace fs = std::filesystem;
@@ -258,6 +260,13 @@ void model_seeds() {
   c.rgba.assign(12, {});
   const std::string tf = vos::to_json(vos::builtin_preset("ct-bone"));
   vos::save_model(m, (dir / "colors_tf.vos").string(), &c, &tf);
+
+  // fuzz_params: the record of this model, typical flag values, and a dictionary of the
+  // table's parameter names (so the fuzzer need not guess them).
+  seed("params", "record", vos::model_record(m));
+  seed("params", "flags", "iso=54.5\ncones=3\nlines=8\nthreshold=10:200\npercentile=1:99.5\nstaggered=true\n");
+  std::ofstream dict(g_out / "params.dict");
+  for (const auto& param : vos::precompute_param_table().params) dict << '"' << param.name << "=\"\n";
 }
 
 void tf_seeds() {

@@ -34,9 +34,10 @@ one() {
   mkdir -p "$corpus" "$artifacts"
   local args=(-max_total_time="$secs" -timeout=10 -rss_limit_mb=2048 -max_len=8192 -print_final_stats=1
               -artifact_prefix="$artifacts")
-  [[ -f fuzz/dict/$t.dict ]] && args+=(-dict="fuzz/dict/$t.dict")
+  if [[ -f fuzz/dict/$t.dict ]]; then args+=(-dict="fuzz/dict/$t.dict"); fi
+  if [[ -f $seeds/$t.dict ]]; then args+=(-dict="$seeds/$t.dict"); fi  # generated (make_seeds)
   local dirs=("$corpus" "$seeds/$t")
-  [[ -d fuzz/seeds/$t ]] && dirs+=("fuzz/seeds/$t")
+  if [[ -d fuzz/seeds/$t ]]; then dirs+=("fuzz/seeds/$t"); fi
   local rc=0
   "$bin/fuzz_$t" "${args[@]}" "${dirs[@]}" > "$log" 2>&1 || rc=$?
   local execs cov ft

@@ -113,6 +113,14 @@ std::string resolve_links(const std::string& path) {
   for (int depth = 0; depth < 40; ++depth) {
     struct stat st {};
     if (::lstat(p.c_str(), &st) != 0 || !S_ISLNK(st.st_mode)) return p;
+    // The kernel's protected_symlinks rule, which does not apply since we follow the link
+    // ourselves: in a sticky world-writable folder (/tmp) a link is followed only if it is
+    // ours or the folder owner's, so nobody can plant /tmp/out.vos -> /etc/passwd for root.
+    struct stat dir {};
+    const std::string folder = folder_of(p);
+    if (::stat(folder.empty() ? "." : folder.c_str(), &dir) == 0 && (dir.st_mode & S_ISVTX) &&
+        (dir.st_mode & S_IWOTH) && st.st_uid != ::geteuid() && st.st_uid != dir.st_uid)
+      throw Error(path, "is a symbolic link of another user in a shared folder: not followed");
     char buf[PATH_MAX];
     const ssize_t n = ::readlink(p.c_str(), buf, sizeof buf);
     if (n <= 0 || n >= ssize_t(sizeof buf)) return p;  // unreadable: let open() report it

@@ -6,7 +6,9 @@
 //   1. Resolve the output: if <path> is a symbolic link (a chain of them, up to 40), the file
 //      written is the link's final target, so the link stays a link (a dangling link creates
 //      its target). The temporary lives next to that target, so the final rename never crosses
-//      a file system.
+//      a file system. As the kernel does for open() (protected_symlinks), a link in a sticky
+//      world-writable folder (/tmp) is followed only if it belongs to us or to the folder's
+//      owner; another user's link there is refused.
 //   2. Remove stale temporaries of this output: "<name>.tmp-<pid>" files in the target's folder
 //      whose <pid> is no longer a running process (a writer killed by SIGKILL, or by a crash).
 //      A temporary of a live process (a concurrent writer) is left alone.

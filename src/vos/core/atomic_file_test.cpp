@@ -183,6 +183,22 @@ TEST(AtomicFile, SymlinkOutputWritesItsTargetAndStaysALink) {
   EXPECT_THROW(write_text(dir / "links/loop1", "x"), Error);
 }
 
+TEST(AtomicFile, AnotherUsersLinkInAStickyFolderIsNotFollowed) {
+  if (::geteuid() != 0) GTEST_SKIP() << "needs root to make a link owned by another user";
+  const auto dir = testing::temp_dir();
+  fs::create_directories(dir / "tmp");
+  ASSERT_EQ(::chmod((dir / "tmp").c_str(), 01777), 0);
+  spit(dir / "victim", "precious");
+  fs::create_symlink(dir / "victim", dir / "tmp/out.vos");
+  ASSERT_EQ(::lchown((dir / "tmp/out.vos").c_str(), 12345, 12345), 0);
+  EXPECT_THROW(write_text(dir / "tmp/out.vos", "overwritten"), Error);
+  EXPECT_EQ(slurp(dir / "victim"), "precious");
+  // Our own link there is followed.
+  fs::create_symlink(dir / "victim", dir / "tmp/mine.vos");
+  write_text(dir / "tmp/mine.vos", "mine");
+  EXPECT_EQ(slurp(dir / "victim"), "mine");
+}
+
 // Defect 10: a legal 251-byte name failed because ".tmp-<pid>" made the temporary too long.
 TEST(AtomicFile, LongestLegalNamesWork) {
   const auto dir = testing::temp_dir();
