@@ -36,8 +36,8 @@ enum class SourceType : std::uint8_t { Int8, UInt8, Int16, UInt16, Int32, UInt32
 
 std::size_t source_size(SourceType t);
 std::string_view to_string(SourceType t);
-VoxelType stored_type(SourceType t);   // the Volume type a stored type is kept as
-SourceType source_type(VoxelType t);   // the identity mapping for native types
+VoxelType stored_type(SourceType t);  // the Volume type a stored type is kept as
+SourceType source_type(VoxelType t);  // the identity mapping for native types
 
 // "64x64x93"
 std::string dims_text(std::span<const std::int64_t> dims);
@@ -58,7 +58,8 @@ void read_voxels(InputStream& in, SourceType src, bool big_endian, Volume& out);
 
 // After the voxels of a compressed stream: reads the rest, so that zlib verifies the
 // stream's check value, and returns how many decompressed bytes followed the voxels.
-// Throws "<path>: truncated: ..." if the compressed stream was cut off.
+// Throws "<path>: truncated: ..." if the compressed stream was cut off, and "<path>: N bytes
+// of trailing garbage ..." if anything but zero padding follows its end.
 std::uint64_t finish_compressed(InflateStream& z);
 
 // Reverses the byte order of every `elem`-byte element (2, 4 or 8), in place, in parallel.
