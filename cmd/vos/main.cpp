@@ -9,6 +9,7 @@
 #include "param_flags.h"
 #include "vos/core/check.h"
 #include "vos/core/error.h"
+#include "vos/core/memory_limit.h"
 #include "vos/core/parallel.h"
 #include "vos/core/progress.h"
 #include "vos/model/model_file.h"
@@ -21,6 +22,10 @@ int main(int argc, char** argv) {
   app.add_option("--threads", threads, "Worker threads (default: all cores)")
       ->check(CLI::NonNegativeNumber);
   app.add_flag("--quiet,-q", quiet, "No progress output");
+  std::string max_memory;  // core/memory_limit.h: caps every big allocation, checked before allocating
+  app.add_option("--max-memory", max_memory,
+                 "Largest allocation vos may make (a volume, a model, an array), e.g. 4G, 512M, 80% "
+                 "(default: the memory available)");
   app.set_version_flag("--version", std::string("vos ") + VOS_VERSION + " (.vos model format " +
                                         std::to_string(vos::kModelFormatVersion) + ", reads 1.." +
                                         std::to_string(vos::kModelFormatVersion) + ")",
@@ -43,6 +48,7 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
     vos::ThreadLimit limit(threads);
     if (quiet) vos::set_progress_enabled(false);
+    if (!max_memory.empty()) vos::set_memory_limit(vos::parse_memory_size(max_memory, "--max-memory"));
     for (auto& c : commands)
       if (c.app->parsed()) c.run();
   } catch (const CLI::ParseError& e) {

@@ -1,6 +1,7 @@
 #include "vos/core/memory_limit.h"
 
 #include <algorithm>
+#include <atomic>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -85,7 +86,19 @@ std::string memory_text(std::uint64_t n) {
   return buf;
 }
 
+namespace {
+std::atomic<std::uint64_t> g_memory_limit{0};  // 0: none set (use the available memory)
+}  // namespace
+
+void set_memory_limit(std::uint64_t bytes) { g_memory_limit.store(bytes, std::memory_order_relaxed); }
+
+std::uint64_t memory_limit() {
+  const std::uint64_t set = g_memory_limit.load(std::memory_order_relaxed);
+  return set ? set : default_memory_limit();
+}
+
 void check_memory(std::string_view what, std::uint64_t bytes, std::uint64_t limit, std::string_view purpose) {
+  if (limit == 0) limit = g_memory_limit.load(std::memory_order_relaxed);
   const bool given = limit != 0;
   if (!given) limit = default_memory_limit();
   if (bytes <= limit) return;

@@ -20,8 +20,16 @@ namespace vos {
 std::uint64_t available_memory();
 std::uint64_t default_memory_limit();
 
+// The process-wide limit (the command line's global --max-memory): once set, every check with
+// limit 0 — ReadOptions::max_memory's default, the .vos loader, every big array of the pipeline
+// (core/huge_pages.h) — compares against it instead of the available memory. It caps each
+// allocation, not their sum: a volume, a model, a sample store, a filtered copy. 0 restores
+// the default. memory_limit() is the limit in force (the one set, else default_memory_limit()).
+void set_memory_limit(std::uint64_t bytes);
+std::uint64_t memory_limit();
+
 // Throws vos::Error(what, "needs <bytes> for <purpose>, more than the memory limit of <limit>")
-// if bytes > limit. limit 0 means default_memory_limit().
+// if bytes > limit. limit 0 means the process-wide limit if one is set, else default_memory_limit().
 void check_memory(std::string_view what, std::uint64_t bytes, std::uint64_t limit, std::string_view purpose);
 
 // "256 MiB", "1.5 GiB", "812 bytes"

@@ -43,5 +43,22 @@ TEST(MemoryLimit, ParsesSizes) {
   for (const char* bad : {"", "abc", "-1G", "12X", "150%", "0"}) EXPECT_THROW(parse_memory_size(bad), Error) << bad;
 }
 
+// The global --max-memory: checks without their own limit use it; 0 restores the default.
+TEST(MemoryLimit, ProcessWideLimitAppliesToChecksWithoutALimit) {
+  set_memory_limit(1000);
+  EXPECT_EQ(memory_limit(), 1000u);
+  EXPECT_NO_THROW(check_memory("m.vos", 1000, 0, "the model"));
+  try {
+    check_memory("m.vos", 2000, 0, "the model");
+    ADD_FAILURE() << "no error";
+  } catch (const Error& e) {
+    EXPECT_STREQ(e.what(), "m.vos: needs 2000 bytes for the model, more than the memory limit of 1000 bytes");
+  }
+  EXPECT_NO_THROW(check_memory("m.vos", 2000, 5000, "the model"));  // an explicit limit wins
+  set_memory_limit(0);
+  EXPECT_EQ(memory_limit(), default_memory_limit());
+  EXPECT_NO_THROW(check_memory("m.vos", 2000, 0, "the model"));
+}
+
 }  // namespace
 }  // namespace vos

@@ -5,6 +5,7 @@
 #include <cstring>
 
 #include "vos/core/error.h"
+#include "vos/core/memory_limit.h"
 #include "vos/model/model_record.h"
 
 namespace vos {
@@ -93,6 +94,7 @@ void save_model(const VosModel& m, const std::string& path, const LineColors* co
 
 VosModel load_model(const std::string& path, LineColors* colors, std::string* tf_json) {
   SectionReader r(path, kModelKind, kModelFormatVersion);
+  check_memory(path, r.file_size(), 0, "the model");  // its arrays take about the file's size
   VosModel m;
   read_model_record(r.read_text(r.need(kParm)), r.version(), path, m);
   // Mesh.
