@@ -11,7 +11,7 @@ packages=(
   libjsoncpp-dev libpugixml-dev libtinygltf-dev
   libnifti2-dev libgdcm-dev dcm2niix libtbb-dev libmeshoptimizer-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  clang-14 clang-format
+  clang-14 clang-format libfuzzer-14-dev
   libimgui-dev xvfb xauth
 )
 if [[ "${1:-}" == "--with-vtk" ]]; then packages+=(libvtk9-dev xvfb); fi
