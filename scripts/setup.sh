@@ -7,7 +7,7 @@ set -euo pipefail
 packages=(
   build-essential cmake ninja-build pkg-config
   libglm-dev libepoxy-dev libegl-dev libegl-mesa0 libgl-dev libgles-dev libgl1-mesa-dri libglfw3-dev
-  nlohmann-json3-dev libcli11-dev libpng-dev zlib1g-dev
+  nlohmann-json3-dev libcli11-dev libpng-dev zlib1g-dev libzstd-dev
   libnifti2-dev libtbb-dev libmeshoptimizer-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   clang-14 clang-format

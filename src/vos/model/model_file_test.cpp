@@ -331,8 +331,11 @@ TEST(ModelFile, Version1FilesStillLoad) {
   m.params.percentile_hi = 100.0;
   m.params.staggered = true;
   const std::string v2 = (dir / "v2.vos").string();
-  save_model(m, v2);
-  // Rewrite the PARM record the way version 1 did, keep every other section as is.
+  ModelWriteOptions flat;
+  flat.compress = false;  // the flat store sections version 1 had
+  save_model(m, v2, nullptr, nullptr, flat);
+  // Rewrite the PARM record the way version 1 did, keep every other section as is, in the
+  // container layout of the time (flat checksums, no encodings).
   SectionReader r(v2, FileKind{{'V', 'O', 'S', 'M', 'O', 'D', 'E', 'L'}, ".vos model"}, kModelFormatVersion);
   std::string parm = r.read_text(r.need(section_tag("PARM")));
   auto replace_line = [&parm](const std::string& key, const std::string& lines) {
@@ -348,7 +351,7 @@ TEST(ModelFile, Version1FilesStillLoad) {
   replace_line("all_voxels", "all_voxels=0\n");
   const FileKind kind{{'V', 'O', 'S', 'M', 'O', 'D', 'E', 'L'}, ".vos model"};
   auto write_v1 = [&](const std::string& path) {
-    SectionWriter w;
+    SectionWriter w(/*legacy=*/true);
     for (const SectionEntry& e : r.sections()) {
       if (e.tag == section_tag("PARM")) {
         w.add_owned(e.tag, parm);
