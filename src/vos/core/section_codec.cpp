@@ -9,6 +9,7 @@
 #include <tbb/parallel_for.h>
 #include <zstd.h>
 
+#include "vos/core/byte_buffer.h"
 #include "vos/core/error.h"
 
 namespace vos {
@@ -26,40 +27,94 @@ template <class T> T get(const std::byte* p) {
 
 bool valid_word(unsigned w) { return w == 1 || w == 2 || w == 4 || w == 8; }
 
+constexpr std::size_t kFilterBlock = 65536;
+template <class T> constexpr std::size_t kFilterBlockWords = kFilterBlock / sizeof(T);
+
+// The filters in two simple passes over aligned words (both loops vectorise): prediction
+// (Delta/Xor against the word `stride` earlier) and the byte-plane transposition.
+template <class T> void load_words(const std::byte* in, T* w, std::size_t n) {
+  if (n) std::memcpy(w, in, n * sizeof(T));
+}
+template <class T> void predict(T* w, std::size_t n, ByteFilter f, unsigned stride) {
+  // Backwards, so each word is predicted from the original (not yet replaced) one before it.
+  if (f == ByteFilter::Delta) {
+    for (std::size_t i = n; i-- > stride;) w[i] = T(w[i] - w[i - stride]);
+  } else if (f == ByteFilter::Xor) {
+    for (std::size_t i = n; i-- > stride;) w[i] = T(w[i] ^ w[i - stride]);
+  }
+}
+// The running value of each of the `stride` interleaved sequences stays in a register (a
+// loop reading w[i − stride] back from memory is bound by store-to-load forwarding, ~5
+// cycles per word).
+template <class T, class Op> void unpredict_with(T* w, std::size_t n, unsigned stride, Op op) {
+  if (stride == 1) {
+    if (n == 0) return;
+    T acc = w[0];
+    for (std::size_t i = 1; i < n; ++i) w[i] = acc = op(w[i], acc);
+    return;
+  }
+  for (unsigned j = 0; j < stride && j < n; ++j) {
+    T acc = w[j];
+    for (std::size_t i = j + stride; i < n; i += stride) w[i] = acc = op(w[i], acc);
+  }
+}
+template <class T> void unpredict(T* w, std::size_t n, ByteFilter f, unsigned stride) {
+  if (f == ByteFilter::Delta) {
+    unpredict_with(w, n, stride, [](T a, T b) { return T(a + b); });
+  } else if (f == ByteFilter::Xor) {
+    unpredict_with(w, n, stride, [](T a, T b) { return T(a ^ b); });
+  }
+}
+template <class T> void to_planes(const T* w, std::byte* out, std::size_t n) {
+  for (unsigned b = 0; b < sizeof(T); ++b) {
+    std::uint8_t* o = reinterpret_cast<std::uint8_t*>(out) + std::size_t(b) * n;
+    for (std::size_t i = 0; i < n; ++i) o[i] = std::uint8_t(w[i] >> (8 * b));
+  }
+}
+template <class T> void from_planes(const std::byte* in, T* w, std::size_t n) {
+  const auto* p = reinterpret_cast<const std::uint8_t*>(in);
+  for (std::size_t i = 0; i < n; ++i) w[i] = T(p[i]);
+  for (unsigned b = 1; b < sizeof(T); ++b) {
+    const std::uint8_t* q = p + std::size_t(b) * n;
+    for (std::size_t i = 0; i < n; ++i) w[i] = T(w[i] | T(T(q[i]) << (8 * b)));
+  }
+}
+
 template <class T>
 void forward(const std::byte* in, std::byte* out, std::size_t n, ByteFilter f, unsigned stride) {
-  constexpr unsigned W = sizeof(T);
-  for (std::size_t i = 0; i < n; ++i) {
-    T v = get<T>(in + i * W);
-    if (i >= stride && f != ByteFilter::Shuffle) {
-      const T p = get<T>(in + (i - stride) * W);
-      v = f == ByteFilter::Delta ? T(v - p) : T(v ^ p);
-    }
-    if constexpr (W == 1) {
-      out[i] = std::byte(v);
-    } else {
-      for (unsigned b = 0; b < W; ++b) out[std::size_t(b) * n + i] = std::byte((v >> (8 * b)) & 0xFF);
-    }
+  // Words in an aligned scratch (on the stack for a filter block, the usual case).
+  alignas(64) T stack[kFilterBlockWords<T>];
+  std::vector<T> heap;
+  T* w = stack;
+  if (n > kFilterBlockWords<T>) {
+    heap.resize(n);
+    w = heap.data();
+  }
+  load_words(in, w, n);
+  predict(w, n, f, stride);
+  if constexpr (sizeof(T) == 1) {
+    if (n) std::memcpy(out, w, n);
+  } else {
+    to_planes(w, out, n);
   }
 }
 
 template <class T>
 void inverse(const std::byte* in, std::byte* out, std::size_t n, ByteFilter f, unsigned stride) {
-  constexpr unsigned W = sizeof(T);
-  for (std::size_t i = 0; i < n; ++i) {
-    T v;
-    if constexpr (W == 1) {
-      v = T(in[i]);
-    } else {
-      v = 0;
-      for (unsigned b = 0; b < W; ++b) v = T(v | T(T(std::uint8_t(in[std::size_t(b) * n + i])) << (8 * b)));
-    }
-    if (i >= stride && f != ByteFilter::Shuffle) {
-      const T p = get<T>(out + (i - stride) * W);
-      v = f == ByteFilter::Delta ? T(v + p) : T(v ^ p);
-    }
-    put<T>(out + i * W, v);
+  alignas(64) T stack[kFilterBlockWords<T>];
+  std::vector<T> heap;
+  T* w = stack;
+  if (n > kFilterBlockWords<T>) {
+    heap.resize(n);
+    w = heap.data();
   }
+  if constexpr (sizeof(T) == 1) {
+    load_words(in, w, n);
+  } else {
+    from_planes(in, w, n);
+  }
+  unpredict(w, n, f, stride);
+  if (n) std::memcpy(out, w, n * sizeof(T));
 }
 
 template <bool Forward>
@@ -96,8 +151,6 @@ struct DCtxDeleter {
   void operator()(ZSTD_DCtx* c) const { ZSTD_freeDCtx(c); }
 };
 
-constexpr std::size_t kFilterBlock = 65536;
-
 // The filter block of a (word, stride): 64 KiB rounded down to whole filter units.
 std::uint64_t filter_block(unsigned word, unsigned stride) {
   const std::uint64_t unit = std::uint64_t(word) * stride;
@@ -111,6 +164,7 @@ bool is_identity(ByteFilter f, unsigned word) {
 struct ThreadContexts {
   std::unique_ptr<ZSTD_CCtx, CCtxDeleter> cctx;
   std::unique_ptr<ZSTD_DCtx, DCtxDeleter> dctx;
+  ByteBuffer buffer, buffer2;  // a chunk's filtered / compressed bytes
   ZSTD_CCtx* encoder() {
     if (!cctx) cctx.reset(ZSTD_createCCtx());
     if (!cctx) throw Error("encode", "out of memory");
@@ -160,40 +214,28 @@ std::vector<std::byte> encode_payload(std::span<const std::byte> bytes, const Se
   std::vector<std::vector<std::byte>> out(n);
   std::vector<std::uint64_t> stored(n);
   auto encode_chunk = [&](std::size_t c) {
-    ZSTD_CCtx* z = ws.impl().contexts.local().encoder();
+    ThreadContexts& t = ws.impl().contexts.local();
+    ZSTD_CCtx* z = t.encoder();
     const std::uint64_t b = c * chunk, len = std::min(chunk, raw - b);
-    const std::byte* in = bytes.data() + b;
-    std::vector<std::byte>& o = out[c];
-    o.resize(ZSTD_compressBound(len));
-    ZSTD_CCtx_reset(z, ZSTD_reset_session_and_parameters);
-    ZSTD_CCtx_setParameter(z, ZSTD_c_compressionLevel, enc.level);
-    ZSTD_CCtx_setPledgedSrcSize(z, len);
-    ZSTD_outBuffer ob{o.data(), o.size(), 0};
-    alignas(64) std::byte scratch[kFilterBlock];
-    for (std::uint64_t f = 0; f < len; f += fb) {
-      const std::uint64_t m = std::min(fb, len - f);
-      const std::byte* src = in + f;
-      if (!identity) {
-        apply_filter(std::span(src, m), std::span(scratch, m), enc.filter, enc.word, enc.stride);
-        src = scratch;
-      }
-      ZSTD_inBuffer ib{src, m, 0};
-      const bool last = f + m == len;
-      for (;;) {
-        const std::size_t r = ZSTD_compressStream2(z, &ob, &ib, last ? ZSTD_e_end : ZSTD_e_continue);
-        if (ZSTD_isError(r)) throw Error("encode", ZSTD_getErrorName(r));
-        if (last ? r == 0 : ib.pos == ib.size) break;
-      }
-    }
-    if (ob.pos < len) {
-      o.resize(ob.pos);
-      stored[c] = ob.pos;
-    } else {  // incompressible: keep the filtered bytes
-      o.resize(len);
+    const std::byte* src = bytes.data() + b;
+    if (!identity) {  // the whole chunk filtered into the thread's buffer, filter block by block
+      if (t.buffer.size() < len) t.buffer.resize_for_overwrite(chunk);
       for (std::uint64_t f = 0; f < len; f += fb) {
         const std::uint64_t m = std::min(fb, len - f);
-        apply_filter(std::span(in + f, m), std::span(o.data() + f, m), enc.filter, enc.word, enc.stride);
+        apply_filter(std::span(src + f, m), std::span(t.buffer.data() + f, m), enc.filter, enc.word, enc.stride);
       }
+      src = t.buffer.data();
+    }
+    const std::size_t bound = ZSTD_compressBound(len);
+    if (t.buffer2.size() < bound) t.buffer2.resize_for_overwrite(ZSTD_compressBound(chunk));
+    const std::size_t zn = ZSTD_compressCCtx(z, t.buffer2.data(), bound, src, len, enc.level);
+    if (ZSTD_isError(zn)) throw Error("encode", ZSTD_getErrorName(zn));
+    std::vector<std::byte>& o = out[c];
+    if (zn < len) {
+      o.assign(t.buffer2.data(), t.buffer2.data() + zn);
+      stored[c] = zn;
+    } else {  // incompressible: keep the filtered bytes
+      o.assign(src, src + len);
       stored[c] = len | kRawFlag;
     }
   };
@@ -264,38 +306,25 @@ void decode_payload(std::span<const std::byte> p, std::span<std::byte> dst, cons
       }
       return;
     }
-    ZSTD_DCtx* z = ws.impl().contexts.local().decoder();
-    ZSTD_DCtx_reset(z, ZSTD_reset_session_only);
-    ZSTD_inBuffer ib{src, src_len, 0};
-    // One call may stop at a block boundary: loop until the frame ends (r == 0), refusing a
-    // frame that makes no progress (more data than recorded, or truncated).
-    auto pump = [&](ZSTD_outBuffer& ob) {
-      const std::size_t in0 = ib.pos, out0 = ob.pos;
-      const std::size_t r = ZSTD_decompressStream(z, &ob, &ib);
-      if (ZSTD_isError(r)) bad(ZSTD_getErrorName(r));
-      if (r != 0 && ib.pos == in0 && ob.pos == out0) bad("a chunk decodes to the wrong size");
-      return r;
-    };
-    std::size_t r = 1;
-    if (identity) {
-      ZSTD_outBuffer ob{out, len, 0};
-      while (r != 0) r = pump(ob);
-      if (ob.pos != len || ib.pos != ib.size) bad("a chunk decodes to the wrong size");
-      return;
+    ThreadContexts& t = ws.impl().contexts.local();
+    ZSTD_DCtx* z = t.decoder();
+    // Unfiltered: straight into dst. Filtered: the whole chunk into the thread's buffer (one
+    // zstd call, no internal double buffering), then unfiltered block by block into dst.
+    std::byte* z_out = out;
+    if (!identity) {
+      // len, not the recorded chunk size: len ≤ dst.size(), so a corrupted header cannot make
+      // this allocate more than the caller's buffer.
+      if (t.buffer.size() < len) t.buffer.resize_for_overwrite(len);
+      z_out = t.buffer.data();
     }
-    alignas(64) std::byte scratch[kFilterBlock];
-    for (std::uint64_t f = 0; f < len; f += fb) {
-      const std::uint64_t m = std::min(fb, len - f);
-      ZSTD_outBuffer ob{scratch, m, 0};
-      while (ob.pos < m) {
-        if (r == 0) bad("a chunk decodes to the wrong size");  // the frame ended early
-        r = pump(ob);
+    const std::size_t got = ZSTD_decompressDCtx(z, z_out, len, src, src_len);
+    if (ZSTD_isError(got)) bad(ZSTD_getErrorName(got));
+    if (got != len) bad("a chunk decodes to the wrong size");
+    if (!identity)
+      for (std::uint64_t f = 0; f < len; f += fb) {
+        const std::uint64_t m = std::min(fb, len - f);
+        invert_filter(std::span<const std::byte>(z_out + f, m), std::span(out + f, m), filter, word, stride);
       }
-      invert_filter(std::span<const std::byte>(scratch, m), std::span(out + f, m), filter, word, stride);
-    }
-    ZSTD_outBuffer none{scratch, 0, 0};
-    while (r != 0) r = pump(none);
-    if (ib.pos != ib.size) bad("a chunk decodes to the wrong size");
   };
   if (parallel && n > 1) {
     tbb::parallel_for(std::size_t(0), std::size_t(n), decode_chunk);

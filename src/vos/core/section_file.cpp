@@ -343,7 +343,7 @@ SectionReader::SectionReader(const std::string& path, const FileKind& kind, std:
   const std::string not_kind = "not a " + std::string(kind.name) + " file";
   std::array<std::byte, kHeaderSize> h{};
   if (size < 8) fail(not_kind + " (too short)");
-  std::memcpy(h.data(), file_.bytes().data(), std::size_t(std::min<std::uint64_t>(kHeaderSize, size)));
+  file_.read(0, std::min<std::uint64_t>(kHeaderSize, size), h.data());
   if (std::memcmp(h.data(), kind.magic, 8) != 0) fail(not_kind + " (bad magic)");
   if (size < kHeaderSize) fail("truncated: shorter than the 64-byte header");
   version_ = get<std::uint32_t>(h.data() + 8);
@@ -373,7 +373,8 @@ SectionReader::SectionReader(const std::string& path, const FileKind& kind, std:
   if (table_offset != kHeaderSize || count > kMaxSections) fail("corrupted header");
   const std::uint64_t table_bytes = std::uint64_t(count) * kEntrySize;
   if (table_offset + table_bytes > size) fail("truncated section table");
-  const std::span<const std::byte> table = file_.range(table_offset, table_bytes);
+  std::vector<std::byte> table(table_bytes);
+  file_.read(table_offset, table_bytes, table.data());
   if (checksum64(table.data(), table.size()) != table_sum) fail("corrupted section table (checksum mismatch)");
   std::uint64_t next = align8(table_offset + table_bytes);
   for (std::uint32_t i = 0; i < count; ++i) {
@@ -388,17 +389,15 @@ SectionReader::SectionReader(const std::string& path, const FileKind& kind, std:
     entries_.push_back(en);
   }
   if (next != size) fail("corrupted section table (sections do not end at the file end)");
-  verified_ = std::make_unique<std::atomic<bool>[]>(entries_.size());
-  for (std::size_t i = 0; i < entries_.size(); ++i) verified_[i] = false;
 }
 
 SectionReader::~SectionReader() = default;
 
 void SectionReader::fail(const std::string& problem) const { throw Error(path(), problem); }
 
-std::span<const std::byte> SectionReader::unverified(std::uint64_t offset, std::uint64_t n) const {
+void SectionReader::read_unverified(std::uint64_t offset, std::uint64_t n, void* dst) const {
   if (offset > file_.size() || n > file_.size() - offset) fail("truncated");
-  return file_.range(offset, n);
+  file_.read(offset, n, dst);
 }
 
 const SectionEntry* SectionReader::find(std::uint32_t tag) const {
@@ -413,47 +412,62 @@ const SectionEntry& SectionReader::need(std::uint32_t tag) const {
   return *e;
 }
 
-std::span<const std::byte> SectionReader::stored(const SectionEntry& e) const {
-  const std::size_t i = std::size_t(&e - entries_.data());
-  if (i >= entries_.size()) fail("internal: section entry of another file");
-  const std::span<const std::byte> p = file_.range(e.offset, e.size);
-  if (!verified_[i].load(std::memory_order_acquire)) {
-    file_.will_need(e.offset, e.size);
-    if (payload_checksum(p.data(), p.size(), container2_) != e.checksum)
-      fail("corrupted: checksum mismatch in section " + section_tag_name(e.tag));
-    const std::uint64_t end = e.offset + e.size, pad = align8(end) - end;
-    for (const std::byte b : file_.range(end, pad))
-      if (b != std::byte{0}) fail("corrupted: non-zero padding after section " + section_tag_name(e.tag));
-    verified_[i].store(true, std::memory_order_release);
-  }
-  return p;
+void SectionReader::check_padding(const SectionEntry& e) const {
+  const std::uint64_t end = e.offset + e.size, pad = align8(end) - end;
+  std::byte p[8] = {};
+  read_unverified(end, pad, p);
+  for (std::uint64_t i = 0; i < pad; ++i)
+    if (p[i] != std::byte{0}) fail("corrupted: non-zero padding after section " + section_tag_name(e.tag));
+}
+
+void SectionReader::verify(const SectionEntry& e, const void* payload) const {
+  if (payload_checksum(payload, e.size, container2_) != e.checksum)
+    fail("corrupted: checksum mismatch in section " + section_tag_name(e.tag));
+  check_padding(e);
+}
+
+void SectionReader::read_stored(const SectionEntry& e, ByteBuffer& buf) const {
+  file_.read(e.offset, e.size, buf);
+  verify(e, buf.data());
 }
 
 std::uint64_t SectionReader::raw_size(const SectionEntry& e) const {
   if (e.encoding == 0) return e.size;
-  return encoded_raw_size(stored(e), path() + ": section " + section_tag_name(e.tag));
+  std::byte h[24] = {};
+  if (e.size < sizeof h) fail("corrupted: section " + section_tag_name(e.tag) + " is too short");
+  read_unverified(e.offset, sizeof h, h);
+  return encoded_raw_size(std::span<const std::byte>(h, sizeof h), path() + ": section " + section_tag_name(e.tag));
 }
 
 void SectionReader::read(const SectionEntry& e, void* dst) const {
-  const std::span<const std::byte> p = stored(e);
   if (e.encoding == 0) {
-    if (!p.empty()) std::memcpy(dst, p.data(), p.size());
+    file_.read(e.offset, e.size, dst);
+    verify(e, dst);
     return;
   }
-  const std::uint64_t n = raw_size(e);
-  decode_payload(p, std::span(static_cast<std::byte*>(dst), std::size_t(n)),
+  ByteBuffer payload;
+  read_stored(e, payload);
+  const std::uint64_t n = encoded_raw_size(payload, path() + ": section " + section_tag_name(e.tag));
+  decode_payload(payload, std::span(static_cast<std::byte*>(dst), std::size_t(n)),
                  path() + ": section " + section_tag_name(e.tag));
 }
 
 std::string SectionReader::read_text(const SectionEntry& e) const {
-  std::string text(raw_size(e), '\0');
-  read(e, text.data());
-  return text;
+  const std::vector<std::byte> b = read_bytes(e);
+  return std::string(reinterpret_cast<const char*>(b.data()), b.size());
 }
 
 std::vector<std::byte> SectionReader::read_bytes(const SectionEntry& e) const {
-  std::vector<std::byte> b(raw_size(e));
-  read(e, b.data());
+  if (e.encoding == 0) {
+    std::vector<std::byte> b(e.size);
+    read(e, b.data());
+    return b;
+  }
+  ByteBuffer payload;
+  read_stored(e, payload);
+  // The raw size from the verified header: a corrupted one is caught before allocating.
+  std::vector<std::byte> b(encoded_raw_size(payload, path() + ": section " + section_tag_name(e.tag)));
+  decode_payload(payload, b, path() + ": section " + section_tag_name(e.tag));
   return b;
 }
 

@@ -38,9 +38,10 @@
 // verified (and written) in parallel and a streamed section is hashed as it is written. A
 // changed byte changes its piece's checksum, i.e. one word of the list: still always caught.
 //
-// Reading: the file is memory-mapped (core/mapped_file.h), never read whole; a section's
-// payload is verified (checksum, padding) the first time it is used and then decoded straight
-// into the caller's buffer, in parallel over its chunks.
+// Reading: the file is opened, never read whole (core/file_reader.h: positioned reads, which
+// measured faster than a memory map on the project's VMs); a section's payload is read and
+// verified (checksum, padding) when it is used and decoded straight into the caller's
+// buffer, in parallel over its chunks.
 //
 // Writing: SectionWriter collects whole sections and writes them at once (encoding and
 // checksums in parallel); SectionStreamWriter writes sections one after the other as they are
@@ -51,7 +52,6 @@
 // Errors: every failure throws one vos::Error "<path>: <problem>" (not a <kind> file, written
 // by a newer vos, truncated, corrupted section X, ...). Both writers go through
 // vos::AtomicFile: either the complete new file replaces the old one, or nothing changes.
-#include <atomic>
 #include <cstddef>
 #include <cstdint>
 #include <memory>
@@ -61,7 +61,7 @@
 #include <vector>
 
 #include "vos/core/huge_pages.h"
-#include "vos/core/mapped_file.h"
+#include "vos/core/file_reader.h"
 #include "vos/core/section_codec.h"
 
 namespace vos {
@@ -162,8 +162,8 @@ private:
 };
 
 // Opens a file and validates its header and section table (magic, version, size, table
-// checksum, contiguity, no duplicate tags, encodings); payloads are verified when first used.
-// Thread-safe for concurrent reads of different or the same sections.
+// checksum, contiguity, no duplicate tags, encodings); payloads are verified whenever read.
+// Thread-safe for concurrent reads.
 class SectionReader {
 public:
   SectionReader(const std::string& path, const FileKind& kind, std::uint32_t max_version);
@@ -176,16 +176,17 @@ public:
   std::uint64_t file_size() const { return file_.size(); }
   const std::vector<SectionEntry>& sections() const { return entries_; }
   const std::string& path() const { return file_.path(); }
-  const MappedFile& file() const { return file_; }
+  const FileReader& file() const { return file_; }
 
   const SectionEntry* find(std::uint32_t tag) const;  // nullptr if absent
   const SectionEntry& need(std::uint32_t tag) const;  // throws "<path>: section X missing"
 
-  // The payload as stored, verified (checksum and padding) on first use.
-  std::span<const std::byte> stored(const SectionEntry& e) const;
-  // The size of the section's bytes (the payload's for encoding 0, else the decoded size).
+  // The payload as stored, read into `buf` and verified (checksum and padding).
+  void read_stored(const SectionEntry& e, ByteBuffer& buf) const;
+  // The size of the section's bytes (the payload's for encoding 0, else the decoded size as
+  // the payload's header states it: unverified until the section is read, and checked then).
   std::uint64_t raw_size(const SectionEntry& e) const;
-  // Verifies and decodes the section into dst (exactly raw_size(e) bytes).
+  // Reads, verifies and decodes the section into dst (exactly raw_size(e) bytes).
   void read(const SectionEntry& e, void* dst) const;
   std::string read_text(const SectionEntry& e) const;
   std::vector<std::byte> read_bytes(const SectionEntry& e) const;
@@ -200,17 +201,19 @@ public:
     detail::resize_huge(out, count);
     read(e, out.data());
   }
-  // Unverified bytes at an absolute offset (to peek at a section's header before sizing it).
-  std::span<const std::byte> unverified(std::uint64_t offset, std::uint64_t n) const;
+  // Unverified bytes at an absolute offset (a stream with checksums of its own, padding).
+  void read_unverified(std::uint64_t offset, std::uint64_t n, void* dst) const;
+  // Checks the zero padding after a section (read_stored() does it too).
+  void check_padding(const SectionEntry& e) const;
 
   [[noreturn]] void fail(const std::string& problem) const;
 
 private:
-  MappedFile file_;
+  void verify(const SectionEntry& e, const void* payload) const;
+  FileReader file_;
   std::uint32_t version_ = 0;
   bool container2_ = false;
   std::vector<SectionEntry> entries_;
-  std::unique_ptr<std::atomic<bool>[]> verified_;
 };
 
 // True when `path` is a readable file starting with kind.magic (a cheap dispatch test).

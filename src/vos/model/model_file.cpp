@@ -6,7 +6,12 @@
 #include <bit>
 #include <cmath>
 #include <cstring>
+#include <chrono>
+#include <cstdio>
 
+#include <mutex>
+
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_reduce.h>
 
@@ -52,6 +57,13 @@ template <class T> T get(const std::byte* p) {
   T v;
   std::memcpy(&v, p, sizeof(T));
   return v;
+}
+
+// Sections load() reads (and so verifies) itself.
+bool is_read_by_load(std::uint32_t t) {
+  for (const LevelTags* l : {&kFine, &kCoarse})
+    if (t == l->pos || t == l->nrm || t == l->tri || t == l->sidx || t == l->stor) return true;
+  return t == kParm || t == kLine || t == kVoff || t == kRcnt || t == kRlen || t == kSint || t == kSpos;
 }
 
 bool finite3(const glm::vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
@@ -409,11 +421,12 @@ struct Level {
   bool blocked = false;
   std::uint32_t block_vertices = kDefaultBlockVertices;
   std::vector<const StoreArray*> arrays;
-  std::vector<BlockIndexEntry> index;     // blocked
-  std::vector<std::uint64_t> sample_base;  // blocked: first sample of each block (+ total)
-  std::span<const std::byte> stream;      // blocked: the SAMP payload (unverified: per-block checksums)
-  // flat: the arrays as stored (verified once, then sliced)
-  std::span<const std::byte> voff, rcnt, rlen, sint, spos;
+  std::vector<BlockIndexEntry> index;      // blocked
+  std::vector<std::uint64_t> sample_base;  // first sample of each block (+ the total)
+  std::uint64_t stream_offset = 0;         // blocked: the SAMP payload's offset in the file
+  // Flat: the whole store, read and verified on first use (legacy files only).
+  mutable std::once_flag flat_once;
+  mutable SampleStore flat;
 };
 
 }  // namespace
@@ -421,7 +434,7 @@ struct Level {
 struct ModelReader::Impl {
   SectionReader r;
   VosModel meta;  // PARM fields (source, params) and lines
-  std::vector<Level> levels;  // coarse to fine
+  std::vector<std::unique_ptr<Level>> levels;  // coarse to fine
 
   explicit Impl(const std::string& path) : r(path, kModelKind, kModelFormatVersion) {
     read_model_record(r.read_text(r.need(kParm)), r.version(), path, meta);
@@ -451,8 +464,9 @@ struct ModelReader::Impl {
       if (!finite3(d)) fail("section LINE has a NaN or infinite direction");
   }
 
-  Level open_level(const LevelTags& t) const {
-    Level L;
+  std::unique_ptr<Level> open_level(const LevelTags& t) const {
+    auto owned = std::make_unique<Level>();
+    Level& L = *owned;
     L.tags = t;
     const SectionEntry& pos = r.need(t.pos);
     const std::uint64_t pos_bytes = r.raw_size(pos);
@@ -481,7 +495,7 @@ struct ModelReader::Impl {
       if (b.size() != 32) fail("section " + section_tag_name(t.stor) + " has a bad size");
       if (t.pos != kFine.pos) fail("coarse level without its block stream");
       open_flat(L);
-      return L;
+      return owned;
     }
     if (b.size() < 40) fail("section " + section_tag_name(t.stor) + " has a bad size");
     L.block_vertices = get<std::uint32_t>(b.data() + 32);
@@ -504,12 +518,8 @@ struct ModelReader::Impl {
     const std::vector<std::byte> ib = r.read_bytes(ie);
     if (ib.size() != nb * 32) fail("section " + section_tag_name(t.sidx) + " does not match the vertex count");
     const SectionEntry& sa = r.need(t.samp);
-    L.stream = r.unverified(sa.offset, sa.size);
-    {  // the padding after the stream (its bytes are covered by the block checksums)
-      const std::uint64_t end = sa.offset + sa.size, pad = ((end + 7) & ~std::uint64_t(7)) - end;
-      for (const std::byte x : r.unverified(end, pad))
-        if (x != std::byte{0}) fail("corrupted: non-zero padding after section " + section_tag_name(t.samp));
-    }
+    L.stream_offset = sa.offset;
+    r.check_padding(sa);  // the stream's bytes themselves are covered by the block checksums
     L.index.resize(nb);
     L.sample_base.resize(nb + 1, 0);
     std::uint64_t at = 0;
@@ -524,9 +534,10 @@ struct ModelReader::Impl {
     }
     if (at != sa.size) fail("corrupted: block index does not tile the store");
     if (L.sample_base[nb] != L.samples) fail("corrupted: block sample counts do not add up to the store's");
-    return L;
+    return owned;
   }
 
+  // Flat (legacy) layout: sizes now, the arrays themselves on first use (verified whole).
   void open_flat(Level& L) const {
     const std::uint64_t nv = L.vertices, rays = nv * L.head.lines_per_vertex;
     auto need_array = [&](std::uint32_t tag, std::uint64_t bytes) {
@@ -534,40 +545,57 @@ struct ModelReader::Impl {
       if (e.encoding != 0 || e.size != bytes)
         fail("section " + section_tag_name(tag) + " has " + std::to_string(e.size) + " bytes, expected " +
              std::to_string(bytes));
-      return r.stored(e);
     };
-    L.voff = need_array(kVoff, (nv + 1) * 8);
-    L.rcnt = need_array(kRcnt, rays * 2);
-    L.rlen = need_array(kRlen, rays * 2);
-    L.sint = need_array(kSint, L.samples * 2);
-    L.spos = need_array(kSpos, L.samples);
+    need_array(kVoff, (nv + 1) * 8);
+    need_array(kRcnt, rays * 2);
+    need_array(kRlen, rays * 2);
+    need_array(kSint, L.samples * 2);
+    need_array(kSpos, L.samples);
     for (const StoreArray& a : store_arrays())
       if (a.tag == kRcnt || a.tag == kRlen || a.tag == kSint || a.tag == kSpos) L.arrays.push_back(&a);
-    // Offsets against ray counts, in parallel over vertex ranges.
-    const std::byte* vo = L.voff.data();
-    const std::byte* rc = L.rcnt.data();
-    const std::uint32_t k = L.head.lines_per_vertex;
-    if (get<std::uint64_t>(vo) != 0 || get<std::uint64_t>(vo + nv * 8) != L.samples) fail("corrupted: sample offsets");
-    std::atomic<bool> bad{false};
-    tbb::parallel_for(tbb::blocked_range<std::uint64_t>(0, nv, 1 << 14), [&](const auto& range) {
-      for (std::uint64_t v = range.begin(); v < range.end(); ++v) {
-        std::uint64_t sum = 0;
-        for (std::uint32_t l = 0; l < k; ++l) sum += get<std::uint16_t>(rc + 2 * (v * k + l));
-        const std::uint64_t a = get<std::uint64_t>(vo + 8 * v), b = get<std::uint64_t>(vo + 8 * (v + 1));
-        if (b < a || b - a != sum) bad = true;
-      }
-    });
-    if (bad) fail("corrupted: sample offsets do not match the ray counts");
     L.block_vertices = kDefaultBlockVertices;
     const std::uint64_t nb = (nv + L.block_vertices - 1) / L.block_vertices;
-    L.sample_base.resize(nb + 1);
-    for (std::uint64_t i = 0; i <= nb; ++i)
-      L.sample_base[i] = get<std::uint64_t>(vo + 8 * std::min<std::uint64_t>(nv, i * L.block_vertices));
+    L.sample_base.assign(nb + 1, 0);
+  }
+
+  // The whole flat store into `s`, checked.
+  void read_flat(const Level& L, SampleStore& s) const {
+      s = L.head;
+      const std::uint64_t nv = L.vertices, rays = nv * s.lines_per_vertex;
+      r.read_array(r.need(kVoff), s.vertex_offset, nv + 1);
+      r.read_array(r.need(kRcnt), s.ray_count, rays);
+      r.read_array(r.need(kRlen), s.ray_length, rays);
+      r.read_array(r.need(kSint), s.intensity, L.samples);
+      r.read_array(r.need(kSpos), s.position, L.samples);
+      const std::uint32_t k = s.lines_per_vertex;
+      if (s.vertex_offset[0] != 0 || s.vertex_offset[nv] != L.samples) fail("corrupted: sample offsets");
+      std::atomic<bool> bad{false};
+      tbb::parallel_for(tbb::blocked_range<std::uint64_t>(0, nv, 1 << 14), [&](const auto& range) {
+        for (std::uint64_t v = range.begin(); v < range.end(); ++v) {
+          std::uint64_t sum = 0;
+          for (std::uint32_t l = 0; l < k; ++l) sum += s.ray_count[v * k + l];
+          if (s.vertex_offset[v + 1] < s.vertex_offset[v] || s.vertex_offset[v + 1] - s.vertex_offset[v] != sum)
+            bad = true;
+        }
+      });
+      if (bad) fail("corrupted: sample offsets do not match the ray counts");
+  }
+
+  // The whole flat store, read once (block access to a legacy file).
+  const SampleStore& flat_store(const Level& L) const {
+    std::call_once(L.flat_once, [&] {
+      read_flat(L, L.flat);
+      for (std::size_t b = 0; b + 1 < L.sample_base.size(); ++b)
+        const_cast<Level&>(L).sample_base[b] =
+            L.flat.vertex_offset[std::min<std::uint64_t>(L.vertices, b * L.block_vertices)];
+      const_cast<Level&>(L).sample_base.back() = L.samples;
+    });
+    return L.flat;
   }
 
   const Level& level(int i) const {
     if (i < 0 || i >= int(levels.size())) throw Error(r.path(), "no level " + std::to_string(i));
-    return levels[std::size_t(i)];
+    return *levels[std::size_t(i)];
   }
 
   Mesh read_mesh(const Level& L) const {
@@ -599,6 +627,11 @@ struct ModelReader::Impl {
   }
 
   std::uint32_t block_count(const Level& L) const { return std::uint32_t(L.sample_base.size() - 1); }
+  // Block boundaries of a flat store need its offsets.
+  const Level& blocks_of(const Level& L) const {
+    if (!L.blocked) (void)flat_store(L);
+    return L;
+  }
   std::pair<std::uint32_t, std::uint32_t> range(const Level& L, std::uint32_t b) const {
     const std::uint64_t v0 = std::uint64_t(b) * L.block_vertices;
     return {std::uint32_t(v0), std::uint32_t(std::min<std::uint64_t>(L.vertices, v0 + L.block_vertices))};
@@ -607,28 +640,28 @@ struct ModelReader::Impl {
   // Decodes block b into `out` at rays [ray0, …) and samples [sample0, …), and rebuilds the
   // offsets of its vertices [v_out, …) starting at sample0. Checks the ray lengths.
   void decode(const Level& L, std::uint32_t b, SampleStore& out, std::uint32_t v_out, std::uint64_t sample0,
-              CodecWorkspace* ws) const {
+              BlockReadWorkspace& ws) const {
     const auto [v0, v1] = range(L, b);
     const std::uint64_t k = L.head.lines_per_vertex;
     const std::uint64_t rays = std::uint64_t(v1 - v0) * k, ray0 = std::uint64_t(v_out) * k;
     const std::uint64_t samples = L.sample_base[b + 1] - L.sample_base[b];
-    const std::string what = r.path() + ": block " + std::to_string(b);
     if (L.blocked) {
       const BlockIndexEntry& e = L.index[b];
-      const std::span<const std::byte> rec = L.stream.subspan(std::size_t(e.offset), std::size_t(e.size));
-      if (payload_checksum(rec.data(), rec.size(), true) != e.checksum)
+      r.file().read(L.stream_offset + e.offset, e.size, ws.record);
+      if (payload_checksum(ws.record.data(), ws.record.size(), true) != e.checksum)
         fail("corrupted: checksum mismatch in " + section_tag_name(L.tags.samp) + " block " + std::to_string(b));
-      decode_block(rec, L.arrays, out, ray0, rays, sample0, samples, what, ws);
+      decode_block(ws.record.span(), L.arrays, out, ray0, rays, sample0, samples, r.path() + ": block " + std::to_string(b),
+                   &ws.codec);
     } else {
+      const SampleStore& f = flat_store(L);
       const std::uint64_t s0 = L.sample_base[b], r0 = std::uint64_t(v0) * k;
-      auto copy = [](std::span<const std::byte> from, std::uint64_t first, std::uint64_t n, std::size_t elem,
-                     std::byte* to) {
-        if (n) std::memcpy(to, from.data() + first * elem, n * elem);
+      auto copy = [](const auto& from, std::uint64_t first, std::uint64_t n, auto& to, std::uint64_t at) {
+        if (n) std::memcpy(to.data() + at, from.data() + first, n * sizeof(from[0]));
       };
-      copy(L.rcnt, r0, rays, 2, reinterpret_cast<std::byte*>(out.ray_count.data() + ray0));
-      copy(L.rlen, r0, rays, 2, reinterpret_cast<std::byte*>(out.ray_length.data() + ray0));
-      copy(L.sint, s0, samples, 2, reinterpret_cast<std::byte*>(out.intensity.data() + sample0));
-      copy(L.spos, s0, samples, 1, reinterpret_cast<std::byte*>(out.position.data() + sample0));
+      copy(f.ray_count, r0, rays, out.ray_count, ray0);
+      copy(f.ray_length, r0, rays, out.ray_length, ray0);
+      copy(f.intensity, s0, samples, out.intensity, sample0);
+      copy(f.position, s0, samples, out.position, sample0);
     }
     const std::uint64_t end = rebuild_offsets(out, v_out, v_out + (v1 - v0), sample0);
     if (end != sample0 + samples) fail("corrupted: ray counts of block " + std::to_string(b) + " do not add up");
@@ -655,11 +688,18 @@ struct ModelReader::Impl {
   VosModel load(int level_index) const {
     VosModel m = head(level_index);
     const Level& L = level(level_index);
+    if (!L.blocked) {
+      read_flat(L, m.samples);
+      validate_model(m, r.path());
+      return m;
+    }
     size_store(L, m.samples, std::uint32_t(L.vertices), L.samples);
-    CodecWorkspace ws;
-    tbb::parallel_for(std::uint32_t(0), block_count(L), [&](std::uint32_t b) {
-      decode(L, b, m.samples, range(L, b).first, L.sample_base[b], &ws);
-    }, tbb::simple_partitioner());
+    // Per-thread buffers of this call (leaf tasks: no nested stealing while one is in use).
+    tbb::enumerable_thread_specific<BlockReadWorkspace> ws;
+    tbb::parallel_for(
+        std::uint32_t(0), block_count(L),
+        [&](std::uint32_t b) { decode(L, b, m.samples, range(L, b).first, L.sample_base[b], ws.local()); },
+        tbb::simple_partitioner());
     return m;
   }
 };
@@ -672,7 +712,9 @@ std::uint64_t ModelReader::file_size() const { return impl_->r.file_size(); }
 int ModelReader::level_count() const { return int(impl_->levels.size()); }
 VosModel ModelReader::load_head(int level) const { return impl_->head(level); }
 VosModel ModelReader::load(int level) const { return impl_->load(level); }
-std::uint32_t ModelReader::block_count(int level) const { return impl_->block_count(impl_->level(level)); }
+std::uint32_t ModelReader::block_count(int level) const {
+  return impl_->block_count(impl_->blocks_of(impl_->level(level)));
+}
 std::uint32_t ModelReader::block_vertices(int level) const { return impl_->level(level).block_vertices; }
 std::pair<std::uint32_t, std::uint32_t> ModelReader::block_range(int level, std::uint32_t block) const {
   const Level& L = impl_->level(level);
@@ -680,19 +722,20 @@ std::pair<std::uint32_t, std::uint32_t> ModelReader::block_range(int level, std:
   return impl_->range(L, block);
 }
 std::uint64_t ModelReader::block_samples(int level, std::uint32_t block) const {
-  const Level& L = impl_->level(level);
+  const Level& L = impl_->blocks_of(impl_->level(level));
   if (block >= impl_->block_count(L)) throw Error(path(), "no block " + std::to_string(block));
   return L.sample_base[block + 1] - L.sample_base[block];
 }
 std::uint64_t ModelReader::sample_count(int level) const { return impl_->level(level).samples; }
 const SectionReader& ModelReader::sections() const { return impl_->r; }
 
-void ModelReader::read_block(int level, std::uint32_t block, SampleStore& out, CodecWorkspace* ws) const {
-  const Level& L = impl_->level(level);
+void ModelReader::read_block(int level, std::uint32_t block, SampleStore& out, BlockReadWorkspace* ws) const {
+  const Level& L = impl_->blocks_of(impl_->level(level));
   if (block >= impl_->block_count(L)) throw Error(path(), "no block " + std::to_string(block));
   const auto [v0, v1] = impl_->range(L, block);
   impl_->size_store(L, out, v1 - v0, L.sample_base[block + 1] - L.sample_base[block]);
-  impl_->decode(L, block, out, 0, 0, ws);
+  BlockReadWorkspace local;
+  impl_->decode(L, block, out, 0, 0, ws ? *ws : local);
 }
 
 bool ModelReader::has_colors() const { return impl_->r.find(kLcol) != nullptr; }
@@ -700,7 +743,7 @@ bool ModelReader::has_transfer_function() const { return impl_->r.find(kTfjs) !=
 
 LineColors ModelReader::read_colors() const {
   const SectionReader& r = impl_->r;
-  const Level& L = impl_->levels.back();
+  const Level& L = *impl_->levels.back();
   const std::vector<std::byte> b = r.read_bytes(r.need(kLcol));
   if (b.size() < 8) r.fail("section LCOL has a bad size");
   LineColors c;
@@ -721,8 +764,9 @@ VosModel load_model(const std::string& path, LineColors* colors, std::string* tf
   VosModel m = reader.load(reader.finest());
   const SectionReader& r = reader.sections();
   // Optional and unknown sections: verified too (a model that loads is intact).
+  ByteBuffer buf;
   for (const SectionEntry& e : r.sections())
-    if (e.tag != kFine.samp && e.tag != kCoarse.samp) (void)r.stored(e);
+    if (e.tag != kFine.samp && e.tag != kCoarse.samp && !is_read_by_load(e.tag)) r.read_stored(e, buf);
   if (colors) *colors = reader.has_colors() ? reader.read_colors() : LineColors{};
   if (tf_json) *tf_json = reader.has_transfer_function() ? reader.read_transfer_function() : std::string();
   if (reader.level_count() > 1) {  // the coarse level's blocks: verified and decoded as well

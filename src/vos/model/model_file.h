@@ -46,9 +46,9 @@
 // normal or ray length, is refused with a one-line error naming what is wrong. So whatever
 // load_model() or ModelReader returns is safe to index and to render without further checks.
 //
-// Memory. ModelReader maps the file (core/mapped_file.h) and decodes on demand: a level's
-// mesh, the whole store in parallel over blocks, or one block of it (block-by-block
-// recomposition: the store is never in memory whole).
+// Memory. ModelReader reads the file on demand (core/file_reader.h): a level's mesh, the
+// whole store in parallel over blocks, or one block of it (block-by-block recomposition:
+// the store is never in memory whole). Flat (legacy) stores are read whole on first use.
 //
 // Errors: every failure throws one vos::Error "<path>: <problem>" (not a .vos model file,
 // written by a newer vos, truncated, corrupted section X, ...). save_model() writes
@@ -90,8 +90,15 @@ VosModel load_model(const std::string& path, LineColors* colors = nullptr, std::
 // with mesh and lines.
 void validate_model(const VosModel& model, const std::string& what);
 
-// An opened model: memory-mapped, header and table checked; levels and blocks decoded on
-// demand. Thread-safe for concurrent reads.
+// Buffers for repeated ModelReader::read_block() calls by one caller at a time (a thread, a
+// pipeline token): the block's bytes and the zstd contexts.
+struct BlockReadWorkspace {
+  CodecWorkspace codec;
+  ByteBuffer record;
+};
+
+// An opened model: header and table checked; levels and blocks read and decoded on demand
+// (never the whole file at once). Thread-safe for concurrent reads.
 class ModelReader {
 public:
   explicit ModelReader(const std::string& path);
@@ -120,9 +127,8 @@ public:
   std::uint64_t block_samples(int level, std::uint32_t block) const;
   std::uint64_t sample_count(int level) const;
   // Decodes block `block` into `out`: a store of the block's vertices (vertex_count = b − a,
-  // offsets from 0), its vectors reused. `workspace` (optional) keeps zstd contexts across
-  // calls.
-  void read_block(int level, std::uint32_t block, SampleStore& out, CodecWorkspace* workspace = nullptr) const;
+  // offsets from 0), its vectors reused. `workspace` (optional) keeps buffers across calls.
+  void read_block(int level, std::uint32_t block, SampleStore& out, BlockReadWorkspace* workspace = nullptr) const;
 
   bool has_colors() const;
   bool has_transfer_function() const;
