@@ -9,26 +9,14 @@
 #include <unistd.h>
 
 #include "vos/core/error.h"
+#include "vos/core/regular_file.h"
 
 namespace vos {
 
 FileReader::FileReader(const std::string& path) : path_(path) {
-  // O_NONBLOCK: opening a FIFO must not wait for a writer; it is refused below.
-  fd_ = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
-  if (fd_ < 0) throw Error(path, std::string("cannot open: ") + std::strerror(errno));
-  struct stat st {};
-  if (::fstat(fd_, &st) != 0) {
-    const int e = errno;
-    ::close(fd_);
-    fd_ = -1;
-    throw Error(path, std::string("cannot stat: ") + std::strerror(e));
-  }
-  if (!S_ISREG(st.st_mode)) {
-    ::close(fd_);
-    fd_ = -1;
-    throw Error(path, "not a regular file");
-  }
-  size_ = std::uint64_t(st.st_size);
+  const RegularFile f = open_regular_file(path);  // a FIFO or device is refused, never blocks
+  fd_ = f.fd;
+  size_ = f.size;
 #if defined(POSIX_FADV_SEQUENTIAL)
   ::posix_fadvise(fd_, 0, 0, POSIX_FADV_SEQUENTIAL);  // bigger read-ahead for the bulk reads
 #endif

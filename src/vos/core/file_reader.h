@@ -9,8 +9,7 @@
 // 65–95 ms; and a map's touched pages count in the resident size until unmapped, while a
 // reused buffer keeps memory bounded by construction. The page cache still does the caching.
 //
-// Opening never blocks: the file is opened non-blocking and refused unless it is a regular
-// file (a FIFO, a device or a directory gives "not a regular file").
+// Opening never blocks: core/regular_file.h refuses a FIFO, a device or a folder.
 #include <cstddef>
 #include <cstdint>
 #include <string>

@@ -7,13 +7,12 @@
 #include <cstring>
 #include <limits>
 
-#include <fcntl.h>
-#include <sys/stat.h>
 #include <tbb/parallel_for.h>
 #include <unistd.h>
 
 #include "vos/core/atomic_file.h"
 #include "vos/core/error.h"
+#include "vos/core/regular_file.h"
 
 namespace vos {
 
@@ -472,14 +471,15 @@ std::vector<std::byte> SectionReader::read_bytes(const SectionEntry& e) const {
 }
 
 bool has_magic(const std::string& path, const FileKind& kind) {
-  // Non-blocking open and a regular-file check: a FIFO must not hang the dispatch.
-  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
-  if (fd < 0) return false;
-  struct stat st {};
+  RegularFile f;
+  try {
+    f = open_regular_file(path);  // a FIFO is "not a model", never a hang
+  } catch (const Error&) {
+    return false;
+  }
   char b[8];
-  const bool ok = ::fstat(fd, &st) == 0 && S_ISREG(st.st_mode) && ::read(fd, b, 8) == 8 &&
-                  std::memcmp(b, kind.magic, 8) == 0;
-  ::close(fd);
+  const bool ok = ::pread(f.fd, b, 8, 0) == 8 && std::memcmp(b, kind.magic, 8) == 0;
+  ::close(f.fd);
   return ok;
 }
 
