@@ -7,6 +7,7 @@
 #include <cstring>
 #include <limits>
 
+#include <fcntl.h>
 #include <tbb/parallel_for.h>
 #include <unistd.h>
 
