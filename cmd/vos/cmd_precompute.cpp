@@ -12,6 +12,7 @@
 // Threshold default: --percentile 80:100, the strongest fifth of the filter values among
 // the voxels inside the surface (what rays can sample). LO:HI and P:Q accept an empty or
 // "inf" upper bound ("30:" = at least 30).
+#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -27,6 +28,7 @@
 #include "vos/model/describe_model.h"
 #include "vos/model/model_file.h"
 #include "vos/previs/precompute.h"
+#include "vos/previs/precompute_stream.h"
 
 namespace vos::cmd {
 namespace {
@@ -36,7 +38,20 @@ struct PrecomputeArgs {
   std::shared_ptr<RawFlags> raw;
   std::string output;
   PrecomputeParams params;  // precompute_param_table().defaults plus the flags given
+  std::string coarse = "auto";
 };
+
+// --coarse: "auto" (a coarse level of a sixteenth of the vertices for models above 250 000
+// vertices: ~6 % more casting), "0"/"off" (none) or a vertex count.
+std::uint32_t coarse_vertices(const std::string& flag, std::size_t vertices) {
+  if (flag == "auto") return vertices > 250000 ? std::uint32_t(vertices / 16) : 0u;
+  if (flag == "0" || flag == "off" || flag == "none") return 0;
+  std::uint32_t n = 0;
+  const auto r = std::from_chars(flag.data(), flag.data() + flag.size(), n);
+  if (r.ec != std::errc() || r.ptr != flag.data() + flag.size())
+    throw Error("--coarse", "expected auto, 0 or a vertex count, got '" + flag + "'");
+  return n < vertices ? n : 0;
+}
 
 double ms_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
@@ -63,23 +78,32 @@ void run_precompute(const PrecomputeArgs& a) {
   const CastVolume cv = prepare_cast(v, params);
   PrecomputeTiming tm;
   tm.filter_ms = ms_since(t);
-  VosModel m;
+  VosModel head;
   try {
-    m = precompute(v, cv, params, &tm);
+    head = precompute_head(v, params, &tm);
   } catch (const Error& e) {
     // Name the input: "scan.nii: --iso: no surface at iso ..."
     throw Error(a.input, flag_message(e));
   }
-  m.source_name = std::filesystem::path(a.input).filename().string();
-  if (m.source_name.empty()) m.source_name = a.input;
+  head.params.threshold_lo = cv.params.threshold_lo;  // resolved percentiles
+  head.params.threshold_hi = cv.params.threshold_hi;
+  head.samples.intensity_offset = cv.intensity_offset;
+  head.samples.intensity_scale = cv.intensity_scale;
+  head.source_name = std::filesystem::path(a.input).filename().string();
+  if (head.source_name.empty()) head.source_name = a.input;
 
+  // The store goes to the file block by block while it is cast (previs/precompute_stream.h).
+  StreamOptions so;
+  so.coarse_vertices = coarse_vertices(a.coarse, head.mesh.vertex_count());
   t = clock::now();
-  save_model(m, a.output);
-  const double write_ms = ms_since(t);
+  const std::uint64_t samples = precompute_to_file(cv, head, a.output, so, &tm);
+  const double stream_ms = ms_since(t);
   const auto file_size = std::filesystem::file_size(a.output);
+  const VosModel& m = head;
 
   const glm::ivec3 d = v.dims();
-  const SampleStore& s = m.samples;
+  const std::uint64_t rays = tm.cast.rays, vertices = m.mesh.vertex_count();
+  const double store_bytes = 3.0 * double(samples) + 4.0 * double(rays) + 8.0 * double(vertices);
   std::printf("input       %s  %dx%dx%d %s  spacing %g %g %g\n", a.input.c_str(), d.x, d.y, d.z,
               std::string(to_string(v.type())).c_str(), v.spacing().x, v.spacing().y, v.spacing().z);
   std::printf("filter      %s", params.all_voxels ? "none (all voxels)"
@@ -109,10 +133,11 @@ void run_precompute(const PrecomputeArgs& a) {
               tm.cast.rays ? double(tm.cast.samples) / double(tm.cast.rays) : 0.0,
               static_cast<unsigned long long>(tm.cast.voxel_steps),
               tm.cast.rays ? double(tm.cast.voxel_steps) / double(tm.cast.rays) : 0.0);
-  std::printf("store       %.2f MiB: 3 bytes/sample + 4 bytes/ray + 8 bytes/vertex = %.2f bytes/sample overall\n",
-              double(s.byte_size()) / (1024.0 * 1024.0),
-              s.sample_total() ? double(s.byte_size()) / double(s.sample_total()) : 0.0);
-  std::printf("output      %s (%.2f MiB)\n", a.output.c_str(), double(file_size) / (1024.0 * 1024.0));
+  std::printf("store       %.2f MiB in memory: 3 bytes/sample + 4 bytes/ray + 8 bytes/vertex = %.2f bytes/sample overall\n",
+              store_bytes / (1024.0 * 1024.0), samples ? store_bytes / double(samples) : 0.0);
+  std::printf("output      %s (%.2f MiB, %.2f of the store%s)\n", a.output.c_str(), double(file_size) / (1024.0 * 1024.0),
+              store_bytes > 0 ? double(file_size) / store_bytes : 0.0,
+              so.coarse_vertices ? (", coarse level of " + std::to_string(so.coarse_vertices) + " vertices").c_str() : "");
   const double cast_s = tm.cast_ms / 1000.0;
   std::printf("timing ms   (%d threads)\n", active_threads());
   std::printf("  load          %9.2f\n", load_ms);
@@ -121,11 +146,10 @@ void run_precompute(const PrecomputeArgs& a) {
   if (m.mesh.vertex_count() != tm.surface_vertices || params.smooth_iterations)
     std::printf("  simplify      %9.2f\n", tm.simplify_ms);
   std::printf("  lines         %9.2f\n", tm.lines_ms);
-  std::printf("  cast          %9.2f  (%.2f M rays/s, %.1f M voxel steps/s)\n", tm.cast_ms,
+  std::printf("  cast+write    %9.2f  (%.2f M rays/s, %.1f M voxel steps/s; store streamed to the file)\n", tm.cast_ms,
               cast_s > 0 ? double(tm.cast.rays) / cast_s / 1e6 : 0.0,
               cast_s > 0 ? double(tm.cast.voxel_steps) / cast_s / 1e6 : 0.0);
-  std::printf("  store         %9.2f\n", tm.store_ms);
-  std::printf("  write         %9.2f\n", write_ms);
+  (void)stream_ms;
   std::printf("  total         %9.2f\n", ms_since(t_all));
 }
 
@@ -144,8 +168,16 @@ void print_model_info(const std::string& path) {
   std::printf("transfer    %s\n", info.has_transfer_function
                                       ? ("stored (" + std::to_string(tf.size()) + " bytes of JSON)").c_str()
                                       : "none");
+  if (info.levels > 1) {
+    const ModelReader r(path);
+    std::printf("levels      %d (coarse level of %u vertices for progressive display)\n", info.levels,
+                r.load_head(0).samples.vertex_count);
+  }
   std::printf("sections   ");
-  for (const ModelSection& s : info.sections) std::printf(" %s %.1fK", s.tag.c_str(), double(s.size) / 1024.0);
+  for (const ModelSection& s : info.sections) {
+    std::printf(" %s %.1fK", s.tag.c_str(), double(s.size) / 1024.0);
+    if (s.raw_size != s.size) std::printf(" (of %.1fK)", double(s.raw_size) / 1024.0);
+  }
   std::printf("\n");
 }
 
@@ -157,6 +189,9 @@ Command add_precompute_command(CLI::App& app) {
   a->raw = add_raw_options(sub);
   sub->add_option("-o,--output", a->output, "The model file to write (.vos)")->required();
   add_param_flags(sub, precompute_param_table(), a->params, "Pre-visualization");
+  sub->add_option("--coarse", a->coarse,
+                  "Coarse level for progressive display: auto (1/16 of the vertices above 250k), 0 or N vertices")
+      ->capture_default_str();
   return {sub, [a] { run_precompute(*a); }};
 }
 

@@ -47,7 +47,7 @@ struct SectionEncoding {
   ByteFilter filter = ByteFilter::None;
   std::uint8_t word = 1;    // word size of the filter in bytes: 1, 2, 4 or 8
   std::uint8_t stride = 1;  // Delta/Xor: distance in words (1 … 255)
-  int level = 3;            // zstd level (not stored; decoding does not need it)
+  int level = 1;            // zstd level (not stored; decoding does not need it)
   std::uint32_t chunk_bytes = 1u << 20;  // raw bytes per chunk (rounded down to word·stride)
 
   static SectionEncoding raw() { return {}; }

@@ -8,6 +8,8 @@
 
 #include <gtest/gtest.h>
 
+#include "test_data.h"
+
 #include "vos/core/error.h"
 
 namespace vos {
@@ -57,7 +59,7 @@ TEST(SectionFile, TreeChecksumOfPiecesEqualsTheStreamingHasherForAnySplit) {
 }
 
 TEST(SectionFile, StreamWriterWritesTheBytesOfTheWholeSectionWriter) {
-  const fs::path dir = testing::TempDir();
+  const fs::path dir = testing::temp_dir();
   const std::vector<std::byte> a = bytes(100, 3), big = bytes((2 << 20) + 3, 4), c = bytes(7, 5);
   const std::string p1 = (dir / "w.bin").string(), p2 = (dir / "s.bin").string();
   SectionWriter w;
@@ -88,7 +90,7 @@ TEST(SectionFile, StreamWriterWritesTheBytesOfTheWholeSectionWriter) {
 }
 
 TEST(SectionFile, StreamWriterWithoutCommitLeavesNothingAndChecksItsSections) {
-  const fs::path dir = testing::TempDir();
+  const fs::path dir = testing::temp_dir();
   const std::string p = (dir / "nothing.bin").string();
   {
     SectionStreamWriter s(p, kKind, 1, 2);
@@ -103,7 +105,7 @@ TEST(SectionFile, StreamWriterWithoutCommitLeavesNothingAndChecksItsSections) {
 }
 
 TEST(SectionFile, LegacyFilesWithFlatChecksumsStillRead) {
-  const fs::path dir = testing::TempDir();
+  const fs::path dir = testing::temp_dir();
   const std::vector<std::byte> big = bytes((2 << 20) + 1, 6);
   const std::string p = (dir / "legacy.bin").string();
   SectionWriter w(/*legacy=*/true);
@@ -116,7 +118,7 @@ TEST(SectionFile, LegacyFilesWithFlatChecksumsStillRead) {
 }
 
 TEST(SectionFile, EveryFlippedByteOfACompressedFileIsRefused) {
-  const fs::path dir = testing::TempDir();
+  const fs::path dir = testing::temp_dir();
   const std::vector<std::byte> a = bytes(3000, 7);
   const std::string p = (dir / "f.bin").string(), bad = (dir / "bad.bin").string();
   SectionWriter w;
@@ -140,7 +142,7 @@ TEST(SectionFile, EveryFlippedByteOfACompressedFileIsRefused) {
 }
 
 TEST(SectionFile, AFifoIsRefusedWithoutBlocking) {
-  const fs::path dir = testing::TempDir();
+  const fs::path dir = testing::temp_dir();
   const std::string p = (dir / "fifo").string();
   fs::remove(p);
   ASSERT_EQ(::mkfifo(p.c_str(), 0600), 0);

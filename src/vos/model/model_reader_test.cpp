@@ -9,6 +9,8 @@
 
 #include <gtest/gtest.h>
 
+#include "test_data.h"
+
 #include "vos/core/error.h"
 #include "vos/core/section_file.h"
 #include "vos/model/model_file.h"
@@ -82,7 +84,7 @@ void expect_same_store(const SampleStore& a, const SampleStore& b) {
 }
 
 TEST(ModelReader, BlocksOfAnySizeRoundTripAndEachBlockIsASliceOfTheStore) {
-  const fs::path dir = testing::TempDir();
+  const fs::path dir = testing::temp_dir();
   const VosModel m = sphere_model(1000);
   for (std::uint32_t bv : {1u, 7u, 256u, 999u, 1000u, 5000u}) {
     ModelWriteOptions o;
@@ -116,7 +118,7 @@ TEST(ModelReader, BlocksOfAnySizeRoundTripAndEachBlockIsASliceOfTheStore) {
 }
 
 TEST(ModelReader, CompressedModelsAreSmallerThanFlatOnesAndFlatOnesReadBlockwise) {
-  const fs::path dir = testing::TempDir();
+  const fs::path dir = testing::temp_dir();
   const VosModel m = sphere_model(20000);
   ModelWriteOptions flat;
   flat.compress = false;
@@ -136,7 +138,7 @@ TEST(ModelReader, CompressedModelsAreSmallerThanFlatOnesAndFlatOnesReadBlockwise
 }
 
 TEST(ModelReader, StreamedModelEqualsSavedModelAndRankPartsJoinToTheSameBytes) {
-  const fs::path dir = testing::TempDir();
+  const fs::path dir = testing::temp_dir();
   const VosModel m = sphere_model(3000);
   ModelWriteOptions o;
   o.block_vertices = 256;
@@ -190,7 +192,7 @@ TEST(ModelReader, StreamedModelEqualsSavedModelAndRankPartsJoinToTheSameBytes) {
 }
 
 TEST(ModelReader, CoarseLevelIsStoredAndLoadedSeparately) {
-  const fs::path dir = testing::TempDir();
+  const fs::path dir = testing::temp_dir();
   const VosModel fine = sphere_model(2000, 11);
   const VosModel coarse = sphere_model(100, 12);
   ModelWriteOptions o;
@@ -246,7 +248,7 @@ template <class T> std::vector<std::byte> as_bytes(const std::vector<T>& v) {
 }
 
 TEST(ModelValidation, EmptyAndNonFiniteContentsAreRefusedWithOneLine) {
-  const fs::path dir = testing::TempDir();
+  const fs::path dir = testing::temp_dir();
   const VosModel m = sphere_model(50);
   ModelWriteOptions flat;
   flat.compress = false;
@@ -315,7 +317,7 @@ TEST(ModelValidation, EmptyAndNonFiniteContentsAreRefusedWithOneLine) {
 }
 
 TEST(ModelValidation, NonFiniteRayLengthInACompressedBlockIsRefused) {
-  const fs::path dir = testing::TempDir();
+  const fs::path dir = testing::temp_dir();
   VosModel m = sphere_model(300);
   // Build the block by hand (save_model refuses the model), then stream it.
   m.samples.ray_length[1000] = 0x7C00;

@@ -23,7 +23,8 @@ template <class T> T get(const std::byte* p) {
 constexpr std::uint64_t align8(std::uint64_t x) { return (x + 7) & ~std::uint64_t(7); }
 
 // Accessors of one SampleStore vector member as bytes.
-template <auto Member> StoreArray make_array(const char (&tag)[5], bool per_sample, SectionEncoding enc) {
+template <auto Member>
+StoreArray make_array(const char (&tag)[5], bool per_sample, SectionEncoding enc, bool in_default_layout = true) {
   using V = std::remove_reference_t<decltype(std::declval<SampleStore&>().*Member)>;
   using T = typename V::value_type;
   StoreArray a{};
@@ -31,6 +32,7 @@ template <auto Member> StoreArray make_array(const char (&tag)[5], bool per_samp
   a.per_sample = per_sample;
   a.elem = sizeof(T);
   a.encoding = enc;
+  a.in_default_layout = in_default_layout;
   a.data = [](SampleStore& s) { return reinterpret_cast<std::byte*>((s.*Member).data()); };
   a.cdata = [](const SampleStore& s) { return reinterpret_cast<const std::byte*>((s.*Member).data()); };
   a.size = [](const SampleStore& s) { return (s.*Member).size(); };
@@ -63,8 +65,14 @@ const StoreArray* find_store_array(std::uint32_t tag) {
 
 std::vector<const StoreArray*> present_arrays(const SampleStore& s) {
   std::vector<const StoreArray*> out;
-  for (const StoreArray& a : table())
-    if (a.tag == section_tag("RCNT") || a.size(s) > 0) out.push_back(&a);
+  const std::uint64_t rays = s.ray_total(), samples = s.sample_total();
+  for (const StoreArray& a : table()) {
+    const std::size_t n = a.size(s);
+    const bool present = a.tag == section_tag("RCNT") ||
+                         (a.per_sample ? (samples > 0 ? n == samples : a.in_default_layout)
+                                       : (rays > 0 && n == rays));
+    if (present) out.push_back(&a);
+  }
   return out;
 }
 

@@ -42,6 +42,8 @@ struct StoreArray {
   bool per_sample;         // else per ray
   std::uint32_t elem;      // bytes per element
   SectionEncoding encoding;
+  // Part of the store's layout even when the store has no samples at all (present_arrays()).
+  bool in_default_layout;
   // Access to the store's vector of this array (bytes, element count, resize).
   std::byte* (*data)(SampleStore&);
   const std::byte* (*cdata)(const SampleStore&);
@@ -53,8 +55,9 @@ struct StoreArray {
 std::span<const StoreArray> store_arrays();
 const StoreArray* find_store_array(std::uint32_t tag);
 
-// The arrays of `s` that are present (non-empty unless the store has no rays or samples at
-// all, where the per-sample arrays of its layout count as present).
+// The arrays of `s` that are present: the ray counts always; a per-ray array when it has
+// one element per ray; a per-sample array when it has one element per sample, or — for a
+// store without samples, where sizes cannot tell — when it is in the default layout.
 std::vector<const StoreArray*> present_arrays(const SampleStore& s);
 
 struct BlockIndexEntry {

@@ -56,16 +56,11 @@ void check_iso(const Volume& v, const PrecomputeParams& p) {
 
 void validate_params(const PrecomputeParams& p) { validate_precompute_params(p); }
 
-VosModel precompute(const Volume& v, const CastVolume& cv, const PrecomputeParams& params,
-                    PrecomputeTiming* timing, CastWorkspace* workspace) {
-  validate_params(params);
-  VOS_CHECK(cv.volume == &v, "precompute() with a CastVolume prepared for another volume");
-  PrecomputeTiming t;
-  const auto t_all = Clock::now();
+VosModel precompute_head(const Volume& v, const PrecomputeParams& params, PrecomputeTiming* timing) {
+  PrecomputeTiming local;
+  PrecomputeTiming& t = timing ? *timing : local;
   VosModel m;
   m.params = params;
-  m.params.threshold_lo = cv.params.threshold_lo;  // resolved percentiles
-  m.params.threshold_hi = cv.params.threshold_hi;
   m.source_hash = content_hash(v);
   m.source_dims = v.dims();
   m.source_spacing = v.spacing();
@@ -94,6 +89,18 @@ VosModel precompute(const Volume& v, const CastVolume& cv, const PrecomputeParam
   t0 = Clock::now();
   m.lines = make_observation_lines(params.cones, params.lines_per_cone, params.staggered);
   t.lines_ms = ms_since(t0);
+  return m;
+}
+
+VosModel precompute(const Volume& v, const CastVolume& cv, const PrecomputeParams& params,
+                    PrecomputeTiming* timing, CastWorkspace* workspace) {
+  validate_params(params);
+  VOS_CHECK(cv.volume == &v, "precompute() with a CastVolume prepared for another volume");
+  PrecomputeTiming t;
+  const auto t_all = Clock::now();
+  VosModel m = precompute_head(v, params, &t);
+  m.params.threshold_lo = cv.params.threshold_lo;  // resolved percentiles
+  m.params.threshold_hi = cv.params.threshold_hi;
 
   cast_rays(cv, m.mesh, m.lines, m.samples, &t.cast, workspace);
   t.cast_ms = t.cast.cast_ms;

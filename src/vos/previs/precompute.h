@@ -37,6 +37,13 @@ void validate_params(const PrecomputeParams& p);
 // voxel lies inside (the surface would be empty); cheap (the volume's cached range).
 void check_iso(const Volume& v, const PrecomputeParams& p);
 
+// Steps 2–4 of precompute(): the model without its samples — source fields, params (the
+// threshold as given), the (simplified, smoothed) surface and the observation lines. Fills
+// timing's surface/simplify/lines fields. Throws vos::ParamError("iso", …) when the surface
+// is empty. (precompute() is precompute_head() plus the cast; previs/precompute_stream.h
+// casts the same head block by block.)
+VosModel precompute_head(const Volume& v, const PrecomputeParams& params, PrecomputeTiming* timing = nullptr);
+
 // Throws vos::ParamError("iso", …) when the surface is empty. source_name/dims/spacing/
 // range/hash are filled from the volume (source_name left empty: the caller knows it).
 VosModel precompute(const Volume& v, const PrecomputeParams& params, PrecomputeTiming* timing = nullptr);

@@ -1,0 +1,114 @@
+#include "vos/previs/precompute_stream.h"
+
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include "test_data.h"
+
+#include "vos/core/error.h"
+#include "vos/core/parallel.h"
+#include "vos/model/model_file.h"
+#include "vos/phantom/phantom.h"
+
+namespace vos {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::vector<char> file_bytes(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  return std::vector<char>((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+}
+
+struct Fixture {
+  Volume v = make_fruit(Fruit{48, 3, 8});
+  PrecomputeParams p;
+  Fixture() {
+    p.iso = 60.5;
+    p.cones = 3;
+    p.lines_per_cone = 4;
+    p.percentile_lo = 70;
+    p.percentile_hi = 100;
+  }
+};
+
+// The head as `vos precompute` fills it in.
+VosModel head_of(const Volume& v, const CastVolume& cv, const PrecomputeParams& p) {
+  VosModel h = precompute_head(v, p);
+  h.params.threshold_lo = cv.params.threshold_lo;
+  h.params.threshold_hi = cv.params.threshold_hi;
+  h.samples.intensity_offset = cv.intensity_offset;
+  h.samples.intensity_scale = cv.intensity_scale;
+  h.source_name = "fruit";
+  return h;
+}
+
+TEST(PrecomputeStream, StreamedFileEqualsTheSavedInMemoryModelForAnyThreadCount) {
+  const fs::path dir = testing::temp_dir();
+  Fixture f;
+  const CastVolume cv = prepare_cast(f.v, f.p);
+  VosModel m = precompute(f.v, cv, f.p);
+  m.source_name = "fruit";
+  ASSERT_GT(m.mesh.vertex_count(), 3000u);
+  StreamOptions so;
+  so.block_vertices = 1000;  // several blocks
+  so.coarse_vertices = 500;
+  const VosModel head = head_of(f.v, cv, f.p);
+  const VosModel coarse = cast_coarse_level(cv, head, so.coarse_vertices);
+  EXPECT_LE(coarse.mesh.vertex_count(), 520u);
+  ModelWriteOptions wo;
+  wo.block_vertices = so.block_vertices;
+  wo.coarse = &coarse;
+  const std::string saved = (dir / "saved.vos").string();
+  save_model(m, saved, nullptr, nullptr, wo);
+  for (int threads : {1, 2, 3}) {
+    ThreadLimit limit(threads);
+    const std::string streamed = (dir / ("streamed" + std::to_string(threads) + ".vos")).string();
+    PrecomputeTiming t;
+    const std::uint64_t samples = precompute_to_file(cv, head, streamed, so, &t);
+    EXPECT_EQ(samples, m.samples.sample_total());
+    EXPECT_EQ(t.cast.rays, m.samples.ray_total());
+    EXPECT_EQ(file_bytes(streamed), file_bytes(saved)) << threads << " threads";
+  }
+  const ModelReader r(saved);
+  EXPECT_EQ(r.level_count(), 2);
+}
+
+TEST(PrecomputeStream, PartsOfAnySplitJoinToTheSameFile) {
+  const fs::path dir = testing::temp_dir();
+  Fixture f;
+  const CastVolume cv = prepare_cast(f.v, f.p);
+  const VosModel head = head_of(f.v, cv, f.p);
+  StreamOptions so;
+  so.block_vertices = 700;
+  const std::string whole = (dir / "whole.vos").string();
+  precompute_to_file(cv, head, whole, so);
+  const std::uint32_t nb = model_block_count(head, so);
+  ASSERT_GE(nb, 4u);
+  for (std::uint32_t ranks : {1u, 2u, 3u, nb + 2}) {  // more ranks than blocks: empty parts
+    std::vector<std::string> parts;
+    for (std::uint32_t r = 0; r < ranks; ++r) {
+      const std::uint32_t b0 = std::uint32_t(std::uint64_t(nb) * r / ranks), b1 = std::uint32_t(std::uint64_t(nb) * (r + 1) / ranks);
+      parts.push_back((dir / ("part" + std::to_string(r))).string());
+      cast_part(cv, head, b0, b1, parts.back(), so);
+    }
+    const std::string joined = (dir / "joined.vos").string();
+    join_parts(head, parts, joined, so);
+    EXPECT_EQ(file_bytes(joined), file_bytes(whole)) << ranks << " parts";
+    if (ranks == 2) {
+      // Parts out of order, a missing part, or a part of another model: refused, nothing written.
+      const std::string bad = (dir / "bad.vos").string();
+      EXPECT_THROW(join_parts(head, {parts[1], parts[0]}, bad, so), Error);
+      EXPECT_THROW(join_parts(head, {parts[0]}, bad, so), Error);
+      VosModel other = head;
+      other.mesh.positions[0].x += 1.0f;
+      EXPECT_THROW(join_parts(other, parts, bad, so), Error);
+      EXPECT_FALSE(fs::exists(bad));
+    }
+  }
+}
+
+}  // namespace
+}  // namespace vos
