@@ -16,6 +16,7 @@ option(VOS_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(VOS_BUILD_BENCH "Build the benchmark programs" ON)
 option(VOS_WITH_VTK "Compare against VTK 9 in the benchmarks (optional, needs libvtk9-dev)" OFF)
 option(VOS_NATIVE "Tune for the build machine (-march=native)" OFF)
+option(VOS_WITH_MPI "vos precompute over MPI ranks (needs libopenmpi-dev: setup.sh --with-mpi)" OFF)
 set(VOS_SANITIZE "" CACHE STRING
     "Sanitizers for our code and tests (-fsanitize=...): address,undefined | thread | empty for none")
 

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Installs every Debian 12 package that vos needs to build, test and run its demo.
 # Idempotent: packages already present are left alone; apt-get update runs only when
-# something is missing. Pass --with-vtk to also install VTK 9 (optional benchmarks only).
+# something is missing. Pass --with-vtk to also install VTK 9 (optional benchmarks only),
+# --with-mpi for Open MPI (the optional -DVOS_WITH_MPI=ON build).
 set -euo pipefail
 
 packages=(
@@ -12,7 +13,10 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   clang-14 clang-format
 )
-if [[ "${1:-}" == "--with-vtk" ]]; then packages+=(libvtk9-dev xvfb); fi
+for arg in "$@"; do
+  if [[ "$arg" == "--with-vtk" ]]; then packages+=(libvtk9-dev xvfb); fi
+  if [[ "$arg" == "--with-mpi" ]]; then packages+=(libopenmpi-dev openmpi-bin); fi
+done
 
 missing=()
 for p in "${packages[@]}"; do

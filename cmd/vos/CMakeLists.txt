@@ -6,3 +6,16 @@ target_link_libraries(vos PRIVATE vos_core vos_io vos_phantom vos_surface vos_mo
                                   vos_render vos_quality CLI11::CLI11)
 target_compile_definitions(vos PRIVATE VOS_VERSION="${PROJECT_VERSION}")
 set_target_properties(vos PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+# Optional MPI (Open MPI from Debian, `setup.sh --with-mpi`): `mpirun -np N vos precompute`
+# splits the cast over ranks (cmd/vos/mpi_world.h, docs/scale.md). Only the program links MPI.
+if(VOS_WITH_MPI)
+  find_package(MPI REQUIRED COMPONENTS C)
+  target_link_libraries(vos PRIVATE MPI::MPI_C)
+  target_compile_definitions(vos PRIVATE VOS_WITH_MPI=1)
+  if(VOS_BUILD_TESTS)
+    find_program(MPIEXEC_PROGRAM NAMES mpirun mpiexec REQUIRED)
+    add_test(NAME mpi_precompute
+             COMMAND bash ${CMAKE_SOURCE_DIR}/tests/mpi_precompute_test.sh ${MPIEXEC_PROGRAM} $<TARGET_FILE:vos>)
+  endif()
+endif()

@@ -16,15 +16,20 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <exception>
+
+#include <unistd.h>
 #include <filesystem>
 #include <memory>
 #include <string>
 
 #include "cli_util.h"
 #include "commands.h"
+#include "mpi_world.h"
 #include "param_flags.h"
 #include "vos/core/error.h"
 #include "vos/core/parallel.h"
+#include "vos/core/progress.h"
 #include "vos/model/describe_model.h"
 #include "vos/model/model_file.h"
 #include "vos/previs/precompute.h"
@@ -57,50 +62,54 @@ double ms_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
-void run_precompute(const PrecomputeArgs& a) {
+// Everything before the cast: the volume, its cast flags and the model's head.
+struct Prepared {
+  Volume volume;
+  CastVolume cv;
+  VosModel head;
+  PrecomputeTiming timing;
+  double load_ms = 0;
+};
+
+std::unique_ptr<Prepared> prepare(const PrecomputeArgs& a) {
   using clock = std::chrono::steady_clock;
-  const auto t_all = clock::now();
-  const PrecomputeParams params = a.params;
-  validate_params(params);  // flag errors before any work
-  if (std::filesystem::path(a.output).extension() != ".vos")
-    throw Error("-o", "the model file name must end in .vos, got '" + a.output + "'");
-
+  const PrecomputeParams& params = a.params;
+  auto p = std::make_unique<Prepared>();
   auto t = clock::now();
-  const Volume v = load_volume_arg(a.input, *a.raw);
-  const double load_ms = ms_since(t);
-
+  p->volume = load_volume_arg(a.input, *a.raw);
+  p->load_ms = ms_since(t);
   try {
-    check_iso(v, params);
+    check_iso(p->volume, params);
   } catch (const Error& e) {
     throw Error(a.input, flag_message(e));
   }
   t = clock::now();
-  const CastVolume cv = prepare_cast(v, params);
-  PrecomputeTiming tm;
-  tm.filter_ms = ms_since(t);
-  VosModel head;
+  p->cv = prepare_cast(p->volume, params);
+  p->timing.filter_ms = ms_since(t);
   try {
-    head = precompute_head(v, params, &tm);
+    p->head = precompute_head(p->volume, params, &p->timing);
   } catch (const Error& e) {
     // Name the input: "scan.nii: --iso: no surface at iso ..."
     throw Error(a.input, flag_message(e));
   }
-  head.params.threshold_lo = cv.params.threshold_lo;  // resolved percentiles
-  head.params.threshold_hi = cv.params.threshold_hi;
-  head.samples.intensity_offset = cv.intensity_offset;
-  head.samples.intensity_scale = cv.intensity_scale;
+  VosModel& head = p->head;
+  head.params.threshold_lo = p->cv.params.threshold_lo;  // resolved percentiles
+  head.params.threshold_hi = p->cv.params.threshold_hi;
+  head.samples.intensity_offset = p->cv.intensity_offset;
+  head.samples.intensity_scale = p->cv.intensity_scale;
   head.source_name = std::filesystem::path(a.input).filename().string();
   if (head.source_name.empty()) head.source_name = a.input;
+  return p;
+}
 
-  // The store goes to the file block by block while it is cast (previs/precompute_stream.h).
-  StreamOptions so;
-  so.coarse_vertices = coarse_vertices(a.coarse, head.mesh.vertex_count());
-  t = clock::now();
-  const std::uint64_t samples = precompute_to_file(cv, head, a.output, so, &tm);
-  const double stream_ms = ms_since(t);
+void print_summary(const PrecomputeArgs& a, const Prepared& p, const StreamOptions& so, std::uint64_t samples,
+                   double total_ms, int ranks) {
+  const PrecomputeParams& params = a.params;
+  const Volume& v = p.volume;
+  const CastVolume& cv = p.cv;
+  const VosModel& m = p.head;
+  const PrecomputeTiming& tm = p.timing;
   const auto file_size = std::filesystem::file_size(a.output);
-  const VosModel& m = head;
-
   const glm::ivec3 d = v.dims();
   const std::uint64_t rays = tm.cast.rays, vertices = m.mesh.vertex_count();
   const double store_bytes = 3.0 * double(samples) + 4.0 * double(rays) + 8.0 * double(vertices);
@@ -133,24 +142,116 @@ void run_precompute(const PrecomputeArgs& a) {
               tm.cast.rays ? double(tm.cast.samples) / double(tm.cast.rays) : 0.0,
               static_cast<unsigned long long>(tm.cast.voxel_steps),
               tm.cast.rays ? double(tm.cast.voxel_steps) / double(tm.cast.rays) : 0.0);
-  std::printf("store       %.2f MiB in memory: 3 bytes/sample + 4 bytes/ray + 8 bytes/vertex = %.2f bytes/sample overall\n",
+  std::printf("store       %.2f MiB: 3 bytes/sample + 4 bytes/ray + 8 bytes/vertex = %.2f bytes/sample overall\n",
               store_bytes / (1024.0 * 1024.0), samples ? store_bytes / double(samples) : 0.0);
-  std::printf("output      %s (%.2f MiB, %.2f of the store%s)\n", a.output.c_str(), double(file_size) / (1024.0 * 1024.0),
-              store_bytes > 0 ? double(file_size) / store_bytes : 0.0,
+  std::printf("output      %s (%.2f MiB, %.2f of the store%s); the store was streamed, never whole in memory\n",
+              a.output.c_str(), double(file_size) / (1024.0 * 1024.0), store_bytes > 0 ? double(file_size) / store_bytes : 0.0,
               so.coarse_vertices ? (", coarse level of " + std::to_string(so.coarse_vertices) + " vertices").c_str() : "");
   const double cast_s = tm.cast_ms / 1000.0;
-  std::printf("timing ms   (%d threads)\n", active_threads());
-  std::printf("  load          %9.2f\n", load_ms);
+  if (ranks > 1)
+    std::printf("timing ms   (rank 0 of %d MPI ranks, %d threads each)\n", ranks, active_threads());
+  else
+    std::printf("timing ms   (%d threads)\n", active_threads());
+  std::printf("  load          %9.2f\n", p.load_ms);
   std::printf("  filter        %9.2f\n", tm.filter_ms);
   std::printf("  surface       %9.2f\n", tm.surface_ms);
   if (m.mesh.vertex_count() != tm.surface_vertices || params.smooth_iterations)
     std::printf("  simplify      %9.2f\n", tm.simplify_ms);
   std::printf("  lines         %9.2f\n", tm.lines_ms);
-  std::printf("  cast+write    %9.2f  (%.2f M rays/s, %.1f M voxel steps/s; store streamed to the file)\n", tm.cast_ms,
+  std::printf("  cast+write    %9.2f  (%.2f M rays/s, %.1f M voxel steps/s%s)\n", tm.cast_ms,
               cast_s > 0 ? double(tm.cast.rays) / cast_s / 1e6 : 0.0,
-              cast_s > 0 ? double(tm.cast.voxel_steps) / cast_s / 1e6 : 0.0);
-  (void)stream_ms;
-  std::printf("  total         %9.2f\n", ms_since(t_all));
+              cast_s > 0 ? double(tm.cast.voxel_steps) / cast_s / 1e6 : 0.0, ranks > 1 ? " over all ranks" : "");
+  std::printf("  total         %9.2f\n", total_ms);
+}
+
+void check_args(const PrecomputeArgs& a) {
+  validate_params(a.params);  // flag errors before any work
+  if (std::filesystem::path(a.output).extension() != ".vos")
+    throw Error("-o", "the model file name must end in .vos, got '" + a.output + "'");
+}
+
+// One process: cast and stream into the file (previs/precompute_stream.h).
+void run_local(const PrecomputeArgs& a) {
+  using clock = std::chrono::steady_clock;
+  const auto t_all = clock::now();
+  check_args(a);
+  std::unique_ptr<Prepared> p = prepare(a);
+  StreamOptions so;
+  so.coarse_vertices = coarse_vertices(a.coarse, p->head.mesh.vertex_count());
+  const std::uint64_t samples = precompute_to_file(p->cv, p->head, a.output, so, &p->timing);
+  print_summary(a, *p, so, samples, ms_since(t_all), 1);
+}
+
+// MPI ranks (mpirun/srun): every rank prepares the same head (deterministic), casts its
+// share of the blocks into a part file next to the output, rank 0 also casts the coarse
+// level and then joins the parts into the model — the same bytes as one process writes.
+// Every rank passes the same collectives whatever fails, so a failure on one rank ends all
+// of them with exit status 1 instead of a hang.
+void run_distributed(const PrecomputeArgs& a, const MpiWorld& w) {
+  using clock = std::chrono::steady_clock;
+  const auto t_all = clock::now();
+  if (w.rank() != 0) set_progress_enabled(false);
+  const std::uint64_t job = w.broadcast(std::uint64_t(::getpid()));
+  auto part = [&](int r) {
+    return a.output + ".part" + std::to_string(r) + "of" + std::to_string(w.size()) + "-" + std::to_string(job);
+  };
+  std::exception_ptr failure;
+  std::unique_ptr<Prepared> p;
+  StreamOptions so;
+  VosModel coarse;
+  try {
+    check_args(a);
+    p = prepare(a);
+    so.coarse_vertices = coarse_vertices(a.coarse, p->head.mesh.vertex_count());
+    const std::uint32_t nb = model_block_count(p->head, so);
+    const auto b0 = std::uint32_t(std::uint64_t(nb) * std::uint64_t(w.rank()) / std::uint64_t(w.size()));
+    const auto b1 = std::uint32_t(std::uint64_t(nb) * std::uint64_t(w.rank() + 1) / std::uint64_t(w.size()));
+    const auto t = clock::now();
+    cast_part(p->cv, p->head, b0, b1, part(w.rank()), so, &p->timing.cast);
+    if (w.rank() == 0 && so.coarse_vertices) coarse = cast_coarse_level(p->cv, p->head, so.coarse_vertices);
+    p->timing.cast_ms = ms_since(t);
+  } catch (...) {
+    failure = std::current_exception();
+  }
+  const bool all_cast = w.all(!failure);
+  std::exception_ptr join_failure;
+  if (all_cast && w.rank() == 0) {
+    try {
+      std::vector<std::string> parts;
+      for (int r = 0; r < w.size(); ++r) parts.push_back(part(r));
+      join_parts(p->head, parts, a.output, so, so.coarse_vertices ? &coarse : nullptr);
+    } catch (...) {
+      join_failure = std::current_exception();
+    }
+  }
+  const bool joined = w.broadcast(all_cast && !join_failure) != 0;
+  std::error_code ec;
+  std::filesystem::remove(part(w.rank()), ec);  // parts are temporary, whatever happened
+  std::uint64_t samples = 0;
+  if (p) {
+    CastStats& c = p->timing.cast;
+    c.rays = w.sum(c.rays);
+    c.samples = w.sum(c.samples);
+    c.voxel_steps = w.sum(c.voxel_steps);
+    c.empty_rays = w.sum(c.empty_rays);
+    samples = c.samples;
+  } else {
+    for (int i = 0; i < 4; ++i) (void)w.sum(0);
+  }
+  if (failure) std::rethrow_exception(failure);
+  if (!all_cast) throw Error("precompute", "another MPI rank failed (see its message); nothing was written");
+  if (join_failure) std::rethrow_exception(join_failure);
+  if (!joined) throw Error("precompute", "joining the parts failed on rank 0 (see its message)");
+  if (w.rank() == 0) print_summary(a, *p, so, samples, ms_since(t_all), w.size());
+}
+
+void run_precompute(const PrecomputeArgs& a) {
+  const MpiWorld* w = MpiWorld::current();
+  if (w && w->distributed()) {
+    run_distributed(a, *w);
+  } else {
+    run_local(a);
+  }
 }
 
 }  // namespace

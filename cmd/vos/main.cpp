@@ -6,6 +6,7 @@
 #include <string>
 
 #include "commands.h"
+#include "mpi_world.h"
 #include "param_flags.h"
 #include "vos/core/check.h"
 #include "vos/core/error.h"
@@ -14,6 +15,7 @@
 #include "vos/model/model_file.h"
 
 int main(int argc, char** argv) {
+  vos::cmd::MpiWorld mpi(&argc, &argv);  // a world of one unless started by an MPI launcher
   CLI::App app{"vos — Volume on Surface: see inside a CT/MRI volume while rendering only a surface"};
   app.require_subcommand(1);
   int threads = 0;
