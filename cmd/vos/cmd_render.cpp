@@ -25,6 +25,7 @@
 #include "camera_flags.h"
 #include "commands.h"
 #include "vos/compose/compose.h"
+#include "vos/compose/compose_blocks.h"
 #include "vos/compose/tf_json.h"
 #include "vos/compose/transfer_function.h"
 #include "vos/core/error.h"
@@ -114,7 +115,12 @@ Command add_render_command(CLI::App& app) {
             const auto t0 = clock::now();
             LineColors colors;
             std::string tf_json;
-            const VosModel model = load_model(o->model, &colors, &tf_json);
+            // The model's mesh now; its samples only block by block while composing (never the
+            // whole store in memory: compose/compose_blocks.h).
+            const ModelReader reader(o->model);
+            const VosModel model = reader.load_head(reader.finest());
+            if (reader.has_colors()) colors = reader.read_colors();
+            if (reader.has_transfer_function()) tf_json = reader.read_transfer_function();
             const Bounds box = bounds(model.mesh);
             const Camera first = orbit_view(o->camera, box, 0, std::max(o->orbit, 1));  // checks the flags
             const auto t1 = clock::now();
@@ -152,7 +158,7 @@ Command add_render_command(CLI::App& app) {
                   source = "ct-soft-tissue (default: the model holds no colours; give --tf)";
                 }
                 ComposeStats stats;
-                compose_into(model.samples, tf, colors, {}, &stats);
+                compose_model(reader, reader.finest(), tf, colors, {}, &stats);
                 std::printf("colours: composed with %s in %.1f ms (%llu samples)\n", source.c_str(),
                             stats.total_ms, (unsigned long long)stats.samples_composed);
               }

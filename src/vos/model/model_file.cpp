@@ -727,6 +727,8 @@ std::uint64_t ModelReader::block_samples(int level, std::uint32_t block) const {
   return L.sample_base[block + 1] - L.sample_base[block];
 }
 std::uint64_t ModelReader::sample_count(int level) const { return impl_->level(level).samples; }
+std::uint32_t ModelReader::vertex_count(int level) const { return std::uint32_t(impl_->level(level).vertices); }
+std::uint32_t ModelReader::lines_per_vertex() const { return std::uint32_t(impl_->meta.lines.count()); }
 const SectionReader& ModelReader::sections() const { return impl_->r; }
 
 void ModelReader::read_block(int level, std::uint32_t block, SampleStore& out, BlockReadWorkspace* ws) const {

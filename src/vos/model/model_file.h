@@ -126,6 +126,8 @@ public:
   std::pair<std::uint32_t, std::uint32_t> block_range(int level, std::uint32_t block) const;  // vertices [a, b)
   std::uint64_t block_samples(int level, std::uint32_t block) const;
   std::uint64_t sample_count(int level) const;
+  std::uint32_t vertex_count(int level) const;
+  std::uint32_t lines_per_vertex() const;
   // Decodes block `block` into `out`: a store of the block's vertices (vertex_count = b − a,
   // offsets from 0), its vectors reused. `workspace` (optional) keeps buffers across calls.
   void read_block(int level, std::uint32_t block, SampleStore& out, BlockReadWorkspace* workspace = nullptr) const;
