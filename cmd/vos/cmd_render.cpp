@@ -6,7 +6,7 @@
 //              [--az A --el E --zoom Z --size WxH --ortho --up AXIS --fov F]
 //              [--mode vos|surface] [--select nearest|blend|soft] [--face average|smooth]
 //              [--shading auto|on|off] [--sharpness K] [--samples N] [--background R,G,B[,A]]
-//              [--orbit N] [--egl-device auto|surfaceless|INDEX] -o out.png
+//              [--orbit N] [--level full|coarse] [--egl-device auto|surfaceless|INDEX] -o out.png
 //
 // Colours: with --tf the stored samples are recomposed with that transfer function (presets
 // land on the model's intensity range exactly as in `vos recolor`); without it the colours
@@ -46,6 +46,7 @@ Command add_render_command(CLI::App& app) {
     bool rescale = false;
     float sharpness = 0.0f;
     int samples = 4, orbit = 0;
+    std::string level = "full";
     CameraFlags camera;
   };
   auto o = std::make_shared<Opts>();
@@ -76,6 +77,10 @@ Command add_render_command(CLI::App& app) {
   sub->add_option("--sharpness", o->sharpness, "Sharpness kappa of --select soft (default: ln10/(1-cos(90deg/cones)))");
   sub->add_option("--samples", o->samples, "MSAA samples (1 = off)")->check(CLI::Range(1, 16))->capture_default_str();
   sub->add_option("--background", o->background, "Background R,G,B[,A] in [0,1] (default 0,0,0,1)")->delimiter(',');
+  sub->add_option("--level", o->level,
+                  "Which level of the model: full, or coarse (the coarse level stored for progressive display)")
+      ->check(CLI::IsMember({"full", "coarse"}))
+      ->capture_default_str();
   sub->add_option("--orbit", o->orbit, "Render N views around the object into numbered PNGs")
       ->check(CLI::Range(1, 100000));
   sub->add_option("--egl-device", o->device, "EGL device: auto, surfaceless or an index (default: $VOS_EGL_DEVICE or auto)");
@@ -118,8 +123,12 @@ Command add_render_command(CLI::App& app) {
             // The model's mesh now; its samples only block by block while composing (never the
             // whole store in memory: compose/compose_blocks.h).
             const ModelReader reader(o->model);
-            const VosModel model = reader.load_head(reader.finest());
-            if (reader.has_colors()) colors = reader.read_colors();
+            if (o->level == "coarse" && reader.level_count() < 2)
+              throw Error(o->model, "has no coarse level (vos precompute --coarse)");
+            const int level = o->level == "coarse" ? 0 : reader.finest();
+            const VosModel model = reader.load_head(level);
+            // Stored colours belong to the full level.
+            if (reader.has_colors() && level == reader.finest()) colors = reader.read_colors();
             if (reader.has_transfer_function()) tf_json = reader.read_transfer_function();
             const Bounds box = bounds(model.mesh);
             const Camera first = orbit_view(o->camera, box, 0, std::max(o->orbit, 1));  // checks the flags
@@ -136,7 +145,7 @@ Command add_render_command(CLI::App& app) {
             const double context_ms = ms(tc, clock::now());
 
             if (ro.mode == RenderMode::VoS) {
-              const bool stored = colors.vertex_count > 0 && o->tf.empty();
+              const bool stored = colors.vertex_count > 0 && o->tf.empty();  // full level only
               if (stored) {
                 std::printf("colours: stored in the model (from vos recolor)\n");
               } else {
@@ -158,7 +167,7 @@ Command add_render_command(CLI::App& app) {
                   source = "ct-soft-tissue (default: the model holds no colours; give --tf)";
                 }
                 ComposeStats stats;
-                compose_model(reader, reader.finest(), tf, colors, {}, &stats);
+                compose_model(reader, level, tf, colors, {}, &stats);
                 std::printf("colours: composed with %s in %.1f ms (%llu samples)\n", source.c_str(),
                             stats.total_ms, (unsigned long long)stats.samples_composed);
               }

@@ -41,6 +41,10 @@ void compose_model(const ModelReader& reader, int level, const TransferFunction&
     pool.push_back(std::make_unique<Token>());
     free.push(pool.back().get());
   }
+  // What compose() reads: ray counts and intensities always, positions in Position and
+  // Product modes; never the ray lengths. The rest is left undecoded.
+  std::vector<std::uint32_t> skip = {section_tag("RLEN")};
+  if (tf.mode == OpacityMode::Intensity) skip.push_back(section_tag("SPOS"));
   ComposeStats total;
   std::uint32_t next = 0;
   tbb::parallel_pipeline(
@@ -58,7 +62,7 @@ void compose_model(const ModelReader& reader, int level, const TransferFunction&
                                      }) &
           tbb::make_filter<Token*, Token*>(tbb::filter_mode::parallel,
                                            [&](Token* t) {
-                                             reader.read_block(level, t->block, t->store, &t->read);
+                                             reader.read_block(level, t->block, t->store, &t->read, skip);
                                              ComposeOptions o = options;
                                              o.workspace = &t->compose;
                                              compose_into(t->store, tf, t->colors, o, &t->stats);

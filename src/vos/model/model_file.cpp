@@ -640,7 +640,7 @@ struct ModelReader::Impl {
   // Decodes block b into `out` at rays [ray0, …) and samples [sample0, …), and rebuilds the
   // offsets of its vertices [v_out, …) starting at sample0. Checks the ray lengths.
   void decode(const Level& L, std::uint32_t b, SampleStore& out, std::uint32_t v_out, std::uint64_t sample0,
-              BlockReadWorkspace& ws) const {
+              BlockReadWorkspace& ws, std::span<const std::uint32_t> skip = {}) const {
     const auto [v0, v1] = range(L, b);
     const std::uint64_t k = L.head.lines_per_vertex;
     const std::uint64_t rays = std::uint64_t(v1 - v0) * k, ray0 = std::uint64_t(v_out) * k;
@@ -651,7 +651,7 @@ struct ModelReader::Impl {
       if (payload_checksum(ws.record.data(), ws.record.size(), true) != e.checksum)
         fail("corrupted: checksum mismatch in " + section_tag_name(L.tags.samp) + " block " + std::to_string(b));
       decode_block(ws.record.span(), L.arrays, out, ray0, rays, sample0, samples, r.path() + ": block " + std::to_string(b),
-                   &ws.codec);
+                   &ws.codec, skip);
     } else {
       const SampleStore& f = flat_store(L);
       const std::uint64_t s0 = L.sample_base[b], r0 = std::uint64_t(v0) * k;
@@ -665,7 +665,8 @@ struct ModelReader::Impl {
     }
     const std::uint64_t end = rebuild_offsets(out, v_out, v_out + (v1 - v0), sample0);
     if (end != sample0 + samples) fail("corrupted: ray counts of block " + std::to_string(b) + " do not add up");
-    if (!out.ray_length.empty())
+    const bool lengths = !out.ray_length.empty() && std::find(skip.begin(), skip.end(), kRlen) == skip.end();
+    if (lengths)
       for (std::uint64_t i = 0; i < rays; ++i)
         if (half_not_finite(out.ray_length[ray0 + i]))
           fail("ray " + std::to_string(std::uint64_t(v0) * k + i) + " (vertex " +
@@ -731,13 +732,14 @@ std::uint32_t ModelReader::vertex_count(int level) const { return std::uint32_t(
 std::uint32_t ModelReader::lines_per_vertex() const { return std::uint32_t(impl_->meta.lines.count()); }
 const SectionReader& ModelReader::sections() const { return impl_->r; }
 
-void ModelReader::read_block(int level, std::uint32_t block, SampleStore& out, BlockReadWorkspace* ws) const {
+void ModelReader::read_block(int level, std::uint32_t block, SampleStore& out, BlockReadWorkspace* ws,
+                             std::span<const std::uint32_t> skip) const {
   const Level& L = impl_->blocks_of(impl_->level(level));
   if (block >= impl_->block_count(L)) throw Error(path(), "no block " + std::to_string(block));
   const auto [v0, v1] = impl_->range(L, block);
   impl_->size_store(L, out, v1 - v0, L.sample_base[block + 1] - L.sample_base[block]);
   BlockReadWorkspace local;
-  impl_->decode(L, block, out, 0, 0, ws ? *ws : local);
+  impl_->decode(L, block, out, 0, 0, ws ? *ws : local, skip);
 }
 
 bool ModelReader::has_colors() const { return impl_->r.find(kLcol) != nullptr; }

@@ -55,6 +55,7 @@
 // atomically: either the complete new file replaces the old one, or nothing changes.
 #include <cstdint>
 #include <memory>
+#include <span>
 #include <string>
 #include <utility>
 #include <vector>
@@ -130,7 +131,11 @@ public:
   std::uint32_t lines_per_vertex() const;
   // Decodes block `block` into `out`: a store of the block's vertices (vertex_count = b − a,
   // offsets from 0), its vectors reused. `workspace` (optional) keeps buffers across calls.
-  void read_block(int level, std::uint32_t block, SampleStore& out, BlockReadWorkspace* workspace = nullptr) const;
+  // Arrays tagged in `skip` are sized but not decoded (their contents are unspecified): a
+  // caller that does not read them (an Intensity-mode composition and the positions) saves
+  // their decoding.
+  void read_block(int level, std::uint32_t block, SampleStore& out, BlockReadWorkspace* workspace = nullptr,
+                  std::span<const std::uint32_t> skip = {}) const;
 
   bool has_colors() const;
   bool has_transfer_function() const;

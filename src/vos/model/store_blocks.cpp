@@ -1,6 +1,7 @@
 // The sample store as vertex blocks (see store_blocks.h).
 #include "vos/model/store_blocks.h"
 
+#include <algorithm>
 #include <cstring>
 
 #include "vos/core/error.h"
@@ -114,7 +115,7 @@ std::vector<std::byte> encode_block(const SampleStore& s, const std::vector<cons
 
 void decode_block(std::span<const std::byte> rec, const std::vector<const StoreArray*>& arrays, SampleStore& out,
                   std::uint64_t ray0, std::uint64_t rays, std::uint64_t sample0, std::uint64_t samples,
-                  const std::string& what, CodecWorkspace* workspace) {
+                  const std::string& what, CodecWorkspace* workspace, std::span<const std::uint32_t> skip) {
   auto bad = [&](const std::string& why) { throw Error(what, "corrupted: " + why); };
   if (rec.size() < 8 || get<std::uint32_t>(rec.data()) != arrays.size() || get<std::uint32_t>(rec.data() + 4) != 0)
     bad("bad block header");
@@ -132,7 +133,9 @@ void decode_block(std::span<const std::byte> rec, const std::vector<const StoreA
     const std::uint64_t n = a.per_sample ? samples : rays, first = a.per_sample ? sample0 : ray0;
     if (first + n > a.size(out)) bad("block beyond the store");
     const std::span<std::byte> dst(a.data(out) + first * a.elem, std::size_t(n * a.elem));
-    if (enc == 0) {
+    if (std::find(skip.begin(), skip.end(), a.tag) != skip.end()) {
+      // not decoded
+    } else if (enc == 0) {
       if (stored != dst.size()) bad("array " + section_tag_name(a.tag) + " has the wrong size");
       if (!dst.empty()) std::memcpy(dst.data(), p.data(), dst.size());
     } else {

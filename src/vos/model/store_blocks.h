@@ -75,7 +75,8 @@ std::vector<std::byte> encode_block(const SampleStore& s, const std::vector<cons
 // bounds on a malformed record.
 void decode_block(std::span<const std::byte> record, const std::vector<const StoreArray*>& arrays,
                   SampleStore& out, std::uint64_t ray0, std::uint64_t rays, std::uint64_t sample0,
-                  std::uint64_t samples, const std::string& what, CodecWorkspace* workspace = nullptr);
+                  std::uint64_t samples, const std::string& what, CodecWorkspace* workspace = nullptr,
+                  std::span<const std::uint32_t> skip = {});  // arrays (tags) left undecoded
 
 // vertex_offset[v0 … v1] of `s` from its ray counts, starting at `base`; returns the end
 // (base + the samples of the range).
