@@ -1,11 +1,13 @@
 #include "cli_util.h"
 
+#include <algorithm>
 #include <charconv>
 #include <climits>
 #include <cmath>
 #include <vector>
 
 #include "vos/core/error.h"
+#include "vos/phantom/body_phantom.h"
 #include "vos/phantom/phantom.h"
 
 namespace vos::cmd {
@@ -116,6 +118,20 @@ Volume make_phantom(std::string_view input) {
   const std::string what(input);
   std::string_view rest = input.substr(8);
   std::string_view name = rest;
+  // phantom:body[:N | :XxYxZ] — the synthetic CT torso at any grid size (N: N×N×(3N/4)).
+  if (rest.substr(0, 4) == "body" && (rest.size() == 4 || rest[4] == ':')) {
+    BodyPhantom spec;
+    if (rest.size() > 5) {
+      const std::string_view s = rest.substr(5);
+      int n = 0;
+      const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), n);
+      if (ec == std::errc() && end == s.data() + s.size())
+        spec.dims = glm::ivec3(n, n, std::max(16, 3 * n / 4));
+      else
+        spec.dims = parse_dims_flag(s, what);
+    }
+    return make_body_phantom(spec);
+  }
   int size = 0;
   if (const auto colon = rest.find(':'); colon != std::string_view::npos) {
     name = rest.substr(0, colon);

@@ -54,7 +54,7 @@ std::shared_ptr<RawFlags> add_raw_options(CLI::App* sub);
 
 // The names accepted as built-in inputs (for --help texts).
 inline constexpr const char* kPhantomNames =
-    "phantom:spheres, phantom:smooth-spheres, phantom:fruit, phantom:radial";
+    "phantom:spheres, phantom:smooth-spheres, phantom:fruit, phantom:radial, phantom:body (:N or :XxYxZ)";
 
 // Help text for a volume input: formats and phantoms.
 std::string input_help();
