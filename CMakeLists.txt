@@ -17,6 +17,7 @@ option(VOS_BUILD_BENCH "Build the benchmark programs" ON)
 option(VOS_WITH_VTK "Compare against VTK 9 in the benchmarks and the transfer-function tests (optional, needs libvtk9-dev)" OFF)
 option(VOS_NATIVE "Tune for the build machine (-march=native)" OFF)
 option(VOS_FUZZ "Build the libFuzzer targets in fuzz/ (clang only; see fuzz/README.md)" OFF)
+option(VOS_WITH_MPI "vos precompute over MPI ranks (needs libopenmpi-dev: setup.sh --with-mpi)" OFF)
 set(VOS_SANITIZE "" CACHE STRING
     "Sanitizers for our code and tests (-fsanitize=...): address,undefined | thread | empty for none")
 
@@ -42,6 +43,7 @@ find_package(PkgConfig REQUIRED)
 find_package(Threads REQUIRED)
 find_package(TBB REQUIRED)
 find_package(ZLIB REQUIRED)
+find_package(zstd CONFIG REQUIRED)  # libzstd-dev: compressed .vos sections
 find_package(PNG REQUIRED)
 find_package(nlohmann_json REQUIRED)
 # Transfer-function files: jsoncpp (the JSON parser VTK/ParaView read presets with), pugixml (Slicer XML).

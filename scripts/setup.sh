@@ -1,20 +1,24 @@
 #!/usr/bin/env bash
 # Installs every Debian 12 package that vos needs to build, test and run its demo.
 # Idempotent: packages already present are left alone; apt-get update runs only when
-# something is missing. Pass --with-vtk to also install VTK 9 (optional benchmarks only).
+# something is missing. Pass --with-vtk to also install VTK 9 (optional benchmarks only),
+# --with-mpi for Open MPI (the optional -DVOS_WITH_MPI=ON build).
 set -euo pipefail
 
 packages=(
   build-essential cmake ninja-build pkg-config
   libglm-dev libepoxy-dev libegl-dev libegl-mesa0 libgl-dev libgles-dev libgl1-mesa-dri libglfw3-dev
-  nlohmann-json3-dev libcli11-dev libpng-dev zlib1g-dev
+  nlohmann-json3-dev libcli11-dev libpng-dev zlib1g-dev libzstd-dev
   libjsoncpp-dev libpugixml-dev libtinygltf-dev
   libnifti2-dev libgdcm-dev dcm2niix libtbb-dev libmeshoptimizer-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   clang-14 clang-format libfuzzer-14-dev
   libimgui-dev xvfb xauth
 )
-if [[ "${1:-}" == "--with-vtk" ]]; then packages+=(libvtk9-dev xvfb); fi
+for arg in "$@"; do
+  if [[ "$arg" == "--with-vtk" ]]; then packages+=(libvtk9-dev xvfb); fi
+  if [[ "$arg" == "--with-mpi" ]]; then packages+=(libopenmpi-dev openmpi-bin); fi
+done
 
 missing=()
 for p in "${packages[@]}"; do
