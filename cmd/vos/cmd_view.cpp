@@ -123,14 +123,13 @@ Command add_view_command(CLI::App& app) {
             require_display();
 
             std::string stored_tf;
-            double lo = 0.0, hi = 255.0;
+            TfContext tf_ctx;
             if (is_model_path(o->input)) {
               for (const auto& [name, option] : *o->param_options)
                 if (option->count() > 0)
                   throw Error(flag_for(name), "applies to a scan; " + o->input + " is a model (precomputed already)");
               auto model = std::make_shared<VosModel>(load_model(o->input, nullptr, &stored_tf));
-              lo = model->source_min;
-              hi = model->source_max;
+              tf_ctx = tf_context(*model, stored_tf, o->input);
               if (!o->volume.empty()) {
                 cfg.volume = std::make_shared<const Volume>(load_source_volume(o->volume, *o->raw, *model));
                 cfg.volume_name = o->volume;
@@ -148,28 +147,26 @@ Command add_view_command(CLI::App& app) {
               } catch (const Error& e) {
                 throw Error(o->input, e.what());
               }
-              const ValueRange r = volume->range();
-              lo = r.min;
-              hi = r.max;
+              tf_ctx = tf_context(*volume);
               cfg.volume = std::move(volume);
               cfg.volume_name = o->input;
               cfg.precompute = p;
             }
-            std::string what;
-            cfg.tf = resolve_tf(o->tf, lo, hi, stored_tf, o->input, &what);
+            const TfChoice& choice = o->tf.choice;
+            cfg.tf = resolve_tf(o->tf, tf_ctx).tf;
             // The --tf words that reproduce this TF in `vos render` (empty: it must be saved first).
-            if (!o->tf.tf.empty()) {
-              cfg.tf_source = o->tf.tf;
-              if (!o->tf.tf_name.empty()) cfg.tf_source += " --tf-name " + o->tf.tf_name;
-              if (!o->tf.range.empty())
-                cfg.tf_source += " --range " + number(o->tf.range[0]) + "," + number(o->tf.range[1]);
-              if (o->tf.rescale) cfg.tf_source += " --rescale";
+            if (!choice.tf.empty()) {
+              cfg.tf_source = choice.tf;
+              if (!choice.tf_name.empty()) cfg.tf_source += " --tf-name " + choice.tf_name;
+              if (choice.has_range)
+                cfg.tf_source += " --range " + number(choice.range.lo) + "," + number(choice.range.hi);
+              if (!choice.rescale) cfg.tf_source += " --no-rescale";
             } else if (stored_tf.empty()) {
-              cfg.tf_source = "ct-soft-tissue";
+              cfg.tf_source = tf_ctx.default_preset;
             }
-            cfg.tf_load.range =
-                o->tf.range.empty() ? preset_range_for(lo, hi) : IntensityRange{o->tf.range[0], o->tf.range[1]};
-            cfg.tf_load.rescale_file = o->tf.rescale;
+            // Presets and files loaded in the viewer land as --range/--rescale place them here.
+            cfg.tf_load.range = choice.has_range ? choice.range : preset_range_for(tf_ctx.data);
+            cfg.tf_load.rescale_file = choice.rescale;
             run_viewer(std::move(cfg));
           }};
 }

@@ -115,8 +115,12 @@ TfSource load_file(const std::string& path, const std::string& preset_name) {
     TfSource s;
     s.tf = from_json(text, path, preset_name);
     if (s.tf.name.empty()) s.tf.name = base;
-    s.units = TfUnits::Relative;
-    s.description = "ParaView preset " + quoted_name(s.tf.name) + " from " + path;
+    // A TF written by vos holds data values (tf_json.h: "vosDataValues"): as it is, like a TF
+    // stored in a model; any other ParaView preset is relative and follows the data.
+    const bool data_values = text.find("\"vosDataValues\": true") != std::string::npos;
+    s.units = data_values ? TfUnits::Absolute : TfUnits::Relative;
+    s.description = (data_values ? "vos transfer function " : "ParaView preset ") + quoted_name(s.tf.name) +
+                    " from " + path;
     return s;
   }
   throw Error(path, what_else(text) + " (vos reads ParaView JSON presets and Slicer presets.xml, .vp and .vp.json)");

@@ -105,6 +105,10 @@ std::string to_json(const TransferFunction& tf) {
   o << ",\n    \"vosSurfaceColor\": [" << rgb_text(tf.surface_color) << "]";
   o << ",\n    \"vosBlendSurface\": " << (tf.blend_surface ? "true" : "false");
   o << ",\n    \"vosTermination\": " << num(tf.termination);
+  // The points are data values already placed on a volume (what vos writes: an edited or
+  // recoloured TF), so reading the file back uses them as they are instead of rescaling them
+  // as a ParaView preset (compose/tf_file.cpp; ParaView ignores the key).
+  o << ",\n    \"vosDataValues\": true";
   o << "\n  }\n]\n";
   return o.str();
 }

@@ -55,6 +55,11 @@ Json::Value parse_json_text(std::string_view text, std::string_view what) {
   builder["rejectDupKeys"] = false;
   builder["allowSpecialFloats"] = false;
   builder["skipBom"] = true;
+  // jsoncpp takes a NUL byte for the end of the text, so "{...}\0garbage" would parse and the
+  // rest be ignored silently; JSON text never contains one (RFC 8259: control characters are
+  // escaped inside strings), so a NUL anywhere is refused by position.
+  if (const auto nul = text.find('\0'); nul != std::string_view::npos)
+    throw Error(what, "invalid JSON: a NUL byte at offset " + std::to_string(nul));
   const std::unique_ptr<Json::CharReader> reader(builder.newCharReader());
   Json::Value root;
   std::string errs;

@@ -142,7 +142,7 @@ ParamTable<TfOverrides> make_override_table() {
   surf.get = [](const O& o) {
     if (!o.surface_color) return std::string();
     const glm::vec3 c = *o.surface_color;
-    return format_number(c.x) + "," + format_number(c.y) + "," + format_number(c.z);
+    return format_float(c.x) + "," + format_float(c.y) + "," + format_float(c.z);
   };
   surf.set = [](O& o, std::string_view s) {
     const auto c = parse_floats(s, "surface_color", 3, "R,G,B");

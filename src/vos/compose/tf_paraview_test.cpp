@@ -194,7 +194,7 @@ TEST(ParaViewPresets, TrailingGarbageIsRefused) {
   EXPECT_NO_THROW(from_json(text + "\n  // a comment\n", "ok.json"));
   text += std::string("\0\0garbage", 9);
   const std::string path = write_file("garbage.json", text);
-  expect_error([&] { load_tf_source(path); }, {path, "invalid JSON", "Extra non-whitespace"});
+  expect_error([&] { load_tf_source(path); }, {path, "invalid JSON", "NUL byte at offset"});
 }
 
 // Issue #14 item 11: a TF range that overflows gave a message not naming the file.

@@ -79,9 +79,11 @@ TEST(SlicerPresets, EveryBuiltInIsValidAndTheCtOnesAreHounsfield) {
     const SlicerPreset p = slicer_preset(n);
     EXPECT_NO_THROW(p.tf.validate(n));
     EXPECT_EQ(p.units == TfUnits::Hounsfield, n.rfind("CT-", 0) == 0) << n;
-    // Air (-1000 HU) is transparent in every CT preset.
+    // Below air (the scanner's padding, -2000 HU and lower) every CT preset is transparent;
+    // at air itself some are not quite (Slicer's CT-Chest-Vessels ramps up from -1278 HU).
     if (p.units == TfUnits::Hounsfield) {
-      EXPECT_EQ(p.tf.opacity_at(-1000.0), 0.0f) << n;
+      EXPECT_EQ(p.tf.opacity_at(-2000.0), 0.0f) << n;
+      EXPECT_LT(p.tf.opacity_at(-1000.0), 0.1f) << n;
     }
   }
   for (const char* n : {"CT-AAA", "CT-Bone", "CT-Soft-Tissue", "CT-Muscle", "CT-Lung", "MR-Default"})

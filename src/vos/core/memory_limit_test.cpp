@@ -49,10 +49,10 @@ TEST(MemoryLimit, ProcessWideLimitAppliesToChecksWithoutALimit) {
   EXPECT_EQ(memory_limit(), 1000u);
   EXPECT_NO_THROW(check_memory("m.vos", 1000, 0, "the model"));
   try {
-    check_memory("m.vos", 2000, 0, "the model");
+    check_memory("m.vos", 1001, 0, "the model");
     ADD_FAILURE() << "no error";
   } catch (const Error& e) {
-    EXPECT_STREQ(e.what(), "m.vos: needs 2000 bytes for the model, more than the memory limit of 1000 bytes");
+    EXPECT_STREQ(e.what(), "m.vos: needs 1001 bytes for the model, more than the memory limit of 1000 bytes");
   }
   EXPECT_NO_THROW(check_memory("m.vos", 2000, 5000, "the model"));  // an explicit limit wins
   set_memory_limit(0);

@@ -41,6 +41,14 @@ std::string format_number(double x) {
   return std::string(buf, r.ptr);
 }
 
+std::string format_float(float x) {
+  if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
+  if (std::isnan(x)) return "nan";
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, x);  // shortest round-trip form for float
+  return std::string(buf, r.ptr);
+}
+
 double parse_number(std::string_view text, std::string_view param, bool allow_inf) {
   const std::string_view s = trim(text);
   if (allow_inf && (s == "inf" || s == "+inf")) return std::numeric_limits<double>::infinity();

@@ -64,6 +64,9 @@ template <class T> struct ParamTable {
 
 // Shortest text that parses back to exactly x ("0.30000000000000004", "1e+300", "inf").
 std::string format_number(double x);
+// The same for a float: the shortest text that parses back to exactly this float ("0.1", not
+// the double expansion "0.10000000149011612").
+std::string format_float(float x);
 // Parses a finite real (or ±inf / "inf" when allow_inf); throws ParamError(param, ...).
 double parse_number(std::string_view text, std::string_view param, bool allow_inf = false);
 long long parse_integer(std::string_view text, std::string_view param, long long lo, long long hi);

@@ -78,7 +78,7 @@ VosModel precompute_head(const Volume& v, const PrecomputeParams& params, Precom
   m.source_max = range.max;
   // What transfer-function placement needs later, when only the model is at hand
   // (compose/tf_placement.h): the unit and the robust percentiles of the values.
-  m.source_unit = v.unit == IntensityUnit::Hounsfield ? "HU" : "";
+  if (v.unit == IntensityUnit::Hounsfield) m.source_unit = "HU";  // else empty: unknown
   {
     const double pct[2] = {0.5, 99.5};
     const std::vector<double> p = value_percentiles(v, pct);
