@@ -6,3 +6,6 @@ target_link_libraries(vos PRIVATE vos_core vos_io vos_phantom vos_surface vos_mo
                                   vos_render vos_quality CLI11::CLI11)
 target_compile_definitions(vos PRIVATE VOS_VERSION="${PROJECT_VERSION}")
 set_target_properties(vos PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+if(VOS_BUILD_TESTS)
+  add_subdirectory(tests)  # vos_cli_tests: the built program run as a subprocess
+endif()

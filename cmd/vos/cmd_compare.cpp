@@ -7,34 +7,72 @@
 // Foreground: pixels that are foreground in either image — alpha > 0 where an image carries
 // alpha, else RGB different from the background colour (--background in 0..255, default each
 // image's top-left pixel) — or the pixels set in --mask (max(R,G,B) ≥ 128 and alpha > 0).
+// --background has the syntax of every other command's (R,G,B[,A] in [0,1], alpha ignored
+// here); three whole numbers of which one is above 1 are read as 0..255, as vos compare took
+// them before (so 255,255,255 is white, and so is 1,1,1). Its default differs from the other
+// commands' (docs/cli.md): the top-left pixel of each image, since an image may come from
+// anywhere.
 // --diff writes |a − b| per channel ×4 over the mask (opaque black elsewhere).
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <cstdio>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "commands.h"
+#include "outputs.h"
+#include "param_flags.h"
 #include "vos/core/error.h"
 #include "vos/quality/metrics.h"
 #include "vos/render/png.h"
+#include "vos/render/render_params.h"
 
 namespace vos::cmd {
+namespace {
+
+// R,G,B[,A] in [0,1] like every command; the old 0..255 form when a whole number exceeds 1.
+glm::u8vec3 parse_compare_background(const std::string& text) {
+  std::vector<long> whole;
+  bool integers = true;
+  for (std::size_t i = 0; i <= text.size();) {
+    const std::size_t j = std::min(text.find(',', i), text.size());
+    const std::string item = text.substr(i, j - i);
+    char* end = nullptr;
+    const long v = std::strtol(item.c_str(), &end, 10);
+    if (item.empty() || *end != '\0') integers = false;
+    whole.push_back(v);
+    i = j + 1;
+  }
+  const bool eight_bit = integers && whole.size() == 3 &&
+                         std::any_of(whole.begin(), whole.end(), [](long v) { return v > 1; });
+  if (eight_bit) {
+    for (long v : whole)
+      if (v < 0 || v > 255) throw ParamError("background", "0..255 components must be in 0..255, got '" + text + "'");
+    return glm::u8vec3(std::uint8_t(whole[0]), std::uint8_t(whole[1]), std::uint8_t(whole[2]));
+  }
+  const glm::vec4 c = parse_rgba(text, "background");
+  auto to8 = [](float x) { return std::uint8_t(std::lround(x * 255.0f)); };
+  return glm::u8vec3(to8(c.x), to8(c.y), to8(c.z));
+}
+
+}  // namespace
 
 Command add_compare_command(CLI::App& app) {
   auto* sub = app.add_subcommand("compare", "PSNR and SSIM of two PNG images over the foreground");
   struct Opts {
-    std::string a, b, mask, diff, ssim = "luma";
-    std::vector<int> background;
+    std::string a, b, mask, diff, ssim = "luma", background;
     bool json = false;
   };
   auto o = std::make_shared<Opts>();
   sub->add_option("a", o->a, "First image (the reference)")->required();
   sub->add_option("b", o->b, "Second image")->required();
   sub->add_option("--mask", o->mask, "Mask PNG: compare only where max(R,G,B) >= 128 and alpha > 0");
-  sub->add_option("--background", o->background, "Background colour R,G,B in 0..255 for opaque images")
-      ->expected(3)
-      ->delimiter(',');
+  sub->add_option("--background", o->background,
+                  "Background colour of opaque images, R,G,B[,A] in [0,1] (or 0..255) (default: each image's top-left "
+                  "pixel)")
+      ->type_name("R,G,B[,A]");
   sub->add_option("--ssim", o->ssim, "SSIM on luma (Rec. 601 luminance) or rgb (mean of the channels)")
       ->check(CLI::IsMember({"luma", "rgb"}))
       ->capture_default_str();
@@ -42,6 +80,7 @@ Command add_compare_command(CLI::App& app) {
   sub->add_flag("--json", o->json, "Print one JSON object instead of text");
 
   return {sub, [o] {
+            if (!o->diff.empty()) check_output(o->diff, {o->a, o->b, o->mask});
             const Image a = read_png(o->a), b = read_png(o->b);
             if (a.width != b.width || a.height != b.height)
               throw Error(o->b, "is " + std::to_string(b.width) + "x" + std::to_string(b.height) + ", " + o->a +
@@ -49,11 +88,7 @@ Command add_compare_command(CLI::App& app) {
             const ImageView va{a.width, a.height, a.rgba.data()}, vb{b.width, b.height, b.rgba.data()};
             MetricsOptions mo;
             mo.ssim_mode = o->ssim == "rgb" ? SsimMode::PerChannel : SsimMode::Luminance;
-            if (!o->background.empty()) {
-              for (int c : o->background)
-                if (c < 0 || c > 255) throw Error("--background", "components must be in 0..255");
-              mo.background = glm::u8vec3(o->background[0], o->background[1], o->background[2]);
-            }
+            if (!o->background.empty()) mo.background = parse_compare_background(o->background);
             std::vector<std::uint8_t> mask;
             if (!o->mask.empty()) {
               const Image m = read_png(o->mask);

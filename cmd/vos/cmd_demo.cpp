@@ -6,16 +6,25 @@
 //   vos_position_mid.png    VoS, opacity by position, high mid-ray (inner hole; Fig. 7b/8b)
 //   fruit.vos               the precomputed model, for `vos render`, `vos recolor`, `vos info`
 // Needs no file and no network: it is the first README command.
+//
+// Flags: the camera flags of vos render (--az --el --zoom --size ...) and --cones/--lines/
+// --stagger of vos precompute, with the same defaults as there (3 cones x 8 lines). The
+// folder and its files appear only when every picture was made (cmd/vos/outputs.h).
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <string>
 
+#include "camera_flags.h"
 #include "commands.h"
+#include "global_flags.h"
+#include "outputs.h"
+#include "param_flags.h"
 #include "vos/compose/compose.h"
 #include "vos/compose/tf_json.h"
 #include "vos/compose/transfer_function.h"
 #include "vos/core/error.h"
+#include "vos/core/progress.h"
 #include "vos/phantom/phantom.h"
 #include "vos/model/model_file.h"
 #include "vos/previs/precompute.h"
@@ -32,25 +41,31 @@ double ms_since(std::chrono::steady_clock::time_point t0) {
 
 struct DemoOptions {
   std::string out = "vos-demo";
-  int size = 512;
-  int cones = 8;
-  int lines = 8;
-  float azimuth = 35.0f;
-  float elevation = 25.0f;
+  PrecomputeParams lines;  // the table's cones, lines and stagger
+  CameraFlags camera;
 };
 
 void run_demo(const DemoOptions& o) {
   using clock = std::chrono::steady_clock;
-  std::filesystem::create_directories(o.out);
+  validate_camera_params(o.camera.params);
+  validate_params(o.lines);
+  {
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    if (fs::exists(o.out, ec) && !fs::is_directory(o.out, ec)) throw Error(o.out, "is a file; the demo needs a folder");
+    check_output(fs::is_directory(o.out, ec) ? (fs::path(o.out) / "fruit.vos").string() : o.out);
+  }
   auto t = clock::now();
   const Volume v = make_fruit();
-  std::printf("phantom    fruit %dx%dx%d uint8, values %g..%g          %8.1f ms\n", v.dims().x,
-              v.dims().y, v.dims().z, v.range().min, v.range().max, ms_since(t));
+  if (verbose())
+    std::printf("phantom    fruit %dx%dx%d uint8, values %g..%g          %8.1f ms\n", v.dims().x, v.dims().y,
+                v.dims().z, v.range().min, v.range().max, ms_since(t));
 
   PrecomputeParams p;
   p.iso = 60.5;  // between air (0) and the skin/pulp (>= 90)
-  p.cones = o.cones;
-  p.lines_per_cone = o.lines;
+  p.cones = o.lines.cones;
+  p.lines_per_cone = o.lines.lines_per_cone;
+  p.staggered = o.lines.staggered;
   p.largest_component = true;
   // Keep voxels at material transitions: gradient magnitude above 35 units/mm (the pulp's
   // noise stays below that; skin, core and seed borders are well above).
@@ -58,15 +73,18 @@ void run_demo(const DemoOptions& o) {
   PrecomputeTiming pt;
   VosModel model = precompute(v, p, &pt);
   model.source_name = "phantom:fruit";
+  model.source_path = "phantom:fruit";
   std::printf("precompute %zu vertices, %zu triangles, %dx%d lines, %llu rays, %llu samples\n",
-              model.mesh.vertex_count(), model.mesh.triangle_count(), o.cones, o.lines,
+              model.mesh.vertex_count(), model.mesh.triangle_count(), p.cones, p.lines_per_cone,
               static_cast<unsigned long long>(model.samples.ray_total()),
               static_cast<unsigned long long>(model.samples.sample_total()));
-  std::printf("           filter %.1f  surface %.1f  lines %.1f  cast %.1f ms  (total %.1f ms)\n",
-              pt.filter_ms, pt.surface_ms, pt.lines_ms, pt.cast_ms, pt.total_ms);
+  if (verbose())
+    std::printf("           filter %.1f  surface %.1f  lines %.1f  cast %.1f ms  (total %.1f ms)\n", pt.filter_ms,
+                pt.surface_ms, pt.lines_ms, pt.cast_ms, pt.total_ms);
 
   const std::string model_path = (std::filesystem::path(o.out) / "fruit.vos").string();
-  const Camera cam = model_camera(model, o.azimuth, o.elevation, 1.0f, o.size, o.size);
+  const Camera cam = frame_camera(o.camera.params, bounds(model.mesh));
+  std::vector<std::pair<std::string, Image>> pictures_made;  // written when all are made
 
   struct Picture {
     const char* file;
@@ -89,9 +107,10 @@ void run_demo(const DemoOptions& o) {
   RenderOptions surface_opt;
   surface_opt.mode = RenderMode::Surface;
   t = clock::now();
-  write_png((std::filesystem::path(o.out) / "surface.png").string(),
-            render_image(context, model, LineColors{}, surface_opt, cam));
-  std::printf("render     %-48s %8.1f ms\n", "surface.png (plain shaded surface)", ms_since(t));
+  pictures_made.emplace_back("surface.png", render_image(context, model, LineColors{}, surface_opt, cam));
+  std::printf("render     %-48s", "surface.png (plain shaded surface)");
+  if (verbose()) std::printf(" %8.1f ms", ms_since(t));
+  std::printf("\n");
 
   LineColors first_colors;
   std::string first_tf;
@@ -106,15 +125,20 @@ void run_demo(const DemoOptions& o) {
     t = clock::now();
     RenderOptions ro;
     ro.shading = true;
-    write_png((std::filesystem::path(o.out) / pic.file).string(), render_image(context, model, colors, ro, cam));
-    std::printf("render     %-48s %8.1f ms (compose %.1f ms)\n",
-                (std::string(pic.file) + " (" + pic.what + ")").c_str(), ms_since(t), compose_ms);
+    pictures_made.emplace_back(pic.file, render_image(context, model, colors, ro, cam));
+    std::printf("render     %-48s", (std::string(pic.file) + " (" + pic.what + ")").c_str());
+    if (verbose()) std::printf(" %8.1f ms (compose %.1f ms)", ms_since(t), compose_ms);
+    std::printf("\n");
     if (first_colors.rgba.empty()) {
       first_colors = std::move(colors);
       first_tf = to_json(tf);
     }
   }
-  save_model(model, model_path, &first_colors, &first_tf);
+  std::filesystem::create_directories(o.out);
+  Outputs outputs;
+  for (const auto& [file, img] : pictures_made) outputs.add_png((std::filesystem::path(o.out) / file).string(), img);
+  save_model(model, model_path, &first_colors, &first_tf);  // commits itself: after every picture was made
+  outputs.commit();
   std::printf("wrote      %s/ (surface.png, vos_intensity.png, vos_position_ends.png, "
               "vos_position_mid.png, fruit.vos)\n", o.out.c_str());
 }
@@ -125,13 +149,9 @@ Command add_demo_command(CLI::App& app) {
   auto* sub = app.add_subcommand(
       "demo", "Run the whole VoS pipeline on the built-in fruit phantom and write pictures");
   auto o = std::make_shared<DemoOptions>();
-  sub->add_option("-o,--out", o->out, "Folder for the pictures and the model")->capture_default_str();
-  sub->add_option("--size", o->size, "Picture size in pixels (square)")
-      ->check(CLI::Range(16, 4096))->capture_default_str();
-  sub->add_option("--cones", o->cones, "Cones per vertex")->check(CLI::Range(1, 16))->capture_default_str();
-  sub->add_option("--lines", o->lines, "Lines per cone")->check(CLI::Range(1, 32))->capture_default_str();
-  sub->add_option("--az", o->azimuth, "Camera azimuth, degrees")->capture_default_str();
-  sub->add_option("--el", o->elevation, "Camera elevation, degrees")->capture_default_str();
+  sub->add_option("-o,--out,--output", o->out, "Folder for the pictures and the model")->capture_default_str();
+  add_camera_flags(sub, o->camera, {"azimuth", "elevation", "zoom", "size", "orthographic", "up", "fov"});
+  add_param_flags(sub, precompute_param_table(), o->lines, "Observation lines", {"cones", "lines_per_cone", "staggered"});
   return {sub, [o] { run_demo(*o); }};
 }
 

@@ -1,6 +1,6 @@
 // vos evaluate — VoS against the exact reference over an orbit (quality/evaluate.h).
 //
-//   vos evaluate model.vos --volume PATH [raw flags] [--views 36] [--select nearest|blend|both]
+//   vos evaluate model.vos [--volume PATH [raw flags]] [--views 36] [--select nearest|blend|both]
 //                [--face average|smooth] [--shading on|off] [--samples 1] [--sharpness K]
 //                [--tf FILE|PRESET ...] [camera flags: start azimuth, elevation, zoom, size ...]
 //                [--configs 3x8,6x8,8x8] [--reference-surface model|full] [--per-view]
@@ -20,6 +20,12 @@
 // --reference-surface full compares against the reference on the full-resolution iso-surface
 // (no simplification) — the question of how much a simplified mesh costs in quality.
 // --save DIR writes view 0 of the reference and of every VoS variant, for figures.
+//
+// The volume is the one the model records (vos precompute writes its path and read options),
+// or --volume PATH; it must be the model's source (content hash). Outputs (--json, --save)
+// are written only after the whole evaluation succeeded (cmd/vos/outputs.h).
+// Defaults that differ from vos render (docs/cli.md): --views 36 (an orbit, not one
+// picture), --samples 1 (pixel-exact silhouettes like the reference) and --select both.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -34,10 +40,13 @@
 #include "camera_flags.h"
 #include "cli_util.h"
 #include "commands.h"
+#include "global_flags.h"
+#include "outputs.h"
 #include "quality_flags.h"
 #include "vos/compose/compose.h"
 #include "vos/core/atomic_file.h"
 #include "vos/core/error.h"
+#include "vos/core/progress.h"
 #include "vos/model/model_file.h"
 #include "vos/previs/precompute.h"
 #include "vos/quality/evaluate.h"
@@ -110,36 +119,28 @@ nlohmann::json score_json(const OrbitScore& s, bool per_view) {
 Command add_evaluate_command(CLI::App& app) {
   auto* sub = app.add_subcommand("evaluate", "Score VoS against the exact reference over an orbit of views");
   struct Opts {
-    std::string model, volume, select = "both", face = "average", shading = "off", configs, reference_surface = "model",
-                                    save, json, device;
+    std::string model, volume, select = "both", configs, reference_surface = "model", save, json, device;
     std::shared_ptr<RawFlags> raw;
     TfFlags tf;
     CameraFlags camera;
-    int views = 36, samples = 1;
-    float sharpness = 0.0f;
+    RenderFlags picture;
     bool per_view = false, oracle = false;
   };
   auto o = std::make_shared<Opts>();
   sub->add_option("model", o->model, "Model file (.vos) from `vos precompute`")->required();
-  sub->add_option("--volume", o->volume, "The model's source volume (checked against the model's content hash)")
-      ->required();
+  sub->add_option("--volume", o->volume,
+                  "The model's source volume (default: the one the model records; checked against its content hash)");
   o->raw = add_raw_options(sub);
-  sub->add_option("--views", o->views, "Views in the orbit")->check(CLI::Range(1, 3600))->capture_default_str();
   sub->add_option("--select", o->select, "Line selection to score: nearest, blend or both")
       ->check(CLI::IsMember({"nearest", "blend", "both"}))
       ->capture_default_str();
-  sub->add_option("--face", o->face, "VoS face colour: average (paper) or smooth")
-      ->check(CLI::IsMember({"average", "smooth"}))
-      ->capture_default_str();
-  sub->add_option("--shading", o->shading, "Head-light shading on both images")
-      ->check(CLI::IsMember({"on", "off"}))
-      ->capture_default_str();
-  sub->add_option("--samples", o->samples, "VoS MSAA samples (1: pixel-exact silhouettes like the reference)")
-      ->check(CLI::Range(1, 16))
-      ->capture_default_str();
-  sub->add_option("--sharpness", o->sharpness, "Blend sharpness kappa (0: the renderer's default)");
   add_tf_flags(sub, o->tf);
-  add_camera_flags(sub, o->camera);
+  CameraParams orbit = camera_param_table().defaults;
+  orbit.views = 36;  // an evaluation is an orbit
+  add_camera_flags(sub, o->camera, {}, &orbit);
+  RenderOptions scored = render_param_table().defaults;
+  scored.samples = 1;  // pixel-exact silhouettes, like the reference
+  add_render_flags(sub, o->picture, {"face", "shading", "samples", "sharpness"}, &scored);
   sub->add_option("--configs", o->configs, "Precompute and score each CONESxLINES configuration, e.g. 3x8,6x8,8x8");
   sub->add_option("--reference-surface", o->reference_surface,
                   "Reference on the model's surface, or on the full-resolution iso-surface (simplification study)")
@@ -158,32 +159,54 @@ Command add_evaluate_command(CLI::App& app) {
             auto ms = [](clock::time_point a, clock::time_point b) {
               return std::chrono::duration<double, std::milli>(b - a).count();
             };
-            if (!(o->sharpness >= 0.0f) || !std::isfinite(o->sharpness))
-              throw Error("--sharpness", "must be a positive number (0 = default)");
             const std::vector<glm::ivec2> configs = o->configs.empty() ? std::vector<glm::ivec2>{}
                                                                        : parse_configs(o->configs);
-            RenderOptions ro;
-            ro.face = o->face == "smooth" ? FaceColoring::Smooth : FaceColoring::Average;
-            ro.shading = o->shading == "on";
-            ro.samples = o->samples;
-            ro.blend_sharpness = o->sharpness;
+            RenderOptions ro = o->picture.options;
+            validate_render_options(ro);
+            validate_camera_params(o->camera.params);
             ro.background = glm::vec4(0.0f);  // transparent: the foreground mask is the coverage
             std::vector<LineSelection> selections;
             if (o->select != "blend") selections.push_back(LineSelection::Nearest);
             if (o->select != "nearest") selections.push_back(LineSelection::Blend);
-            if (!o->save.empty()) std::filesystem::create_directories(o->save);
+            const int n_views = o->camera.params.views;
+            const char* shading = ro.shading ? "on" : "off";
+            const char* face = ro.face == FaceColoring::Smooth ? "smooth" : "average";
+            // Outputs: checked now, written only when everything succeeded.
+            if (!o->json.empty()) check_output(o->json, {o->model, o->volume});
+            if (!o->save.empty()) {
+              namespace fs = std::filesystem;
+              std::error_code ec;
+              if (fs::exists(o->save, ec) && !fs::is_directory(o->save, ec))
+                throw Error(o->save, "--save needs a folder, this is a file");
+              // An existing folder must be writable; a new one is made at the end, in a writable folder.
+              check_output(fs::is_directory(o->save, ec) ? (fs::path(o->save) / "reference.png").string() : o->save);
+            }
+            std::vector<std::pair<std::string, Image>> saved;  // --save: file name, picture
+            auto save = [&](const std::string& name, const Image& img) {
+              if (!o->save.empty()) saved.emplace_back(name, img);
+            };
 
             const auto t0 = clock::now();
-            std::string stored_tf;
-            VosModel model = load_model(o->model, nullptr, &stored_tf);
-            const Volume volume = load_source_volume(o->volume, *o->raw, model);
-            const CastVolume cv = prepare_cast(volume, model.params);
+            std::string stored_tf, volume_path;
+            VosModel model;
+            {
+              const Activity step("load " + o->model);
+              model = load_model(o->model, nullptr, &stored_tf);
+            }
+            const Volume volume = [&] {
+              const Activity step("read volume");
+              return load_model_volume(model, o->model, o->volume, *o->raw, &volume_path);
+            }();
+            const CastVolume cv = [&] {
+              const Activity step("filter");
+              return prepare_cast(volume, model.params);
+            }();
             std::string tf_source;
             const TransferFunction tf =
                 resolve_tf(o->tf, model.source_min, model.source_max, stored_tf, o->model, &tf_source);
             const Bounds box = bounds(model.mesh);
             std::vector<Camera> cams;
-            for (int i = 0; i < o->views; ++i) cams.push_back(orbit_view(o->camera, box, i, o->views));
+            for (int i = 0; i < n_views; ++i) cams.push_back(orbit_view(o->camera.params, box, i, n_views));
             const auto t1 = clock::now();
 
             // Reference images, once.
@@ -195,35 +218,39 @@ Command add_evaluate_command(CLI::App& app) {
               p.target_vertices = 0;
               p.decimate = 1.0;
               p.smooth_iterations = 0;
+              const Activity step("full-resolution surface");
               full = precompute(volume, cv, p);
               ref_mesh = &full.mesh;
             }
-            const ExactReference ref(*ref_mesh, cv);
+            const ExactReference ref = [&] {
+              const Activity step("BVH");
+              return ExactReference(*ref_mesh, cv);
+            }();
             const ReferenceTables tables = make_reference_tables(tf, cv);
             const ReferenceOrbit ref_orbit = render_reference_orbit(ref, tables, cams, reference_options_for(ro));
-            if (!o->save.empty()) write_png((std::filesystem::path(o->save) / "reference.png").string(), ref_orbit.images[0]);
+            save("reference.png", ref_orbit.images[0]);
             std::printf("model %s: %zu vertices, %d x %d lines; volume %s; transfer function %s (load + prepare %.0f ms)\n",
                         o->model.c_str(), model.mesh.vertex_count(), model.lines.cones, model.lines.lines_per_cone,
-                        o->volume.c_str(), tf_source.c_str(), ms(t0, t1));
+                        volume_path.c_str(), tf_source.c_str(), ms(t0, t1));
             std::printf("reference: %s surface, %zu triangles, BVH %.0f ms, %.1f ms/frame (CPU, %dx%d), %d views\n",
                         o->reference_surface.c_str(), ref_mesh->triangle_count(), ref.bvh_ms(), ref_orbit.mean_ms(),
-                        cams[0].width, cams[0].height, o->views);
+                        cams[0].width, cams[0].height, n_views);
 
             GlContext::Options co;
             co.device = o->device;
             GlContext ctx(co);
-            std::printf("VoS: OpenGL %s; face %s, shading %s, %dx MSAA\n", ctx.description().c_str(), o->face.c_str(),
-                        o->shading.c_str(), o->samples);
+            std::printf("VoS: OpenGL %s; face %s, shading %s, %dx MSAA\n", ctx.description().c_str(), face, shading,
+                        ro.samples);
 
             nlohmann::json out = {{"model", o->model},
-                                  {"volume", o->volume},
+                                  {"volume", volume_path},
                                   {"tf", tf_source},
-                                  {"views", o->views},
+                                  {"views", n_views},
                                   {"width", cams[0].width},
                                   {"height", cams[0].height},
-                                  {"elevation", o->camera.elevation},
-                                  {"face", o->face},
-                                  {"shading", o->shading},
+                                  {"elevation", o->camera.params.camera.elevation_deg},
+                                  {"face", face},
+                                  {"shading", shading},
                                   {"reference_surface", o->reference_surface},
                                   {"reference_ms", ref_orbit.mean_ms()},
                                   {"vertices", model.mesh.vertex_count()},
@@ -237,7 +264,7 @@ Command add_evaluate_command(CLI::App& app) {
               const OrbitScore s = score_oracle(ctx, model_ref, tables, model.mesh, ro, cams, ref_orbit, {},
                                                 o->save.empty() ? nullptr : &imgs);
               out["oracle"] = score_json(s, o->per_view);
-              if (!o->save.empty()) write_png((std::filesystem::path(o->save) / "oracle.png").string(), imgs[0]);
+              if (!imgs.empty()) save("oracle.png", imgs[0]);
               std::printf("oracle   PSNR mean %s dB, worst %s dB; SSIM mean %.4f, worst %.4f "
                           "(exact direction at every vertex: the surface-sampling part of the error)\n",
                           fmt(s.mean_psnr).c_str(), fmt(s.worst_psnr).c_str(), s.mean_ssim, s.worst_ssim);
@@ -257,6 +284,7 @@ Command add_evaluate_command(CLI::App& app) {
                 p.cones = cfg.x;
                 p.lines_per_cone = cfg.y;
                 PrecomputeTiming timing;
+                const Activity step("precompute " + std::to_string(cfg.x) + "x" + std::to_string(cfg.y));
                 computed = precompute(volume, cv, p, &timing);
                 m = &computed;
                 row["previs_ms"] = timing.cast_ms + timing.store_ms;
@@ -283,11 +311,7 @@ Command add_evaluate_command(CLI::App& app) {
                 vos_ms = score.mean_vos_ms;
                 const int col = selections[s] == LineSelection::Blend ? 1 : 0;
                 cells[col] = fmt(score.mean_psnr) + " / " + fmt(score.worst_psnr) + "  " + fmt(score.mean_ssim, 4);
-                if (!o->save.empty())
-                  write_png((std::filesystem::path(o->save) / (std::to_string(cfg.x) + "x" + std::to_string(cfg.y) + "_" +
-                                                               name + ".png"))
-                                .string(),
-                            imgs[0]);
+                if (!imgs.empty()) save(std::to_string(cfg.x) + "x" + std::to_string(cfg.y) + "_" + name + ".png", imgs[0]);
                 if (!table)
                   std::printf("%-8s PSNR mean %s dB, worst %s dB (view %d, az %.0f); SSIM mean %.4f, worst %.4f; "
                               "VoS %.2f ms/frame, reference %.1f ms/frame\n",
@@ -308,11 +332,16 @@ Command add_evaluate_command(CLI::App& app) {
               rows.push_back(row);
             }
             out["configs"] = rows;
-            if (!o->json.empty()) {
-              const std::string text = out.dump(2) + "\n";
-              write_file_atomic(o->json, std::as_bytes(std::span(text.data(), text.size())));
-              std::printf("wrote %s\n", o->json.c_str());
+            // Everything succeeded: now the files.
+            Outputs outputs;
+            if (!o->save.empty()) {
+              std::filesystem::create_directories(o->save);
+              for (const auto& [name, img] : saved) outputs.add_png((std::filesystem::path(o->save) / name).string(), img);
             }
+            if (!o->json.empty()) outputs.add_text(o->json, out.dump(2) + "\n");
+            outputs.commit();
+            if (!o->save.empty()) std::printf("wrote %zu pictures into %s\n", saved.size(), o->save.c_str());
+            if (!o->json.empty()) std::printf("wrote %s\n", o->json.c_str());
           }};
 }
 

@@ -5,8 +5,10 @@
 //                      [--stagger | --no-stagger] -o model.vos
 // The VoS pre-visualization: high-pass filter, iso-surface (optionally simplified and
 // smoothed), observation lines, ray casting into the sample store, written as a .vos model.
-// Prints what was made (vertices, rays, samples, voxel steps, store size) and where the time
-// went; the model file is identical byte for byte for any --threads value.
+// Prints what was made (input, surface, lines, samples, output; --verbose: filter, rays,
+// store and where the time went); the model file is identical byte for byte for any
+// --threads value. The model records where its volume came from (absolute path and the raw
+// read options given), so vos reference / evaluate / dvr MODEL find it without --volume.
 //
 // Threshold default: --percentile 80:100, the strongest fifth of the filter values among
 // the voxels inside the surface (what rays can sample). LO:HI and P:Q accept an empty or
@@ -20,9 +22,13 @@
 
 #include "cli_util.h"
 #include "commands.h"
+#include "global_flags.h"
+#include "outputs.h"
 #include "param_flags.h"
+#include "quality_flags.h"
 #include "vos/core/error.h"
 #include "vos/core/parallel.h"
+#include "vos/core/progress.h"
 #include "vos/model/describe_model.h"
 #include "vos/model/model_file.h"
 #include "vos/previs/precompute.h"
@@ -48,9 +54,13 @@ void run_precompute(const PrecomputeArgs& a) {
   validate_params(params);  // flag errors before any work
   if (std::filesystem::path(a.output).extension() != ".vos")
     throw Error("-o", "the model file name must end in .vos, got '" + a.output + "'");
+  check_output(a.output, {a.input});
 
   auto t = clock::now();
-  const Volume v = load_volume_arg(a.input, *a.raw);
+  const Volume v = [&] {
+    const Activity step("read " + a.input);
+    return load_volume_arg(a.input, *a.raw);
+  }();
   const double load_ms = ms_since(t);
 
   try {
@@ -59,7 +69,10 @@ void run_precompute(const PrecomputeArgs& a) {
     throw Error(a.input, flag_message(e));
   }
   t = clock::now();
-  const CastVolume cv = prepare_cast(v, params);
+  const CastVolume cv = [&] {
+    const Activity step("filter");
+    return prepare_cast(v, params);
+  }();
   PrecomputeTiming tm;
   tm.filter_ms = ms_since(t);
   VosModel m;
@@ -71,9 +84,13 @@ void run_precompute(const PrecomputeArgs& a) {
   }
   m.source_name = std::filesystem::path(a.input).filename().string();
   if (m.source_name.empty()) m.source_name = a.input;
+  record_source(m, a.input, *a.raw);
 
   t = clock::now();
-  save_model(m, a.output);
+  {
+    const Activity step("write " + a.output);
+    save_model(m, a.output);
+  }
   const double write_ms = ms_since(t);
   const auto file_size = std::filesystem::file_size(a.output);
 
@@ -81,15 +98,17 @@ void run_precompute(const PrecomputeArgs& a) {
   const SampleStore& s = m.samples;
   std::printf("input       %s  %dx%dx%d %s  spacing %g %g %g\n", a.input.c_str(), d.x, d.y, d.z,
               std::string(to_string(v.type())).c_str(), v.spacing().x, v.spacing().y, v.spacing().z);
-  std::printf("filter      %s", params.all_voxels ? "none (all voxels)"
-                                : params.filter == FilterKind::GradientMagnitude ? "gradient magnitude" : "|LoG|");
-  if (!params.all_voxels) {
-    std::printf(", keep [%g, %s]", cv.params.threshold_lo,
-                cv.params.threshold_hi >= 1e300 ? "inf" : std::to_string(cv.params.threshold_hi).c_str());
-    if (params.percentile_lo >= 0) std::printf(" = percentiles %g:%g of the inside voxels", params.percentile_lo, params.percentile_hi);
+  if (verbose()) {
+    std::printf("filter      %s", params.all_voxels ? "none (all voxels)"
+                                  : params.filter == FilterKind::GradientMagnitude ? "gradient magnitude" : "|LoG|");
+    if (!params.all_voxels) {
+      std::printf(", keep [%g, %s]", cv.params.threshold_lo,
+                  cv.params.threshold_hi >= 1e300 ? "inf" : std::to_string(cv.params.threshold_hi).c_str());
+      if (params.percentile_lo >= 0) std::printf(" = percentiles %g:%g of the inside voxels", params.percentile_lo, params.percentile_hi);
+    }
+    std::printf("\n            %llu voxels inside the surface, %llu voxels kept by the filter\n",
+                static_cast<unsigned long long>(cv.inside_voxels), static_cast<unsigned long long>(cv.kept_voxels));
   }
-  std::printf("\n            %llu voxels inside the surface, %llu voxels kept by the filter\n",
-              static_cast<unsigned long long>(cv.inside_voxels), static_cast<unsigned long long>(cv.kept_voxels));
   std::printf("surface     iso %g (inside %s%s): %zu vertices, %zu triangles", params.iso,
               params.inside_above ? "above" : "below", params.largest_component ? ", largest component" : "",
               tm.surface_vertices, tm.surface_triangles);
@@ -98,17 +117,20 @@ void run_precompute(const PrecomputeArgs& a) {
   std::printf("\n");
   std::printf("lines       %d cones x %d lines = %d per vertex%s\n", m.lines.cones, m.lines.lines_per_cone,
               m.lines.count(), m.lines.staggered ? ", staggered" : "");
-  std::printf("rays        %llu (%llu empty), ending at the %s exit\n", static_cast<unsigned long long>(tm.cast.rays),
-              static_cast<unsigned long long>(tm.cast.empty_rays), params.ray_end == RayEnd::FirstExit ? "first" : "last");
+  if (verbose())
+    std::printf("rays        %llu (%llu empty), ending at the %s exit\n", static_cast<unsigned long long>(tm.cast.rays),
+                static_cast<unsigned long long>(tm.cast.empty_rays), params.ray_end == RayEnd::FirstExit ? "first" : "last");
   std::printf("samples     %llu (%.2f per ray), %llu voxel steps (%.1f per ray)\n",
               static_cast<unsigned long long>(tm.cast.samples),
               tm.cast.rays ? double(tm.cast.samples) / double(tm.cast.rays) : 0.0,
               static_cast<unsigned long long>(tm.cast.voxel_steps),
               tm.cast.rays ? double(tm.cast.voxel_steps) / double(tm.cast.rays) : 0.0);
-  std::printf("store       %.2f MiB: 3 bytes/sample + 4 bytes/ray + 8 bytes/vertex = %.2f bytes/sample overall\n",
-              double(s.byte_size()) / (1024.0 * 1024.0),
-              s.sample_total() ? double(s.byte_size()) / double(s.sample_total()) : 0.0);
+  if (verbose())
+    std::printf("store       %.2f MiB: 3 bytes/sample + 4 bytes/ray + 8 bytes/vertex = %.2f bytes/sample overall\n",
+                double(s.byte_size()) / (1024.0 * 1024.0),
+                s.sample_total() ? double(s.byte_size()) / double(s.sample_total()) : 0.0);
   std::printf("output      %s (%.2f MiB)\n", a.output.c_str(), double(file_size) / (1024.0 * 1024.0));
+  if (!verbose()) return;
   const double cast_s = tm.cast_ms / 1000.0;
   std::printf("timing ms   (%d threads)\n", active_threads());
   std::printf("  load          %9.2f\n", load_ms);

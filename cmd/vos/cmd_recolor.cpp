@@ -3,15 +3,19 @@
 // (atomically; the output may be the input file).
 //
 //   vos recolor model.vos --tf FILE|PRESET [-o out.vos] [--tf-name NAME] [--range LO,HI]
-//               [--rescale] [--mode intensity|position|product] [--termination A]
+//               [--rescale] [--opacity-mode intensity|position|product] [--termination A]
 //               [--no-blend] [--surface-color R,G,B] [--save-tf FILE]
 //
 // Built-in presets (ct-soft-tissue, ct-bone, mri, fruit) are normalised and placed on the
 // model's intensity range (preset_range_for(source_min, source_max): [0,255] for 8-bit data,
 // else the volume's [min,max]); --range overrides that. A file's intensities are used as
 // they are, unless --rescale maps its first..last point onto the range (ParaView's "rescale
-// to data range"). The overrides (--mode, --termination, ...) change the transfer function
+// to data range"). The overrides (--opacity-mode, --termination, ...) change the transfer function
 // that is stored, so the model records exactly what was composed.
+//
+// Outputs: the model and --save-tf are both checked before any work and the model is
+// replaced only once the transfer-function file was written in full beside its place; a
+// failure leaves both as they were (issue #14 item 8, cmd/vos/outputs.h).
 #include <chrono>
 #include <cstdio>
 #include <memory>
@@ -19,10 +23,13 @@
 #include <vector>
 
 #include "commands.h"
+#include "global_flags.h"
+#include "outputs.h"
 #include "vos/compose/compose.h"
 #include "vos/compose/tf_json.h"
 #include "vos/compose/transfer_function.h"
 #include "vos/core/error.h"
+#include "vos/core/progress.h"
 #include "vos/model/model_file.h"
 
 namespace vos::cmd {
@@ -60,7 +67,8 @@ Command add_recolor_command(CLI::App& app) {
       ->expected(2)
       ->delimiter(',');
   sub->add_flag("--rescale", o->rescale, "Map the file's first..last control point onto the range");
-  sub->add_option("--mode", o->mode, "Opacity by: intensity, position or product (default: from the TF)")
+  // --opacity-mode: what vos recolor called --mode (kept: a contract); --mode elsewhere is the render mode.
+  sub->add_option("--opacity-mode,--mode", o->mode, "Opacity by: intensity, position or product (default: from the TF)")
       ->check(CLI::IsMember({"intensity", "position", "product"}));
   sub->add_option("--termination", o->termination, "Early ray termination once A >= this, in (0,1] (default: TF, 0.99)");
   sub->add_flag("--no-blend", o->no_blend, "Do not blend the rays over the surface colour");
@@ -75,8 +83,13 @@ Command add_recolor_command(CLI::App& app) {
               return std::chrono::duration<double, std::milli>(b - a).count();
             };
             const std::string out_path = o->output.empty() ? o->model : o->output;
+            check_output(out_path);  // may be the input: recolor rewrites a model in place
+            if (!o->save_tf.empty()) check_output(o->save_tf, {o->model, out_path});
             const auto t0 = clock::now();
-            const VosModel model = load_model(o->model);
+            const VosModel model = [&] {
+              const Activity step("load " + o->model);
+              return load_model(o->model);
+            }();
             const auto t1 = clock::now();
 
             TfLoadOptions lo;
@@ -98,7 +111,7 @@ Command add_recolor_command(CLI::App& app) {
             if (!o->surface.empty()) tf.surface_color = glm::vec3(o->surface[0], o->surface[1], o->surface[2]);
             // Overrides are checked like a file's fields, but named by their flags.
             if (!o->mode.empty() && tf.mode != OpacityMode::Intensity && tf.position_opacity.empty())
-              throw Error("--mode", std::string(mode_text(tf.mode)) + " needs position opacity points (vosPositionOpacity in " + o->tf + ")");
+              throw Error("--opacity-mode", std::string(mode_text(tf.mode)) + " needs position opacity points (vosPositionOpacity in " + o->tf + ")");
             if (o->termination >= 0.0f && !(tf.termination > 0.0f && tf.termination <= 1.0f))
               throw Error("--termination", "must be in (0, 1]");
             for (int c = 0; c < 3; ++c)
@@ -107,28 +120,39 @@ Command add_recolor_command(CLI::App& app) {
             tf.validate(o->tf);
 
             ComposeStats stats;
-            const LineColors colors = compose(model.samples, tf, {}, &stats);
+            const LineColors colors = [&] {
+              const Activity step("compose");
+              return compose(model.samples, tf, {}, &stats);
+            }();
             const std::string tf_json = to_json(tf);
             const auto t2 = clock::now();
-            save_model(model, out_path, &colors, &tf_json);
-            if (!o->save_tf.empty()) save_transfer_function(o->save_tf, tf);
+            Outputs outputs;
+            if (!o->save_tf.empty()) outputs.add_text(o->save_tf, tf_json);  // staged, not yet in place
+            {
+              const Activity step("write " + out_path);
+              save_model(model, out_path, &colors, &tf_json);  // the one output that commits itself: last
+            }
+            outputs.commit();
             const auto t3 = clock::now();
 
-            std::printf("model %s: %u vertices x %u lines, %llu samples (load %.1f ms)\n", o->model.c_str(),
-                        model.samples.vertex_count, model.samples.lines_per_vertex,
-                        (unsigned long long)stats.samples, ms(t0, t1));
+            if (verbose())
+              std::printf("model %s: %u vertices x %u lines, %llu samples (load %.1f ms)\n", o->model.c_str(),
+                          model.samples.vertex_count, model.samples.lines_per_vertex,
+                          (unsigned long long)stats.samples, ms(t0, t1));
             std::printf("transfer function \"%s\": opacity by %s, termination %.3g, surface blend %s, "
                         "intensity range [%g, %g]\n",
                         tf.name.c_str(), mode_text(tf.mode), double(tf.termination), tf.blend_surface ? "on" : "off",
                         lo.range.lo, lo.range.hi);
-            std::printf("compose %.2f ms (table bake %.3f ms): %llu rays (%llu empty, %llu terminated early), "
+            if (verbose())
+              std::printf("compose %.2f ms (table bake %.3f ms): %llu rays (%llu empty, %llu terminated early), "
                         "%llu samples composed (%.1f%%), %.3g samples/s, mean alpha %.3f\n",
                         stats.total_ms, stats.bake_ms, (unsigned long long)stats.rays,
                         (unsigned long long)stats.empty_rays, (unsigned long long)stats.terminated_rays,
                         (unsigned long long)stats.samples_composed,
                         stats.samples ? 100.0 * double(stats.samples_composed) / double(stats.samples) : 0.0,
                         stats.samples_per_second(), stats.mean_alpha());
-            std::printf("wrote %s (%.1f ms)\n", out_path.c_str(), ms(t2, t3));
+            std::printf("wrote %s%s\n", out_path.c_str(), o->save_tf.empty() ? "" : (" and " + o->save_tf).c_str());
+            if (verbose()) std::printf("write %.1f ms\n", ms(t2, t3));
           }};
 }
 

@@ -4,15 +4,17 @@
 // transfer function and surface blend as compose(). What VoS would show with infinitely many
 // observation lines; `vos compare` / `vos evaluate` measure VoS against it.
 //
-//   vos reference model.vos --volume PATH [raw flags]   (the model's surface and ray rules)
+//   vos reference model.vos [--volume PATH [raw flags]]   (the model's surface and ray rules)
 //   vos reference VOLUME --iso V [--threshold LO:HI | --percentile P:Q | --all-voxels] [...]
 //                 [--tf FILE|PRESET ...] [camera flags] [--shading on|off] [--background R,G,B[,A]]
-//                 [--orbit N] -o ref.png
+//                 [--views N | --orbit N] -o ref.png
 //
-// For a model the --volume must be the exact volume it was computed from (content hash
-// check: dims, type, spacing, rescale and voxels). The camera flags mean what they mean for
-// `vos render model.vos` (framing the model's surface), so the two images line up pixel for
-// pixel; with the same --shading and --background the only difference is VoS itself.
+// For a model the volume is the one it records (its path and read options, written by vos
+// precompute), or --volume PATH; either must be the exact volume the model was computed
+// from (content hash check: dims, type, spacing, rescale and voxels). The camera flags mean
+// what they mean for `vos render model.vos` (framing the model's surface), so the two images
+// line up pixel for pixel; with the same --shading and --background the only difference is
+// VoS itself. All PNGs are made before any is put in place (cmd/vos/outputs.h).
 #include <chrono>
 #include <cstdio>
 #include <memory>
@@ -22,8 +24,12 @@
 #include "camera_flags.h"
 #include "cli_util.h"
 #include "commands.h"
+#include "global_flags.h"
+#include "outputs.h"
+#include "param_flags.h"
 #include "quality_flags.h"
 #include "vos/core/error.h"
+#include "vos/core/progress.h"
 #include "vos/model/model_file.h"
 #include "vos/previs/precompute.h"
 #include "vos/quality/reference.h"
@@ -34,30 +40,23 @@ namespace vos::cmd {
 Command add_reference_command(CLI::App& app) {
   auto* sub = app.add_subcommand("reference", "Exact VoS reference image (true view direction per pixel) to PNG");
   struct Opts {
-    std::string input, volume, output, shading = "off";
+    std::string input, volume, output;
     std::shared_ptr<RawFlags> raw;
     PrevisFlags previs;
     TfFlags tf;
     CameraFlags camera;
-    std::vector<float> background;
-    int orbit = 0;
+    RenderFlags picture;
   };
   auto o = std::make_shared<Opts>();
-  sub->add_option("input", o->input, "A .vos model (then --volume is required) or a volume / " + std::string(kPhantomNames))
-      ->required();
-  sub->add_option("--volume", o->volume, "The model's source volume (checked against the model's content hash)");
+  sub->add_option("input", o->input, "A .vos model or a volume / " + std::string(kPhantomNames))->required();
+  sub->add_option("--volume", o->volume,
+                  "The model's source volume (default: the one the model records; checked against its content hash)");
   o->raw = add_raw_options(sub);
   add_previs_flags(sub, o->previs);
-  sub->add_option("-o,--output", o->output, "Output PNG (with --orbit: the numbered files' base name)")->required();
+  sub->add_option("-o,--output", o->output, "Output PNG (with --views: the numbered files' base name)")->required();
   add_tf_flags(sub, o->tf);
   add_camera_flags(sub, o->camera);
-  sub->add_option("--shading", o->shading, "Head-light shading as vos render --shading on")
-      ->check(CLI::IsMember({"on", "off"}))
-      ->capture_default_str();
-  sub->add_option("--background", o->background, "Background R,G,B[,A] in [0,1] (default 0,0,0,1 as vos render)")
-      ->delimiter(',');
-  sub->add_option("--orbit", o->orbit, "Render N views around the object into numbered PNGs")
-      ->check(CLI::Range(1, 100000));
+  add_render_flags(sub, o->picture, {"shading", "background"});
 
   return {sub, [o] {
             using clock = std::chrono::steady_clock;
@@ -65,58 +64,88 @@ Command add_reference_command(CLI::App& app) {
               return std::chrono::duration<double, std::milli>(b - a).count();
             };
             ReferenceOptions ro;
-            ro.shading = o->shading == "on";
-            ro.background = parse_background(o->background, glm::vec4(0, 0, 0, 1));
+            ro.shading = o->picture.options.shading;
+            ro.background = o->picture.options.background;
+            validate_camera_params(o->camera.params);
+            const int views = o->camera.params.views;
+            const bool numbered = o->camera.orbit();
+            auto path_of = [&](int i) { return numbered ? numbered_path(o->output, i, views) : o->output; };
+            for (int i = 0; i < views; ++i) check_output(path_of(i), {o->input, o->volume});
+
             const auto t0 = clock::now();
             const bool is_model = !is_phantom(o->input) && is_model_file(o->input);
             VosModel model;
             Volume volume;
-            std::string stored_tf;
+            std::string stored_tf, volume_path;
             if (is_model) {
-              if (o->volume.empty()) throw Error("--volume", "required with a .vos model: the volume it was computed from");
-              model = load_model(o->input, nullptr, &stored_tf);
-              volume = load_source_volume(o->volume, *o->raw, model);
+              {
+                const Activity step("load " + o->input);
+                model = load_model(o->input, nullptr, &stored_tf);
+              }
+              const Activity step("read volume");
+              volume = load_model_volume(model, o->input, o->volume, *o->raw, &volume_path);
             } else {
               if (!o->volume.empty()) throw Error("--volume", "only used with a .vos model input");
-              volume = load_volume_arg(o->input, *o->raw);
               PrecomputeParams p = previs_params(o->previs);
+              {
+                const Activity step("read " + o->input);
+                volume = load_volume_arg(o->input, *o->raw);
+              }
+              volume_path = o->input;
               p.cones = 1;  // the surface (and its simplification) exactly as precompute makes it;
               p.lines_per_cone = 1;  // one line per vertex keeps the unused cast negligible
-              model = precompute(volume, p);
+              try {
+                model = precompute(volume, p);
+              } catch (const Error& e) {
+                throw Error(o->input, flag_message(e));
+              }
             }
-            const CastVolume cv = prepare_cast(volume, model.params);
+            const CastVolume cv = [&] {
+              const Activity step("filter");
+              return prepare_cast(volume, model.params);
+            }();
             const auto t1 = clock::now();
-            const ExactReference ref(model.mesh, cv);
+            const ExactReference ref = [&] {
+              const Activity step("BVH");
+              return ExactReference(model.mesh, cv);
+            }();
             std::string tf_source;
             const TransferFunction tf =
                 resolve_tf(o->tf, model.source_min, model.source_max, stored_tf, o->input, &tf_source);
             const ReferenceTables tables = make_reference_tables(tf, cv);
-            std::printf("surface: %zu vertices, %zu triangles (load + prepare %.1f ms, BVH %.1f ms, depth %d); "
-                        "transfer function %s\n",
-                        model.mesh.vertex_count(), model.mesh.triangle_count(), ms(t0, t1), ref.bvh_ms(),
-                        ref.bvh().depth(), tf_source.c_str());
+            std::printf("reference of %s (volume %s), transfer function %s\n", o->input.c_str(), volume_path.c_str(),
+                        tf_source.c_str());
+            if (verbose())
+              std::printf("surface: %zu vertices, %zu triangles (load + prepare %.1f ms, BVH %.1f ms, depth %d)\n",
+                          model.mesh.vertex_count(), model.mesh.triangle_count(), ms(t0, t1), ref.bvh_ms(),
+                          ref.bvh().depth());
             const Bounds box = bounds(model.mesh);
-            const int views = std::max(o->orbit, 1);
             double total = 0.0;
             std::uint64_t hits = 0, samples = 0;
-            for (int i = 0; i < views; ++i) {
-              const Camera cam = orbit_view(o->camera, box, i, o->orbit > 0 ? views : 0);
-              ReferenceStats st;
-              const Image img = ref.render(cam, tables, ro, &st);
-              total += st.ms;
-              hits += st.pixels_hit;
-              samples += st.samples;
-              const std::string path = o->orbit > 0 ? numbered_path(o->output, i, views) : o->output;
-              write_png(path, img);
-              if (i == views - 1)
-                std::printf("wrote %s%s (%dx%d)\n", path.c_str(),
-                            views > 1 ? (" and " + std::to_string(views - 1) + " more").c_str() : "", img.width,
-                            img.height);
+            Outputs outputs;
+            Image last;
+            {
+              Progress progress("reference", std::uint64_t(views));
+              for (int i = 0; i < views; ++i) {
+                const Camera cam = orbit_view(o->camera.params, box, i, views);
+                ReferenceStats st;
+                last = ref.render(cam, tables, ro, &st);
+                total += st.ms;
+                hits += st.pixels_hit;
+                samples += st.samples;
+                outputs.add_png(path_of(i), last);
+                progress.advance();
+              }
             }
-            std::printf("reference %.1f ms/frame over %d view(s): %.0f surface pixels/frame, %.1f samples per ray, "
-                        "shading %s\n",
-                        total / views, views, double(hits) / views, hits ? double(samples) / double(hits) : 0.0,
-                        ro.shading ? "on" : "off");
+            outputs.commit();
+            std::printf("wrote %s%s (%dx%d)\n", path_of(views - 1).c_str(),
+                        views > 1 ? (" and " + std::to_string(views - 1) + " more").c_str() : "", last.width,
+                        last.height);
+            if (verbose())
+              std::printf("reference %.1f ms/frame over %d view(s): %.0f surface pixels/frame, %.1f samples per ray, "
+                          "shading %s\n",
+                          total / views, views, double(hits) / views, hits ? double(samples) / double(hits) : 0.0,
+                          ro.shading ? "on" : "off");
           }};
 }
 

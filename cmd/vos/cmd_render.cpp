@@ -5,29 +5,35 @@
 //   vos render model.vos [--tf FILE|PRESET [--tf-name N] [--range LO,HI] [--rescale]]
 //              [--az A --el E --zoom Z --size WxH --ortho --up AXIS --fov F]
 //              [--mode vos|surface] [--select nearest|blend|soft] [--face average|smooth]
-//              [--shading auto|on|off] [--sharpness K] [--samples N] [--background R,G,B[,A]]
-//              [--orbit N] [--egl-device auto|surfaceless|INDEX] -o out.png
+//              [--shading on|off] [--sharpness K] [--samples N] [--background R,G,B[,A]]
+//              [--views N | --orbit N] [--egl-device auto|surfaceless|INDEX] -o out.png
 //
 // Colours: with --tf the stored samples are recomposed with that transfer function (presets
 // land on the model's intensity range exactly as in `vos recolor`); without it the colours
 // stored by `vos recolor` are used; a model without stored colours is composed with the
 // transfer function stored in it, or else the ct-soft-tissue preset (a note says so).
-// --orbit N renders N views, azimuth advanced by 360°/N each, into out_000.png, out_001.png, …
-// Every PNG is written atomically.
+// --views N (alias --orbit N) renders N views, azimuth advanced by 360°/N each, into
+// out_000.png, out_001.png, … All PNGs are made first and then put in place together
+// (cmd/vos/outputs.h): a failure leaves no picture and changes none.
+// Output: the colour source and one line for what was written; --verbose adds the model,
+// the OpenGL renderer and the timings.
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "camera_flags.h"
 #include "commands.h"
+#include "global_flags.h"
+#include "outputs.h"
+#include "quality_flags.h"
 #include "vos/compose/compose.h"
 #include "vos/compose/tf_json.h"
 #include "vos/compose/transfer_function.h"
 #include "vos/core/error.h"
+#include "vos/core/progress.h"
 #include "vos/model/model_file.h"
 #include "vos/render/gl_context.h"
 #include "vos/render/png.h"
@@ -35,48 +41,26 @@
 
 namespace vos::cmd {
 
+namespace {
+const char* word(LineSelection s) {
+  return s == LineSelection::Blend ? "blend" : s == LineSelection::Soft ? "soft" : "nearest";
+}
+}  // namespace
+
 Command add_render_command(CLI::App& app) {
   auto* sub = app.add_subcommand("render", "Render a .vos model (VoS or plain surface) to PNG");
   struct Opts {
-    std::string model, output, tf, tf_name, mode = "vos", select = "nearest", face = "average",
-                                           shading = "auto", device;
-    std::vector<double> range;
-    std::vector<float> background;
-    bool rescale = false;
-    float sharpness = 0.0f;
-    int samples = 4, orbit = 0;
+    std::string model, output, device;
+    TfFlags tf;
     CameraFlags camera;
+    RenderFlags render;
   };
   auto o = std::make_shared<Opts>();
   sub->add_option("model", o->model, "Model file (.vos) from `vos precompute`")->required();
-  sub->add_option("-o,--output", o->output, "Output PNG (with --orbit: the numbered files' base name)")->required();
-  sub->add_option("--tf", o->tf, "Transfer function: JSON file (ParaView preset format) or built-in preset "
-                                 "(ct-soft-tissue, ct-bone, mri, fruit); default: the model's stored colours");
-  sub->add_option("--tf-name", o->tf_name, "Preset to pick from a file holding several");
-  sub->add_option("--range", o->range, "Intensity range LO,HI for built-in presets (default: from the model)")
-      ->expected(2)
-      ->delimiter(',');
-  sub->add_flag("--rescale", o->rescale, "Map a TF file's first..last point onto the range");
+  sub->add_option("-o,--output", o->output, "Output PNG (with --views: the numbered files' base name)")->required();
+  add_tf_flags(sub, o->tf);
   add_camera_flags(sub, o->camera);
-  sub->add_option("--mode", o->mode, "vos (volume on surface) or surface (plain shaded iso-surface)")
-      ->check(CLI::IsMember({"vos", "surface"}))
-      ->capture_default_str();
-  sub->add_option("--select", o->select,
-                  "Line selection: nearest (paper), blend (bilinear over the cone x azimuth grid of lines) "
-                  "or soft (soft-max of the closest lines)")
-      ->check(CLI::IsMember({"nearest", "blend", "soft"}))
-      ->capture_default_str();
-  sub->add_option("--face", o->face, "Face colour: average of its vertices (paper) or smooth (interpolated)")
-      ->check(CLI::IsMember({"average", "smooth"}))
-      ->capture_default_str();
-  sub->add_option("--shading", o->shading, "Head-light shading on the VoS colour: auto (off for vos, on for surface), on, off")
-      ->check(CLI::IsMember({"auto", "on", "off"}))
-      ->capture_default_str();
-  sub->add_option("--sharpness", o->sharpness, "Sharpness kappa of --select soft (default: ln10/(1-cos(90deg/cones)))");
-  sub->add_option("--samples", o->samples, "MSAA samples (1 = off)")->check(CLI::Range(1, 16))->capture_default_str();
-  sub->add_option("--background", o->background, "Background R,G,B[,A] in [0,1] (default 0,0,0,1)")->delimiter(',');
-  sub->add_option("--orbit", o->orbit, "Render N views around the object into numbered PNGs")
-      ->check(CLI::Range(1, 100000));
+  add_render_flags(sub, o->render);
   sub->add_option("--egl-device", o->device, "EGL device: auto, surfaceless or an index (default: $VOS_EGL_DEVICE or auto)");
 
   return {sub, [o] {
@@ -84,43 +68,28 @@ Command add_render_command(CLI::App& app) {
             auto ms = [](clock::time_point a, clock::time_point b) {
               return std::chrono::duration<double, std::milli>(b - a).count();
             };
-            // Validate cheap things before the expensive ones.
-            RenderOptions ro;
-            ro.mode = o->mode == "surface" ? RenderMode::Surface : RenderMode::VoS;
-            ro.selection = o->select == "blend"  ? LineSelection::Blend
-                           : o->select == "soft" ? LineSelection::Soft
-                                                 : LineSelection::Nearest;
-            ro.face = o->face == "smooth" ? FaceColoring::Smooth : FaceColoring::Average;
-            ro.shading = o->shading == "on";
-            ro.samples = o->samples;
-            if (o->sharpness < 0.0f || !std::isfinite(o->sharpness))
-              throw Error("--sharpness", "must be a positive number (0 = default)");
-            ro.blend_sharpness = o->sharpness;
-            if (!o->background.empty()) {
-              if (o->background.size() != 3 && o->background.size() != 4)
-                throw Error("--background", "expected R,G,B or R,G,B,A");
-              for (float c : o->background)
-                if (!(c >= 0.0f && c <= 1.0f)) throw Error("--background", "components must be in [0, 1]");
-              ro.background = glm::vec4(o->background[0], o->background[1], o->background[2],
-                                        o->background.size() == 4 ? o->background[3] : 1.0f);
-            }
-            if (!o->range.empty() && !(o->range[1] > o->range[0])) throw Error("--range", "needs LO < HI");
+            // Cheap checks before the expensive steps: flags, then every output path.
+            const RenderOptions ro = o->render.options;
+            validate_render_options(ro);
+            validate_camera_params(o->camera.params);
+            const int views = o->camera.params.views;
+            const bool numbered = o->camera.orbit();
+            auto path_of = [&](int i) { return numbered ? numbered_path(o->output, i, views) : o->output; };
+            for (int i = 0; i < views; ++i) check_output(path_of(i), {o->model});
 
-            {  // fail before the expensive steps if the output folder does not exist
-              const auto dir = std::filesystem::path(o->output).parent_path();
-              if (!dir.empty() && !std::filesystem::is_directory(dir))
-                throw Error(o->output, "output folder " + dir.string() + " does not exist");
-            }
             const auto t0 = clock::now();
             LineColors colors;
             std::string tf_json;
-            const VosModel model = load_model(o->model, &colors, &tf_json);
+            const VosModel model = [&] {
+              const Activity step("load " + o->model);
+              return load_model(o->model, &colors, &tf_json);
+            }();
             const Bounds box = bounds(model.mesh);
-            const Camera first = orbit_view(o->camera, box, 0, std::max(o->orbit, 1));  // checks the flags
             const auto t1 = clock::now();
-            std::printf("model %s: %zu vertices, %zu triangles, %d x %d lines (load %.1f ms)\n", o->model.c_str(),
-                        model.mesh.vertex_count(), model.mesh.triangle_count(), model.lines.cones,
-                        model.lines.lines_per_cone, ms(t0, t1));
+            if (verbose())
+              std::printf("model %s: %zu vertices, %zu triangles, %d x %d lines (load %.1f ms)\n", o->model.c_str(),
+                          model.mesh.vertex_count(), model.mesh.triangle_count(), model.lines.cones,
+                          model.lines.lines_per_cone, ms(t0, t1));
 
             // The GL context next: a machine without OpenGL 4.5 fails before any composing.
             GlContext::Options co;
@@ -130,31 +99,22 @@ Command add_render_command(CLI::App& app) {
             const double context_ms = ms(tc, clock::now());
 
             if (ro.mode == RenderMode::VoS) {
-              const bool stored = colors.vertex_count > 0 && o->tf.empty();
+              const bool stored = colors.vertex_count > 0 && o->tf.tf.empty();
               if (stored) {
                 std::printf("colours: stored in the model (from vos recolor)\n");
               } else {
-                TransferFunction tf;
                 std::string source;
-                TfLoadOptions lo;
-                lo.range = o->range.empty() ? preset_range_for(model.source_min, model.source_max)
-                                            : IntensityRange{o->range[0], o->range[1]};
-                lo.rescale_file = o->rescale;
-                lo.preset_name = o->tf_name;
-                if (!o->tf.empty()) {
-                  tf = load_transfer_function(o->tf, lo);
-                  source = o->tf;
-                } else if (!tf_json.empty()) {
-                  tf = from_json(tf_json, o->model + ": stored transfer function");
-                  source = "the model's stored transfer function";
-                } else {
-                  tf = load_transfer_function("ct-soft-tissue", lo);
-                  source = "ct-soft-tissue (default: the model holds no colours; give --tf)";
-                }
+                const TransferFunction tf =
+                    resolve_tf(o->tf, model.source_min, model.source_max, tf_json, o->model, &source);
                 ComposeStats stats;
-                compose_into(model.samples, tf, colors, {}, &stats);
-                std::printf("colours: composed with %s in %.1f ms (%llu samples)\n", source.c_str(),
-                            stats.total_ms, (unsigned long long)stats.samples_composed);
+                {
+                  const Activity step("compose");
+                  compose_into(model.samples, tf, colors, {}, &stats);
+                }
+                std::printf("colours: composed with %s\n", source.c_str());
+                if (verbose())
+                  std::printf("compose %.1f ms (%llu samples)\n", stats.total_ms,
+                              (unsigned long long)stats.samples_composed);
               }
             }
 
@@ -163,30 +123,38 @@ Command add_render_command(CLI::App& app) {
             renderer.set_mesh(model.mesh, model.lines);
             if (ro.mode == RenderMode::VoS) renderer.set_colors(colors);
             const auto t3 = clock::now();
-            std::printf("OpenGL: %s (context %.1f ms, upload %.1f ms)\n", context.description().c_str(), context_ms,
-                        ms(t2, t3));
+            if (verbose())
+              std::printf("OpenGL: %s (context %.1f ms, upload %.1f ms)\n", context.description().c_str(), context_ms,
+                          ms(t2, t3));
 
-            const int views = std::max(o->orbit, 1);
+            Outputs outputs;
             double first_ms = 0.0, rest_ms = 0.0;
-            for (int i = 0; i < views; ++i) {
-              const Camera cam = i == 0 ? first : orbit_view(o->camera, box, i, views);
-              const auto a = clock::now();
-              renderer.render_offscreen(cam, ro);
-              renderer.finish();
-              (i == 0 ? first_ms : rest_ms) += ms(a, clock::now());
-              const Image img = renderer.read_back();
-              const std::string path = o->orbit > 0 ? numbered_path(o->output, i, views) : o->output;
-              write_png(path, img);
-              if (views == 1 || i == views - 1)
-                std::printf("wrote %s%s (%dx%d, az %.1f el %.1f%s)\n", path.c_str(),
-                            views > 1 ? (" and " + std::to_string(views - 1) + " more").c_str() : "",
-                            img.width, img.height, double(cam.azimuth_deg), double(cam.elevation_deg),
-                            cam.orthographic ? ", orthographic" : "");
+            Camera first;
+            {
+              Progress progress("render", std::uint64_t(views));
+              for (int i = 0; i < views; ++i) {
+                const Camera cam = orbit_view(o->camera.params, box, i, views);
+                if (i == 0) first = cam;
+                const auto a = clock::now();
+                renderer.render_offscreen(cam, ro);
+                renderer.finish();
+                (i == 0 ? first_ms : rest_ms) += ms(a, clock::now());
+                outputs.add_png(path_of(i), renderer.read_back());
+                progress.advance();
+              }
             }
-            std::printf("render: first frame %.1f ms (shader compilation included)", first_ms);
-            if (views > 1) std::printf(", then %.1f ms/frame over %d views", rest_ms / (views - 1), views - 1);
-            std::printf(" (%s, %s, %s faces, shading %s, %dx MSAA)\n", o->mode.c_str(), o->select.c_str(),
-                        o->face.c_str(), ro.mode == RenderMode::Surface || ro.shading ? "on" : "off", ro.samples);
+            outputs.commit();
+            std::printf("wrote %s%s (%dx%d, az %.1f el %.1f%s)\n", path_of(views - 1).c_str(),
+                        views > 1 ? (" and " + std::to_string(views - 1) + " more").c_str() : "", first.width,
+                        first.height, double(first.azimuth_deg), double(first.elevation_deg),
+                        first.orthographic ? ", orthographic" : "");
+            if (verbose()) {
+              std::printf("render: first frame %.1f ms (shader compilation included)", first_ms);
+              if (views > 1) std::printf(", then %.1f ms/frame over %d views", rest_ms / (views - 1), views - 1);
+              std::printf(" (%s, %s, %s faces, shading %s, %dx MSAA)\n", ro.mode == RenderMode::Surface ? "surface" : "vos",
+                          word(ro.selection), ro.face == FaceColoring::Smooth ? "smooth" : "average",
+                          ro.mode == RenderMode::Surface || ro.shading ? "on" : "off", ro.samples);
+            }
           }};
 }
 

@@ -1,11 +1,15 @@
 // vos — Volume on Surface. Entry point: global flags, sub-command registration, and the one
-// place where errors become messages and exit codes.
+// place where errors become messages and exit codes:
+//   0  success, --help, --version
+//   1  a user error (bad input, bad flag, CLI11 parse errors): one line "vos: <what>: <problem>"
+//   2  a broken invariant (a bug): "vos: internal error: …"
 #include <cstdio>
 #include <exception>
 #include <new>
 #include <string>
 
 #include "commands.h"
+#include "global_flags.h"
 #include "param_flags.h"
 #include "vos/core/check.h"
 #include "vos/core/error.h"
@@ -16,11 +20,8 @@
 int main(int argc, char** argv) {
   CLI::App app{"vos — Volume on Surface: see inside a CT/MRI volume while rendering only a surface"};
   app.require_subcommand(1);
-  int threads = 0;
-  bool quiet = false;
-  app.add_option("--threads", threads, "Worker threads (default: all cores)")
-      ->check(CLI::NonNegativeNumber);
-  app.add_flag("--quiet,-q", quiet, "No progress output");
+  vos::cmd::GlobalOptions global;
+  vos::cmd::add_global_flags(app, global);  // --threads, --quiet, --verbose (anywhere on the line)
   app.set_version_flag("--version", std::string("vos ") + VOS_VERSION + " (.vos model format " +
                                         std::to_string(vos::kModelFormatVersion) + ", reads 1.." +
                                         std::to_string(vos::kModelFormatVersion) + ")",
@@ -39,25 +40,32 @@ int main(int argc, char** argv) {
       vos::cmd::add_evaluate_command(app),
   };
 
+  std::vector<std::string> args = vos::cmd::normalize_args(argc, argv, /*reversed=*/false);
   try {
-    app.parse(argc, argv);
-    vos::ThreadLimit limit(threads);
-    if (quiet) vos::set_progress_enabled(false);
+    try {
+      vos::cmd::check_flag_values(app, args);
+      std::vector<std::string> reversed(args.rbegin(), args.rend());
+      app.parse(reversed);
+    } catch (const CLI::Success& e) {  // --help, --version
+      return app.exit(e);
+    } catch (const CLI::ParseError& e) {
+      throw vos::Error(vos::cmd::parse_error_message(e, app, args));
+    }
+    vos::ThreadLimit limit(global.threads);
+    vos::cmd::apply_output_options(global);
     for (auto& c : commands)
       if (c.app->parsed()) c.run();
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e);
   } catch (const vos::Error& e) {
-    std::fprintf(stderr, "vos: %s\n", vos::cmd::flag_message(e).c_str());
+    std::fprintf(vos::cmd::error_stream(), "vos: %s\n", vos::cmd::flag_message(e).c_str());
     return 1;
   } catch (const vos::InternalError& e) {
-    std::fprintf(stderr, "vos: internal error: %s\n", e.what());
+    std::fprintf(vos::cmd::error_stream(), "vos: internal error: %s\n", e.what());
     return 2;
   } catch (const std::bad_alloc&) {
-    std::fprintf(stderr, "vos: out of memory\n");
+    std::fprintf(vos::cmd::error_stream(), "vos: out of memory\n");
     return 1;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "vos: internal error: %s\n", e.what());
+    std::fprintf(vos::cmd::error_stream(), "vos: internal error: %s\n", e.what());
     return 2;
   }
   return 0;

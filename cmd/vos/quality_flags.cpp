@@ -3,6 +3,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 
 #include "param_flags.h"
 #include "vos/core/error.h"
@@ -53,14 +54,6 @@ TransferFunction resolve_tf(const TfFlags& f, double source_min, double source_m
   return load_transfer_function("ct-soft-tissue", lo);
 }
 
-glm::vec4 parse_background(const std::vector<float>& b, glm::vec4 fallback) {
-  if (b.empty()) return fallback;
-  if (b.size() != 3 && b.size() != 4) throw Error("--background", "expected R,G,B or R,G,B,A");
-  for (float c : b)
-    if (!(c >= 0.0f && c <= 1.0f)) throw Error("--background", "components must be in [0, 1]");
-  return {b[0], b[1], b[2], b.size() == 4 ? b[3] : 1.0f};
-}
-
 Volume load_source_volume(const std::string& path, const RawFlags& raw, const VosModel& model) {
   Volume v = load_volume_arg(path, raw);
   const std::uint64_t h = content_hash(v);
@@ -70,6 +63,56 @@ Volume load_source_volume(const std::string& path, const RawFlags& raw, const Vo
                                 (model.source_name.empty() ? std::string("volume") : model.source_name) + " has " +
                                 hex(model.source_hash) + "; check the file and its --spacing/--dims/--type)");
   return v;
+}
+
+Volume load_model_volume(const VosModel& model, const std::string& model_path, const std::string& volume,
+                         const RawFlags& raw, std::string* used) {
+  namespace fs = std::filesystem;
+  if (!volume.empty()) {
+    if (used) *used = volume;
+    return load_source_volume(volume, raw, model);
+  }
+  if (model.source_path.empty())
+    throw Error(model_path, "does not record where its volume is (made by an older vos); give --volume PATH");
+  std::string path = model.source_path;
+  std::error_code ec;
+  if (!is_phantom(path) && !fs::exists(path, ec)) {
+    const fs::path beside = fs::path(model_path).parent_path() / fs::path(path).filename();
+    if (!fs::exists(beside, ec))
+      throw Error(model_path, "its volume " + path + " is not there (moved or deleted?); give --volume PATH");
+    path = beside.string();
+  }
+  Volume v;
+  if (is_phantom(path)) {
+    v = load_volume_arg(path, raw);
+  } else {
+    RawOptions o = model.source_raw;  // as recorded, each raw flag given overrides its field
+    const RawOptions given = raw.options();
+    if (given.dims) o.dims = given.dims;
+    if (given.type) o.type = given.type;
+    if (given.spacing) o.spacing = given.spacing;
+    if (given.big_endian) o.big_endian = true;
+    if (given.header_bytes) o.header_bytes = given.header_bytes;
+    v = read_volume(path, o);
+  }
+  const std::uint64_t h = content_hash(v);
+  if (h != model.source_hash)
+    throw Error(model_path, "its volume " + path + " has changed since the model was made (content hash " + hex(h) +
+                                ", the model expects " + hex(model.source_hash) + "); give --volume PATH");
+  if (used) *used = path;
+  return v;
+}
+
+void record_source(VosModel& model, const std::string& input, const RawFlags& raw) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (is_phantom(input)) {
+    model.source_path = input;
+  } else {
+    const fs::path abs = fs::absolute(input, ec);
+    model.source_path = ec ? input : abs.lexically_normal().string();
+  }
+  model.source_raw = is_phantom(input) ? RawOptions{} : raw.options();
 }
 
 void add_previs_flags(CLI::App* sub, PrevisFlags& f) {

@@ -21,16 +21,22 @@ AtomicFile::~AtomicFile() {
 }
 
 void AtomicFile::write(const void* data, std::size_t n) {
+  if (!file_) throw Error(path_, "write after the file was finished");
   if (n && std::fwrite(data, 1, n, file_) != n)
     throw Error(path_, std::string("write failed: ") + std::strerror(errno));
 }
 
-void AtomicFile::commit() {
+void AtomicFile::finish() {
+  if (!file_) return;
   if (std::fflush(file_) != 0 || ::fsync(fileno(file_)) != 0)
     throw Error(path_, std::string("write failed: ") + std::strerror(errno));
   const int rc = std::fclose(file_);
   file_ = nullptr;
   if (rc != 0) throw Error(path_, std::string("write failed: ") + std::strerror(errno));
+}
+
+void AtomicFile::commit() {
+  finish();
   if (std::rename(tmp_.c_str(), path_.c_str()) != 0)
     throw Error(path_, std::string("cannot rename temporary file: ") + std::strerror(errno));
   committed_ = true;

@@ -21,6 +21,10 @@ public:
   template <class T> void write(std::span<const T> s) { write(s.data(), s.size_bytes()); }
   std::FILE* handle() { return file_; }  // for libraries that want a FILE* (libpng)
   void commit();                          // throws vos::Error on I/O failure
+  // Flushes, fsyncs and closes the temporary now, keeping it until commit() (which then only
+  // renames) or destruction (which removes it): a command holding many finished outputs
+  // until all of them succeeded (cmd/vos/outputs.h) keeps no file descriptor per output.
+  void finish();                          // throws vos::Error on I/O failure
   const std::string& path() const { return path_; }
 
 private:

@@ -21,6 +21,19 @@ std::string describe_model(const VosModel& m) {
     << m.source_dims.y << "x" << m.source_dims.z << "  spacing " << fmt(m.source_spacing.x) << ","
     << fmt(m.source_spacing.y) << "," << fmt(m.source_spacing.z) << " mm  range " << fmt(m.source_min) << ".."
     << fmt(m.source_max) << "  hash " << buf << "\n";
+  if (!m.source_path.empty()) {
+    o << "read from   " << m.source_path;
+    if (!m.source_type.empty()) o << "  (" << m.source_type << ")";
+    const RawOptions& r = m.source_raw;
+    std::string raw;
+    if (r.dims) raw += " --dims " + std::to_string(r.dims->x) + "," + std::to_string(r.dims->y) + "," + std::to_string(r.dims->z);
+    if (r.type) raw += " --type " + std::string(to_string(*r.type));
+    if (r.spacing) raw += " --spacing " + fmt(r.spacing->x) + "," + fmt(r.spacing->y) + "," + fmt(r.spacing->z);
+    if (r.big_endian) raw += " --big-endian";
+    if (r.header_bytes) raw += " --header-bytes " + std::to_string(r.header_bytes);
+    if (!raw.empty()) o << "  read with" << raw;
+    o << "\n";
+  }
   o << "surface     iso " << fmt(p.iso) << " (inside " << (p.inside_above ? "above" : "below") << ")"
     << (p.largest_component ? ", largest component" : "") << "  " << m.mesh.vertex_count() << " vertices, "
     << m.mesh.triangle_count() << " triangles";

@@ -70,11 +70,49 @@ public:
     return out;
   }
   std::map<std::string, std::string>& map() { return kv_; }
+  bool has(const char* key) const { return kv_.count(key) != 0; }
 
 private:
   std::map<std::string, std::string> kv_;
   std::string what_;
 };
+
+// The optional keys of where the volume came from (see vos_model.h).
+void read_source_read_keys(const Keys& r, VosModel& m) {
+  m.source_path = r.has("source_path") ? unescape(r.str("source_path")) : std::string();
+  m.source_type = r.has("source_type") ? unescape(r.str("source_type")) : std::string();
+  RawOptions raw;
+  if (r.has("source_raw_dims")) {
+    const auto d = r.nums("source_raw_dims", 3);
+    for (double x : d)
+      if (!(x >= 1 && x <= 2147483647.0 && x == double(static_cast<long long>(x)))) r.bad("source_raw_dims", r.str("source_raw_dims"));
+    raw.dims = glm::ivec3(int(d[0]), int(d[1]), int(d[2]));
+  }
+  if (r.has("source_raw_type")) {
+    try {
+      raw.type = parse_voxel_type(r.str("source_raw_type"), "source_raw_type");
+    } catch (const Error&) {
+      r.bad("source_raw_type", r.str("source_raw_type"));
+    }
+  }
+  if (r.has("source_raw_spacing")) {
+    const auto sp = r.nums("source_raw_spacing", 3);
+    for (double x : sp)
+      if (!(x > 0 && x < 1e300)) r.bad("source_raw_spacing", r.str("source_raw_spacing"));
+    raw.spacing = glm::dvec3(sp[0], sp[1], sp[2]);
+  }
+  if (r.has("source_raw_big_endian")) {
+    const std::string& b = r.str("source_raw_big_endian");
+    if (b != "true" && b != "false") r.bad("source_raw_big_endian", b);
+    raw.big_endian = b == "true";
+  }
+  if (r.has("source_raw_header_bytes")) {
+    const std::string& h = r.str("source_raw_header_bytes");
+    const auto res = std::from_chars(h.data(), h.data() + h.size(), raw.header_bytes);
+    if (res.ec != std::errc() || res.ptr != h.data() + h.size()) r.bad("source_raw_header_bytes", h);
+  }
+  m.source_raw = raw;
+}
 
 }  // namespace
 
@@ -90,6 +128,19 @@ std::string model_record(const VosModel& m) {
        format_number(m.source_spacing.z) + "\n";
   o += "source_min=" + format_number(m.source_min) + "\n";
   o += "source_max=" + format_number(m.source_max) + "\n";
+  // Where to read the volume again (optional keys: absent in older files, written when known).
+  if (!m.source_path.empty()) o += "source_path=" + escape(m.source_path) + "\n";
+  if (!m.source_type.empty()) o += "source_type=" + escape(m.source_type) + "\n";
+  const RawOptions& raw = m.source_raw;
+  if (raw.dims)
+    o += "source_raw_dims=" + std::to_string(raw.dims->x) + " " + std::to_string(raw.dims->y) + " " +
+         std::to_string(raw.dims->z) + "\n";
+  if (raw.type) o += "source_raw_type=" + std::string(to_string(*raw.type)) + "\n";
+  if (raw.spacing)
+    o += "source_raw_spacing=" + format_number(raw.spacing->x) + " " + format_number(raw.spacing->y) + " " +
+         format_number(raw.spacing->z) + "\n";
+  if (raw.big_endian) o += "source_raw_big_endian=true\n";
+  if (raw.header_bytes) o += "source_raw_header_bytes=" + std::to_string(raw.header_bytes) + "\n";
   o += write_record(precompute_param_table(), m.params);
   return o;
 }
@@ -108,6 +159,7 @@ void read_model_record(std::string_view text, std::uint32_t format_version, cons
   m.source_spacing = glm::dvec3(s[0], s[1], s[2]);
   m.source_min = r.num("source_min");
   m.source_max = r.num("source_max");
+  read_source_read_keys(r, m);
 
   const ParamTable<PrecomputeParams>& table = precompute_param_table();
   auto& kv = r.map();

@@ -1,8 +1,11 @@
 #pragma once
 // The PARM record of a .vos model: what the model was made from and how, as UTF-8
 // "key=value" lines — the source (source_name, source_hash, source_dims, source_spacing,
-// source_min, source_max) followed by write_record() of the pre-visualization parameter
-// table (model/precompute_params.h). Text, so `vos info` can print it as stored.
+// source_min, source_max; then, when known, where to read the volume again: source_path,
+// source_type and the raw read options source_raw_dims, source_raw_type, source_raw_spacing,
+// source_raw_big_endian, source_raw_header_bytes — optional keys, absent in files written
+// before them, which still load) followed by write_record() of the pre-visualization
+// parameter table (model/precompute_params.h). Text, so `vos info` can print it as stored.
 // Values round-trip exactly (numbers in shortest round-trip form; names escape '\\', '\n'
 // and '\r').
 #include <cstdint>

@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <string>
 
+#include "vos/io/read_volume.h"
 #include "vos/model/observation_lines.h"
 #include "vos/model/precompute_params.h"
 #include "vos/model/sample_store.h"
@@ -21,6 +22,14 @@ struct VosModel {
   glm::ivec3 source_dims{0};
   glm::dvec3 source_spacing{1.0};
   double source_min = 0.0, source_max = 0.0;  // real value range of the volume
+  // How to read the source volume again, so that commands taking a model need no --volume
+  // (vos reference / evaluate / dvr MODEL; flags still override): its path — absolute when it
+  // was a file, the phantom name ("phantom:fruit:64") otherwise — and the raw read options
+  // that were given for it (headerless .raw files). source_type is the voxel type of the
+  // volume as read ("uint8"). Empty when not recorded (version 1, early version-2 files).
+  std::string source_path;
+  std::string source_type;
+  RawOptions source_raw;
 };
 
 }  // namespace vos

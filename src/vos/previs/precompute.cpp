@@ -8,6 +8,7 @@
 
 #include "vos/core/check.h"
 #include "vos/core/error.h"
+#include "vos/core/progress.h"
 #include "vos/previs/high_pass.h"
 #include "vos/surface/iso_surface.h"
 #include "vos/surface/simplify.h"
@@ -72,13 +73,17 @@ VosModel precompute(const Volume& v, const CastVolume& cv, const PrecomputeParam
   const ValueRange range = v.range();
   m.source_min = range.min;
   m.source_max = range.max;
+  m.source_type = std::string(to_string(v.type()));
 
   auto t0 = Clock::now();
   IsoSurfaceOptions iso;
   iso.iso = params.iso;
   iso.inside_above = params.inside_above;
   iso.largest_component = params.largest_component;
-  Mesh mesh = iso_surface(v, iso);
+  Mesh mesh = [&] {
+    const Activity step("surface");
+    return iso_surface(v, iso);
+  }();
   t.surface_ms = ms_since(t0);
   t.surface_vertices = mesh.vertex_count();
   t.surface_triangles = mesh.triangle_count();
@@ -86,7 +91,10 @@ VosModel precompute(const Volume& v, const CastVolume& cv, const PrecomputeParam
   if (mesh.empty()) throw ParamError("iso", "the surface at this iso value is empty");
 
   t0 = Clock::now();
-  m.mesh = simplify_stage(std::move(mesh), params);
+  {
+    const Activity step("simplify");
+    m.mesh = simplify_stage(std::move(mesh), params);
+  }
   t.simplify_ms = ms_since(t0);
 
   t0 = Clock::now();
@@ -109,7 +117,10 @@ VosModel precompute(const Volume& v, const PrecomputeParams& params, PrecomputeT
   validate_params(params);
   check_iso(v, params);
   const auto t0 = Clock::now();
-  CastVolume cv = prepare_cast(v, params);
+  CastVolume cv = [&] {
+    const Activity step("filter");
+    return prepare_cast(v, params);
+  }();
   PrecomputeTiming t;
   t.filter_ms = ms_since(t0);
   VosModel m = precompute(v, cv, params, &t);

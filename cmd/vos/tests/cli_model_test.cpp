@@ -1,0 +1,124 @@
+// vos info, surface, precompute and recolor: success paths, error paths, no file left behind,
+// and the model remembering where its volume is (path, dims, type, spacing).
+#include "cli_test_util.h"
+
+namespace vos::cli {
+namespace {
+
+TEST(CliInfo, VolumeModelAndErrors) {
+  const Result v = vos({"info", "phantom:spheres:16"});
+  expect_ok(v);
+  EXPECT_NE(v.out.find("16"), std::string::npos) << show(v);
+  const Result m = vos({"info", spheres_model().string()});
+  expect_ok(m);
+  EXPECT_NE(m.out.find("VoS model"), std::string::npos) << show(m);
+  EXPECT_NE(m.out.find("read from   phantom:spheres:24"), std::string::npos) << show(m);
+  expect_error(vos({"info", "/nonexistent/scan.nrrd"}), "/nonexistent/scan.nrrd:");
+  expect_error(vos({"info", "phantom:nothing"}), "phantom:nothing:");
+}
+
+TEST(CliSurface, WritesPlyAndLeavesNothingOnFailure) {
+  const auto dir = testing::temp_dir();
+  const Result ok = vos({"surface", "phantom:spheres:24", "--iso", "150", "-o", (dir / "s.ply").string()});
+  expect_ok(ok);
+  EXPECT_NE(ok.out.find("vertices"), std::string::npos) << show(ok);
+  EXPECT_TRUE(fs::exists(dir / "s.ply"));
+  const auto before = listing(dir);
+  expect_error(vos({"surface", "phantom:spheres:24", "--iso", "999", "-o", (dir / "t.ply").string()}),
+               "phantom:spheres:24: no surface at iso 999");
+  expect_error(vos({"surface", "phantom:spheres:24", "-o", (dir / "t.ply").string()}), "--iso: required");
+  EXPECT_EQ(listing(dir), before);
+}
+
+TEST(CliPrecompute, SuccessAndErrorsLeaveNoFile) {
+  const auto dir = testing::temp_dir();
+  const std::string out = (dir / "m.vos").string();
+  const Result ok = vos({"precompute", "phantom:spheres:24", "--iso", "150", "--cones", "2", "--lines", "3", "-o", out});
+  expect_ok(ok);
+  EXPECT_NE(ok.out.find("2 cones x 3 lines"), std::string::npos) << show(ok);
+  const std::string bytes = slurp(out);
+  const auto before = listing(dir);
+  const std::string bad = (dir / "bad.vos").string();
+  expect_error(vos({"precompute", "phantom:spheres:24", "--iso", "150", "--cones", "0", "-o", bad}),
+               "--cones: must be between 1 and 256, got 0");
+  expect_error(vos({"precompute", "phantom:spheres:24", "--iso", "150", "--cones", "16", "--lines", "32", "-o", bad}),
+               "--lines: at most 256 lines per vertex");
+  expect_error(vos({"precompute", "phantom:spheres:24", "--iso", "999", "-o", bad}), "phantom:spheres:24: --iso:");
+  expect_error(vos({"precompute", "phantom:spheres:24", "-o", bad}), "--iso: required");
+  expect_error(vos({"precompute", "phantom:spheres:24", "--iso", "150", "-o", (dir / "x.png").string()}), "-o:");
+  expect_error(vos({"precompute", "phantom:spheres:24", "--iso", "150", "-o", (dir / "no/such/m.vos").string()}),
+               (dir / "no/such/m.vos").string() + ": folder");
+  expect_error(vos({"precompute", "phantom:spheres:24", "--iso", "150", "--decimate", "0.5", "--target-vertices", "9",
+                    "-o", bad}),
+               "--target-vertices: cannot be combined with --decimate");
+  EXPECT_EQ(listing(dir), before);
+  EXPECT_EQ(slurp(out), bytes);
+  // --stagger takes an optional on/off, and a bare switch does not swallow the next argument.
+  expect_ok(vos({"precompute", "--stagger", "phantom:spheres:24", "--iso", "150", "--cones", "2", "--lines", "3", "-o",
+                 (dir / "st.vos").string()}));
+  const Result on = vos({"info", (dir / "st.vos").string()});
+  EXPECT_NE(on.out.find("staggered"), std::string::npos) << show(on);
+  expect_ok(vos({"precompute", "phantom:spheres:24", "--iso", "150", "--cones", "2", "--lines", "3", "--stagger", "off",
+                 "-o", (dir / "st.vos").string()}));
+  EXPECT_EQ(vos({"info", (dir / "st.vos").string()}).out.find("staggered"), std::string::npos);
+}
+
+// Issue #14 item 8: a failing recolor leaves the model (and every other output) as it was.
+TEST(CliRecolor, FailureLeavesTheModelUnchanged) {
+  const auto dir = testing::temp_dir();
+  const fs::path model = dir / "m.vos";
+  fs::copy_file(spheres_model(), model);
+  const std::string before = slurp(model);
+  const auto names = listing(dir);
+  expect_error(vos({"recolor", model.string(), "--tf", "ct-bone", "--save-tf", (dir / "missing/dir/tf.json").string()}),
+               (dir / "missing/dir/tf.json").string() + ": folder");
+  expect_error(vos({"recolor", model.string(), "--tf", "no-such-preset"}), "no-such-preset:");
+  expect_error(vos({"recolor", model.string(), "--tf", "ct-bone", "--save-tf", model.string()}),
+               model.string() + ": is also an input");
+  EXPECT_EQ(slurp(model), before);
+  EXPECT_EQ(listing(dir), names);
+  // Success: both outputs.
+  const Result ok = vos({"recolor", model.string(), "--tf", "ct-bone", "--save-tf", (dir / "tf.json").string()});
+  expect_ok(ok);
+  EXPECT_NE(slurp(model), before);
+  EXPECT_NE(slurp(dir / "tf.json").find("RGBPoints"), std::string::npos);
+  EXPECT_NE(vos({"info", model.string()}).out.find("composed    yes"), std::string::npos);
+}
+
+// The model records its volume's path and raw read options: vos reference/evaluate/dvr MODEL
+// need no --volume and no raw flags; a volume that moved along with the model is found beside
+// it; a missing or changed one is a one-line error naming the model and the remedy.
+TEST(CliModelSource, CommandsFindTheVolumeTheModelWasMadeFrom) {
+  const auto dir = testing::temp_dir();
+  write_ball(dir / "ball.bin");
+  const std::string model = (dir / "ball.vos").string();
+  expect_ok(vos({"precompute", (dir / "ball.bin").string(), "--dims", "20,20,20", "--type", "uint8", "--spacing",
+                 "0.5", "--iso", "100", "--cones", "2", "--lines", "2", "-o", model}));
+  const Result info = vos({"info", model});
+  EXPECT_NE(info.out.find("read from   " + (dir / "ball.bin").string()), std::string::npos) << show(info);
+  EXPECT_NE(info.out.find("--dims 20,20,20 --type uint8 --spacing 0.5,0.5,0.5"), std::string::npos) << show(info);
+  expect_ok(vos({"reference", model, "--size", "24", "-o", (dir / "ref.png").string()}));
+  expect_ok(vos({"dvr", model, "--size", "24", "-o", (dir / "dvr.png").string()}));
+
+  // Moved together: found beside the model.
+  const auto moved = dir / "moved";
+  fs::create_directories(moved);
+  fs::rename(dir / "ball.bin", moved / "ball.bin");
+  fs::rename(model, moved / "ball.vos");
+  const Result again = vos({"reference", (moved / "ball.vos").string(), "--size", "24", "-o", (dir / "ref2.png").string()});
+  expect_ok(again);
+  EXPECT_EQ(slurp(dir / "ref.png"), slurp(dir / "ref2.png"));
+  // A raw flag overrides the recorded one (here: a wrong spacing, caught by the content hash).
+  expect_error(vos({"reference", (moved / "ball.vos").string(), "--spacing", "2", "--size", "24", "-o",
+                    (dir / "ref3.png").string()}),
+               (moved / "ball.vos").string() + ": its volume");
+  // Gone: the error names the model and says what to do.
+  fs::remove(moved / "ball.bin");
+  const Result gone = vos({"reference", (moved / "ball.vos").string(), "--size", "24", "-o", (dir / "ref3.png").string()});
+  expect_error(gone, (moved / "ball.vos").string() + ": its volume");
+  EXPECT_NE(gone.err.find("--volume"), std::string::npos) << show(gone);
+  EXPECT_FALSE(fs::exists(dir / "ref3.png"));
+}
+
+}  // namespace
+}  // namespace vos::cli

@@ -1,0 +1,137 @@
+// The picture-making commands: vos render, reference, dvr, compare, evaluate, demo — success,
+// shared flag meanings (--views/--orbit, --shading [on|off], --size N), errors, and outputs
+// that appear all together or not at all.
+#include "cli_test_util.h"
+
+namespace vos::cli {
+namespace {
+
+TEST(CliRender, PicturesOrbitsAndFailures) {
+  const auto dir = testing::temp_dir();
+  const std::string m = spheres_model().string();
+  const Result one = vos({"render", m, "--size", "32", "-o", (dir / "a.png").string()});
+  expect_ok(one);
+  EXPECT_NE(one.out.find("wrote"), std::string::npos) << show(one);
+  // --size N is NxN; --shading and --shading on are the same; --orbit is --views.
+  expect_ok(vos({"render", m, "--size", "32x32", "-o", (dir / "b.png").string()}));
+  EXPECT_EQ(slurp(dir / "a.png"), slurp(dir / "b.png"));
+  expect_ok(vos({"render", m, "--size", "32", "--shading", "-o", (dir / "s1.png").string()}));
+  expect_ok(vos({"render", m, "--size", "32", "--shading", "on", "-o", (dir / "s2.png").string()}));
+  EXPECT_EQ(slurp(dir / "s1.png"), slurp(dir / "s2.png"));
+  EXPECT_NE(slurp(dir / "s1.png"), slurp(dir / "a.png"));
+  expect_ok(vos({"render", m, "--size", "32", "--orbit", "2", "-o", (dir / "o.png").string()}));
+  expect_ok(vos({"render", m, "--size", "32", "--views", "2", "-o", (dir / "v.png").string()}));
+  EXPECT_EQ(slurp(dir / "o_000.png"), slurp(dir / "v_000.png"));
+  EXPECT_EQ(slurp(dir / "o_001.png"), slurp(dir / "v_001.png"));
+  EXPECT_EQ(slurp(dir / "o_000.png"), slurp(dir / "a.png"));
+
+  const auto before = listing(dir);
+  expect_error(vos({"render", m, "--size", "0", "-o", (dir / "c.png").string()}), "--size: image sides must be 1..16384");
+  expect_error(vos({"render", m, "--samples", "17", "-o", (dir / "c.png").string()}), "--samples: must be between 1 and 16");
+  expect_error(vos({"render", m, "--background", "2,0,0", "-o", (dir / "c.png").string()}), "--background:");
+  expect_error(vos({"render", m, "--mode", "x-ray", "-o", (dir / "c.png").string()}), "--mode: 'x-ray' is not one of vos, surface");
+  expect_error(vos({"render", m, "-o", (dir / "nope/c.png").string()}), (dir / "nope/c.png").string() + ": folder");
+  expect_error(vos({"render", m, "-o", m}), m + ": is also an input");
+  expect_error(vos({"render", (dir / "missing.vos").string(), "-o", (dir / "c.png").string()}),
+               (dir / "missing.vos").string() + ":");
+  expect_error(vos({"render", m, "--size", "16", "--tf", "no-such-tf", "--orbit", "3", "-o", (dir / "c.png").string()}),
+               "no-such-tf:");
+  EXPECT_EQ(listing(dir), before);
+}
+
+TEST(CliReference, ModelAndVolumeInputs) {
+  const auto dir = testing::temp_dir();
+  const std::string m = spheres_model().string();
+  expect_ok(vos({"reference", m, "--size", "24", "-o", (dir / "r.png").string()}));
+  expect_ok(vos({"reference", m, "--volume", "phantom:spheres:24", "--size", "24", "-o", (dir / "r2.png").string()}));
+  EXPECT_EQ(slurp(dir / "r.png"), slurp(dir / "r2.png"));
+  const auto before = listing(dir);
+  expect_error(vos({"reference", m, "--volume", "phantom:spheres:32", "--size", "24", "-o", (dir / "x.png").string()}),
+               "--volume: phantom:spheres:32 is not the volume the model was computed from");
+  expect_error(vos({"reference", "phantom:spheres:24", "-o", (dir / "x.png").string()}), "--iso: required");
+  expect_error(vos({"reference", "phantom:spheres:24", "--iso", "150", "--volume", "phantom:spheres:24", "-o",
+                    (dir / "x.png").string()}),
+               "--volume: only used with a .vos model");
+  EXPECT_EQ(listing(dir), before);
+  expect_ok(vos({"reference", "phantom:spheres:24", "--iso", "150", "--size", "24", "-o", (dir / "v.png").string()}));
+}
+
+TEST(CliDvr, VolumeModelAndSwitchBeforeThePositional) {
+  const auto dir = testing::temp_dir();
+  expect_ok(vos({"dvr", "phantom:spheres:24", "--size", "24", "-o", (dir / "d.png").string()}));
+  // A bare --shading does not take the input as its value.
+  expect_ok(vos({"dvr", "--shading", "phantom:spheres:24", "--size", "24", "-o", (dir / "s.png").string()}));
+  expect_ok(vos({"dvr", "phantom:spheres:24", "--shading", "on", "--size", "24", "-o", (dir / "s2.png").string()}));
+  EXPECT_EQ(slurp(dir / "s.png"), slurp(dir / "s2.png"));
+  expect_ok(vos({"dvr", "phantom:spheres:24", "--no-skip", "--size", "24", "-o", (dir / "n.png").string()}));
+  EXPECT_EQ(slurp(dir / "d.png"), slurp(dir / "n.png"));  // skipping changes nothing in the image
+  expect_ok(vos({"dvr", spheres_model().string(), "--size", "24", "-o", (dir / "m.png").string()}));
+  const auto before = listing(dir);
+  expect_error(vos({"dvr", "phantom:spheres:24", "--step", "0", "-o", (dir / "x.png").string()}), "--step:");
+  expect_error(vos({"dvr", "phantom:spheres:24", "--volume", "phantom:spheres:24", "-o", (dir / "x.png").string()}),
+               "--volume: only used with a .vos model");
+  EXPECT_EQ(listing(dir), before);
+}
+
+TEST(CliCompare, MetricsBackgroundSyntaxAndErrors) {
+  const auto dir = testing::temp_dir();
+  const std::string m = spheres_model().string();
+  expect_ok(vos({"reference", m, "--size", "24", "-o", (dir / "r.png").string()}));
+  expect_ok(vos({"dvr", m, "--size", "24", "-o", (dir / "d.png").string()}));
+  const Result c = vos({"compare", (dir / "r.png").string(), (dir / "d.png").string(), "--json"});
+  expect_ok(c);
+  EXPECT_EQ(c.out.rfind("{\"psnr\":", 0), 0u) << show(c);
+  // The [0,1] syntax of every other command, and the old 0..255 one, mean the same colour.
+  const Result a = vos({"compare", (dir / "r.png").string(), (dir / "d.png").string(), "--background", "1,1,1"});
+  const Result b = vos({"compare", (dir / "r.png").string(), (dir / "d.png").string(), "--background", "255,255,255"});
+  expect_ok(a);
+  EXPECT_EQ(a.out, b.out);
+  const Result black = vos({"compare", (dir / "r.png").string(), (dir / "d.png").string(), "--background", "0,0,0"});
+  expect_ok(black);
+  EXPECT_NE(black.out, a.out);  // the colour matters: other pixels are foreground
+  expect_ok(vos({"render", m, "--size", "20", "-o", (dir / "small.png").string()}));
+  const auto before = listing(dir);
+  expect_error(vos({"compare", (dir / "r.png").string(), (dir / "small.png").string(), "--diff",
+                    (dir / "diff.png").string()}),
+               (dir / "small.png").string() + ": is 20x20");
+  expect_error(vos({"compare", (dir / "r.png").string()}), "compare: the b argument is missing");
+  expect_error(vos({"compare", (dir / "r.png").string(), (dir / "d.png").string(), "--background", "300,0,0"}),
+               "--background:");
+  EXPECT_EQ(listing(dir), before);
+}
+
+TEST(CliEvaluate, ScoresAndWritesOutputsOnlyOnSuccess) {
+  const auto dir = testing::temp_dir();
+  const std::string m = spheres_model().string();
+  const Result ok = vos({"evaluate", m, "--views", "2", "--size", "24", "--json", (dir / "e.json").string(), "--save",
+                      (dir / "pics").string()});
+  expect_ok(ok);
+  EXPECT_NE(ok.out.find("nearest  PSNR"), std::string::npos) << show(ok);
+  EXPECT_NE(ok.out.find("blend    PSNR"), std::string::npos) << show(ok);
+  EXPECT_NE(slurp(dir / "e.json").find("\"views\": 2"), std::string::npos);
+  EXPECT_TRUE(fs::exists(dir / "pics/reference.png"));
+  const auto before = listing(dir);
+  // A failure after the outputs were planned: neither the JSON nor the folder appear.
+  expect_error(vos({"evaluate", m, "--views", "2", "--size", "24", "--volume", "phantom:spheres:32", "--json",
+                    (dir / "f.json").string(), "--save", (dir / "fpics").string()}),
+               "--volume:");
+  expect_error(vos({"evaluate", m, "--views", "0", "--json", (dir / "f.json").string()}), "--views: must be between 1 and 3600");
+  expect_error(vos({"evaluate", m, "--configs", "3x", "--json", (dir / "f.json").string()}), "--configs:");
+  expect_error(vos({"evaluate", m, "--select", "all"}), "--select:");
+  EXPECT_EQ(listing(dir), before);
+}
+
+TEST(CliDemo, MakesItsFolderOnlyWhenDone) {
+  const auto dir = testing::temp_dir();
+  const Result ok = vos({"demo", "-o", (dir / "demo").string(), "--size", "48", "--cones", "2", "--lines", "4"});
+  expect_ok(ok);
+  for (const char* f : {"surface.png", "vos_intensity.png", "vos_position_ends.png", "vos_position_mid.png", "fruit.vos"})
+    EXPECT_TRUE(fs::exists(dir / "demo" / f)) << f;
+  expect_ok(vos({"info", (dir / "demo/fruit.vos").string()}));
+  expect_error(vos({"demo", "-o", (dir / "demo2").string(), "--size", "48", "--cones", "0"}), "--cones:");
+  expect_error(vos({"demo", "-o", (dir / "no/such/demo").string(), "--size", "48"}), (dir / "no/such/demo").string() + ": folder");
+  EXPECT_FALSE(fs::exists(dir / "demo2"));
+}
+
+}  // namespace
+}  // namespace vos::cli

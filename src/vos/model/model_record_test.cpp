@@ -1,0 +1,88 @@
+#include "vos/model/model_record.h"
+
+#include <gtest/gtest.h>
+
+#include "vos/core/error.h"
+#include "vos/model/describe_model.h"
+#include "vos/model/model_file.h"
+
+namespace vos {
+namespace {
+
+VosModel with_source() {
+  VosModel m;
+  m.params.iso = 100.5;
+  m.source_name = "scan.bin";
+  m.source_hash = 0xABCDEF0123456789ull;
+  m.source_dims = glm::ivec3(20, 30, 40);
+  m.source_spacing = glm::dvec3(0.5, 0.5, 1.25);
+  m.source_path = "/data/scans/my scan\\with\nodd name.bin";
+  m.source_type = "int16";
+  m.source_raw.dims = glm::ivec3(20, 30, 40);
+  m.source_raw.type = VoxelType::Int16;
+  m.source_raw.spacing = glm::dvec3(0.5, 0.5, 1.25);
+  m.source_raw.big_endian = true;
+  m.source_raw.header_bytes = 352;
+  return m;
+}
+
+TEST(ModelRecord, WhereTheVolumeCameFromRoundTrips) {
+  const VosModel m = with_source();
+  VosModel back;
+  read_model_record(model_record(m), kModelFormatVersion, "m.vos", back);
+  EXPECT_EQ(back.source_path, m.source_path);
+  EXPECT_EQ(back.source_type, "int16");
+  ASSERT_TRUE(back.source_raw.dims && back.source_raw.type && back.source_raw.spacing);
+  EXPECT_EQ(*back.source_raw.dims, glm::ivec3(20, 30, 40));
+  EXPECT_EQ(*back.source_raw.type, VoxelType::Int16);
+  EXPECT_EQ(*back.source_raw.spacing, glm::dvec3(0.5, 0.5, 1.25));
+  EXPECT_TRUE(back.source_raw.big_endian);
+  EXPECT_EQ(back.source_raw.header_bytes, 352u);
+  EXPECT_NE(describe_model(back).find("read with --dims 20,30,40 --type int16 --spacing 0.5,0.5,1.25 --big-endian "
+                                      "--header-bytes 352"),
+            std::string::npos)
+      << describe_model(back);
+}
+
+// Version-2 records written before these keys existed (and version 1) have none of them.
+TEST(ModelRecord, RecordsWithoutTheSourceKeysStillRead) {
+  VosModel m = with_source();
+  m.source_path.clear();
+  m.source_type.clear();
+  m.source_raw = RawOptions{};
+  const std::string text = model_record(m);
+  EXPECT_EQ(text.find("source_path"), std::string::npos);
+  EXPECT_EQ(text.find("source_raw"), std::string::npos);
+  VosModel back = with_source();
+  read_model_record(text, kModelFormatVersion, "old.vos", back);
+  EXPECT_EQ(back.source_path, "");
+  EXPECT_FALSE(back.source_raw.dims.has_value());
+  EXPECT_FALSE(back.source_raw.big_endian);
+}
+
+TEST(ModelRecord, BadSourceValuesNameTheKey) {
+  const std::string good = model_record(with_source());
+  for (const auto& [key, bad] : std::vector<std::pair<std::string, std::string>>{
+           {"source_raw_dims", "20 0 40"},
+           {"source_raw_dims", "20 30"},
+           {"source_raw_type", "complex128"},
+           {"source_raw_spacing", "0.5 -1 1"},
+           {"source_raw_big_endian", "maybe"},
+           {"source_raw_header_bytes", "-3"}}) {
+    std::string text = good;
+    const std::size_t a = text.find(key + "=");
+    ASSERT_NE(a, std::string::npos) << key;
+    const std::size_t b = text.find('\n', a);
+    text.replace(a, b - a, key + "=" + bad);
+    VosModel back;
+    try {
+      read_model_record(text, kModelFormatVersion, "m.vos", back);
+      ADD_FAILURE() << key << "=" << bad << " was accepted";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
+    }
+  }
+}
+
+}  // namespace
+}  // namespace vos
