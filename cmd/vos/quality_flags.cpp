@@ -82,9 +82,14 @@ Volume load_model_volume(const VosModel& model, const std::string& model_path, c
       throw Error(model_path, "its volume " + path + " is not there (moved or deleted?); give --volume PATH");
     path = beside.string();
   }
+  RawFlags read = raw;  // the recorded read options; a flag given overrides its one
+  if (read.crop.empty()) read.crop = model.source_crop;
+  if (read.series.empty()) read.series = model.source_series;
+  if (!model.source_resample) read.no_resample = true;
+  if (model.source_any_data_file) read.any_data_file = true;
   Volume v;
   if (is_phantom(path)) {
-    v = load_volume_arg(path, raw);
+    v = load_volume_arg(path, read);
   } else {
     RawOptions o = model.source_raw;  // as recorded, each raw flag given overrides its field
     const RawOptions given = raw.options();
@@ -93,7 +98,9 @@ Volume load_model_volume(const VosModel& model, const std::string& model_path, c
     if (given.spacing) o.spacing = given.spacing;
     if (given.big_endian) o.big_endian = true;
     if (given.header_bytes) o.header_bytes = given.header_bytes;
-    v = read_volume(path, o);
+    ReadOptions ro = read.read_options();
+    ro.raw = o;
+    v = read_volume(path, ro);
   }
   const std::uint64_t h = content_hash(v);
   if (h != model.source_hash)
@@ -113,6 +120,10 @@ void record_source(VosModel& model, const std::string& input, const RawFlags& ra
     model.source_path = ec ? input : abs.lexically_normal().string();
   }
   model.source_raw = is_phantom(input) ? RawOptions{} : raw.options();
+  model.source_crop = raw.crop;
+  model.source_series = raw.series;
+  model.source_resample = !raw.no_resample;
+  model.source_any_data_file = raw.any_data_file;
 }
 
 void add_previs_flags(CLI::App* sub, PrevisFlags& f) {

@@ -51,7 +51,8 @@ Volume load_model_volume(const VosModel& model, const std::string& model_path, c
                          const RawFlags& raw, std::string* used = nullptr);
 
 // Fills the model's record of its source (source_path absolute, or the phantom name; the raw
-// options given) before it is saved.
+// options and the read options --crop, --series, --no-resample, --allow-any-data-file given)
+// before it is saved.
 void record_source(VosModel& model, const std::string& input, const RawFlags& raw);
 
 // Pre-visualization parameters for commands that take a bare volume (vos reference VOLUME):

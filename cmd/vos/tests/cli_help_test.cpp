@@ -10,7 +10,7 @@ namespace vos::cli {
 namespace {
 
 const std::vector<std::string> kCommands = {"info",      "surface", "precompute", "demo",    "recolor",
-                                            "render",    "reference", "dvr",     "compare", "evaluate"};
+                                            "render",    "reference", "dvr",     "compare", "evaluate", "view"};
 
 // flag → the text of its "(default: ...)" in `help` (flags without one are left out).
 std::map<std::string, std::string> defaults_in(const std::string& help) {
@@ -34,7 +34,10 @@ std::map<std::string, std::string> defaults_in(const std::string& help) {
     text.clear();
   };
   while (std::getline(in, line)) {
-    if (line.rfind("  -", 0) == 0) {
+    const std::size_t indent = line.find_first_not_of(' ');
+    if (indent == std::string::npos || indent == 0) {  // a heading ("[Option Group: Input]", "Options:")
+      flush();
+    } else if (line[indent] == '-' && indent <= 4) {  // a flag line, top level or in a group
       flush();
       const std::size_t start = line.find_first_not_of(' ');
       const std::size_t end = line.find(' ', start);
@@ -53,6 +56,7 @@ TEST(CliHelp, SameFlagSameDefaultEverywhere) {
   const std::map<std::string, std::set<std::string>> exceptions = {
       {"evaluate", {"--views", "--orbit", "--samples", "--select"}},  // an orbit, scored pixel-exact
       {"compare", {"--background"}},                                   // each image's own corner
+      {"view", {"--size"}},     // a window, not a picture
       {"recolor", {"--mode"}},  // the TF's opacity mode, an alias of --opacity-mode (a contract)
   };
   std::map<std::string, std::map<std::string, std::string>> seen;  // flag → command → default

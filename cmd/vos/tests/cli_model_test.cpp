@@ -100,6 +100,14 @@ TEST(CliModelSource, CommandsFindTheVolumeTheModelWasMadeFrom) {
   expect_ok(vos({"reference", model, "--size", "24", "-o", (dir / "ref.png").string()}));
   expect_ok(vos({"dvr", model, "--size", "24", "-o", (dir / "dvr.png").string()}));
 
+  // A cropped read is recorded and repeated (without it the hash check refuses the volume).
+  const std::string cropped = (dir / "cropped.vos").string();
+  expect_ok(vos({"precompute", (dir / "ball.bin").string(), "--dims", "20,20,20", "--type", "uint8", "--crop",
+                 "2:18,:,1:", "--iso", "100", "--cones", "2", "--lines", "2", "-o", cropped}));
+  const Result cinfo = vos({"info", cropped});
+  EXPECT_NE(cinfo.out.find("--crop 2:18,:,1:"), std::string::npos) << show(cinfo);
+  expect_ok(vos({"dvr", cropped, "--size", "24", "-o", (dir / "cropped.png").string()}));
+
   // Moved together: found beside the model.
   const auto moved = dir / "moved";
   fs::create_directories(moved);

@@ -31,11 +31,17 @@ std::string describe_model(const VosModel& m) {
     if (r.spacing) raw += " --spacing " + fmt(r.spacing->x) + "," + fmt(r.spacing->y) + "," + fmt(r.spacing->z);
     if (r.big_endian) raw += " --big-endian";
     if (r.header_bytes) raw += " --header-bytes " + std::to_string(r.header_bytes);
+    if (!m.source_crop.empty()) raw += " --crop " + m.source_crop;
+    if (!m.source_series.empty()) raw += " --series " + m.source_series;
+    if (!m.source_resample) raw += " --no-resample";
+    if (m.source_any_data_file) raw += " --allow-any-data-file";
     if (!raw.empty()) o << "  read with" << raw;
     o << "\n";
   }
   o << "surface     iso " << fmt(p.iso) << " (inside " << (p.inside_above ? "above" : "below") << ")"
-    << (p.largest_component ? ", largest component" : "") << "  " << m.mesh.vertex_count() << " vertices, "
+    << (p.largest_component ? ", largest component" : "")
+    << (p.component >= 0 ? ", component " + std::to_string(p.component) : std::string())
+    << (p.close_boundary ? ", closed at the volume border" : "") << "  " << m.mesh.vertex_count() << " vertices, "
     << m.mesh.triangle_count() << " triangles";
   if (p.target_vertices) o << "  (simplified to target " << p.target_vertices << ")";
   else if (p.decimate < 1.0) o << "  (decimated " << fmt(p.decimate) << ")";

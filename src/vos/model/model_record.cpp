@@ -112,6 +112,16 @@ void read_source_read_keys(const Keys& r, VosModel& m) {
     if (res.ec != std::errc() || res.ptr != h.data() + h.size()) r.bad("source_raw_header_bytes", h);
   }
   m.source_raw = raw;
+  m.source_crop = r.has("source_crop") ? unescape(r.str("source_crop")) : std::string();
+  m.source_series = r.has("source_series") ? unescape(r.str("source_series")) : std::string();
+  auto flag = [&](const char* key, bool absent) {
+    if (!r.has(key)) return absent;
+    const std::string& b = r.str(key);
+    if (b != "true" && b != "false") r.bad(key, b);
+    return b == "true";
+  };
+  m.source_resample = !flag("source_no_resample", false);
+  m.source_any_data_file = flag("source_any_data_file", false);
 }
 
 }  // namespace
@@ -141,6 +151,10 @@ std::string model_record(const VosModel& m) {
          format_number(raw.spacing->z) + "\n";
   if (raw.big_endian) o += "source_raw_big_endian=true\n";
   if (raw.header_bytes) o += "source_raw_header_bytes=" + std::to_string(raw.header_bytes) + "\n";
+  if (!m.source_crop.empty()) o += "source_crop=" + escape(m.source_crop) + "\n";
+  if (!m.source_series.empty()) o += "source_series=" + escape(m.source_series) + "\n";
+  if (!m.source_resample) o += "source_no_resample=true\n";
+  if (m.source_any_data_file) o += "source_any_data_file=true\n";
   o += write_record(precompute_param_table(), m.params);
   return o;
 }

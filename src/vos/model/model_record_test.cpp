@@ -44,6 +44,29 @@ TEST(ModelRecord, WhereTheVolumeCameFromRoundTrips) {
       << describe_model(back);
 }
 
+// The read options a cropped DICOM series was read with come back, so the volume reads again
+// to the same content hash.
+TEST(ModelRecord, ReadOptionsRoundTrip) {
+  VosModel m = with_source();
+  m.source_crop = "10:20,:,-5:5mm";
+  m.source_series = "1.2.840.113619.2.55\nx";  // escaped like every name
+  m.source_resample = false;
+  m.source_any_data_file = true;
+  VosModel back;
+  read_model_record(model_record(m), kModelFormatVersion, "m.vos", back);
+  EXPECT_EQ(back.source_crop, m.source_crop);
+  EXPECT_EQ(back.source_series, m.source_series);
+  EXPECT_FALSE(back.source_resample);
+  EXPECT_TRUE(back.source_any_data_file);
+  EXPECT_NE(describe_model(back).find("--crop 10:20,:,-5:5mm --series 1.2.840.113619.2.55"), std::string::npos)
+      << describe_model(back);
+  VosModel plain;
+  read_model_record(model_record(with_source()), kModelFormatVersion, "m.vos", plain);
+  EXPECT_EQ(plain.source_crop, "");
+  EXPECT_TRUE(plain.source_resample);
+  EXPECT_FALSE(plain.source_any_data_file);
+}
+
 // Version-2 records written before these keys existed (and version 1) have none of them.
 TEST(ModelRecord, RecordsWithoutTheSourceKeysStillRead) {
   VosModel m = with_source();

@@ -30,6 +30,13 @@ struct VosModel {
   std::string source_path;
   std::string source_type;
   RawOptions source_raw;
+  // The other read options it was read with (io/read_volume.h ReadOptions): the --crop text
+  // as given, the DICOM series, and the two switches; without them a cropped or multi-series
+  // source would not read back to the volume of source_hash.
+  std::string source_crop;
+  std::string source_series;
+  bool source_resample = true;        // false: --no-resample
+  bool source_any_data_file = false;  // --allow-any-data-file
 };
 
 }  // namespace vos
