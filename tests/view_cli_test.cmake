@@ -58,8 +58,9 @@ screenshot ${WORK}/view.png
 quit
 ")
 run_ok(${VOS} view ${WORK}/fruit.vos --tf fruit --size 900x500 --script ${WORK}/session.txt)
-# The VoS view is the window minus the 420-pixel panel.
-run_ok(${VOS} render ${WORK}/fruit.vos --tf ${WORK}/edited.json --az 35 --el 12 --zoom 1.1 --size 480x500
+# The VoS view is the window minus the 420-pixel panel. The saved TF holds data values:
+# --no-rescale keeps them (vos render rescales a ParaView file to the data range by default).
+run_ok(${VOS} render ${WORK}/fruit.vos --tf ${WORK}/edited.json --no-rescale --az 35 --el 12 --zoom 1.1 --size 480x500
        --select blend -o ${WORK}/render.png)
 run_ok(${VOS} compare ${WORK}/view.png ${WORK}/render.png --json)
 string(JSON psnr_type TYPE "${last_out}" psnr)

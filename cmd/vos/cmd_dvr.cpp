@@ -95,7 +95,12 @@ Command add_dvr_command(CLI::App& app) {
             if (!framed) box = Bounds{glm::vec3(v.origin()), glm::vec3(v.origin() + v.extent())};
             const ValueRange r = v.range();
             std::string tf_source;
-            const TransferFunction tf = resolve_tf(o->tf, r.min, r.max, stored, frame_what, &tf_source);
+            TfContext tc = tf_context(v);
+            tc.stored_json = stored;
+            tc.stored_what = frame_what;
+            const ResolvedTf resolved = resolve_tf(o->tf, tc);
+            const TransferFunction& tf = resolved.tf;
+            tf_source = resolved.source + (resolved.placement.empty() ? "" : ", " + resolved.placement);
             DvrRenderer dvr(v, o->dvr);
             dvr.set_transfer_function(tf);
             const glm::ivec3 d = v.dims();

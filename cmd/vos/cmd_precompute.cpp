@@ -14,9 +14,13 @@
 // Threshold default: --percentile 80:100, the strongest fifth of the filter values among
 // the voxels inside the surface (what rays can sample). LO:HI and P:Q accept an empty or
 // "inf" upper bound ("30:" = at least 30).
+#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <exception>
+
+#include <unistd.h>
 #include <filesystem>
 #include <memory>
 #include <string>
@@ -27,12 +31,17 @@
 #include "outputs.h"
 #include "param_flags.h"
 #include "quality_flags.h"
+#include "mpi_world.h"
+#include "param_flags.h"
+#include "vos/compose/tf_params.h"
 #include "vos/core/error.h"
+#include "vos/core/params.h"
 #include "vos/core/parallel.h"
 #include "vos/core/progress.h"
 #include "vos/model/describe_model.h"
 #include "vos/model/model_file.h"
 #include "vos/previs/precompute.h"
+#include "vos/previs/precompute_stream.h"
 
 namespace vos::cmd {
 namespace {
@@ -42,61 +51,83 @@ struct PrecomputeArgs {
   std::shared_ptr<RawFlags> raw;
   std::string output;
   PrecomputeParams params;  // precompute_param_table().defaults plus the flags given
+  std::string coarse = "auto";
 };
+
+// --coarse: "auto" (a coarse level of a sixteenth of the vertices for models above 250 000
+// vertices: ~6 % more casting), "0"/"off" (none) or a vertex count.
+std::uint32_t coarse_vertices(const std::string& flag, std::size_t vertices) {
+  if (flag == "auto") return vertices > 250000 ? std::uint32_t(vertices / 16) : 0u;
+  if (flag == "0" || flag == "off" || flag == "none") return 0;
+  std::uint32_t n = 0;
+  const auto r = std::from_chars(flag.data(), flag.data() + flag.size(), n);
+  if (r.ec != std::errc() || r.ptr != flag.data() + flag.size())
+    throw Error("--coarse", "expected auto, 0 or a vertex count, got '" + flag + "'");
+  return n < vertices ? n : 0;
+}
 
 double ms_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
-void run_precompute(const PrecomputeArgs& a) {
+// Everything before the cast: the volume, its cast flags and the model's head.
+struct Prepared {
+  Volume volume;
+  CastVolume cv;
+  VosModel head;
+  PrecomputeTiming timing;
+  double load_ms = 0;
+};
+
+std::unique_ptr<Prepared> prepare(const PrecomputeArgs& a) {
   using clock = std::chrono::steady_clock;
-  const auto t_all = clock::now();
-  const PrecomputeParams params = a.params;
-  validate_params(params);  // flag errors before any work
-  if (std::filesystem::path(a.output).extension() != ".vos")
-    throw Error("-o", "the model file name must end in .vos, got '" + a.output + "'");
-  check_output(a.output, {a.input});
-
+  const PrecomputeParams& params = a.params;
+  auto p = std::make_unique<Prepared>();
   auto t = clock::now();
-  const Volume v = [&] {
+  {
     const Activity step("read " + a.input);
-    return load_volume_arg(a.input, *a.raw);
-  }();
-  const double load_ms = ms_since(t);
-
+    p->volume = load_volume_arg(a.input, *a.raw);
+  }
+  p->load_ms = ms_since(t);
   try {
-    check_iso(v, params);
+    check_iso(p->volume, params);
   } catch (const Error& e) {
     throw Error(a.input, flag_message(e));
   }
   t = clock::now();
-  const CastVolume cv = [&] {
+  {
     const Activity step("filter");
-    return prepare_cast(v, params);
-  }();
-  PrecomputeTiming tm;
-  tm.filter_ms = ms_since(t);
-  VosModel m;
+    p->cv = prepare_cast(p->volume, params);
+  }
+  p->timing.filter_ms = ms_since(t);
   try {
-    m = precompute(v, cv, params, &tm);
+    p->head = precompute_head(p->volume, params, &p->timing);
   } catch (const Error& e) {
     // Name the input: "scan.nii: --iso: no surface at iso ..."
     throw Error(a.input, flag_message(e));
   }
-  m.source_name = std::filesystem::path(a.input).filename().string();
-  if (m.source_name.empty()) m.source_name = a.input;
-  record_source(m, a.input, *a.raw);
+  VosModel& head = p->head;
+  head.params.threshold_lo = p->cv.params.threshold_lo;  // resolved percentiles
+  head.params.threshold_hi = p->cv.params.threshold_hi;
+  head.samples.intensity_offset = p->cv.intensity_offset;
+  head.samples.intensity_scale = p->cv.intensity_scale;
+  head.source_name = std::filesystem::path(a.input).filename().string();
+  if (head.source_name.empty()) head.source_name = a.input;
+  record_source(head, a.input, *a.raw);  // so reference/evaluate/dvr MODEL find the volume
+  return p;
+}
 
-  t = clock::now();
-  {
-    const Activity step("write " + a.output);
-    save_model(m, a.output);
-  }
-  const double write_ms = ms_since(t);
+void print_summary(const PrecomputeArgs& a, const Prepared& p, const StreamOptions& so, std::uint64_t samples,
+                   double total_ms, int ranks) {
+  const PrecomputeParams& params = a.params;
+  const Volume& v = p.volume;
+  const CastVolume& cv = p.cv;
+  const VosModel& m = p.head;
+  const PrecomputeTiming& tm = p.timing;
   const auto file_size = std::filesystem::file_size(a.output);
-
   const glm::ivec3 d = v.dims();
-  const SampleStore& s = m.samples;
+  const std::uint64_t rays = tm.cast.rays, vertices = m.mesh.vertex_count();
+  const double store_bytes = 3.0 * double(samples) + 4.0 * double(rays) + 8.0 * double(vertices);
   std::printf("input       %s  %dx%dx%d %s  spacing %g %g %g\n", a.input.c_str(), d.x, d.y, d.z,
               std::string(to_string(v.type())).c_str(), v.spacing().x, v.spacing().y, v.spacing().z);
   if (verbose()) {
@@ -129,26 +160,118 @@ void run_precompute(const PrecomputeArgs& a) {
               tm.cast.rays ? double(tm.cast.samples) / double(tm.cast.rays) : 0.0,
               static_cast<unsigned long long>(tm.cast.voxel_steps),
               tm.cast.rays ? double(tm.cast.voxel_steps) / double(tm.cast.rays) : 0.0);
-  if (verbose())
-    std::printf("store       %.2f MiB: 3 bytes/sample + 4 bytes/ray + 8 bytes/vertex = %.2f bytes/sample overall\n",
-                double(s.byte_size()) / (1024.0 * 1024.0),
-                s.sample_total() ? double(s.byte_size()) / double(s.sample_total()) : 0.0);
-  std::printf("output      %s (%.2f MiB)\n", a.output.c_str(), double(file_size) / (1024.0 * 1024.0));
-  if (!verbose()) return;
+  std::printf("store       %.2f MiB: 3 bytes/sample + 4 bytes/ray + 8 bytes/vertex = %.2f bytes/sample overall\n",
+              store_bytes / (1024.0 * 1024.0), samples ? store_bytes / double(samples) : 0.0);
+  std::printf("output      %s (%.2f MiB, %.2f of the store%s); the store was streamed, never whole in memory\n",
+              a.output.c_str(), double(file_size) / (1024.0 * 1024.0), store_bytes > 0 ? double(file_size) / store_bytes : 0.0,
+              so.coarse_vertices ? (", coarse level of " + std::to_string(so.coarse_vertices) + " vertices").c_str() : "");
+  if (!verbose()) return;  // timings with --verbose only (global_flags.h)
   const double cast_s = tm.cast_ms / 1000.0;
-  std::printf("timing ms   (%d threads)\n", active_threads());
-  std::printf("  load          %9.2f\n", load_ms);
+  if (ranks > 1)
+    std::printf("timing ms   (rank 0 of %d MPI ranks, %d threads each)\n", ranks, active_threads());
+  else
+    std::printf("timing ms   (%d threads)\n", active_threads());
+  std::printf("  load          %9.2f\n", p.load_ms);
   std::printf("  filter        %9.2f\n", tm.filter_ms);
   std::printf("  surface       %9.2f\n", tm.surface_ms);
   if (m.mesh.vertex_count() != tm.surface_vertices || params.smooth_iterations)
     std::printf("  simplify      %9.2f\n", tm.simplify_ms);
   std::printf("  lines         %9.2f\n", tm.lines_ms);
-  std::printf("  cast          %9.2f  (%.2f M rays/s, %.1f M voxel steps/s)\n", tm.cast_ms,
+  std::printf("  cast+write    %9.2f  (%.2f M rays/s, %.1f M voxel steps/s%s)\n", tm.cast_ms,
               cast_s > 0 ? double(tm.cast.rays) / cast_s / 1e6 : 0.0,
-              cast_s > 0 ? double(tm.cast.voxel_steps) / cast_s / 1e6 : 0.0);
-  std::printf("  store         %9.2f\n", tm.store_ms);
-  std::printf("  write         %9.2f\n", write_ms);
-  std::printf("  total         %9.2f\n", ms_since(t_all));
+              cast_s > 0 ? double(tm.cast.voxel_steps) / cast_s / 1e6 : 0.0, ranks > 1 ? " over all ranks" : "");
+  std::printf("  total         %9.2f\n", total_ms);
+}
+
+void check_args(const PrecomputeArgs& a) {
+  validate_params(a.params);  // flag errors before any work
+  if (std::filesystem::path(a.output).extension() != ".vos")
+    throw Error("-o", "the model file name must end in .vos, got '" + a.output + "'");
+  check_output(a.output, {a.input});
+}
+
+// One process: cast and stream into the file (previs/precompute_stream.h).
+void run_local(const PrecomputeArgs& a) {
+  using clock = std::chrono::steady_clock;
+  const auto t_all = clock::now();
+  check_args(a);
+  std::unique_ptr<Prepared> p = prepare(a);
+  StreamOptions so;
+  so.coarse_vertices = coarse_vertices(a.coarse, p->head.mesh.vertex_count());
+  const std::uint64_t samples = precompute_to_file(p->cv, p->head, a.output, so, &p->timing);
+  print_summary(a, *p, so, samples, ms_since(t_all), 1);
+}
+
+// MPI ranks (mpirun/srun): every rank prepares the same head (deterministic), casts its
+// share of the blocks into a part file next to the output, rank 0 also casts the coarse
+// level and then joins the parts into the model — the same bytes as one process writes.
+// Every rank passes the same collectives whatever fails, so a failure on one rank ends all
+// of them with exit status 1 instead of a hang.
+void run_distributed(const PrecomputeArgs& a, const MpiWorld& w) {
+  using clock = std::chrono::steady_clock;
+  const auto t_all = clock::now();
+  if (w.rank() != 0) set_progress_enabled(false);
+  const std::uint64_t job = w.broadcast(std::uint64_t(::getpid()));
+  auto part = [&](int r) {
+    return a.output + ".part" + std::to_string(r) + "of" + std::to_string(w.size()) + "-" + std::to_string(job);
+  };
+  std::exception_ptr failure;
+  std::unique_ptr<Prepared> p;
+  StreamOptions so;
+  VosModel coarse;
+  try {
+    check_args(a);
+    p = prepare(a);
+    so.coarse_vertices = coarse_vertices(a.coarse, p->head.mesh.vertex_count());
+    const std::uint32_t nb = model_block_count(p->head, so);
+    const auto b0 = std::uint32_t(std::uint64_t(nb) * std::uint64_t(w.rank()) / std::uint64_t(w.size()));
+    const auto b1 = std::uint32_t(std::uint64_t(nb) * std::uint64_t(w.rank() + 1) / std::uint64_t(w.size()));
+    const auto t = clock::now();
+    cast_part(p->cv, p->head, b0, b1, part(w.rank()), so, &p->timing.cast);
+    if (w.rank() == 0 && so.coarse_vertices) coarse = cast_coarse_level(p->cv, p->head, so.coarse_vertices);
+    p->timing.cast_ms = ms_since(t);
+  } catch (...) {
+    failure = std::current_exception();
+  }
+  const bool all_cast = w.all(!failure);
+  std::exception_ptr join_failure;
+  if (all_cast && w.rank() == 0) {
+    try {
+      std::vector<std::string> parts;
+      for (int r = 0; r < w.size(); ++r) parts.push_back(part(r));
+      join_parts(p->head, parts, a.output, so, so.coarse_vertices ? &coarse : nullptr);
+    } catch (...) {
+      join_failure = std::current_exception();
+    }
+  }
+  const bool joined = w.broadcast(all_cast && !join_failure) != 0;
+  std::error_code ec;
+  std::filesystem::remove(part(w.rank()), ec);  // parts are temporary, whatever happened
+  std::uint64_t samples = 0;
+  if (p) {
+    CastStats& c = p->timing.cast;
+    c.rays = w.sum(c.rays);
+    c.samples = w.sum(c.samples);
+    c.voxel_steps = w.sum(c.voxel_steps);
+    c.empty_rays = w.sum(c.empty_rays);
+    samples = c.samples;
+  } else {
+    for (int i = 0; i < 4; ++i) (void)w.sum(0);
+  }
+  if (failure) std::rethrow_exception(failure);
+  if (!all_cast) throw Error("precompute", "another MPI rank failed (see its message); nothing was written");
+  if (join_failure) std::rethrow_exception(join_failure);
+  if (!joined) throw Error("precompute", "joining the parts failed on rank 0 (see its message)");
+  if (w.rank() == 0) print_summary(a, *p, so, samples, ms_since(t_all), w.size());
+}
+
+void run_precompute(const PrecomputeArgs& a) {
+  const MpiWorld* w = MpiWorld::current();
+  if (w && w->distributed()) {
+    run_distributed(a, *w);
+  } else {
+    run_local(a);
+  }
 }
 
 }  // namespace
@@ -162,12 +285,27 @@ void print_model_info(const std::string& path) {
               info.format_version, double(info.file_size) / (1024.0 * 1024.0));
   const std::string text = describe_model(m);
   std::fwrite(text.data(), 1, text.size(), stdout);
+  // Which transfer-function placement applies to this model's data (compose/tf_placement.h).
+  const IntensityInfo data = intensity_info(m);
+  std::printf("intensity   unit %s, robust range %s\n", data.hounsfield ? "HU (Hounsfield)" : "unknown (not marked HU)",
+              data.has_percentiles() ? (format_number(data.p_low) + " .. " + format_number(data.p_high) +
+                                        " (0.5 % .. 99.5 % percentiles)").c_str()
+                                     : "not recorded (model from an older vos)");
+  for (const std::string& line : describe_placement(data)) std::printf("placement   %s\n", line.c_str());
   std::printf("composed    %s\n", info.has_colors ? "yes (line colours stored)" : "no");
   std::printf("transfer    %s\n", info.has_transfer_function
                                       ? ("stored (" + std::to_string(tf.size()) + " bytes of JSON)").c_str()
                                       : "none");
+  if (info.levels > 1) {
+    const ModelReader r(path);
+    std::printf("levels      %d (coarse level of %u vertices for progressive display)\n", info.levels,
+                r.load_head(0).samples.vertex_count);
+  }
   std::printf("sections   ");
-  for (const ModelSection& s : info.sections) std::printf(" %s %.1fK", s.tag.c_str(), double(s.size) / 1024.0);
+  for (const ModelSection& s : info.sections) {
+    std::printf(" %s %.1fK", s.tag.c_str(), double(s.size) / 1024.0);
+    if (s.raw_size != s.size) std::printf(" (of %.1fK)", double(s.raw_size) / 1024.0);
+  }
   std::printf("\n");
 }
 
@@ -179,6 +317,9 @@ Command add_precompute_command(CLI::App& app) {
   a->raw = add_raw_options(sub);
   sub->add_option("-o,--output", a->output, "The model file to write (.vos)")->required();
   add_param_flags(sub, precompute_param_table(), a->params, "Pre-visualization");
+  sub->add_option("--coarse", a->coarse,
+                  "Coarse level for progressive display: auto (1/16 of the vertices above 250k), 0 or N vertices")
+      ->capture_default_str();
   return {sub, [a] { run_precompute(*a); }};
 }
 

@@ -110,8 +110,9 @@ Command add_reference_command(CLI::App& app) {
               return ExactReference(model.mesh, cv);
             }();
             std::string tf_source;
-            const TransferFunction tf =
-                resolve_tf(o->tf, model.source_min, model.source_max, stored_tf, o->input, &tf_source);
+            const ResolvedTf resolved = resolve_tf(o->tf, tf_context(model, stored_tf, o->input));
+            const TransferFunction& tf = resolved.tf;
+            tf_source = resolved.source + (resolved.placement.empty() ? "" : ", " + resolved.placement);
             const ReferenceTables tables = make_reference_tables(tf, cv);
             std::printf("reference of %s (volume %s), transfer function %s\n", o->input.c_str(), volume_path.c_str(),
                         tf_source.c_str());

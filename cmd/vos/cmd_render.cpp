@@ -2,14 +2,14 @@
 // line that best matches the direction to the viewer (paper §3.2), or the plain shaded
 // iso-surface (--mode surface) for comparison.
 //
-//   vos render model.vos [--tf FILE|PRESET [--tf-name N] [--range LO,HI] [--rescale]]
+//   vos render model.vos [--tf FILE|PRESET [--tf-name N] [--range LO,HI] [--no-rescale]]
 //              [--az A --el E --zoom Z --size WxH --ortho --up AXIS --fov F]
 //              [--mode vos|surface] [--select nearest|blend|soft] [--face average|smooth]
 //              [--shading on|off] [--sharpness K] [--samples N] [--background R,G,B[,A]]
-//              [--views N | --orbit N] [--egl-device auto|surfaceless|INDEX] -o out.png
+//              [--views N | --orbit N] [--level full|coarse] [--egl-device auto|surfaceless|INDEX] -o out.png
 //
-// Colours: with --tf the stored samples are recomposed with that transfer function (presets
-// land on the model's intensity range exactly as in `vos recolor`); without it the colours
+// Colours: with --tf the stored samples are recomposed with that transfer function (placed on
+// the model's intensity information exactly as in `vos recolor`, tf_flags.h); without it the colours
 // stored by `vos recolor` are used; a model without stored colours is composed with the
 // transfer function stored in it, or else the ct-soft-tissue preset (a note says so).
 // --views N (alias --orbit N) renders N views, azimuth advanced by 360°/N each, into
@@ -25,13 +25,13 @@
 #include <vector>
 
 #include "camera_flags.h"
+#include "tf_flags.h"
 #include "commands.h"
 #include "global_flags.h"
 #include "outputs.h"
 #include "quality_flags.h"
 #include "vos/compose/compose.h"
-#include "vos/compose/tf_json.h"
-#include "vos/compose/transfer_function.h"
+#include "vos/compose/compose_blocks.h"
 #include "vos/core/error.h"
 #include "vos/core/progress.h"
 #include "vos/model/model_file.h"
@@ -51,6 +51,7 @@ Command add_render_command(CLI::App& app) {
   auto* sub = app.add_subcommand("render", "Render a .vos model (VoS or plain surface) to PNG");
   struct Opts {
     std::string model, output, device;
+    std::string level = "full";
     TfFlags tf;
     CameraFlags camera;
     RenderFlags render;
@@ -61,6 +62,10 @@ Command add_render_command(CLI::App& app) {
   add_tf_flags(sub, o->tf);
   add_camera_flags(sub, o->camera);
   add_render_flags(sub, o->render);
+  sub->add_option("--level", o->level,
+                  "Which level of the model: full, or coarse (the coarse level stored for progressive display)")
+      ->check(CLI::IsMember({"full", "coarse"}))
+      ->capture_default_str();
   sub->add_option("--egl-device", o->device, "EGL device: auto, surfaceless or an index (default: $VOS_EGL_DEVICE or auto)");
 
   return {sub, [o] {
@@ -80,10 +85,16 @@ Command add_render_command(CLI::App& app) {
             const auto t0 = clock::now();
             LineColors colors;
             std::string tf_json;
-            const VosModel model = [&] {
-              const Activity step("load " + o->model);
-              return load_model(o->model, &colors, &tf_json);
-            }();
+            // The model's mesh now; its samples only block by block while composing (never the
+            // whole store in memory: compose/compose_blocks.h).
+            const ModelReader reader(o->model);
+            if (o->level == "coarse" && reader.level_count() < 2)
+              throw Error(o->model, "has no coarse level (vos precompute --coarse)");
+            const int level = o->level == "coarse" ? 0 : reader.finest();
+            const VosModel model = reader.load_head(level);
+            // Stored colours belong to the full level.
+            if (reader.has_colors() && level == reader.finest()) colors = reader.read_colors();
+            if (reader.has_transfer_function()) tf_json = reader.read_transfer_function();
             const Bounds box = bounds(model.mesh);
             const auto t1 = clock::now();
             if (verbose())
@@ -99,22 +110,16 @@ Command add_render_command(CLI::App& app) {
             const double context_ms = ms(tc, clock::now());
 
             if (ro.mode == RenderMode::VoS) {
-              const bool stored = colors.vertex_count > 0 && o->tf.tf.empty();
+              const bool stored = colors.vertex_count > 0 && o->tf.choice.tf.empty();  // full level only
               if (stored) {
                 std::printf("colours: stored in the model (from vos recolor)\n");
               } else {
-                std::string source;
-                const TransferFunction tf =
-                    resolve_tf(o->tf, model.source_min, model.source_max, tf_json, o->model, &source);
+                const ResolvedTf r = resolve_tf(o->tf, tf_context(model, tf_json, o->model));
                 ComposeStats stats;
-                {
-                  const Activity step("compose");
-                  compose_into(model.samples, tf, colors, {}, &stats);
-                }
-                std::printf("colours: composed with %s\n", source.c_str());
-                if (verbose())
-                  std::printf("compose %.1f ms (%llu samples)\n", stats.total_ms,
-                              (unsigned long long)stats.samples_composed);
+                compose_model(reader, level, r.tf, colors, {}, &stats);
+                std::printf("colours: composed with %s%s in %.1f ms (%llu samples)\n", r.source.c_str(),
+                            r.placement.empty() ? "" : (", " + r.placement).c_str(), stats.total_ms,
+                            (unsigned long long)stats.samples_composed);
               }
             }
 

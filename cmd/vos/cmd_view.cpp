@@ -104,6 +104,7 @@ Command add_view_command(CLI::App& app) {
 
             std::string stored_tf;
             double lo = 0.0, hi = 255.0;
+            TfContext tc;
             if (is_model_path(o->input)) {
               for (const auto& [name, option] : *o->param_options)
                 if (option->count() > 0)
@@ -115,6 +116,7 @@ Command add_view_command(CLI::App& app) {
                 cfg.volume = std::make_shared<const Volume>(load_source_volume(o->volume, *o->raw, *model));
                 cfg.volume_name = o->volume;
               }
+              tc = tf_context(*model, stored_tf, o->input);
               cfg.model = std::move(model);
               cfg.model_path = o->input;
             } else {
@@ -131,25 +133,25 @@ Command add_view_command(CLI::App& app) {
               const ValueRange r = volume->range();
               lo = r.min;
               hi = r.max;
+              tc = tf_context(*volume);
               cfg.volume = std::move(volume);
               cfg.volume_name = o->input;
               cfg.precompute = p;
             }
-            std::string what;
-            cfg.tf = resolve_tf(o->tf, lo, hi, stored_tf, o->input, &what);
+            cfg.tf = resolve_tf(o->tf, tc).tf;
             // The --tf words that reproduce this TF in `vos render` (empty: it must be saved first).
-            if (!o->tf.tf.empty()) {
-              cfg.tf_source = o->tf.tf;
-              if (!o->tf.tf_name.empty()) cfg.tf_source += " --tf-name " + o->tf.tf_name;
-              if (!o->tf.range.empty())
-                cfg.tf_source += " --range " + number(o->tf.range[0]) + "," + number(o->tf.range[1]);
-              if (o->tf.rescale) cfg.tf_source += " --rescale";
+            const TfChoice& choice = o->tf.choice;
+            if (!choice.tf.empty()) {
+              cfg.tf_source = choice.tf;
+              if (!choice.tf_name.empty()) cfg.tf_source += " --tf-name " + choice.tf_name;
+              if (choice.has_range)
+                cfg.tf_source += " --range " + number(choice.range.lo) + "," + number(choice.range.hi);
+              if (!choice.rescale) cfg.tf_source += " --no-rescale";
             } else if (stored_tf.empty()) {
               cfg.tf_source = "ct-soft-tissue";
             }
-            cfg.tf_load.range =
-                o->tf.range.empty() ? preset_range_for(lo, hi) : IntensityRange{o->tf.range[0], o->tf.range[1]};
-            cfg.tf_load.rescale_file = o->tf.rescale;
+            cfg.tf_load.range = choice.has_range ? choice.range : preset_range_for(lo, hi);
+            cfg.tf_load.rescale_file = choice.rescale;
             run_viewer(std::move(cfg));
           }};
 }

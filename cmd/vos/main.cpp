@@ -10,18 +10,25 @@
 
 #include "commands.h"
 #include "global_flags.h"
+#include "mpi_world.h"
 #include "param_flags.h"
 #include "vos/core/check.h"
 #include "vos/core/error.h"
+#include "vos/core/memory_limit.h"
 #include "vos/core/parallel.h"
 #include "vos/core/progress.h"
 #include "vos/model/model_file.h"
 
 int main(int argc, char** argv) {
+  vos::cmd::MpiWorld mpi(&argc, &argv);  // a world of one unless started by an MPI launcher
   CLI::App app{"vos — Volume on Surface: see inside a CT/MRI volume while rendering only a surface"};
   app.require_subcommand(1);
   vos::cmd::GlobalOptions global;
   vos::cmd::add_global_flags(app, global);  // --threads, --quiet, --verbose (anywhere on the line)
+  std::string max_memory;  // core/memory_limit.h: caps every big allocation, checked before allocating
+  app.add_option("--max-memory", max_memory,
+                 "Largest allocation vos may make (a volume, a model, an array), e.g. 4G, 512M, 80% "
+                 "(default: the memory available)");
   app.set_version_flag("--version", std::string("vos ") + VOS_VERSION + " (.vos model format " +
                                         std::to_string(vos::kModelFormatVersion) + ", reads 1.." +
                                         std::to_string(vos::kModelFormatVersion) + ")",
@@ -39,6 +46,7 @@ int main(int argc, char** argv) {
       vos::cmd::add_compare_command(app),
       vos::cmd::add_evaluate_command(app),
       vos::cmd::add_view_command(app),
+      vos::cmd::add_export_command(app),
   };
 
   std::vector<std::string> args = vos::cmd::normalize_args(argc, argv, /*reversed=*/false);
@@ -54,6 +62,7 @@ int main(int argc, char** argv) {
     }
     vos::ThreadLimit limit(global.threads);
     vos::cmd::apply_output_options(global);
+    if (!max_memory.empty()) vos::set_memory_limit(vos::parse_memory_size(max_memory, "--max-memory"));
     for (auto& c : commands)
       if (c.app->parsed()) c.run();
   } catch (const vos::Error& e) {

@@ -34,7 +34,8 @@ TEST(CliGlobal, ArgumentErrorsAreOneLineWithExitOne) {
   expect_error(vos({"info", "x.raw", "--header-bytes", "abc"}), "--header-bytes: 'abc' is not a valid value");
   expect_error(vos({"info", "phantom:spheres:16", "--bins", "abc"}), "--bins:");
   expect_error(vos({"info", "phantom:spheres:16", "--bins", "0"}), "--bins:");
-  expect_error(vos({"render", "m.vos", "-o", "x.png", "--rescale=maybe"}), "--rescale: takes no value");
+  expect_error(vos({"view", "m.vos", "--dvr=maybe"}), "--dvr: takes no value");
+  expect_error(vos({"render", "m.vos", "-o", "x.png", "--rescale=maybe"}), "--rescale: 'maybe' is not on/off");
   expect_error(vos({"render", "m.vos", "-o", "x.png", "--ortho", "maybe"}), "render: unexpected argument 'maybe'");
   expect_error(vos({"render", "m.vos", "-o", "x.png", "--ortho=maybe"}), "--ortho: 'maybe' is not on/off");
 }
@@ -88,7 +89,7 @@ TEST(CliGlobal, QuietKeepsErrorsAndVerboseAddsTimings) {
                            (dir / "c.vos").string(), "--verbose"});
   expect_ok(verbose);
   EXPECT_NE(verbose.out.find("timing ms"), std::string::npos) << show(verbose);
-  EXPECT_NE(verbose.out.find("  cast "), std::string::npos) << show(verbose);
+  EXPECT_NE(verbose.out.find("  cast"), std::string::npos) << show(verbose);
   // The model is the same whatever is printed.
   EXPECT_EQ(slurp(dir / "b.vos"), slurp(dir / "c.vos"));
 }

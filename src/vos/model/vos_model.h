@@ -2,6 +2,7 @@
 // VosModel: everything the pre-visualization step produces and everything after it needs.
 // Composition, rendering and transfer-function edits read a VosModel only, never the volume.
 #include <cstdint>
+#include <limits>
 #include <string>
 
 #include "vos/io/read_volume.h"
@@ -37,6 +38,12 @@ struct VosModel {
   std::string source_series;
   bool source_resample = true;        // false: --no-resample
   bool source_any_data_file = false;  // --allow-any-data-file
+  // What transfer-function placement needs (compose/tf_placement.h): the volume's intensity
+  // unit ("HU" for Hounsfield units, empty when unknown) and its robust percentiles
+  // (0.5 % and 99.5 %; NaN when unknown, e.g. a model written before they were recorded).
+  std::string source_unit;
+  double source_p_low = std::numeric_limits<double>::quiet_NaN();
+  double source_p_high = std::numeric_limits<double>::quiet_NaN();
 };
 
 }  // namespace vos

@@ -9,6 +9,7 @@
 #include "vos/core/check.h"
 #include "vos/core/error.h"
 #include "vos/core/progress.h"
+#include "vos/io/volume_summary.h"
 #include "vos/previs/high_pass.h"
 #include "vos/surface/iso_surface.h"
 #include "vos/surface/simplify.h"
@@ -64,16 +65,12 @@ void check_iso(const Volume& v, const PrecomputeParams& p) {
 
 void validate_params(const PrecomputeParams& p) { validate_precompute_params(p); }
 
-VosModel precompute(const Volume& v, const CastVolume& cv, const PrecomputeParams& params,
-                    PrecomputeTiming* timing, CastWorkspace* workspace, const PrecomputeControl* control) {
-  validate_params(params);
-  VOS_CHECK(cv.volume == &v, "precompute() with a CastVolume prepared for another volume");
-  PrecomputeTiming t;
-  const auto t_all = Clock::now();
+VosModel precompute_head(const Volume& v, const PrecomputeParams& params, PrecomputeTiming* timing,
+                         const PrecomputeControl* control) {
+  PrecomputeTiming local;
+  PrecomputeTiming& t = timing ? *timing : local;
   VosModel m;
   m.params = params;
-  m.params.threshold_lo = cv.params.threshold_lo;  // resolved percentiles
-  m.params.threshold_hi = cv.params.threshold_hi;
   m.source_hash = content_hash(v);
   m.source_dims = v.dims();
   m.source_spacing = v.spacing();
@@ -81,6 +78,15 @@ VosModel precompute(const Volume& v, const CastVolume& cv, const PrecomputeParam
   m.source_min = range.min;
   m.source_max = range.max;
   m.source_type = std::string(to_string(v.type()));
+  // What transfer-function placement needs later, when only the model is at hand
+  // (compose/tf_placement.h): the unit and the robust percentiles of the values.
+  m.source_unit = v.unit == IntensityUnit::Hounsfield ? "HU" : "";
+  {
+    const double pct[2] = {0.5, 99.5};
+    const std::vector<double> p = value_percentiles(v, pct);
+    m.source_p_low = p[0];
+    m.source_p_high = p[1];
+  }
 
   stage(control, "surface");
   auto t0 = Clock::now();
@@ -115,6 +121,18 @@ VosModel precompute(const Volume& v, const CastVolume& cv, const PrecomputeParam
   t0 = Clock::now();
   m.lines = make_observation_lines(params.cones, params.lines_per_cone, params.staggered);
   t.lines_ms = ms_since(t0);
+  return m;
+}
+
+VosModel precompute(const Volume& v, const CastVolume& cv, const PrecomputeParams& params,
+                    PrecomputeTiming* timing, CastWorkspace* workspace, const PrecomputeControl* control) {
+  validate_params(params);
+  VOS_CHECK(cv.volume == &v, "precompute() with a CastVolume prepared for another volume");
+  PrecomputeTiming t;
+  const auto t_all = Clock::now();
+  VosModel m = precompute_head(v, params, &t, control);
+  m.params.threshold_lo = cv.params.threshold_lo;  // resolved percentiles
+  m.params.threshold_hi = cv.params.threshold_hi;
 
   if (control && control->on_surface) control->on_surface(m.mesh, m.lines, true);
   stage(control, "cast");
