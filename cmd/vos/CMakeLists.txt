@@ -20,3 +20,6 @@ if(VOS_WITH_MPI)
              COMMAND bash ${CMAKE_SOURCE_DIR}/tests/mpi_precompute_test.sh ${MPIEXEC_PROGRAM} $<TARGET_FILE:vos>)
   endif()
 endif()
+if(VOS_BUILD_TESTS)
+  add_subdirectory(tests)  # vos_cli_tests: the built program run as a subprocess
+endif()

@@ -43,7 +43,10 @@ Command add_export_command(CLI::App& app) {
   sub->add_option("-o,--output", o->output, "Output mesh: .glb, .gltf, .ply or .obj (the extension picks the format)")
       ->required();
   add_tf_flags(sub, o->tf);
-  add_camera_flags(sub, o->camera);
+  std::vector<std::string> camera_names;  // one view: no --views
+  for (const auto& p : camera_param_table().params)
+    if (p.name != "views") camera_names.push_back(p.name);
+  add_camera_flags(sub, o->camera, camera_names);
   sub->add_option("--select", o->select, "Line selection: nearest (paper), blend or soft, as vos render")
       ->check(CLI::IsMember({"nearest", "blend", "soft"}))
       ->capture_default_str();
@@ -70,7 +73,7 @@ Command add_export_command(CLI::App& app) {
             LineColors colors;
             std::string tf_json;
             const VosModel model = load_model(o->model, &colors, &tf_json);
-            const Camera camera = make_camera(o->camera, bounds(model.mesh));
+            const Camera camera = frame_camera(o->camera.params, bounds(model.mesh));
             const auto t1 = clock::now();
 
             std::string colour_source;

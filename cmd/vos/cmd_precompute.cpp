@@ -6,8 +6,10 @@
 //                      [--stagger | --no-stagger] -o model.vos
 // The VoS pre-visualization: high-pass filter, iso-surface (optionally simplified and
 // smoothed), observation lines, ray casting into the sample store, written as a .vos model.
-// Prints what was made (vertices, rays, samples, voxel steps, store size) and where the time
-// went; the model file is identical byte for byte for any --threads value.
+// Prints what was made (input, surface, lines, samples, output; --verbose: filter, rays,
+// store and where the time went); the model file is identical byte for byte for any
+// --threads value. The model records where its volume came from (absolute path and the raw
+// read options given), so vos reference / evaluate / dvr MODEL find it without --volume.
 //
 // Threshold default: --percentile 80:100, the strongest fifth of the filter values among
 // the voxels inside the surface (what rays can sample). LO:HI and P:Q accept an empty or
@@ -25,6 +27,10 @@
 
 #include "cli_util.h"
 #include "commands.h"
+#include "global_flags.h"
+#include "outputs.h"
+#include "param_flags.h"
+#include "quality_flags.h"
 #include "mpi_world.h"
 #include "param_flags.h"
 #include "vos/compose/tf_params.h"
@@ -78,7 +84,10 @@ std::unique_ptr<Prepared> prepare(const PrecomputeArgs& a) {
   const PrecomputeParams& params = a.params;
   auto p = std::make_unique<Prepared>();
   auto t = clock::now();
-  p->volume = load_volume_arg(a.input, *a.raw);
+  {
+    const Activity step("read " + a.input);
+    p->volume = load_volume_arg(a.input, *a.raw);
+  }
   p->load_ms = ms_since(t);
   try {
     check_iso(p->volume, params);
@@ -86,7 +95,10 @@ std::unique_ptr<Prepared> prepare(const PrecomputeArgs& a) {
     throw Error(a.input, flag_message(e));
   }
   t = clock::now();
-  p->cv = prepare_cast(p->volume, params);
+  {
+    const Activity step("filter");
+    p->cv = prepare_cast(p->volume, params);
+  }
   p->timing.filter_ms = ms_since(t);
   try {
     p->head = precompute_head(p->volume, params, &p->timing);
@@ -101,6 +113,7 @@ std::unique_ptr<Prepared> prepare(const PrecomputeArgs& a) {
   head.samples.intensity_scale = p->cv.intensity_scale;
   head.source_name = std::filesystem::path(a.input).filename().string();
   if (head.source_name.empty()) head.source_name = a.input;
+  record_source(head, a.input, *a.raw);  // so reference/evaluate/dvr MODEL find the volume
   return p;
 }
 
@@ -117,15 +130,17 @@ void print_summary(const PrecomputeArgs& a, const Prepared& p, const StreamOptio
   const double store_bytes = 3.0 * double(samples) + 4.0 * double(rays) + 8.0 * double(vertices);
   std::printf("input       %s  %dx%dx%d %s  spacing %g %g %g\n", a.input.c_str(), d.x, d.y, d.z,
               std::string(to_string(v.type())).c_str(), v.spacing().x, v.spacing().y, v.spacing().z);
-  std::printf("filter      %s", params.all_voxels ? "none (all voxels)"
-                                : params.filter == FilterKind::GradientMagnitude ? "gradient magnitude" : "|LoG|");
-  if (!params.all_voxels) {
-    std::printf(", keep [%g, %s]", cv.params.threshold_lo,
-                cv.params.threshold_hi >= 1e300 ? "inf" : std::to_string(cv.params.threshold_hi).c_str());
-    if (params.percentile_lo >= 0) std::printf(" = percentiles %g:%g of the inside voxels", params.percentile_lo, params.percentile_hi);
+  if (verbose()) {
+    std::printf("filter      %s", params.all_voxels ? "none (all voxels)"
+                                  : params.filter == FilterKind::GradientMagnitude ? "gradient magnitude" : "|LoG|");
+    if (!params.all_voxels) {
+      std::printf(", keep [%g, %s]", cv.params.threshold_lo,
+                  cv.params.threshold_hi >= 1e300 ? "inf" : std::to_string(cv.params.threshold_hi).c_str());
+      if (params.percentile_lo >= 0) std::printf(" = percentiles %g:%g of the inside voxels", params.percentile_lo, params.percentile_hi);
+    }
+    std::printf("\n            %llu voxels inside the surface, %llu voxels kept by the filter\n",
+                static_cast<unsigned long long>(cv.inside_voxels), static_cast<unsigned long long>(cv.kept_voxels));
   }
-  std::printf("\n            %llu voxels inside the surface, %llu voxels kept by the filter\n",
-              static_cast<unsigned long long>(cv.inside_voxels), static_cast<unsigned long long>(cv.kept_voxels));
   const std::string kept = params.largest_component ? ", largest component"
                            : params.component >= 0 ? ", component " + std::to_string(params.component)
                                                    : std::string();
@@ -137,8 +152,9 @@ void print_summary(const PrecomputeArgs& a, const Prepared& p, const StreamOptio
   std::printf("\n");
   std::printf("lines       %d cones x %d lines = %d per vertex%s\n", m.lines.cones, m.lines.lines_per_cone,
               m.lines.count(), m.lines.staggered ? ", staggered" : "");
-  std::printf("rays        %llu (%llu empty), ending at the %s exit\n", static_cast<unsigned long long>(tm.cast.rays),
-              static_cast<unsigned long long>(tm.cast.empty_rays), params.ray_end == RayEnd::FirstExit ? "first" : "last");
+  if (verbose())
+    std::printf("rays        %llu (%llu empty), ending at the %s exit\n", static_cast<unsigned long long>(tm.cast.rays),
+                static_cast<unsigned long long>(tm.cast.empty_rays), params.ray_end == RayEnd::FirstExit ? "first" : "last");
   std::printf("samples     %llu (%.2f per ray), %llu voxel steps (%.1f per ray)\n",
               static_cast<unsigned long long>(tm.cast.samples),
               tm.cast.rays ? double(tm.cast.samples) / double(tm.cast.rays) : 0.0,
@@ -149,6 +165,7 @@ void print_summary(const PrecomputeArgs& a, const Prepared& p, const StreamOptio
   std::printf("output      %s (%.2f MiB, %.2f of the store%s); the store was streamed, never whole in memory\n",
               a.output.c_str(), double(file_size) / (1024.0 * 1024.0), store_bytes > 0 ? double(file_size) / store_bytes : 0.0,
               so.coarse_vertices ? (", coarse level of " + std::to_string(so.coarse_vertices) + " vertices").c_str() : "");
+  if (!verbose()) return;  // timings with --verbose only (global_flags.h)
   const double cast_s = tm.cast_ms / 1000.0;
   if (ranks > 1)
     std::printf("timing ms   (rank 0 of %d MPI ranks, %d threads each)\n", ranks, active_threads());
@@ -170,6 +187,7 @@ void check_args(const PrecomputeArgs& a) {
   validate_params(a.params);  // flag errors before any work
   if (std::filesystem::path(a.output).extension() != ".vos")
     throw Error("-o", "the model file name must end in .vos, got '" + a.output + "'");
+  check_output(a.output, {a.input});
 }
 
 // One process: cast and stream into the file (previs/precompute_stream.h).
