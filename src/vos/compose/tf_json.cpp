@@ -177,12 +177,13 @@ double annotation_value(std::string_view what, const Json::Value& v, Json::Array
 
 TransferFunction parse_preset(const Json::Value& obj, std::string_view what) {
   static const char* ours[] = {"vosPositionOpacity", "vosOpacityMode",  "vosSurfaceColor",
-                               "vosBlendSurface",    "vosTermination", "vosRGBShape"};
+                               "vosBlendSurface",    "vosTermination", "vosRGBShape",
+                               "vosDataValues"};
   for (const std::string& k : obj.getMemberNames())
     if (k.rfind("vos", 0) == 0 && std::find(std::begin(ours), std::end(ours), k) == std::end(ours))
       fail(what, printable(k.substr(0, 60)),
            "unknown field (ours are vosPositionOpacity, vosOpacityMode, vosSurfaceColor, vosBlendSurface, "
-           "vosTermination, vosRGBShape)");
+           "vosTermination, vosRGBShape, vosDataValues)");
   TransferFunction tf;
   if (obj.isMember("Name")) {
     if (!obj["Name"].isString()) fail(what, "Name", "expected a string, got " + json_kind(obj["Name"]));
@@ -262,6 +263,8 @@ TransferFunction parse_preset(const Json::Value& obj, std::string_view what) {
     if (!t.isNumeric()) fail(what, "vosTermination", "expected a number, got " + json_kind(t));
     tf.termination = as_float(t.asDouble());
   }
+  if (obj.isMember("vosDataValues") && !obj["vosDataValues"].isBool())  // read by tf_file.cpp
+    fail(what, "vosDataValues", "expected true or false, got " + json_excerpt(obj["vosDataValues"]));
   tf.validate(what);
   return tf;
 }

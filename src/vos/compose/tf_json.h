@@ -22,6 +22,8 @@
 //   "vosSurfaceColor"    [r, g, b]      (default 0.85 grey)
 //   "vosBlendSurface"    bool           (default true)
 //   "vosTermination"     number in (0, 1] (default 0.99; 1 = compose until A reaches 1)
+//   "vosDataValues"      true: the points are data values already placed on a volume (vos
+//                        writes it; such a file loads as it is, not rescaled as a ParaView preset)
 // Other ParaView fields (Creator, License, DefaultMap, Tags, ...) are ignored; an unknown field
 // starting with "vos" is refused (it is a typo of ours). A file may hold one preset object or an
 // array of them (ParaView's format): pick one by Name, or the first. Values of the wrong type are
