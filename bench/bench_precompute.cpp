@@ -4,7 +4,11 @@
 // surface simplified to ~84k vertices (the paper's vertex count).
 //
 //   bench_precompute [--file PATH] [--iso V] [--percentile P:Q] [--target-vertices N]
-//                    [--runs N] [--threads N]
+//                    [--runs N] [--threads N] [--sampling paper|profile|both] [--tolerance F]
+//                    [--step S] [--no-full]
+// --sampling: the paper's voxel DDA + threshold (cast_rays), the DVR-consistent profiles
+// (cast_profiles, with --tolerance / --step as vos precompute's --profile-tolerance / --step)
+// or both side by side (default), so their cost per ray is compared in one run.
 //
 // Per configuration: the cast's cold run and the median of --runs steady runs (the store
 // and chunk buffers are reused, as an interactive tool would), vertices, rays, samples, voxel
@@ -25,13 +29,15 @@
 #include "vos/core/progress.h"
 #include "vos/io/read_volume.h"
 #include "vos/previs/precompute.h"
+#include "vos/previs/profile_cast.h"
 #include "vos/surface/iso_surface.h"
 #include "vos/surface/simplify.h"
 
 namespace {
 
 struct Row {
-  std::string mesh;
+  std::string mesh, sampling;
+  std::uint64_t lattice = 0;  // profile: DVR samples the knots stand for
   int cones = 0, lines = 8;
   std::size_t vertices = 0;
   vos::CastStats stats;
@@ -52,7 +58,8 @@ double cpu_ms() {
 [[noreturn]] void usage(const char* msg) {
   std::fprintf(stderr, "bench_precompute: %s\n", msg);
   std::fprintf(stderr, "usage: bench_precompute [--file PATH] [--iso V] [--percentile P:Q] "
-                       "[--target-vertices N] [--runs N] [--threads N]\n");
+                       "[--target-vertices N] [--runs N] [--threads N]\n"
+                       "                        [--sampling paper|profile|both] [--tolerance F] [--step S] [--no-full]\n");
   std::exit(2);
 }
 
@@ -63,6 +70,9 @@ int main(int argc, char** argv) {
   double iso = 16.5, pct_lo = 80.0, pct_hi = 100.0;
   std::size_t target = 84000;
   int runs = 5, threads = 0;
+  std::string sampling = "both";
+  double tolerance = vos::PrecomputeParams{}.profile_tolerance, step = vos::PrecomputeParams{}.step;
+  bool with_full = true;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&]() -> std::string {
@@ -77,6 +87,10 @@ int main(int argc, char** argv) {
     } else if (a == "--target-vertices") target = std::size_t(std::atoll(value().c_str()));
     else if (a == "--runs") runs = std::max(5, std::atoi(value().c_str()));
     else if (a == "--threads") threads = std::atoi(value().c_str());
+    else if (a == "--sampling") sampling = value();
+    else if (a == "--tolerance") tolerance = std::atof(value().c_str());
+    else if (a == "--step") step = std::atof(value().c_str());
+    else if (a == "--no-full") with_full = false;
     else usage(("unknown argument " + a).c_str());
   }
   if (!std::filesystem::exists(file)) {
@@ -91,8 +105,11 @@ int main(int argc, char** argv) {
     const vos::Volume v = vos::read_volume(file);
     const double load_ms = vos::bench::now_ms() - t0;
 
+    if (sampling != "both" && sampling != "paper" && sampling != "profile") usage("--sampling: paper, profile or both");
     vos::PrecomputeParams p;
     p.iso = iso;
+    p.profile_tolerance = tolerance;
+    p.step = step;
     p.percentile_lo = pct_lo;
     p.percentile_hi = pct_hi;
     t0 = vos::bench::now_ms();
@@ -124,14 +141,21 @@ int main(int argc, char** argv) {
 
     std::vector<Row> rows;
     const double paper[3] = {41.0, 96.0, 130.0};  // Table 1, Pentium 4, 83,949 vertices
-    for (int which = 0; which < 2; ++which) {
+    const vos::MarchVolume mv = vos::prepare_march(v, p);
+    std::vector<std::string> samplings;
+    if (sampling != "profile") samplings.push_back("paper");
+    if (sampling != "paper") samplings.push_back("profile");
+    for (int which = with_full ? 0 : 1; which < 2; ++which) {
       const vos::Mesh& m = which == 0 ? full : reduced;
-      for (int ci = 0; ci < 3; ++ci) {
+      for (int ci = 0; ci < 3; ++ci)
+      for (const std::string& smp : samplings) {
         const int cones = ci == 0 ? 3 : ci == 1 ? 6 : 8;
         const vos::ObservationLines ol = vos::make_observation_lines(cones, 8);
         vos::SampleStore store;
         vos::CastWorkspace ws;
+        vos::ProfileWorkspace pws;
         Row r;
+        r.sampling = smp;
         r.mesh = which == 0 ? "full" : "simplified";
         r.cones = cones;
         r.vertices = m.vertex_count();
@@ -139,7 +163,8 @@ int main(int argc, char** argv) {
         r.t = vos::bench::time_runs(
             [&] {
               const double c0 = cpu_ms();
-              vos::cast_rays(cv, m, ol, store, &r.stats, &ws);
+              if (smp == "paper") vos::cast_rays(cv, m, ol, store, &r.stats, &ws);
+              else vos::cast_profiles(v, mv, p, m, ol, store, &r.stats, &r.lattice, &pws);
               cpu.push_back(cpu_ms() - c0);
             },
             runs);
@@ -152,17 +177,19 @@ int main(int argc, char** argv) {
       }
     }
 
-    std::printf("%-10s %5s %9s %10s %11s %12s %9s %9s %8s %9s %9s %8s %8s %9s\n", "mesh", "lines", "vertices", "rays",
-                "samples", "voxel steps", "cold ms", "cast ms", "Mrays/s", "Msteps/s", "Mrays/cpu", "MiB", "B/sample",
-                "paper s");
+    std::printf("  profile sampling: step %g voxel (%.4g mm), tolerance %g of the value range\n\n", step,
+                double(mv.step_mm), tolerance);
+    std::printf("%-10s %-8s %5s %9s %10s %11s %12s %9s %9s %8s %9s %9s %8s %8s %8s %9s\n", "mesh", "sampling", "lines",
+                "vertices", "rays", "samples", "steps", "cold ms", "cast ms", "Mrays/s", "Msteps/s", "Mrays/cpu", "MiB",
+                "B/sample", "B/ray", "paper s");
     for (const Row& r : rows) {
       const double ms = r.t.median_ms;
-      std::printf("%-10s %2dx%-2d %9zu %10llu %11llu %12llu %9.1f %9.1f %8.2f %9.1f %9.2f %8.1f %8.2f %9s\n",
-                  r.mesh.c_str(), r.cones, r.lines, r.vertices, static_cast<unsigned long long>(r.stats.rays),
+      std::printf("%-10s %-8s %2dx%-2d %9zu %10llu %11llu %12llu %9.1f %9.1f %8.2f %9.1f %9.2f %8.1f %8.2f %8.2f %9s\n",
+                  r.mesh.c_str(), r.sampling.c_str(), r.cones, r.lines, r.vertices, static_cast<unsigned long long>(r.stats.rays),
                   static_cast<unsigned long long>(r.stats.samples), static_cast<unsigned long long>(r.stats.voxel_steps),
                   r.t.first_ms, ms, double(r.stats.rays) / ms / 1e3, double(r.stats.voxel_steps) / ms / 1e3,
                   double(r.stats.rays) / r.cpu_ms / 1e3, r.mib, r.bytes_per_sample,
-                  r.paper_s > 0 ? std::to_string(int(r.paper_s)).c_str() : "-");
+                  r.mib * 1048576.0 / double(r.stats.rays), r.paper_s > 0 ? std::to_string(int(r.paper_s)).c_str() : "-");
     }
     std::printf("\n(cast ms = median of %d steady runs after a cold one; store reused. Mrays/cpu = millions of rays "
                 "per CPU-second, all threads together. Paper: Pentium 4, 83,949 vertices, ~41k rays/s.)\n",
@@ -178,11 +205,11 @@ int main(int argc, char** argv) {
       const double ms = r.t.median_ms;
       char buf[768];
       std::snprintf(buf, sizeof buf,
-                    "%s{\"mesh\":\"%s\",\"cones\":%d,\"lines\":%d,\"vertices\":%zu,\"rays\":%llu,\"samples\":%llu,"
+                    "%s{\"mesh\":\"%s\",\"sampling\":\"%s\",\"lattice_samples\":%llu,\"cones\":%d,\"lines\":%d,\"vertices\":%zu,\"rays\":%llu,\"samples\":%llu,"
                     "\"voxel_steps\":%llu,\"cast_ms\":%.3f,\"cold_ms\":%.3f,\"min_ms\":%.3f,\"rays_per_s\":%.0f,"
                     "\"steps_per_s\":%.0f,\"cpu_ms\":%.3f,\"rays_per_cpu_s\":%.0f,\"MiB\":%.3f,\"bytes_per_sample\":%.3f,"
                     "\"empty_rays\":%llu}",
-                    i ? "," : "", r.mesh.c_str(), r.cones, r.lines, r.vertices,
+                    i ? "," : "", r.mesh.c_str(), r.sampling.c_str(), static_cast<unsigned long long>(r.lattice), r.cones, r.lines, r.vertices,
                     static_cast<unsigned long long>(r.stats.rays), static_cast<unsigned long long>(r.stats.samples),
                     static_cast<unsigned long long>(r.stats.voxel_steps), ms, r.t.first_ms, r.t.min_ms,
                     double(r.stats.rays) / ms * 1e3, double(r.stats.voxel_steps) / ms * 1e3, r.cpu_ms,

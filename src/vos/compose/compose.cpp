@@ -24,6 +24,7 @@
 #endif
 
 #include "vos/compose/composite.h"
+#include "vos/compose/profile_ray.h"
 #include "vos/core/error.h"
 
 namespace vos {
@@ -37,6 +38,8 @@ struct Settings {
   float stop_t;
   bool blend;
   glm::vec3 surface;
+  bool shading;
+  SampleLight light;
 };
 
 Settings settings_for(const TransferFunction& tf, const ComposeOptions& o) {
@@ -46,7 +49,8 @@ Settings settings_for(const TransferFunction& tf, const ComposeOptions& o) {
   const glm::vec3 s = o.surface_color.value_or(tf.surface_color);
   for (int c = 0; c < 3; ++c)
     if (!(s[c] >= 0.0f && s[c] <= 1.0f)) throw Error("compose: surface colour", "component outside [0, 1]");
-  return {termination, stop_transmittance(termination), o.blend_surface.value_or(tf.blend_surface), s};
+  return {termination, stop_transmittance(termination), o.blend_surface.value_or(tf.blend_surface), s,
+          o.shading.value_or(kDefaultSampleShading), o.light};
 }
 
 void check_store(const SampleStore& st) {
@@ -60,8 +64,15 @@ void check_store(const SampleStore& st) {
   if (st.ray_count.size() != st.ray_total())
     throw Error(what, "ray_count has " + std::to_string(st.ray_count.size()) + " entries, expected " +
                           std::to_string(st.ray_total()));
-  if (st.position.size() != st.intensity.size())
+  if (st.profile()) {
+    if (st.steps.size() != st.intensity.size()) throw Error(what, "intensity and steps arrays differ in length");
+    if (!st.shade.empty() && st.shade.size() != st.intensity.size())
+      throw Error(what, "intensity and shade arrays differ in length");
+    if (!(st.step_mm > 0.0f) || !std::isfinite(st.step_mm) || !(st.unit_mm > 0.0f) || !std::isfinite(st.unit_mm))
+      throw Error(what, "profile step and opacity unit must be positive lengths");
+  } else if (st.position.size() != st.intensity.size()) {
     throw Error(what, "intensity and position arrays differ in length");
+  }
   if (st.vertex_offset.front() != 0 || st.vertex_offset.back() != st.intensity.size())
     throw Error(what, "vertex offsets do not span the sample arrays");
 }
@@ -395,7 +406,52 @@ double ms_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
+// Profile layout: every ray through compose_profile_ray() (profile_ray.h).
+ChunkStats compose_profile_chunk(const SampleStore& st, const ProfileTables& tab, const Settings& set,
+                                 glm::u8vec4* out, std::uint32_t v0, std::uint32_t v1) {
+  ChunkStats cs;
+  const std::uint32_t k = st.lines_per_vertex;
+  const std::uint64_t total = st.intensity.size();
+  for (std::uint32_t v = v0; v < v1; ++v) {
+    std::uint64_t s = st.vertex_offset[v];
+    const std::uint64_t s_end = st.vertex_offset[v + 1];
+    if (s_end < s || s_end > total) {
+      cs.bad_vertex = std::min(cs.bad_vertex, v);
+      return cs;
+    }
+    std::uint64_t sum = 0;
+    for (std::uint32_t l = 0; l < k; ++l) sum += st.ray_count[std::size_t(v) * k + l];
+    if (sum != s_end - s) {
+      cs.bad_vertex = std::min(cs.bad_vertex, v);
+      return cs;
+    }
+    const std::uint8_t* shade = st.shade.empty() ? nullptr : st.shade.data();
+    for (std::uint32_t l = 0; l < k; ++l) {
+      const std::size_t ray = std::size_t(v) * k + l;
+      const int n = st.ray_count[ray];
+      RayAccumulator acc;
+      const int used = compose_profile_ray(tab, st.intensity.data() + s, st.steps.data() + s,
+                                           shade ? shade + s : nullptr, n, acc);
+      s += std::uint64_t(n);
+      cs.composed += std::uint64_t(used);
+      cs.empty += n == 0;
+      cs.terminated += used < n;
+      const glm::u8vec4 c = to_rgba8(resolve_ray(acc, set.blend, set.surface));
+      cs.alpha_sum += c.w;
+      out[ray] = c;
+    }
+    cs.rays += k;
+  }
+  return cs;
+}
+
 }  // namespace
+
+DvrTable profile_dvr_table(const SampleStore& store, const TransferFunction& tf) {
+  const double lo = store.intensity_offset, hi = store.intensity_offset + 65535.0 * store.intensity_scale;
+  return make_dvr_table(tf, lo, hi, kDvrTableEntries, double(store.step_mm) / double(store.unit_mm),
+                        double(store.unit_mm));
+}
 
 bool compose_avx2_available() {
 #if VOS_COMPOSE_X86
@@ -412,6 +468,39 @@ void compose_into(const SampleStore& store, const TransferFunction& tf, LineColo
   tf.validate();
   check_store(store);
   const Settings set = settings_for(tf, options);
+  if (store.profile()) {
+    const DvrTable dvr = profile_dvr_table(store, tf);
+    const ProfileTables tab = make_profile_tables(store, dvr, tf, set.shading, set.light, set.termination);
+    const double bake_ms = ms_since(t0);
+    out.vertex_count = store.vertex_count;
+    out.lines_per_vertex = store.lines_per_vertex;
+    out.rgba.resize(store.ray_total());
+    const std::uint32_t chunk = std::max<std::uint32_t>(1, options.chunk_vertices);
+    const ChunkStats cs = tbb::parallel_reduce(
+        tbb::blocked_range<std::uint32_t>(0, store.vertex_count, chunk), ChunkStats{},
+        [&](const tbb::blocked_range<std::uint32_t>& r, ChunkStats acc) {
+          acc.add(compose_profile_chunk(store, tab, set, out.rgba.data(), r.begin(), r.end()));
+          return acc;
+        },
+        [](ChunkStats a, const ChunkStats& b) {
+          a.add(b);
+          return a;
+        },
+        tbb::simple_partitioner());
+    if (cs.bad_vertex != kNoBadVertex) bad_vertex(cs.bad_vertex);
+    if (stats) {
+      stats->rays = cs.rays;
+      stats->empty_rays = cs.empty;
+      stats->terminated_rays = cs.terminated;
+      stats->samples = store.sample_total();
+      stats->samples_composed = cs.composed;
+      stats->alpha_sum = cs.alpha_sum;
+      stats->bake_ms = bake_ms;
+      stats->total_ms = ms_since(t0);
+      stats->kernel = ComposeKernel::Portable;
+    }
+    return;
+  }
   const Tables tab = bake(store, tf);
   const double bake_ms = ms_since(t0);
 
@@ -468,6 +557,73 @@ LineColors compose_reference(const SampleStore& store, const TransferFunction& t
   out.lines_per_vertex = store.lines_per_vertex;
   out.rgba.assign(store.ray_total(), glm::u8vec4(0));
   ChunkStats cs;
+  if (store.profile()) {
+    // The definition: expand every ray into its lattice — the knots and, between them, the
+    // linearly interpolated values of the dropped samples — and point-sample all of them as
+    // `vos dvr` does (nearest DVR table entry, step-corrected α, head-light shading with the
+    // linearly interpolated cosine, early termination).
+    const DvrTable dvr = profile_dvr_table(store, tf);
+    const ProfileTables tab = make_profile_tables(store, dvr, tf, set.shading, set.light, set.termination);
+    const bool with_t = tf.mode != OpacityMode::Intensity;
+    for (std::uint32_t v = 0; v < store.vertex_count; ++v) {
+      std::uint64_t s = store.vertex_offset[v];
+      const std::uint64_t s_end = store.vertex_offset[v + 1];
+      if (s_end < s || s_end > store.intensity.size()) bad_vertex(v);
+      for (std::uint32_t l = 0; l < store.lines_per_vertex; ++l) {
+        const std::size_t ray = std::size_t(v) * store.lines_per_vertex + l;
+        const int n = store.ray_count[ray];
+        if (s + std::uint64_t(n) > s_end) bad_vertex(v);
+        std::uint32_t K = 0;
+        for (int i = 0; i < n; ++i) K += store.steps[s + i];
+        RayAccumulator acc;
+        std::uint32_t k = 0;
+        bool done = false;
+        int used = 0;
+        for (int i = 0; i < n && !done; ++i) {
+          const int m = store.steps[s + i];
+          const double q0 = store.intensity[s + i], q1 = i + 1 < n ? store.intensity[s + i + 1] : q0;
+          const float n0 = store.shade.empty() ? -1.0f : shade_value(store.shade[s + i]);
+          const float n1 = store.shade.empty() || i + 1 >= n ? n0 : shade_value(store.shade[s + i + 1]);
+          for (int j = 0; j < m && !done; ++j, ++k) {
+            const double q = q0 + (q1 - q0) * double(j) / double(m);
+            const double x = store.real_intensity(0) + store.intensity_scale * q;
+            const int e = dvr.entry_of(x);
+            glm::vec4 p = dvr.point[std::size_t(e)];
+            if (with_t) {
+              const float a0 = dvr.alpha0[std::size_t(e)] * tf.position_factor((double(k) + 0.5) / double(K));
+              p.w = a0 >= 1.0f ? 1.0f : float(1.0 - std::pow(1.0 - double(a0), dvr.step_ratio));
+            }
+            float ndl = j == 0 ? n0 : (n0 < 0.0f ? n1 : n1 < 0.0f ? n0 : n0 + (n1 - n0) * float(j) / float(m));
+            glm::vec3 c(p);
+            if (tab.shading) c = shade_with_cosine(c, ndl, set.light);
+            composite_sample(acc, shade_sample(c, p.w, 1.0f));
+            done = ray_done(acc, set.stop_t);
+          }
+          ++used;
+        }
+        s += std::uint64_t(n);
+        cs.composed += std::uint64_t(used);
+        cs.empty += n == 0;
+        cs.terminated += used < n;
+        out.rgba[ray] = to_rgba8(resolve_ray(acc, set.blend, set.surface));
+        cs.alpha_sum += out.rgba[ray].w;
+      }
+      if (s != s_end) bad_vertex(v);
+      cs.rays += store.lines_per_vertex;
+    }
+    if (stats) {
+      stats->rays = cs.rays;
+      stats->empty_rays = cs.empty;
+      stats->terminated_rays = cs.terminated;
+      stats->samples = store.sample_total();
+      stats->samples_composed = cs.composed;
+      stats->alpha_sum = cs.alpha_sum;
+      stats->bake_ms = 0.0;
+      stats->total_ms = ms_since(t0);
+      stats->kernel = ComposeKernel::Portable;
+    }
+    return out;
+  }
   for (std::uint32_t v = 0; v < store.vertex_count; ++v) {
     std::uint64_t s = store.vertex_offset[v];
     const std::uint64_t s_end = store.vertex_offset[v + 1];

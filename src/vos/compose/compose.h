@@ -44,6 +44,8 @@
 #include <optional>
 
 #include "vos/model/line_colors.h"
+#include "vos/compose/composite.h"
+#include "vos/compose/dvr_table.h"
 #include "vos/compose/transfer_function.h"
 #include "vos/model/sample_store.h"
 
@@ -55,16 +57,31 @@ namespace vos {
 // Auto picks Avx2 when the CPU has it.
 enum class ComposeKernel { Auto, Portable, Avx2 };
 
+// Per-sample head-light shading of profile stores (SampleLayout::Profile), the default.
+// Decided from the pictures (docs/results.md): see the note at kDefaultSampleShading's use in
+// README/docs; switch with ComposeOptions::shading.
+inline constexpr bool kDefaultSampleShading = false;
+
 struct ComposeOptions {
   // Overrides of the transfer function's own settings (unset: use the TF's).
   std::optional<float> termination;
   std::optional<bool> blend_surface;
   std::optional<glm::vec3> surface_color;
+  // Profile stores: shade every sample with a head light along its line, like `vos dvr
+  // --shading` (unset: kDefaultSampleShading); ignored for a store without shade codes and
+  // for the paper's voxel samples.
+  std::optional<bool> shading;
+  SampleLight light;
   // Vertices per parallel task. Results do not depend on it (see above); it only trades
   // scheduling overhead against load balance.
   std::uint32_t chunk_vertices = 512;
   ComposeKernel kernel = ComposeKernel::Auto;
 };
+
+// The DVR table a profile store is composed with: the TF over the store's value range
+// [intensity_offset, + 65535·scale] (the source volume's range, as `vos dvr` bakes it),
+// kDvrTableEntries entries, opacity corrected for the store's step per its unit distance.
+DvrTable profile_dvr_table(const SampleStore& store, const TransferFunction& tf);
 
 // True when this CPU can run ComposeKernel::Avx2.
 bool compose_avx2_available();

@@ -27,6 +27,7 @@
 // through whatever the samples leave; an empty ray is just S); without it the straight
 // colour C / A (black where A = 0). In both cases the stored alpha is A.
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 
 #include <glm/glm.hpp>
@@ -67,6 +68,19 @@ inline glm::vec4 resolve_ray(const RayAccumulator& ray, bool blend_surface, glm:
   if (blend_surface) return glm::vec4(ray.color + ray.transmittance * surface_color, a);
   if (a <= 0.0f) return glm::vec4(0.0f);
   return glm::vec4(ray.color / a, a);
+}
+
+// Head-light Blinn–Phong of one volume sample, as `vos dvr --shading` does it (the light sits
+// at the eye, so L = V = H and the one cosine ndl = |n̂·l| of the sample's gradient direction
+// drives diffuse and specular alike; two-sided):
+//   c' = c·(ambient + diffuse·ndl) + specular·ndl^shininess        (ndl < 0: no gradient, c unchanged)
+// The premultiplied colour is then c'·α, as for an unshaded sample.
+struct SampleLight {
+  float ambient = 0.3f, diffuse = 0.7f, specular = 0.25f, shininess = 32.0f;
+};
+inline glm::vec3 shade_with_cosine(glm::vec3 c, float ndl, const SampleLight& l) {
+  if (ndl < 0.0f) return c;
+  return c * (l.ambient + l.diffuse * ndl) + glm::vec3(l.specular * std::pow(ndl, l.shininess));
 }
 
 // Rounds a [0,1] value to 8 bits (clamped; NaN → 0).

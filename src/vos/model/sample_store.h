@@ -1,26 +1,68 @@
 #pragma once
-// SampleStore: the samples VoS keeps along every ray (vertex × observation line).
+// SampleStore: what VoS keeps along every ray (vertex × observation line), as a plain
+// structure of arrays (no per-ray allocation; each array can be streamed or memory-mapped on
+// its own). Rays are numbered ray = vertex·k + line. The items of one vertex's k rays are
+// contiguous, in line order, each ray's in front-to-back order (nearest the vertex first):
+//   vertex_offset[v]   first item of vertex v (size vertex_count+1, uint64)
+//   ray_count[ray]     items on that ray (uint16)
+// Two layouts (SampleLayout) say what an item is.
 //
-// Flat arrays, no per-ray allocation. Rays are numbered ray = vertex·k + line. Samples of
-// one vertex's k rays are contiguous, in line order, each ray's in front-to-back order
-// (nearest the vertex first):
-//   vertex_offset[v]         first sample of vertex v (size vertex_count+1, uint64)
-//   ray_count[ray]           samples on that ray (uint16)
-//   ray_length[ray]          length of the ray in mm, IEEE half float (uint16)
-//   intensity[s], position[s]  one sample: quantized intensity (uint16) and t ∈ [0,1] (uint8)
-// i.e. 3 bytes per sample + 4 bytes per ray + 8 bytes per vertex.
+// Voxels (the paper's scheme, `--sampling paper`): an item is one voxel the ray's DDA visited
+// whose high-pass value passed the threshold.
+//   ray_length[ray]            length of the ray in mm, IEEE half float (uint16)
+//   intensity[s], position[s]  quantized intensity (uint16) and t ∈ [0,1] (uint8, t = q/255:
+//                              0 = at the vertex, 1 = at the ray's end)
+//   3 bytes per sample + 4 bytes per ray + 8 bytes per vertex; steps/shade are empty.
 //
-// Intensity quantization: real = intensity_offset + intensity_scale·q. For integer volumes
-// whose range spans ≤ 65536 values the scale is 1 and storage is lossless; otherwise
-// the range is split into 65535 steps. t is quantized as q/255 (0 = at the vertex,
-// 1 = at the ray's end).
+// Profile (DVR-consistent, the default): the ray is the DVR's lattice of trilinear samples
+// at t_k = (k + ½)·step_mm from the vertex, k = 0 … K−1 (previs/ray_march.h), stored as an
+// adaptive piecewise-linear profile (previs/ray_profile.h): an item is a *knot*, a lattice
+// sample kept with its (fitted) value; the samples between two knots are the linear
+// interpolation of their values and were dropped because they lay within the tolerance of it.
+//   intensity[s]  knot value, quantized (uint16)
+//   steps[s]      lattice samples the knot stands for: itself and the dropped ones up to the
+//                 next knot (1 … 255); the ray's K = Σ steps, its length K·step_mm; the last
+//                 knot of a ray has steps 1
+//   shade[s]      head-light cosine ndl = |n̂·r| at the knot (r = the line direction, n̂ the
+//                 trilinear gradient direction) as an angle code (shade_code below); 255 = no
+//                 gradient (left unshaded).
+//                 Empty when the store was cast without shading information.
+//   ray_length and position are empty (lengths and positions follow from steps).
+//   3–4 bytes per knot + 2 bytes per ray + 8 bytes per vertex.
+//   step_mm: the lattice step Δ; unit_mm: the distance a transfer function's opacity refers
+//   to (the volume's smallest spacing, as in `vos dvr`), for the opacity correction
+//   α = 1 − (1 − α₀)^(length/unit_mm).
+//
+// Intensity quantization (both layouts): real = intensity_offset + intensity_scale·q. Voxels:
+// for integer volumes whose range spans ≤ 65536 values the scale is 1 and storage is lossless;
+// otherwise the range is split into 65535 steps. Profile: knot values are real numbers
+// (interpolated, fitted), so the volume's [min, max] is always split into 65535 steps
+// (1/257 of a unit on 8-bit data).
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <vector>
 
 namespace vos {
 
+enum class SampleLayout : std::uint8_t { Voxels, Profile };
+
+// Shade codes: the angle θ = acos(ndl) ∈ [0°, 90°] in 254 steps (q = round(254·θ/90°)), so the
+// specular term ndl^32 near ndl = 1 is as fine as the diffuse one (a linear code in ndl would
+// be 8× coarser there: ±4/255 instead of ±0.7/255 with the default light); 255 = no gradient.
+inline constexpr std::uint8_t kShadeNone = 255;
+inline float shade_value(std::uint8_t q) {  // ndl, or −1 for kShadeNone
+  return q == kShadeNone ? -1.0f : std::cos(float(q) * (1.5707963267948966f / 254.0f));
+}
+inline std::uint8_t shade_code(float ndl) {  // ndl < 0 (or NaN): no gradient
+  if (!(ndl >= 0.0f)) return kShadeNone;
+  const float theta = std::acos(std::min(ndl, 1.0f));
+  return static_cast<std::uint8_t>(theta * (254.0f / 1.5707963267948966f) + 0.5f);
+}
+
 struct SampleStore {
+  SampleLayout layout = SampleLayout::Voxels;
   std::uint32_t vertex_count = 0;
   std::uint32_t lines_per_vertex = 0;
   double intensity_offset = 0.0;
@@ -31,12 +73,19 @@ struct SampleStore {
   std::vector<std::uint16_t> ray_length;  // half floats
   std::vector<std::uint16_t> intensity;
   std::vector<std::uint8_t> position;
+  // Profile layout only.
+  float step_mm = 0.0f;
+  float unit_mm = 1.0f;
+  std::vector<std::uint8_t> steps;
+  std::vector<std::uint8_t> shade;
+
+  bool profile() const { return layout == SampleLayout::Profile; }
 
   std::uint64_t ray_total() const { return std::uint64_t(vertex_count) * lines_per_vertex; }
   std::uint64_t sample_total() const { return intensity.size(); }
   double real_intensity(std::uint16_t q) const { return intensity_offset + intensity_scale * q; }
   static float position_value(std::uint8_t q) { return float(q) * (1.0f / 255.0f); }
-  float length(std::uint64_t ray) const;  // ray_length[ray] in mm
+  float length(std::uint64_t ray) const;  // Voxels layout: ray_length[ray] in mm
   std::uint64_t byte_size() const;
 };
 

@@ -8,6 +8,7 @@
 
 #include "vos/core/error.h"
 #include "vos/previs/high_pass.h"
+#include "vos/previs/profile_cast.h"
 #include "vos/surface/iso_surface.h"
 #include "vos/surface/simplify.h"
 
@@ -71,19 +72,27 @@ void validate_params(const PrecomputeParams& p) {
   if (!(p.outside_tolerance >= 0.0 && p.outside_tolerance <= 16.0))
     throw Error("--outside-tolerance", "must be in 0..16 voxel diagonals");
   if (!(p.decimate > 0.0 && p.decimate <= 1.0)) throw Error("--decimate", "must be in (0, 1]");
+  if (!(p.step > 0.0 && p.step <= 16.0)) throw Error("--step", "must be in (0, 16] voxels");
+  if (!(p.profile_tolerance >= 0.0 && p.profile_tolerance <= 1.0))
+    throw Error("--profile-tolerance", "must be a fraction of the value range in [0, 1]");
   if (p.smooth_iterations < 0 || p.smooth_iterations > 1000) throw Error("--smooth", "must be in 0..1000");
 }
 
-VosModel precompute(const Volume& v, const CastVolume& cv, const PrecomputeParams& params,
-                    PrecomputeTiming* timing, CastWorkspace* workspace) {
+namespace {
+
+VosModel precompute_impl(const Volume& v, const CastVolume* cv, const PrecomputeParams& params,
+                         PrecomputeTiming* timing, CastWorkspace* workspace) {
   validate_params(params);
-  if (cv.volume != &v) throw Error("precompute", "CastVolume was prepared for another volume");
+  if (params.sampling == SamplingMode::Paper && (!cv || cv->volume != &v))
+    throw Error("precompute", "CastVolume was prepared for another volume");
   PrecomputeTiming t;
   const auto t_all = Clock::now();
   VosModel m;
   m.params = params;
-  m.params.threshold_lo = cv.params.threshold_lo;  // resolved percentiles
-  m.params.threshold_hi = cv.params.threshold_hi;
+  if (cv) {
+    m.params.threshold_lo = cv->params.threshold_lo;  // resolved percentiles
+    m.params.threshold_hi = cv->params.threshold_hi;
+  }
   m.source_hash = content_hash(v);
   m.source_dims = v.dims();
   m.source_spacing = v.spacing();
@@ -111,7 +120,12 @@ VosModel precompute(const Volume& v, const CastVolume& cv, const PrecomputeParam
   m.lines = make_observation_lines(params.cones, params.lines_per_cone, params.staggered);
   t.lines_ms = ms_since(t0);
 
-  cast_rays(cv, m.mesh, m.lines, m.samples, &t.cast, workspace);
+  if (params.sampling == SamplingMode::Profile) {
+    const MarchVolume mv = prepare_march(v, params);
+    cast_profiles(v, mv, params, m.mesh, m.lines, m.samples, &t.cast, &t.lattice_samples);
+  } else {
+    cast_rays(*cv, m.mesh, m.lines, m.samples, &t.cast, workspace);
+  }
   t.cast_ms = t.cast.cast_ms;
   t.store_ms = t.cast.store_ms;
   t.total_ms = ms_since(t_all);
@@ -123,14 +137,26 @@ VosModel precompute(const Volume& v, const CastVolume& cv, const PrecomputeParam
   return m;
 }
 
+}  // namespace
+
+VosModel precompute(const Volume& v, const CastVolume& cv, const PrecomputeParams& params,
+                    PrecomputeTiming* timing, CastWorkspace* workspace) {
+  return precompute_impl(v, &cv, params, timing, workspace);
+}
+
 VosModel precompute(const Volume& v, const PrecomputeParams& params, PrecomputeTiming* timing) {
   validate_params(params);
   check_iso(v, params);
+  PrecomputeTiming t;
+  if (params.sampling == SamplingMode::Profile) {  // no high-pass filter: every sample is kept
+    VosModel m = precompute_impl(v, nullptr, params, &t, nullptr);
+    if (timing) *timing = t;
+    return m;
+  }
   const auto t0 = Clock::now();
   CastVolume cv = prepare_cast(v, params);
-  PrecomputeTiming t;
   t.filter_ms = ms_since(t0);
-  VosModel m = precompute(v, cv, params, &t);
+  VosModel m = precompute_impl(v, &cv, params, &t, nullptr);
   if (timing) *timing = t;
   return m;
 }

@@ -9,7 +9,9 @@
 //                 (meshoptimizer), then smooth_iterations of Taubin smoothing
 //                 (surface/simplify.h); the gradient normals are kept
 //   4. lines      make_observation_lines(cones, lines_per_cone, staggered)
-//   5. cast       cast_rays() into the SampleStore
+//   5. cast       Profile sampling (default): cast_profiles() — the DVR-consistent march and
+//                 adaptive profiles, no high-pass filter (step 1 is skipped);
+//                 Paper sampling: cast_rays() — voxel DDA + threshold
 // The result is identical byte for byte for any thread count (every stage is).
 #include <cstdint>
 #include <string>
@@ -26,6 +28,7 @@ struct PrecomputeTiming {
   std::size_t surface_vertices = 0;  // before simplification
   std::size_t surface_triangles = 0;
   CastStats cast;
+  std::uint64_t lattice_samples = 0;  // Profile sampling: Σ K, the DVR samples the knots stand for
 };
 
 // Checks the parameters a user can get wrong (cones, lines, thresholds, percentiles,
@@ -43,7 +46,8 @@ VosModel precompute(const Volume& v, const PrecomputeParams& params, PrecomputeT
 // The same with a caller-provided CastVolume (e.g. reused across runs with different line
 // counts); `cv` must come from prepare_cast() on `v` with the same iso/inside/threshold
 // (its resolved threshold is what the model records). The caller timed prepare_cast():
-// timing->filter_ms is kept as passed in and added to total_ms.
+// timing->filter_ms is kept as passed in and added to total_ms. With Profile sampling `cv`
+// is not used (the march needs no per-voxel preparation).
 VosModel precompute(const Volume& v, const CastVolume& cv, const PrecomputeParams& params,
                     PrecomputeTiming* timing = nullptr, CastWorkspace* workspace = nullptr);
 

@@ -11,7 +11,9 @@
 #include <tbb/parallel_for.h>
 
 #include "vos/compose/composite.h"
+#include "vos/compose/dvr_table.h"
 #include "vos/core/error.h"
+#include "vos/previs/trilinear.h"
 
 namespace vos {
 namespace {
@@ -40,63 +42,21 @@ bool clip_ray(glm::vec3 o, glm::vec3 d, glm::vec3 lo, glm::vec3 hi, RayBox& r) {
   return t0 < t1;
 }
 
-// Trilinear interpolation of raw voxel values at index-space p (clamped into the grid).
-template <class T> struct Sampler {
-  const T* v;
-  int nx, ny, nz;
-  std::size_t sy, sz;
-
-  float operator()(glm::vec3 p) const {
-    const float x = std::clamp(p.x, 0.0f, float(nx - 1));
-    const float y = std::clamp(p.y, 0.0f, float(ny - 1));
-    const float z = std::clamp(p.z, 0.0f, float(nz - 1));
-    const int ix = std::min(int(x), nx - 2), iy = std::min(int(y), ny - 2), iz = std::min(int(z), nz - 2);
-    const float fx = x - float(ix), fy = y - float(iy), fz = z - float(iz);
-    const T* c = v + std::size_t(ix) + sy * std::size_t(iy) + sz * std::size_t(iz);
-    const float c000 = float(c[0]), c100 = float(c[1]);
-    const float c010 = float(c[sy]), c110 = float(c[sy + 1]);
-    const float c001 = float(c[sz]), c101 = float(c[sz + 1]);
-    const float c011 = float(c[sz + sy]), c111 = float(c[sz + sy + 1]);
-    const float c00 = c000 + fx * (c100 - c000), c10 = c010 + fx * (c110 - c010);
-    const float c01 = c001 + fx * (c101 - c001), c11 = c011 + fx * (c111 - c011);
-    const float c0 = c00 + fy * (c10 - c00), c1 = c01 + fy * (c11 - c01);
-    return c0 + fz * (c1 - c0);
-  }
-
-  // The same without clamping, for positions known to lie in [0, n−1) on every axis (the
-  // march clips rays to a box shrunk by kInset, so int() never reaches n−1).
-  float inside(float x, float y, float z) const {
-    const int ix = int(x), iy = int(y), iz = int(z);
-    const float fx = x - float(ix), fy = y - float(iy), fz = z - float(iz);
-    const T* c = v + (std::size_t(ix) + sy * std::size_t(iy) + sz * std::size_t(iz));
-    const float c000 = float(c[0]), c100 = float(c[1]);
-    const float c010 = float(c[sy]), c110 = float(c[sy + 1]);
-    const float c001 = float(c[sz]), c101 = float(c[sz + 1]);
-    const float c011 = float(c[sz + sy]), c111 = float(c[sz + sy + 1]);
-    const float c00 = c000 + fx * (c100 - c000), c10 = c010 + fx * (c110 - c010);
-    const float c01 = c001 + fx * (c101 - c001), c11 = c011 + fx * (c111 - c011);
-    const float c0 = c00 + fy * (c10 - c00), c1 = c01 + fy * (c11 - c01);
-    return c0 + fz * (c1 - c0);
-  }
-};
-
-// Distance the sampling box is pulled in from the last grid point (index units), so that
-// float rounding of o + t·dir can never put a sample on or past the last voxel.
-constexpr float kInset = 1e-3f;
+constexpr float kInset = kTrilinearInset;
 
 // Everything the inner loop reads, copied by value so it stays in registers.
 template <class T> struct March {
-  Sampler<T> sample;
+  TrilinearSampler<T> sample;
   const glm::vec4* lut;
   float la, lb;
   int lut_max;
   float stop_t;
   bool shading;
-  float ka, kd, ks, shininess;
+  SampleLight light;
   glm::vec3 inv_spacing;
 
   // Samples k ∈ [k0, k1) at t_k = t0 + (k + ½)·dt along o + t·dir; true when the ray terminated.
-  bool run(glm::vec3 o, glm::vec3 dir, float t0, float dt, int k0, int k1, glm::vec3 light, RayAccumulator& acc,
+  bool run(glm::vec3 o, glm::vec3 dir, float t0, float dt, int k0, int k1, glm::vec3 light_dir, RayAccumulator& acc,
            std::uint64_t& n_samples, std::uint64_t& n_comp) const {
     n_samples += std::uint64_t(k1 > k0 ? k1 - k0 : 0);
     for (int k = k0; k < k1; ++k) {
@@ -108,7 +68,7 @@ template <class T> struct March {
       if (e.w <= 0.0f) continue;
       ++n_comp;
       glm::vec3 c(e);
-      if (shading) c = shade(c, glm::vec3(x, y, z), light);
+      if (shading) c = shade_with_cosine(c, sample.shading_cosine(glm::vec3(x, y, z), inv_spacing, light_dir), light);
       composite_sample(acc, shade_sample(c, e.w, 1.0f));
       if (ray_done(acc, stop_t)) {
         n_samples -= std::uint64_t(k1 - 1 - k);
@@ -118,15 +78,6 @@ template <class T> struct March {
     return false;
   }
 
-  glm::vec3 shade(glm::vec3 c, glm::vec3 p, glm::vec3 light) const {
-    const glm::vec3 g((sample(p + glm::vec3(1, 0, 0)) - sample(p - glm::vec3(1, 0, 0))) * inv_spacing.x,
-                      (sample(p + glm::vec3(0, 1, 0)) - sample(p - glm::vec3(0, 1, 0))) * inv_spacing.y,
-                      (sample(p + glm::vec3(0, 0, 1)) - sample(p - glm::vec3(0, 0, 1))) * inv_spacing.z);
-    const float gl = glm::length(g);
-    if (!(gl > 1e-6f)) return c;
-    const float ndl = std::abs(glm::dot(g, light)) / gl;
-    return c * (ka + kd * ndl) + glm::vec3(ks * std::pow(ndl, shininess));
-  }
 };
 
 void check_options(const DvrOptions& o) {
@@ -225,15 +176,9 @@ void DvrRenderer::set_transfer_function(const TransferFunction& tf) {
   lut_lo_ = r.min;
   lut_hi_ = r.max > r.min ? r.max : r.min + 1.0;
   const int n = opt_.lut_size;
-  lut_.resize(n);
-  // Opacity correction: α₀ is per one voxel of the smallest spacing; a sample spans `step` of them.
-  const double exponent = opt_.step;
-  for (int i = 0; i < n; ++i) {
-    const double x = lut_lo_ + (lut_hi_ - lut_lo_) * double(i) / double(n - 1);
-    const float a0 = std::clamp(tf.opacity_at(x), 0.0f, 1.0f);
-    const float a = a0 >= 1.0f ? 1.0f : float(1.0 - std::pow(1.0 - double(a0), exponent));
-    lut_[i] = glm::vec4(tf.color_at(x), a);
-  }
+  // The shared table (compose/dvr_table.h): α₀ per one voxel of the smallest spacing, a sample
+  // spans `step` of them.
+  lut_ = make_dvr_table(tf, lut_lo_, lut_hi_, n, opt_.step).point;
   // index = (real − lo)·(n−1)/(hi − lo), real = slope·raw + intercept.
   const double s = double(n - 1) / (lut_hi_ - lut_lo_);
   lut_a_ = float(vol_->slope() * s);
@@ -280,9 +225,9 @@ void DvrRenderer::render_tiles(const T* voxels, const Camera& cam, Image& out, D
   const float fB = float(opt_.macro_cell);
   const bool skip = opt_.empty_space_skipping;
   const glm::vec4 bg = opt_.background;
-  const March<T> march{{voxels, d.x, d.y, d.z, std::size_t(d.x), std::size_t(d.x) * std::size_t(d.y)},
+  const March<T> march{TrilinearSampler<T>(voxels, d.x, d.y, d.z),
                        lut_.data(), lut_a_, lut_b_, int(lut_.size()) - 1, stop_transmittance(termination_),
-                       opt_.shading, opt_.ambient, opt_.diffuse, opt_.specular, opt_.shininess, inv_spacing};
+                       opt_.shading, SampleLight{opt_.ambient, opt_.diffuse, opt_.specular, opt_.shininess}, inv_spacing};
   const glm::ivec3 cells = cells_;
   const std::uint8_t* cell_empty = cell_empty_.data();
   const int tiles_x = (out.width + kTile - 1) / kTile, tiles_y = (out.height + kTile - 1) / kTile;

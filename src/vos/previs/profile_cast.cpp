@@ -1,0 +1,211 @@
+// Profile casting (see profile_cast.h) and the march's preparation (ray_march.h).
+#include "vos/previs/profile_cast.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/partitioner.h>
+
+#include "vos/core/error.h"
+#include "vos/core/huge_pages.h"
+#include "vos/core/progress.h"
+
+namespace vos {
+
+MarchVolume prepare_march(const Volume& v, const PrecomputeParams& p) {
+  if (v.empty()) throw Error("volume", "is empty");
+  const glm::ivec3 d = v.dims();
+  if (d.x < 2 || d.y < 2 || d.z < 2)
+    throw Error("volume", "needs at least 2 voxels along each axis for trilinear sampling");
+  if (!std::isfinite(p.iso)) throw Error("--iso", "must be a finite number");
+  if (!(p.step > 0.0 && p.step <= 16.0)) throw Error("--step", "must be in (0, 16] voxels");
+  if (!(p.outside_tolerance >= 0.0 && p.outside_tolerance <= 16.0))
+    throw Error("--outside-tolerance", "must be in 0..16 voxel diagonals");
+  MarchVolume m;
+  m.volume = &v;
+  m.dims = d;
+  // The same float values quality/dvr.cpp derives from the volume.
+  const glm::vec3 spacing(v.spacing());
+  m.origin = glm::vec3(v.origin());
+  m.inv_spacing = 1.0f / spacing;
+  m.box_hi = glm::vec3(d - 1) - kTrilinearInset;
+  m.unit_mm = std::min({spacing.x, spacing.y, spacing.z});
+  m.step_mm = float(p.step) * m.unit_mm;
+  m.tolerance_mm = float(p.outside_tolerance * glm::length(v.spacing()));
+  // inside ⇔ slope·raw + intercept ≥ iso (above) ⇔ raw ≥ (iso − intercept)/slope for slope > 0.
+  m.iso_raw = float((p.iso - v.intercept()) / v.slope());
+  m.inside_above_raw = p.inside_above == (v.slope() > 0.0);
+  m.first_exit = p.ray_end == RayEnd::FirstExit;
+  const double diag_mm = glm::length(glm::dvec3(d) * v.spacing());
+  m.max_samples = static_cast<std::uint32_t>(std::ceil(diag_mm / double(m.step_mm))) + 4;
+  return m;
+}
+
+double profile_tolerance_units(const Volume& v, const PrecomputeParams& p) {
+  if (!(p.profile_tolerance >= 0.0 && p.profile_tolerance <= 1.0))
+    throw Error("--profile-tolerance", "must be a fraction of the value range in [0, 1]");
+  const ValueRange r = v.range();
+  return p.profile_tolerance * (r.max - r.min);
+}
+
+ProfileEncoder prepare_profile_store(const Volume& v, const MarchVolume& mv, const PrecomputeParams& params,
+                                     SampleStore& store) {
+  const ValueRange range = v.range();
+  store.layout = SampleLayout::Profile;
+  store.intensity_offset = range.min;
+  store.intensity_scale = range.max > range.min ? (range.max - range.min) / 65535.0 : 1.0;
+  store.step_mm = mv.step_mm;
+  store.unit_mm = mv.unit_mm;
+  ProfileEncoder e;
+  e.slope = v.slope();
+  e.intercept = v.intercept();
+  e.offset = store.intensity_offset;
+  e.inv_scale = 1.0 / store.intensity_scale;
+  e.eps_raw = static_cast<float>(profile_tolerance_units(v, params) / std::abs(v.slope()));
+  e.shade = params.record_shading;
+  return e;
+}
+
+namespace {
+
+double ms_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+template <class T>
+void cast_chunk(const MarchVolume& mv, const TrilinearSampler<T>& sampler, const ProfileEncoder& enc, const Mesh& mesh, const ObservationLines& lines, std::uint32_t v0, std::uint32_t v1,
+                ProfileChunk& c, SampleStore& out) {
+  c.vertex_items.clear();
+  c.marched = c.lattice = c.empty = 0;
+  const std::size_t max_ray = mv.max_samples;
+  if (c.values.size() < max_ray) c.values.resize(max_ray);
+  if (c.knots.size() < max_ray) c.knots.resize(max_ray);
+  std::size_t n = 0;
+  const int k = lines.count();
+  const glm::vec3* local = lines.local.data();
+  for (std::uint32_t v = v0; v < v1; ++v) {
+    const glm::mat3 frame = tangent_frame(mesh.normals[v]);
+    const glm::vec3 origin = mesh.positions[v];
+    std::uint64_t vertex_items = 0;
+    for (int l = 0; l < k; ++l) {
+      if (c.intensity.size() < n + max_ray) {
+        const std::size_t grow = std::max(2 * c.intensity.size(), n + max_ray);
+        c.intensity.resize(grow);
+        c.steps.resize(grow);
+        if (enc.shade) c.shade.resize(grow);
+      }
+      const glm::vec3 r = frame * local[l];
+      const MarchResult m = march_ray(mv, sampler, origin, -r, c.values.data());
+      const std::uint32_t kn =
+          encode_profile_ray(enc, mv, sampler, m, c.values.data(), r, c.knots.data(), c.intensity.data() + n,
+                             c.steps.data() + n, enc.shade ? c.shade.data() + n : nullptr);
+      out.ray_count[std::uint64_t(v) * std::uint64_t(k) + std::uint64_t(l)] = static_cast<std::uint16_t>(kn);
+      n += kn;
+      vertex_items += kn;
+      c.marched += m.marched;
+      c.lattice += m.samples;
+      c.empty += m.samples == 0;
+    }
+    c.vertex_items.push_back(vertex_items);
+  }
+  c.items = n;
+}
+
+}  // namespace
+
+void cast_profiles(const Volume& vol, const MarchVolume& mv, const PrecomputeParams& params, const Mesh& mesh,
+                   const ObservationLines& lines, SampleStore& out, CastStats* stats, std::uint64_t* lattice_samples,
+                   ProfileWorkspace* workspace) {
+  const auto t0 = std::chrono::steady_clock::now();
+  if (mv.volume != &vol) throw Error("cast", "MarchVolume was prepared for another volume");
+  if (mesh.normals.size() != mesh.positions.size())
+    throw Error("mesh", "has " + std::to_string(mesh.normals.size()) + " normals for " +
+                            std::to_string(mesh.positions.size()) + " vertices");
+  if (int(lines.local.size()) != lines.count() || lines.count() < 1)
+    throw Error("observation lines", "direction count does not match cones x lines");
+  if (mesh.vertex_count() > 0xFFFFFFFFull) throw Error("mesh", "too many vertices");
+  const auto nv = static_cast<std::uint32_t>(mesh.vertex_count());
+  const auto k = static_cast<std::uint32_t>(lines.count());
+  const std::uint64_t rays = std::uint64_t(nv) * k;
+  const bool with_shade = params.record_shading;
+
+  ProfileWorkspace local_ws;
+  ProfileWorkspace& ws = workspace ? *workspace : local_ws;
+  const std::size_t nchunks = (nv + kCastChunkVertices - 1) / kCastChunkVertices;
+  if (ws.chunks.size() < nchunks) ws.chunks.resize(nchunks);
+
+  const ProfileEncoder enc = prepare_profile_store(vol, mv, params, out);
+  out.ray_length.clear();
+  out.position.clear();
+  if (!with_shade) out.shade.clear();
+  out.vertex_count = nv;
+  out.lines_per_vertex = k;
+  detail::resize_huge(out.ray_count, rays);
+
+  {
+    Progress progress("cast", nv);
+    vol.visit([&](const auto* vox) {
+      using T = std::remove_cv_t<std::remove_pointer_t<decltype(vox)>>;
+      const TrilinearSampler<T> sampler(vox, mv.dims.x, mv.dims.y, mv.dims.z);
+      tbb::parallel_for(
+          tbb::blocked_range<std::size_t>(0, nchunks, 1),
+          [&](const tbb::blocked_range<std::size_t>& r) {
+            for (std::size_t c = r.begin(); c < r.end(); ++c) {
+              const auto v0 = static_cast<std::uint32_t>(c * kCastChunkVertices);
+              const auto v1 = std::min<std::uint32_t>(nv, v0 + kCastChunkVertices);
+              cast_chunk(mv, sampler, enc, mesh, lines, v0, v1, ws.chunks[c], out);
+              progress.advance(v1 - v0);
+            }
+          },
+          tbb::simple_partitioner());
+    });
+  }
+  const double cast_ms = ms_since(t0);
+  const auto t1 = std::chrono::steady_clock::now();
+
+  std::vector<std::uint64_t> base(nchunks + 1, 0);
+  for (std::size_t c = 0; c < nchunks; ++c) base[c + 1] = base[c] + ws.chunks[c].items;
+  const std::uint64_t total = base[nchunks];
+  detail::resize_huge(out.intensity, total);
+  detail::resize_huge(out.steps, total);
+  if (with_shade) detail::resize_huge(out.shade, total);
+  detail::resize_huge(out.vertex_offset, std::size_t(nv) + 1);
+  tbb::parallel_for(std::size_t(0), nchunks, [&](std::size_t c) {
+    const ProfileChunk& ch = ws.chunks[c];
+    if (ch.items) {
+      std::memcpy(out.intensity.data() + base[c], ch.intensity.data(), ch.items * 2);
+      std::memcpy(out.steps.data() + base[c], ch.steps.data(), ch.items);
+      if (with_shade) std::memcpy(out.shade.data() + base[c], ch.shade.data(), ch.items);
+    }
+    std::uint64_t o = base[c];
+    const std::size_t v0 = c * kCastChunkVertices;
+    for (std::size_t i = 0; i < ch.vertex_items.size(); ++i) {
+      out.vertex_offset[v0 + i] = o;
+      o += ch.vertex_items[i];
+    }
+  });
+  out.vertex_offset[nv] = total;
+
+  std::uint64_t lattice = 0;
+  if (stats) *stats = CastStats{};
+  for (std::size_t c = 0; c < nchunks; ++c) {
+    lattice += ws.chunks[c].lattice;
+    if (stats) {
+      stats->voxel_steps += ws.chunks[c].marched;
+      stats->empty_rays += ws.chunks[c].empty;
+    }
+  }
+  if (lattice_samples) *lattice_samples = lattice;
+  if (stats) {
+    stats->rays = rays;
+    stats->samples = total;
+    stats->cast_ms = cast_ms;
+    stats->store_ms = ms_since(t1);
+  }
+}
+
+}  // namespace vos

@@ -1,0 +1,94 @@
+#pragma once
+// Profile casting: the DVR-consistent pre-visualization (`--sampling profile`, the default).
+// For every surface vertex and observation line r, the ray from the vertex along −r is marched
+// exactly as DVR samples a ray (previs/ray_march.h: trilinear values at t_k = (k + ½)·Δ,
+// the start/end rules on those samples), reduced to an adaptive piecewise-linear profile
+// within the tolerance (previs/ray_profile.h), and stored as knots in the SampleStore's
+// Profile layout (model/sample_store.h): quantized value, lattice steps, and the head-light
+// cosine |n̂·r| of the trilinear gradient at the knot (the light of a viewer looking along
+// the line is known exactly here, so per-sample shading like `vos dvr --shading` can be
+// applied at composition time without the volume).
+//
+// What composition later integrates is then, per ray, the DVR's own emission–absorption sum
+// along the line, with the samples between knots replaced by their linear interpolation
+// (compose/compose.h): lossless for ε = 0, and within ε in intensity everywhere else.
+//
+// Whole cast: vertices in fixed chunks of kCastChunkVertices (previs/ray_cast.h), each chunk
+// into its own buffers, concatenated in chunk order: the store is byte-identical for any
+// thread count.
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include "vos/core/volume.h"
+#include "vos/model/observation_lines.h"
+#include "vos/model/sample_store.h"
+#include "vos/model/vos_model.h"
+#include "vos/previs/ray_cast.h"
+#include "vos/previs/ray_march.h"
+#include "vos/previs/ray_profile.h"
+#include "vos/surface/mesh.h"
+
+namespace vos {
+
+// The profile tolerance of `params` in the volume's real units: profile_tolerance is a
+// fraction of the volume's value range (max − min). Throws vos::Error("--profile-tolerance")
+// outside [0, 1].
+double profile_tolerance_units(const Volume& v, const PrecomputeParams& params);
+
+// The store's quantization of knot values and the fit tolerance, in raw units.
+struct ProfileEncoder {
+  double slope = 1.0, intercept = 0.0, offset = 0.0, inv_scale = 1.0;
+  float eps_raw = 0.0f;
+  bool shade = true;
+  std::uint16_t code(float raw) const {
+    const double q = std::round((slope * double(raw) + intercept - offset) * inv_scale);
+    return static_cast<std::uint16_t>(std::clamp(q, 0.0, 65535.0));
+  }
+};
+// Sets `store`'s Profile-layout header (layout, value quantization over the volume's range,
+// step, unit; arrays untouched) and returns the matching encoder.
+ProfileEncoder prepare_profile_store(const Volume& v, const MarchVolume& mv, const PrecomputeParams& params,
+                                     SampleStore& store);
+
+// Fits and encodes one marched ray (march_ray() output `m`, `values`) into knots: codes, steps
+// and (enc.shade) shade codes for a viewer looking along `light` (= −march direction). Writes
+// up to m.samples entries to q/steps/shade, using `scratch` (≥ m.samples knots). Returns the
+// knot count. The one encoding of cast_profiles() and of the exact profile reference.
+template <class T>
+inline std::uint32_t encode_profile_ray(const ProfileEncoder& enc, const MarchVolume& mv,
+                                        const TrilinearSampler<T>& sampler, const MarchResult& m,
+                                        const float* values, glm::vec3 light, ProfileKnot* scratch,
+                                        std::uint16_t* q, std::uint8_t* steps, std::uint8_t* shade) {
+  const std::uint32_t kn = fit_profile(values, m.samples, enc.eps_raw, 255, scratch);
+  for (std::uint32_t i = 0; i < kn; ++i) {
+    q[i] = enc.code(scratch[i].value);
+    steps[i] = static_cast<std::uint8_t>(i + 1 < kn ? scratch[i + 1].index - scratch[i].index : 1);
+  }
+  if (enc.shade)
+    for (std::uint32_t i = 0; i < kn; ++i)
+      shade[i] = shade_code(sampler.shading_cosine(sample_position(m, mv, scratch[i].index), mv.inv_spacing, light));
+  return kn;
+}
+
+struct ProfileChunk {
+  std::vector<std::uint16_t> intensity;
+  std::vector<std::uint8_t> steps, shade;
+  std::vector<float> values;        // scratch: one ray's samples
+  std::vector<ProfileKnot> knots;   // scratch: one ray's knots
+  std::vector<std::uint64_t> vertex_items;
+  std::uint64_t items = 0, marched = 0, lattice = 0, empty = 0;
+};
+struct ProfileWorkspace {
+  std::vector<ProfileChunk> chunks;
+};
+
+// Casts every (vertex, line) ray of `mesh` into `out` (Profile layout; its vectors are
+// reused). `stats`: rays, samples = knots, voxel_steps = trilinear samples marched,
+// empty_rays; lattice_samples receives Σ K (the DVR samples the profiles stand for).
+void cast_profiles(const Volume& v, const MarchVolume& mv, const PrecomputeParams& params, const Mesh& mesh,
+                   const ObservationLines& lines, SampleStore& out, CastStats* stats = nullptr,
+                   std::uint64_t* lattice_samples = nullptr, ProfileWorkspace* workspace = nullptr);
+
+}  // namespace vos
