@@ -9,10 +9,12 @@
 //
 //   bench_compose [--synthetic] [--vertices N] [--mean-samples S] [--runs R] [--threads T]
 //                 [--percentile P] [--data FILE] [--iso V] [--kernel auto|portable|avx2]
+//                 [--sampling profile|paper] [--tolerance F] [--surfaces full,84k]
 // --synthetic: no data needed; deterministic pseudo-random stores of N vertices (default
 // 84000) × k lines × about S samples per ray (uniform 0…2S, default 20), 8-bit codes.
-// Real mode keeps the voxels whose gradient magnitude is above the P-th percentile
-// (default 75) as samples.
+// Real mode precomputes the stent with the default DVR-consistent profile sampling (knots
+// within --tolerance, vos precompute's --profile-tolerance), or with --sampling paper keeps
+// the voxels whose gradient magnitude is above the P-th percentile (default 75) as samples.
 //
 // Each timing: one cold run, then the median of R (default 7) steady runs, the output buffer
 // reused (compose_into), bake included. The last line is one JSON object.
@@ -145,6 +147,8 @@ int main(int argc, char** argv) {
   std::uint32_t vertices = 84000;
   int mean_samples = 20, runs = 7, threads = 0;
   double percentile = 75.0, iso = 16.5;
+  std::string sampling = "profile", surfaces = "full,84k";
+  double tolerance = PrecomputeParams{}.profile_tolerance;
   std::string data = (bench::shared_data_dir() / "stent_128x128x256_uint8.raw.gz").string();
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -163,13 +167,17 @@ int main(int argc, char** argv) {
     else if (a == "--percentile") percentile = std::atof(next());
     else if (a == "--iso") iso = std::atof(next());
     else if (a == "--data") data = next();
+    else if (a == "--sampling") sampling = next();
+    else if (a == "--tolerance") tolerance = std::atof(next());
+    else if (a == "--surfaces") surfaces = next();
     else if (a == "--kernel") {
       const std::string k = next();
       g_options.kernel = k == "portable" ? ComposeKernel::Portable : k == "avx2" ? ComposeKernel::Avx2 : ComposeKernel::Auto;
     }
     else {
       std::fprintf(stderr, "usage: bench_compose [--synthetic] [--vertices N] [--mean-samples S] [--runs R] "
-                           "[--threads T] [--percentile P] [--iso V] [--data FILE]\n");
+                           "[--threads T] [--percentile P] [--iso V] [--data FILE] [--sampling profile|paper] "
+                           "[--tolerance F] [--surfaces full,84k]\n");
       return 2;
     }
   }
@@ -191,7 +199,10 @@ int main(int argc, char** argv) {
       p.iso = iso;
       p.percentile_lo = percentile;
       p.percentile_hi = 100.0;
+      p.sampling = sampling == "paper" ? SamplingMode::Paper : SamplingMode::Profile;
+      p.profile_tolerance = tolerance;
       for (const char* surface : {"full", "84k"}) {
+        if (surfaces.find(surface) == std::string::npos) continue;
         p.target_vertices = std::string(surface) == "84k" ? 84000 : 0;
         for (int cones : cone_counts) {
           p.cones = cones;
@@ -237,6 +248,7 @@ int main(int argc, char** argv) {
   for (const Result& r : results)
     if (r.name == "8x8" && (r.surface == "84k" || r.surface == "synthetic" || !head)) head = &r;
   std::string json = "{\"bench\":\"compose\",\"mode\":\"" + std::string(synthetic ? "synthetic" : "stent") +
+                     "\",\"sampling\":\"" + (synthetic ? std::string("paper") : sampling) +
                      "\",\"kernel\":\"" + (avx2 ? "avx2" : "portable") + "\",\"threads\":" +
                      std::to_string(active_threads()) + ",\"runs\":" + std::to_string(runs);
   char buf[512];

@@ -47,7 +47,8 @@ Command add_dvr_command(CLI::App& app) {
   sub->add_option("--step", o->step, "Sample spacing in voxels (of the smallest spacing)")->capture_default_str();
   sub->add_flag("--shading", o->shading, "Gradient (Blinn-Phong) shading with a head light");
   sub->add_flag("--no-skip", o->no_skip, "Disable empty-space skipping (same image, slower)");
-  sub->add_option("--background", o->background, "Background R,G,B[,A] in [0,1] (default 0,0,0,0: transparent)")
+  sub->add_option("--background", o->background,
+                  "Background R,G,B[,A] in [0,1] (default 0,0,0,1: opaque black, as vos render and vos reference)")
       ->delimiter(',');
   sub->add_option("--frame", o->frame, "Frame this .vos model's surface (same camera as vos render)");
   sub->add_option("--orbit", o->orbit, "Render N views around the volume into numbered PNGs")
@@ -58,7 +59,7 @@ Command add_dvr_command(CLI::App& app) {
             dopt.step = o->step;
             dopt.shading = o->shading;
             dopt.empty_space_skipping = !o->no_skip;
-            dopt.background = parse_background(o->background, glm::vec4(0.0f));
+            dopt.background = parse_background(o->background, glm::vec4(0.0f, 0.0f, 0.0f, 1.0f));
             const Volume v = load_volume_arg(o->input, *o->raw);
             const ValueRange r = v.range();
             std::string tf_source;

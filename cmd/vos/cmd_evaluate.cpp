@@ -1,18 +1,28 @@
-// vos evaluate — VoS against the exact reference over an orbit (quality/evaluate.h).
+// vos evaluate — VoS against a reference over an orbit (quality/evaluate.h).
 //
-//   vos evaluate model.vos --volume PATH [raw flags] [--views 36] [--select nearest|blend|both]
-//                [--face average|smooth] [--shading on|off] [--samples 1] [--sharpness K]
-//                [--tf FILE|PRESET ...] [camera flags: start azimuth, elevation, zoom, size ...]
-//                [--configs 3x8,6x8,8x8] [--reference-surface model|full] [--per-view]
-//                [--save DIR] [--json FILE] [--egl-device D]
+//   vos evaluate model.vos --volume PATH [raw flags] [--views 36] [--against dvr|vos]
+//                [--select nearest|blend|both] [--face average|smooth] [--shading auto|on|off]
+//                [--samples 1] [--sharpness K] [--tf FILE|PRESET ...]
+//                [camera flags: start azimuth, elevation, zoom, size ...]
+//                [--configs 3x8,6x8,8x8] [--sampling profile,paper] [--reference-surface model|full]
+//                [--oracle] [--per-view] [--save DIR] [--json FILE] [--egl-device D]
 //
 // Every view i of the orbit (azimuth advanced by 360°·i/views, as vos render --orbit) is
-// rendered by VoS (OpenGL, the model's colours composed with the TF) and by the exact
-// reference (CPU), and scored with PSNR and SSIM over the foreground. Printed per selection:
-// mean and worst PSNR/SSIM and the mean frame time of each renderer.
+// rendered by VoS (OpenGL, the model's colours composed with the TF) and by the reference
+// (CPU), and scored with PSNR and SSIM over the foreground, both seen over opaque black.
+// --against dvr (default): the volume-rendering reference (quality/dvr_reference.h) — `vos
+// dvr`'s integration of the true view ray from its surface hit to where it leaves the surface;
+// --against vos: the exact reference of the model's own sampling (quality/reference.h for
+// paper models, the profile kind of DvrReference for profile models).
+// --shading: per-sample head-light shading in both (profile models compose it; paper models,
+// which keep no gradients, get the renderer's surface shading instead); auto = the VoS default
+// (compose.h kDefaultSampleShading). Printed per selection: mean and worst PSNR/SSIM and the
+// mean frame time of each renderer.
 //
 // --configs precomputes the model's volume once per configuration (same surface, same filter
-// and threshold, only cones × lines changed) and prints one table row per configuration: the
+// and threshold, only cones × lines changed) — and with --sampling once per sampling mode
+// too (e.g. profile,paper: the paper's scheme and the DVR-consistent profiles against the SAME
+// reference images) — and prints one table row per configuration: the
 // paper's Table 1 quantities measured here (pre-visualization time = ray casting + store,
 // recomposition best case = every sample opaque, worst case = every sample composed, VoS
 // frame time), memory, and the quality of nearest and blended selection against the SAME
@@ -40,6 +50,7 @@
 #include "vos/core/error.h"
 #include "vos/model/model_file.h"
 #include "vos/previs/precompute.h"
+#include "vos/previs/ray_cast.h"
 #include "vos/quality/evaluate.h"
 #include "vos/render/gl_context.h"
 #include "vos/render/png.h"
@@ -48,11 +59,12 @@ namespace vos::cmd {
 namespace {
 
 // Median compose time of a TF over `runs` calls (the output buffer reused, as an editor would).
-double compose_ms(const SampleStore& store, const TransferFunction& tf, LineColors& out, int runs = 3) {
+double compose_ms(const SampleStore& store, const TransferFunction& tf, LineColors& out, const ComposeOptions& co,
+                  int runs = 3) {
   std::vector<double> t;
   for (int i = 0; i < runs; ++i) {
     ComposeStats st;
-    compose_into(store, tf, out, {}, &st);
+    compose_into(store, tf, out, co, &st);
     t.push_back(st.total_ms);
   }
   std::sort(t.begin(), t.end());
@@ -105,10 +117,10 @@ nlohmann::json score_json(const OrbitScore& s, bool per_view) {
 }  // namespace
 
 Command add_evaluate_command(CLI::App& app) {
-  auto* sub = app.add_subcommand("evaluate", "Score VoS against the exact reference over an orbit of views");
+  auto* sub = app.add_subcommand("evaluate", "Score VoS against the DVR (or exact VoS) reference over an orbit of views");
   struct Opts {
-    std::string model, volume, select = "both", face = "average", shading = "off", configs, reference_surface = "model",
-                                    save, json, device;
+    std::string model, volume, select = "both", face = "average", shading = "auto", configs, reference_surface = "model",
+                                    save, json, device, against = "dvr", sampling;
     std::shared_ptr<RawFlags> raw;
     TfFlags tf;
     CameraFlags camera;
@@ -122,14 +134,21 @@ Command add_evaluate_command(CLI::App& app) {
       ->required();
   o->raw = add_raw_options(sub);
   sub->add_option("--views", o->views, "Views in the orbit")->check(CLI::Range(1, 3600))->capture_default_str();
+  sub->add_option("--against", o->against,
+                  "Reference: dvr (volume rendering of the true view ray inside the surface, like vos dvr) or vos "
+                  "(the model's own sampling along the true view ray)")
+      ->check(CLI::IsMember({"dvr", "vos"}))
+      ->capture_default_str();
   sub->add_option("--select", o->select, "Line selection to score: nearest, blend or both")
       ->check(CLI::IsMember({"nearest", "blend", "both"}))
       ->capture_default_str();
   sub->add_option("--face", o->face, "VoS face colour: average (paper) or smooth")
       ->check(CLI::IsMember({"average", "smooth"}))
       ->capture_default_str();
-  sub->add_option("--shading", o->shading, "Head-light shading on both images")
-      ->check(CLI::IsMember({"on", "off"}))
+  sub->add_option("--shading", o->shading,
+                  "Head-light shading of the samples in both images (auto: the VoS default; paper models get surface "
+                  "shading)")
+      ->check(CLI::IsMember({"auto", "on", "off"}))
       ->capture_default_str();
   sub->add_option("--samples", o->samples, "VoS MSAA samples (1: pixel-exact silhouettes like the reference)")
       ->check(CLI::Range(1, 16))
@@ -138,6 +157,9 @@ Command add_evaluate_command(CLI::App& app) {
   add_tf_flags(sub, o->tf);
   add_camera_flags(sub, o->camera);
   sub->add_option("--configs", o->configs, "Precompute and score each CONESxLINES configuration, e.g. 3x8,6x8,8x8");
+  sub->add_option("--sampling", o->sampling,
+                  "With or without --configs: precompute and score these sampling modes, e.g. profile,paper "
+                  "(default: the model's)");
   sub->add_option("--reference-surface", o->reference_surface,
                   "Reference on the model's surface, or on the full-resolution iso-surface (simplification study)")
       ->check(CLI::IsMember({"model", "full"}))
@@ -159,9 +181,21 @@ Command add_evaluate_command(CLI::App& app) {
               throw Error("--sharpness", "must be a positive number (0 = default)");
             const std::vector<glm::ivec2> configs = o->configs.empty() ? std::vector<glm::ivec2>{}
                                                                        : parse_configs(o->configs);
+            std::vector<SamplingMode> samplings;
+            if (!o->sampling.empty()) {
+              std::size_t i = 0;
+              while (i <= o->sampling.size()) {
+                const std::size_t j = std::min(o->sampling.find(',', i), o->sampling.size());
+                const std::string w = o->sampling.substr(i, j - i);
+                if (w == "profile") samplings.push_back(SamplingMode::Profile);
+                else if (w == "paper") samplings.push_back(SamplingMode::Paper);
+                else throw Error("--sampling", "expected profile and/or paper, comma separated, got '" + w + "'");
+                i = j + 1;
+              }
+            }
+            const bool shading = o->shading == "auto" ? kDefaultSampleShading : o->shading == "on";
             RenderOptions ro;
             ro.face = o->face == "smooth" ? FaceColoring::Smooth : FaceColoring::Average;
-            ro.shading = o->shading == "on";
             ro.samples = o->samples;
             ro.blend_sharpness = o->sharpness;
             ro.background = glm::vec4(0.0f);  // transparent: the foreground mask is the coverage
@@ -174,13 +208,21 @@ Command add_evaluate_command(CLI::App& app) {
             std::string stored_tf;
             VosModel model = load_model(o->model, nullptr, &stored_tf);
             const Volume volume = load_source_volume(o->volume, *o->raw, model);
-            const CastVolume cv = prepare_cast(volume, model.params);
+            if (samplings.empty()) samplings.push_back(model.params.sampling);
             std::string tf_source;
             const TransferFunction tf =
                 resolve_tf(o->tf, model.source_min, model.source_max, stored_tf, o->model, &tf_source);
             const Bounds box = bounds(model.mesh);
             std::vector<Camera> cams;
             for (int i = 0; i < o->views; ++i) cams.push_back(orbit_view(o->camera, box, i, o->views));
+            // Paper sampling needs the high-pass flags (computed once, for every paper row).
+            PrecomputeParams paper_params = model.params;
+            paper_params.sampling = SamplingMode::Paper;
+            const bool need_cast =
+                std::find(samplings.begin(), samplings.end(), SamplingMode::Paper) != samplings.end() ||
+                (o->against == "vos" && model.params.sampling == SamplingMode::Paper);
+            CastVolume cv;
+            if (need_cast) cv = prepare_cast(volume, paper_params);
             const auto t1 = clock::now();
 
             // Reference images, once.
@@ -192,25 +234,46 @@ Command add_evaluate_command(CLI::App& app) {
               p.target_vertices = 0;
               p.decimate = 1.0;
               p.smooth_iterations = 0;
-              full = precompute(volume, cv, p);
+              full = p.sampling == SamplingMode::Paper ? precompute(volume, cv, p) : precompute(volume, p);
               ref_mesh = &full.mesh;
             }
-            const ExactReference ref(*ref_mesh, cv);
-            const ReferenceTables tables = make_reference_tables(tf, cv);
-            const ReferenceOrbit ref_orbit = render_reference_orbit(ref, tables, cams, reference_options_for(ro));
+            DvrReferenceOptions dro;
+            dro.shading = shading;
+            dro.background = glm::vec4(0.0f);
+            dro.profile = o->against == "vos";
+            const bool exact_paper = o->against == "vos" && model.params.sampling == SamplingMode::Paper;
+            std::unique_ptr<DvrReference> dref;
+            std::unique_ptr<ExactReference> eref;
+            ReferenceTables tables;
+            ReferenceOrbit ref_orbit;
+            double bvh_ms = 0.0;
+            if (exact_paper) {
+              eref = std::make_unique<ExactReference>(*ref_mesh, cv);
+              tables = make_reference_tables(tf, cv);
+              RenderOptions r = ro;
+              r.shading = shading;
+              ref_orbit = render_reference_orbit(*eref, tables, cams, reference_options_for(r));
+              bvh_ms = eref->bvh_ms();
+            } else {
+              dref = std::make_unique<DvrReference>(*ref_mesh, volume, model.params);
+              dref->set_transfer_function(tf, dro);
+              ref_orbit = render_reference_orbit(*dref, cams);
+              bvh_ms = dref->bvh_ms();
+            }
             if (!o->save.empty()) write_png((std::filesystem::path(o->save) / "reference.png").string(), ref_orbit.images[0]);
             std::printf("model %s: %zu vertices, %d x %d lines; volume %s; transfer function %s (load + prepare %.0f ms)\n",
                         o->model.c_str(), model.mesh.vertex_count(), model.lines.cones, model.lines.lines_per_cone,
                         o->volume.c_str(), tf_source.c_str(), ms(t0, t1));
-            std::printf("reference: %s surface, %zu triangles, BVH %.0f ms, %.1f ms/frame (CPU, %dx%d), %d views\n",
-                        o->reference_surface.c_str(), ref_mesh->triangle_count(), ref.bvh_ms(), ref_orbit.mean_ms(),
-                        cams[0].width, cams[0].height, o->views);
+            std::printf("reference: %s (%s surface, %zu triangles), BVH %.0f ms, %.1f ms/frame (CPU, %dx%d), %d views, "
+                        "shading %s\n",
+                        o->against == "dvr" ? "volume rendering" : "exact VoS", o->reference_surface.c_str(),
+                        ref_mesh->triangle_count(), bvh_ms, ref_orbit.mean_ms(), cams[0].width, cams[0].height, o->views,
+                        shading ? "on" : "off");
 
-            GlContext::Options co;
-            co.device = o->device;
-            GlContext ctx(co);
-            std::printf("VoS: OpenGL %s; face %s, shading %s, %dx MSAA\n", ctx.description().c_str(), o->face.c_str(),
-                        o->shading.c_str(), o->samples);
+            GlContext::Options gco;
+            gco.device = o->device;
+            GlContext ctx(gco);
+            std::printf("VoS: OpenGL %s; face %s, %dx MSAA\n", ctx.description().c_str(), o->face.c_str(), o->samples);
 
             nlohmann::json out = {{"model", o->model},
                                   {"volume", o->volume},
@@ -220,7 +283,8 @@ Command add_evaluate_command(CLI::App& app) {
                                   {"height", cams[0].height},
                                   {"elevation", o->camera.elevation},
                                   {"face", o->face},
-                                  {"shading", o->shading},
+                                  {"shading", shading ? "on" : "off"},
+                                  {"against", o->against},
                                   {"reference_surface", o->reference_surface},
                                   {"reference_ms", ref_orbit.mean_ms()},
                                   {"vertices", model.mesh.vertex_count()},
@@ -229,81 +293,107 @@ Command add_evaluate_command(CLI::App& app) {
             nlohmann::json rows = nlohmann::json::array();
             if (o->oracle) {
               // The oracle's vertices are the model's (a simplified model is sampled coarser).
-              const ExactReference model_ref(model.mesh, cv);
               std::vector<Image> imgs;
-              const OrbitScore s = score_oracle(ctx, model_ref, tables, model.mesh, ro, cams, ref_orbit, {},
-                                                o->save.empty() ? nullptr : &imgs);
+              RenderOptions r = ro;
+              r.shading = exact_paper && shading;
+              OrbitScore s;
+              if (exact_paper) {
+                const ExactReference model_ref(model.mesh, cv);
+                s = score_oracle(ctx, model_ref, tables, model.mesh, r, cams, ref_orbit, {},
+                                 o->save.empty() ? nullptr : &imgs);
+              } else {
+                DvrReference model_ref(model.mesh, volume, model.params);
+                model_ref.set_transfer_function(tf, dro);
+                s = score_oracle(
+                    ctx, [&](const Camera& c) { return exact_vertex_colors(model_ref, model.mesh, c); }, model.mesh, r,
+                    cams, ref_orbit, {}, o->save.empty() ? nullptr : &imgs);
+              }
               out["oracle"] = score_json(s, o->per_view);
               if (!o->save.empty()) write_png((std::filesystem::path(o->save) / "oracle.png").string(), imgs[0]);
               std::printf("oracle   PSNR mean %s dB, worst %s dB; SSIM mean %.4f, worst %.4f "
-                          "(exact direction at every vertex: the surface-sampling part of the error)\n",
+                          "(the reference's ray at every vertex: the surface-sampling part of the error)\n",
                           fmt(s.mean_psnr).c_str(), fmt(s.worst_psnr).c_str(), s.mean_ssim, s.worst_ssim);
             }
 
-            const bool table = !configs.empty();
-            std::vector<glm::ivec2> todo = table ? configs : std::vector<glm::ivec2>{{model.lines.cones, model.lines.lines_per_cone}};
+            const bool table = !configs.empty() || samplings.size() > 1 || samplings[0] != model.params.sampling;
+            std::vector<glm::ivec2> todo =
+                !configs.empty() ? configs : std::vector<glm::ivec2>{{model.lines.cones, model.lines.lines_per_cone}};
             if (table)
-              std::printf("\n%-7s %6s %10s %8s %10s %10s %8s | %-28s | %-28s\n", "config", "rays/v", "pre-vis ms", "MiB",
-                          "best ms", "worst ms", "VoS ms", "nearest: PSNR mean/worst SSIM", "blend: PSNR mean/worst SSIM");
-            for (const glm::ivec2 cfg : todo) {
-              nlohmann::json row = {{"cones", cfg.x}, {"lines", cfg.y}};
-              const VosModel* m = &model;
-              VosModel computed;
-              if (table) {
-                PrecomputeParams p = model.params;
-                p.cones = cfg.x;
-                p.lines_per_cone = cfg.y;
-                PrecomputeTiming timing;
-                computed = precompute(volume, cv, p, &timing);
-                m = &computed;
-                row["previs_ms"] = timing.cast_ms + timing.store_ms;
+              std::printf("\n%-8s %-7s %6s %10s %8s %8s %10s %10s %8s | %-28s | %-28s\n", "sampling", "config", "rays/v",
+                          "pre-vis ms", "MiB", "B/ray", "best ms", "worst ms", "VoS ms", "nearest: PSNR mean/worst SSIM",
+                          "blend: PSNR mean/worst SSIM");
+            for (const SamplingMode smp : samplings)
+              for (const glm::ivec2 cfg : todo) {
+                const char* smp_name = smp == SamplingMode::Paper ? "paper" : "profile";
+                nlohmann::json row = {{"cones", cfg.x}, {"lines", cfg.y}, {"sampling", smp_name}};
+                const VosModel* m = &model;
+                VosModel computed;
+                if (table) {
+                  PrecomputeParams p = smp == SamplingMode::Paper ? paper_params : model.params;
+                  p.sampling = smp;
+                  p.cones = cfg.x;
+                  p.lines_per_cone = cfg.y;
+                  PrecomputeTiming timing;
+                  computed = smp == SamplingMode::Paper ? precompute(volume, cv, p, &timing) : precompute(volume, p, &timing);
+                  m = &computed;
+                  row["previs_ms"] = timing.cast_ms + timing.store_ms;
+                }
+                ComposeOptions co;
+                co.shading = shading;
+                RenderOptions rv = ro;
+                rv.shading = shading && smp == SamplingMode::Paper;  // paper models: surface shading
+                LineColors colors;
+                row["compose_ms"] = compose_ms(m->samples, tf, colors, co);
+                if (table) {
+                  LineColors scratch;
+                  row["compose_best_ms"] = compose_ms(m->samples, best_case_tf(tf), scratch, co);
+                  row["compose_worst_ms"] = compose_ms(m->samples, worst_case_tf(tf), scratch, co);
+                  compose_into(m->samples, tf, colors, co);
+                }
+                const double bytes = double(m->samples.byte_size());
+                row["mib"] = bytes / (1024.0 * 1024.0);
+                row["bytes_per_ray"] = m->samples.ray_total() ? bytes / double(m->samples.ray_total()) : 0.0;
+                row["bytes_per_sample"] = m->samples.sample_total() ? bytes / double(m->samples.sample_total()) : 0.0;
+                row["samples"] = m->samples.sample_total();
+                std::string cells[2];
+                double vos_ms = 0;
+                for (std::size_t s = 0; s < selections.size(); ++s) {
+                  RenderOptions r = rv;
+                  r.selection = selections[s];
+                  std::vector<Image> imgs;
+                  const OrbitScore score =
+                      score_orbit(ctx, *m, colors, r, cams, ref_orbit, {}, o->save.empty() ? nullptr : &imgs);
+                  const char* name = selections[s] == LineSelection::Blend ? "blend" : "nearest";
+                  row[name] = score_json(score, o->per_view);
+                  vos_ms = score.mean_vos_ms;
+                  const int col = selections[s] == LineSelection::Blend ? 1 : 0;
+                  cells[col] = fmt(score.mean_psnr) + " / " + fmt(score.worst_psnr) + "  " + fmt(score.mean_ssim, 4);
+                  if (!o->save.empty())
+                    write_png((std::filesystem::path(o->save) /
+                               ((samplings.size() > 1 ? std::string(smp_name) + "_" : std::string()) +
+                                std::to_string(cfg.x) + "x" + std::to_string(cfg.y) + "_" + name + ".png"))
+                                  .string(),
+                              imgs[0]);
+                  if (!table)
+                    std::printf("%-8s PSNR mean %s dB, worst %s dB (view %d, az %.0f); SSIM mean %.4f, worst %.4f; "
+                                "VoS %.2f ms/frame, reference %.1f ms/frame\n",
+                                name, fmt(score.mean_psnr).c_str(), fmt(score.worst_psnr).c_str(), score.worst_view,
+                                double(cams[score.worst_view].azimuth_deg), score.mean_ssim, score.worst_ssim,
+                                score.mean_vos_ms, score.mean_ref_ms);
+                  if (o->per_view)
+                    for (const ViewScore& v : score.views)
+                      std::printf("  %-8s az %6.1f  PSNR %s dB  SSIM %.4f  (%zu px)\n", name, double(v.azimuth_deg),
+                                  fmt(v.metrics.psnr).c_str(), v.metrics.ssim, v.metrics.pixels);
+                }
+                if (table)
+                  std::printf("%-8s %-7s %6d %10.1f %8.1f %8.2f %10.2f %10.2f %8.2f | %-28s | %-28s\n", smp_name,
+                              (std::to_string(cfg.x) + "x" + std::to_string(cfg.y)).c_str(), cfg.x * cfg.y,
+                              row["previs_ms"].get<double>(), row["mib"].get<double>(),
+                              row["bytes_per_ray"].get<double>(), row["compose_best_ms"].get<double>(),
+                              row["compose_worst_ms"].get<double>(), vos_ms, cells[0].empty() ? "-" : cells[0].c_str(),
+                              cells[1].empty() ? "-" : cells[1].c_str());
+                rows.push_back(row);
               }
-              LineColors colors;
-              row["compose_ms"] = compose_ms(m->samples, tf, colors);
-              if (table) {
-                LineColors scratch;
-                row["compose_best_ms"] = compose_ms(m->samples, best_case_tf(tf), scratch);
-                row["compose_worst_ms"] = compose_ms(m->samples, worst_case_tf(tf), scratch);
-                compose_into(m->samples, tf, colors);
-              }
-              row["mib"] = double(m->samples.byte_size()) / (1024.0 * 1024.0);
-              row["samples"] = m->samples.sample_total();
-              std::string cells[2];
-              double vos_ms = 0;
-              for (std::size_t s = 0; s < selections.size(); ++s) {
-                RenderOptions r = ro;
-                r.selection = selections[s];
-                std::vector<Image> imgs;
-                const OrbitScore score = score_orbit(ctx, *m, colors, r, cams, ref_orbit, {}, o->save.empty() ? nullptr : &imgs);
-                const char* name = selections[s] == LineSelection::Blend ? "blend" : "nearest";
-                row[name] = score_json(score, o->per_view);
-                vos_ms = score.mean_vos_ms;
-                const int col = selections[s] == LineSelection::Blend ? 1 : 0;
-                cells[col] = fmt(score.mean_psnr) + " / " + fmt(score.worst_psnr) + "  " + fmt(score.mean_ssim, 4);
-                if (!o->save.empty())
-                  write_png((std::filesystem::path(o->save) / (std::to_string(cfg.x) + "x" + std::to_string(cfg.y) + "_" +
-                                                               name + ".png"))
-                                .string(),
-                            imgs[0]);
-                if (!table)
-                  std::printf("%-8s PSNR mean %s dB, worst %s dB (view %d, az %.0f); SSIM mean %.4f, worst %.4f; "
-                              "VoS %.2f ms/frame, reference %.1f ms/frame\n",
-                              name, fmt(score.mean_psnr).c_str(), fmt(score.worst_psnr).c_str(), score.worst_view,
-                              double(cams[score.worst_view].azimuth_deg), score.mean_ssim, score.worst_ssim,
-                              score.mean_vos_ms, score.mean_ref_ms);
-                if (o->per_view)
-                  for (const ViewScore& v : score.views)
-                    std::printf("  %-8s az %6.1f  PSNR %s dB  SSIM %.4f  (%zu px)\n", name, double(v.azimuth_deg),
-                                fmt(v.metrics.psnr).c_str(), v.metrics.ssim, v.metrics.pixels);
-              }
-              if (table)
-                std::printf("%-7s %6d %10.1f %8.1f %10.2f %10.2f %8.2f | %-28s | %-28s\n",
-                            (std::to_string(cfg.x) + "x" + std::to_string(cfg.y)).c_str(), cfg.x * cfg.y,
-                            row["previs_ms"].get<double>(), row["mib"].get<double>(), row["compose_best_ms"].get<double>(),
-                            row["compose_worst_ms"].get<double>(), vos_ms, cells[0].empty() ? "-" : cells[0].c_str(),
-                            cells[1].empty() ? "-" : cells[1].c_str());
-              rows.push_back(row);
-            }
             out["configs"] = rows;
             if (!o->json.empty()) {
               const std::string text = out.dump(2) + "\n";

@@ -43,11 +43,11 @@ const char* mode_text(OpacityMode m) {
 Command add_recolor_command(CLI::App& app) {
   auto* sub = app.add_subcommand("recolor", "Recompose a .vos model's colours with a transfer function (no recasting)");
   struct Opts {
-    std::string model, output, tf, tf_name, mode, save_tf;
+    std::string model, output, tf, tf_name, mode, save_tf, shading = "auto";
     std::vector<double> range;
     std::vector<float> surface;
     float termination = -1.0f;
-    bool rescale = false, no_blend = false;
+    bool rescale = false, no_blend = false, blend = false;
   };
   auto o = std::make_shared<Opts>();
   sub->add_option("model", o->model, "Model file (.vos) from `vos precompute`")->required();
@@ -63,7 +63,15 @@ Command add_recolor_command(CLI::App& app) {
   sub->add_option("--mode", o->mode, "Opacity by: intensity, position or product (default: from the TF)")
       ->check(CLI::IsMember({"intensity", "position", "product"}));
   sub->add_option("--termination", o->termination, "Early ray termination once A >= this, in (0,1] (default: TF, 0.99)");
-  sub->add_flag("--no-blend", o->no_blend, "Do not blend the rays over the surface colour");
+  auto* nb = sub->add_flag("--no-blend", o->no_blend, "Do not blend the rays over the surface colour (the default)");
+  sub->add_flag("--blend", o->blend,
+                "Blend the rays over the surface colour (the paper-era look: translucent TFs fade to it)")
+      ->excludes(nb);
+  sub->add_option("--shading", o->shading,
+                  "Head-light shading of every sample along its line, like vos dvr --shading (profile models; auto = "
+                  "the default)")
+      ->check(CLI::IsMember({"auto", "on", "off"}))
+      ->capture_default_str();
   sub->add_option("--surface-color", o->surface, "Surface colour R,G,B in [0,1] (default: TF)")
       ->expected(3)
       ->delimiter(',');
@@ -95,6 +103,7 @@ Command add_recolor_command(CLI::App& app) {
                                                : OpacityMode::Intensity;
             if (o->termination >= 0.0f) tf.termination = o->termination;
             if (o->no_blend) tf.blend_surface = false;
+            if (o->blend) tf.blend_surface = true;
             if (!o->surface.empty()) tf.surface_color = glm::vec3(o->surface[0], o->surface[1], o->surface[2]);
             // Overrides are checked like a file's fields, but named by their flags.
             if (!o->mode.empty() && tf.mode != OpacityMode::Intensity && tf.position_opacity.empty())
@@ -107,7 +116,9 @@ Command add_recolor_command(CLI::App& app) {
             tf.validate(o->tf);
 
             ComposeStats stats;
-            const LineColors colors = compose(model.samples, tf, {}, &stats);
+            ComposeOptions co;
+            co.shading = o->shading == "auto" ? kDefaultSampleShading : o->shading == "on";
+            const LineColors colors = compose(model.samples, tf, co, &stats);
             const std::string tf_json = to_json(tf);
             const auto t2 = clock::now();
             save_model(model, out_path, &colors, &tf_json);
@@ -118,9 +129,10 @@ Command add_recolor_command(CLI::App& app) {
                         model.samples.vertex_count, model.samples.lines_per_vertex,
                         (unsigned long long)stats.samples, ms(t0, t1));
             std::printf("transfer function \"%s\": opacity by %s, termination %.3g, surface blend %s, "
-                        "intensity range [%g, %g]\n",
+                        "intensity range [%g, %g]; sample shading %s\n",
                         tf.name.c_str(), mode_text(tf.mode), double(tf.termination), tf.blend_surface ? "on" : "off",
-                        lo.range.lo, lo.range.hi);
+                        lo.range.lo, lo.range.hi,
+                        !model.samples.profile() ? "n/a (paper samples)" : *co.shading ? "on" : "off");
             std::printf("compose %.2f ms (table bake %.3f ms): %llu rays (%llu empty, %llu terminated early), "
                         "%llu samples composed (%.1f%%), %.3g samples/s, mean alpha %.3f\n",
                         stats.total_ms, stats.bake_ms, (unsigned long long)stats.rays,

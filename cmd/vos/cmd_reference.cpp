@@ -1,13 +1,18 @@
-// vos reference — the exact VoS reference image (quality/reference.h): per pixel, the first
-// hit of the view ray on the iso-surface, then the pre-visualization ray (same traversal,
-// threshold, end rule, quantization) along the true view direction, composited with the same
-// transfer function and surface blend as compose(). What VoS would show with infinitely many
-// observation lines; `vos compare` / `vos evaluate` measure VoS against it.
+// vos reference — a reference image of what VoS approximates, on the model's surface:
+//   --kind dvr (default; quality/dvr_reference.h): per pixel the true view ray from its first
+//     surface hit, integrated exactly like `vos dvr` (trilinear samples at the model's step,
+//     opacity correction, the same TF table and shading) until it leaves the surface (first
+//     exit) or, for --ray-end last models, the last exit — what users compare VoS with;
+//   --kind vos: the model's own sampling along the true view ray — for paper models the exact
+//     VoS reference of quality/reference.h (same DDA, threshold, end rule and quantization),
+//     for profile models the same march and profile fit as the stored lines — i.e. VoS with
+//     infinitely many observation lines.
+// `vos compare` / `vos evaluate` measure VoS against either.
 //
 //   vos reference model.vos --volume PATH [raw flags]   (the model's surface and ray rules)
-//   vos reference VOLUME --iso V [--threshold LO:HI | --percentile P:Q | --all-voxels] [...]
-//                 [--tf FILE|PRESET ...] [camera flags] [--shading on|off] [--background R,G,B[,A]]
-//                 [--orbit N] -o ref.png
+//   vos reference VOLUME --iso V [pre-visualization flags as vos precompute]
+//                 [--kind dvr|vos] [--tf FILE|PRESET ...] [camera flags] [--shading auto|on|off]
+//                 [--background R,G,B[,A]] [--orbit N] -o ref.png
 //
 // For a model the --volume must be the exact volume it was computed from (content hash
 // check: dims, type, spacing, rescale and voxels). The camera flags mean what they mean for
@@ -26,15 +31,18 @@
 #include "vos/core/error.h"
 #include "vos/model/model_file.h"
 #include "vos/previs/precompute.h"
+#include "vos/compose/compose.h"
+#include "vos/quality/dvr_reference.h"
 #include "vos/quality/reference.h"
 #include "vos/render/png.h"
 
 namespace vos::cmd {
 
 Command add_reference_command(CLI::App& app) {
-  auto* sub = app.add_subcommand("reference", "Exact VoS reference image (true view direction per pixel) to PNG");
+  auto* sub = app.add_subcommand(
+      "reference", "Reference image to PNG: volume rendering inside the surface (--kind dvr) or exact VoS (--kind vos)");
   struct Opts {
-    std::string input, volume, output, shading = "off";
+    std::string input, volume, output, shading = "auto", kind = "dvr";
     std::shared_ptr<RawFlags> raw;
     PrevisFlags previs;
     TfFlags tf;
@@ -51,8 +59,15 @@ Command add_reference_command(CLI::App& app) {
   sub->add_option("-o,--output", o->output, "Output PNG (with --orbit: the numbered files' base name)")->required();
   add_tf_flags(sub, o->tf);
   add_camera_flags(sub, o->camera);
-  sub->add_option("--shading", o->shading, "Head-light shading as vos render --shading on")
-      ->check(CLI::IsMember({"on", "off"}))
+  sub->add_option("--kind", o->kind,
+                  "dvr: the true view ray from its surface hit, integrated like vos dvr until it leaves the surface; "
+                  "vos: the model's own sampling along the true view ray (exact VoS)")
+      ->check(CLI::IsMember({"dvr", "vos"}))
+      ->capture_default_str();
+  sub->add_option("--shading", o->shading,
+                  "Head-light shading: of every sample (as vos dvr --shading and vos render), or, kind vos of a paper "
+                  "model, of the surface; auto = the VoS default")
+      ->check(CLI::IsMember({"auto", "on", "off"}))
       ->capture_default_str();
   sub->add_option("--background", o->background, "Background R,G,B[,A] in [0,1] (default 0,0,0,1 as vos render)")
       ->delimiter(',');
@@ -65,7 +80,7 @@ Command add_reference_command(CLI::App& app) {
               return std::chrono::duration<double, std::milli>(b - a).count();
             };
             ReferenceOptions ro;
-            ro.shading = o->shading == "on";
+            ro.shading = o->shading == "auto" ? kDefaultSampleShading : o->shading == "on";
             ro.background = parse_background(o->background, glm::vec4(0, 0, 0, 1));
             const auto t0 = clock::now();
             const bool is_model = !is_phantom(o->input) && is_model_file(o->input);
@@ -84,28 +99,53 @@ Command add_reference_command(CLI::App& app) {
               p.lines_per_cone = 1;  // one line per vertex keeps the unused cast negligible
               model = precompute(volume, p);
             }
-            const CastVolume cv = prepare_cast(volume, model.params);
-            const auto t1 = clock::now();
-            const ExactReference ref(model.mesh, cv);
+            const bool exact_paper = o->kind == "vos" && model.params.sampling == SamplingMode::Paper;
             std::string tf_source;
             const TransferFunction tf =
                 resolve_tf(o->tf, model.source_min, model.source_max, stored_tf, o->input, &tf_source);
-            const ReferenceTables tables = make_reference_tables(tf, cv);
+            CastVolume cv;
+            std::unique_ptr<ExactReference> eref;
+            std::unique_ptr<DvrReference> dref;
+            ReferenceTables tables;
+            if (exact_paper) {
+              cv = prepare_cast(volume, model.params);
+              eref = std::make_unique<ExactReference>(model.mesh, cv);
+              tables = make_reference_tables(tf, cv);
+            } else {
+              dref = std::make_unique<DvrReference>(model.mesh, volume, model.params);
+              DvrReferenceOptions dro;
+              dro.shading = ro.shading;
+              dro.background = ro.background;
+              dro.profile = o->kind == "vos";
+              dref->set_transfer_function(tf, dro);
+            }
+            const auto t1 = clock::now();
             std::printf("surface: %zu vertices, %zu triangles (load + prepare %.1f ms, BVH %.1f ms, depth %d); "
-                        "transfer function %s\n",
-                        model.mesh.vertex_count(), model.mesh.triangle_count(), ms(t0, t1), ref.bvh_ms(),
-                        ref.bvh().depth(), tf_source.c_str());
+                        "transfer function %s; kind %s\n",
+                        model.mesh.vertex_count(), model.mesh.triangle_count(), ms(t0, t1),
+                        eref ? eref->bvh_ms() : dref->bvh_ms(), eref ? eref->bvh().depth() : dref->bvh().depth(),
+                        tf_source.c_str(),
+                        o->kind == "dvr" ? "dvr (volume rendering inside the surface)" : "vos (exact VoS)");
             const Bounds box = bounds(model.mesh);
             const int views = std::max(o->orbit, 1);
             double total = 0.0;
             std::uint64_t hits = 0, samples = 0;
             for (int i = 0; i < views; ++i) {
               const Camera cam = orbit_view(o->camera, box, i, o->orbit > 0 ? views : 0);
-              ReferenceStats st;
-              const Image img = ref.render(cam, tables, ro, &st);
-              total += st.ms;
-              hits += st.pixels_hit;
-              samples += st.samples;
+              Image img;
+              if (eref) {
+                ReferenceStats st;
+                img = eref->render(cam, tables, ro, &st);
+                total += st.ms;
+                hits += st.pixels_hit;
+                samples += st.samples;
+              } else {
+                DvrReferenceStats st;
+                img = dref->render(cam, &st);
+                total += st.ms;
+                hits += st.pixels_hit;
+                samples += st.samples;
+              }
               const std::string path = o->orbit > 0 ? numbered_path(o->output, i, views) : o->output;
               write_png(path, img);
               if (i == views - 1)

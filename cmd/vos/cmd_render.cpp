@@ -5,7 +5,7 @@
 //   vos render model.vos [--tf FILE|PRESET [--tf-name N] [--range LO,HI] [--rescale]]
 //              [--az A --el E --zoom Z --size WxH --ortho --up AXIS --fov F]
 //              [--mode vos|surface] [--select nearest|blend|soft] [--face average|smooth]
-//              [--shading auto|on|off] [--sharpness K] [--samples N] [--background R,G,B[,A]]
+//              [--shading auto|on|off|surface] [--sharpness K] [--samples N] [--background R,G,B[,A]]
 //              [--orbit N] [--egl-device auto|surfaceless|INDEX] -o out.png
 //
 // Colours: with --tf the stored samples are recomposed with that transfer function (presets
@@ -69,8 +69,11 @@ Command add_render_command(CLI::App& app) {
   sub->add_option("--face", o->face, "Face colour: average of its vertices (paper) or smooth (interpolated)")
       ->check(CLI::IsMember({"average", "smooth"}))
       ->capture_default_str();
-  sub->add_option("--shading", o->shading, "Head-light shading on the VoS colour: auto (off for vos, on for surface), on, off")
-      ->check(CLI::IsMember({"auto", "on", "off"}))
+  sub->add_option("--shading", o->shading,
+                  "Head-light shading: on = of every sample along its line, like vos dvr --shading (profile models; "
+                  "recomposes the colours), surface = of the surface under the VoS colour (the paper's lighting), "
+                  "off; auto = the VoS default for vos mode, surface for --mode surface")
+      ->check(CLI::IsMember({"auto", "on", "off", "surface"}))
       ->capture_default_str();
   sub->add_option("--sharpness", o->sharpness, "Sharpness kappa of --select soft (default: ln10/(1-cos(90deg/cones)))");
   sub->add_option("--samples", o->samples, "MSAA samples (1 = off)")->check(CLI::Range(1, 16))->capture_default_str();
@@ -91,7 +94,8 @@ Command add_render_command(CLI::App& app) {
                            : o->select == "soft" ? LineSelection::Soft
                                                  : LineSelection::Nearest;
             ro.face = o->face == "smooth" ? FaceColoring::Smooth : FaceColoring::Average;
-            ro.shading = o->shading == "on";
+            ro.shading = o->shading == "surface";  // the renderer's surface shading (always in surface mode)
+            const bool sample_shading = o->shading == "auto" ? kDefaultSampleShading : o->shading == "on";
             ro.samples = o->samples;
             if (o->sharpness < 0.0f || !std::isfinite(o->sharpness))
               throw Error("--sharpness", "must be a positive number (0 = default)");
@@ -130,7 +134,9 @@ Command add_render_command(CLI::App& app) {
             const double context_ms = ms(tc, clock::now());
 
             if (ro.mode == RenderMode::VoS) {
-              const bool stored = colors.vertex_count > 0 && o->tf.empty();
+              // An explicit --shading on/off changes what the colours are: recompose a profile model.
+              const bool reshade = (o->shading == "on" || o->shading == "off") && model.samples.profile();
+              const bool stored = colors.vertex_count > 0 && o->tf.empty() && !reshade;
               if (stored) {
                 std::printf("colours: stored in the model (from vos recolor)\n");
               } else {
@@ -152,7 +158,9 @@ Command add_render_command(CLI::App& app) {
                   source = "ct-soft-tissue (default: the model holds no colours; give --tf)";
                 }
                 ComposeStats stats;
-                compose_into(model.samples, tf, colors, {}, &stats);
+                ComposeOptions co;
+                co.shading = sample_shading;
+                compose_into(model.samples, tf, colors, co, &stats);
                 std::printf("colours: composed with %s in %.1f ms (%llu samples)\n", source.c_str(),
                             stats.total_ms, (unsigned long long)stats.samples_composed);
               }
@@ -186,7 +194,11 @@ Command add_render_command(CLI::App& app) {
             std::printf("render: first frame %.1f ms (shader compilation included)", first_ms);
             if (views > 1) std::printf(", then %.1f ms/frame over %d views", rest_ms / (views - 1), views - 1);
             std::printf(" (%s, %s, %s faces, shading %s, %dx MSAA)\n", o->mode.c_str(), o->select.c_str(),
-                        o->face.c_str(), ro.mode == RenderMode::Surface || ro.shading ? "on" : "off", ro.samples);
+                        o->face.c_str(),
+                        ro.mode == RenderMode::Surface || ro.shading ? "surface"
+                        : model.samples.profile() && sample_shading ? "samples"
+                                                                    : "off",
+                        ro.samples);
           }};
 }
 

@@ -68,6 +68,7 @@ void check_store(const SampleStore& st) {
     if (st.steps.size() != st.intensity.size()) throw Error(what, "intensity and steps arrays differ in length");
     if (!st.shade.empty() && st.shade.size() != st.intensity.size())
       throw Error(what, "intensity and shade arrays differ in length");
+    if (st.shade_mid.size() != st.shade.size()) throw Error(what, "shade and shade_mid arrays differ in length");
     if (!(st.step_mm > 0.0f) || !std::isfinite(st.step_mm) || !(st.unit_mm > 0.0f) || !std::isfinite(st.unit_mm))
       throw Error(what, "profile step and opacity unit must be positive lengths");
   } else if (st.position.size() != st.intensity.size()) {
@@ -199,7 +200,7 @@ std::uint64_t rays_portable(const Job& j, std::size_t r0, std::size_t r1, std::u
     acc.color = glm::vec3(r, g, b);
     acc.transmittance = t;
     const glm::u8vec4 c = to_rgba8(resolve_ray(acc, j.set.blend, j.set.surface));
-    cs.alpha_sum += c.w;
+    cs.alpha_sum += unorm8(acc.opacity());
     j.out[ray] = c;
   }
   return s;
@@ -341,10 +342,12 @@ VOS_AVX2 std::uint64_t rays_avx2(const Job& j, std::size_t r0, std::size_t r1, s
       fb = _mm256_blendv_ps(_mm256_div_ps(b, a), zero, none);
     }
     const __m256i ia = unorm8_unclamped_avx2(a);  // A ∈ [0, 1]; where it is 0 both resolves give 0
+    // Stored alpha: A, or opaque with the surface blend (resolve_ray).
+    const __m256i sa = j.set.blend ? _mm256_set1_epi32(255) : ia;
     // Saturating packs clamp to [0, 255] and leave, per 128-bit half (4 rays), the bytes
     // R0..3 G0..3 B0..3 A0..3; the byte shuffle interleaves them to R0 G0 B0 A0 R1 ....
     const __m256i rg = _mm256_packs_epi32(unorm8_unclamped_avx2(fr), unorm8_unclamped_avx2(fg));
-    const __m256i ba = _mm256_packs_epi32(unorm8_unclamped_avx2(fb), ia);
+    const __m256i ba = _mm256_packs_epi32(unorm8_unclamped_avx2(fb), sa);
     const __m256i px = _mm256_shuffle_epi8(_mm256_packus_epi16(rg, ba), interleave);
     if (stream) {  // non-temporal: the colours are not read back soon, skip the read-for-ownership
       _mm_stream_si128(reinterpret_cast<__m128i*>(j.out + ray), _mm256_castsi256_si128(px));
@@ -426,19 +429,19 @@ ChunkStats compose_profile_chunk(const SampleStore& st, const ProfileTables& tab
       return cs;
     }
     const std::uint8_t* shade = st.shade.empty() ? nullptr : st.shade.data();
+    const std::uint8_t* shade_mid = st.shade_mid.empty() ? nullptr : st.shade_mid.data();
     for (std::uint32_t l = 0; l < k; ++l) {
       const std::size_t ray = std::size_t(v) * k + l;
       const int n = st.ray_count[ray];
       RayAccumulator acc;
       const int used = compose_profile_ray(tab, st.intensity.data() + s, st.steps.data() + s,
-                                           shade ? shade + s : nullptr, n, acc);
+                                           shade ? shade + s : nullptr, shade_mid ? shade_mid + s : nullptr, n, acc);
       s += std::uint64_t(n);
       cs.composed += std::uint64_t(used);
       cs.empty += n == 0;
       cs.terminated += used < n;
-      const glm::u8vec4 c = to_rgba8(resolve_ray(acc, set.blend, set.surface));
-      cs.alpha_sum += c.w;
-      out[ray] = c;
+      out[ray] = to_rgba8(resolve_ray(acc, set.blend, set.surface));
+      cs.alpha_sum += unorm8(acc.opacity());
     }
     cs.rays += k;
   }
@@ -560,8 +563,8 @@ LineColors compose_reference(const SampleStore& store, const TransferFunction& t
   if (store.profile()) {
     // The definition: expand every ray into its lattice — the knots and, between them, the
     // linearly interpolated values of the dropped samples — and point-sample all of them as
-    // `vos dvr` does (nearest DVR table entry, step-corrected α, head-light shading with the
-    // linearly interpolated cosine, early termination).
+    // `vos dvr` does (nearest DVR table entry, step-corrected α, head-light shading — the
+    // dropped samples with the cosine recorded at their middle —, early termination).
     const DvrTable dvr = profile_dvr_table(store, tf);
     const ProfileTables tab = make_profile_tables(store, dvr, tf, set.shading, set.light, set.termination);
     const bool with_t = tf.mode != OpacityMode::Intensity;
@@ -582,8 +585,8 @@ LineColors compose_reference(const SampleStore& store, const TransferFunction& t
         for (int i = 0; i < n && !done; ++i) {
           const int m = store.steps[s + i];
           const double q0 = store.intensity[s + i], q1 = i + 1 < n ? store.intensity[s + i + 1] : q0;
-          const float n0 = store.shade.empty() ? -1.0f : shade_value(store.shade[s + i]);
-          const float n1 = store.shade.empty() || i + 1 >= n ? n0 : shade_value(store.shade[s + i + 1]);
+          const int c0 = store.shade.empty() ? kShadeNone : store.shade[s + i];
+          const int c1 = store.shade_mid.empty() ? kShadeNone : store.shade_mid[s + i];
           for (int j = 0; j < m && !done; ++j, ++k) {
             const double q = q0 + (q1 - q0) * double(j) / double(m);
             const double x = store.real_intensity(0) + store.intensity_scale * q;
@@ -593,9 +596,9 @@ LineColors compose_reference(const SampleStore& store, const TransferFunction& t
               const float a0 = dvr.alpha0[std::size_t(e)] * tf.position_factor((double(k) + 0.5) / double(K));
               p.w = a0 >= 1.0f ? 1.0f : float(1.0 - std::pow(1.0 - double(a0), dvr.step_ratio));
             }
-            float ndl = j == 0 ? n0 : (n0 < 0.0f ? n1 : n1 < 0.0f ? n0 : n0 + (n1 - n0) * float(j) / float(m));
+            const int code = j == 0 ? c0 : c1;
             glm::vec3 c(p);
-            if (tab.shading) c = shade_with_cosine(c, ndl, set.light);
+            if (tab.shading) c = c * tab.shade.diffuse[code] + glm::vec3(tab.shade.specular[code]);
             composite_sample(acc, shade_sample(c, p.w, 1.0f));
             done = ray_done(acc, set.stop_t);
           }
@@ -606,7 +609,7 @@ LineColors compose_reference(const SampleStore& store, const TransferFunction& t
         cs.empty += n == 0;
         cs.terminated += used < n;
         out.rgba[ray] = to_rgba8(resolve_ray(acc, set.blend, set.surface));
-        cs.alpha_sum += out.rgba[ray].w;
+        cs.alpha_sum += unorm8(acc.opacity());
       }
       if (s != s_end) bad_vertex(v);
       cs.rays += store.lines_per_vertex;
@@ -643,7 +646,7 @@ LineColors compose_reference(const SampleStore& store, const TransferFunction& t
       cs.empty += n == 0;
       cs.terminated += used < n;
       out.rgba[ray] = to_rgba8(resolve_ray(acc, set.blend, set.surface));
-      cs.alpha_sum += out.rgba[ray].w;
+      cs.alpha_sum += unorm8(acc.opacity());
     }
     if (s != s_end) bad_vertex(v);
     cs.rays += store.lines_per_vertex;

@@ -127,35 +127,38 @@ TEST(Compose, OneOpaqueSample) {
 TEST(Compose, TwoHalfTransparentSamples) {
   const TransferFunction tf = code_tf({kRed, kGreen}, {0.5f, 0.5f});
   const SampleStore st = make_store(1, {{{{0, 10}, {1, 20}}}});
-  // C = 0.5·c1 + 0.25·c2, A = 0.75. Blended over the surface S: C + 0.25·S.
+  // C = 0.5·c1 + 0.25·c2, A = 0.75. By default the straight colour C / A with alpha A (drawn
+  // over the background like a DVR ray).
   ComposeOptions o;
-  o.surface_color = glm::vec3(0.4f, 0.8f, 1.0f);
   LineColors lc = compose(st, tf, o);
-  expect_rgba_near(lc.at(0, 0), {0.5f + 0.25f * 0.4f, 0.25f + 0.25f * 0.8f, 0.25f, 0.75f});
-  // Without the blend: straight colour C / A.
-  o.blend_surface = false;
-  lc = compose(st, tf, o);
   expect_rgba_near(lc.at(0, 0), {0.5f / 0.75f, 0.25f / 0.75f, 0.0f, 0.75f});
+  // The legacy surface blend: C + 0.25·S, opaque.
+  o.blend_surface = true;
+  o.surface_color = glm::vec3(0.4f, 0.8f, 1.0f);
+  lc = compose(st, tf, o);
+  expect_rgba_near(lc.at(0, 0), {0.5f + 0.25f * 0.4f, 0.25f + 0.25f * 0.8f, 0.25f, 1.0f});
 }
 
 TEST(Compose, EmptyRayShowsTheSurface) {
   TransferFunction tf = code_tf({kRed}, {1.0f});
   tf.surface_color = {0.2f, 0.6f, 0.8f};
+  tf.blend_surface = true;  // the legacy look: an empty ray is the surface colour, opaque
   const SampleStore st = make_store(2, {{{}, {{0, 0}}}});
   ComposeStats stats;
   LineColors lc = compose(st, tf, {}, &stats);
-  expect_rgba_near(lc.at(0, 0), {0.2f, 0.6f, 0.8f, 0.0f});
+  expect_rgba_near(lc.at(0, 0), {0.2f, 0.6f, 0.8f, 1.0f});
   EXPECT_EQ(lc.at(0, 1), glm::u8vec4(255, 0, 0, 255));
   EXPECT_EQ(stats.empty_rays, 1u);
   EXPECT_EQ(stats.rays, 2u);
+  EXPECT_DOUBLE_EQ(stats.mean_alpha(), 0.5);  // the statistics count the rays' own opacity
   ComposeOptions o;
-  o.blend_surface = false;
+  o.blend_surface = false;  // the default: nothing there, transparent
   lc = compose(st, tf, o);
   EXPECT_EQ(lc.at(0, 0), glm::u8vec4(0, 0, 0, 0));
   // A fully transparent ray is as good as empty.
   tf.opacity[0].alpha = 0.0f;
   lc = compose(st, tf);
-  expect_rgba_near(lc.at(0, 1), {0.2f, 0.6f, 0.8f, 0.0f});
+  expect_rgba_near(lc.at(0, 1), {0.2f, 0.6f, 0.8f, 1.0f});
 }
 
 TEST(Compose, EarlyTerminationMatchesFullComposition) {
@@ -346,6 +349,7 @@ TEST(Compose, PrecomputedFruitModel) {
   spec.size = 64;
   const Volume v = make_fruit(spec);
   PrecomputeParams p;
+  p.sampling = SamplingMode::Paper;  // the paper's voxel samples are what this tests
   p.iso = 60.5;
   p.percentile_lo = 75.0;
   p.percentile_hi = 100.0;

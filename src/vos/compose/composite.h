@@ -23,9 +23,11 @@
 // contraction off (it is on by default in GCC's C++ modes once -march enables FMA); a caller
 // that must match compose() bit for bit under VOS_NATIVE has to do the same.
 //
-// Resolve: with surface blending the ray's colour is C + T·S (the surface colour S shows
-// through whatever the samples leave; an empty ray is just S); without it the straight
-// colour C / A (black where A = 0). In both cases the stored alpha is A.
+// Resolve: with surface blending (the TF's legacy vosBlendSurface) the ray's colour is
+// C + T·S, opaque (the surface colour S shows through whatever the samples leave; an empty
+// ray is just S); without it (the default) the straight colour C / A with alpha A (black,
+// transparent where A = 0), which the renderer draws over the background exactly as
+// `vos dvr` draws a ray over it — so a translucent TF looks the same in both.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -65,7 +67,7 @@ inline bool ray_done(const RayAccumulator& ray, float stop_t) { return ray.trans
 // Final straight RGB + A of a ray (see the header comment).
 inline glm::vec4 resolve_ray(const RayAccumulator& ray, bool blend_surface, glm::vec3 surface_color) {
   const float a = ray.opacity();
-  if (blend_surface) return glm::vec4(ray.color + ray.transmittance * surface_color, a);
+  if (blend_surface) return glm::vec4(ray.color + ray.transmittance * surface_color, 1.0f);
   if (a <= 0.0f) return glm::vec4(0.0f);
   return glm::vec4(ray.color / a, a);
 }

@@ -35,7 +35,7 @@ DvrTable make_dvr_table(const TransferFunction& tf, double lo, double hi, int n,
     t.point[std::size_t(i)] = glm::vec4(c, a);
     t.alpha0[std::size_t(i)] = a0;
     const double tau = -std::log1p(-std::min(double(a0), 1.0 - 1e-7)) / unit_mm;
-    t.tau[std::size_t(i)] = float(tau);
+    t.tau[std::size_t(i)] = tau;
     t.I[std::size_t(i) + 1] = t.I[std::size_t(i)] + tau * w;
     t.J[std::size_t(i) + 1] = t.J[std::size_t(i)] + glm::dvec3(c) * (tau * w);
   }
@@ -51,14 +51,14 @@ double DvrTable::integral_tau(double x) const {
   const double u = std::clamp((x - lo) * entries_per_unit + 0.5, 0.0, double(n));
   const int e = std::min(int(u), n - 1);
   const double w = 1.0 / entries_per_unit;
-  return I[std::size_t(e)] + (u - double(e)) * w * double(tau[std::size_t(e)]);
+  return I[std::size_t(e)] + (u - double(e)) * (tau[std::size_t(e)] * w);
 }
 
 glm::dvec3 DvrTable::integral_ctau(double x) const {
   const double u = std::clamp((x - lo) * entries_per_unit + 0.5, 0.0, double(n));
   const int e = std::min(int(u), n - 1);
   const double w = 1.0 / entries_per_unit;
-  return J[std::size_t(e)] + glm::dvec3(point[std::size_t(e)]) * ((u - double(e)) * w * double(tau[std::size_t(e)]));
+  return J[std::size_t(e)] + glm::dvec3(point[std::size_t(e)]) * ((u - double(e)) * (tau[std::size_t(e)] * w));
 }
 
 }  // namespace vos

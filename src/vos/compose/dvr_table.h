@@ -42,7 +42,7 @@ struct DvrTable {
   double unit_mm = 1.0;
   std::vector<glm::vec4> point;   // straight rgb, corrected α
   std::vector<float> alpha0;      // α0_e (uncorrected), for position-opacity modes
-  std::vector<float> tau;         // τ_e per mm
+  std::vector<double> tau;        // τ_e per mm
   std::vector<double> I;          // n + 1: I at the lower boundary of entry e (I[n]: upper end)
   std::vector<glm::dvec3> J;      // n + 1
 

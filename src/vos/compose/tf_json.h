@@ -11,7 +11,8 @@
 //   "vosPositionOpacity" [t, a, ...]          t, a ∈ [0,1]; required for position/product modes
 //   "vosOpacityMode"     "intensity" | "position" | "product"   (default "intensity")
 //   "vosSurfaceColor"    [r, g, b]            (default 0.85 grey)
-//   "vosBlendSurface"    bool                 (default true)
+//   "vosBlendSurface"    bool                 (default false: rays are drawn with their opacity
+//                                             over the background, as `vos dvr` draws them)
 //   "vosTermination"     number in (0, 1]     (default 0.99; 1 = compose until A reaches 1)
 // Other ParaView fields (NanColor, Creator, IndexedColors, ...) are ignored; an unknown field
 // starting with "vos" is refused (it is a typo of ours). A file may hold one preset object or

@@ -104,7 +104,7 @@ TEST(TransferFunctionJson, ReadsParaViewPresetFiles) {
   ASSERT_EQ(first.opacity.size(), 2u);
   EXPECT_FLOAT_EQ(first.opacity_at(0.5), 0.5f);
   EXPECT_EQ(first.mode, OpacityMode::Intensity);
-  EXPECT_TRUE(first.blend_surface);
+  EXPECT_FALSE(first.blend_surface);  // the default: rays over the background, as in vos dvr
 
   const TransferFunction bone = from_json(kParaViewFile, "presets.json", "bone-ish");
   EXPECT_EQ(bone.name, "bone-ish");

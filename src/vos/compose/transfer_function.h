@@ -54,7 +54,10 @@ struct TransferFunction {
   std::vector<OpacityPoint> position_opacity;  // by t in [0,1]
   OpacityMode mode = OpacityMode::Intensity;
   glm::vec3 surface_color{0.85f, 0.85f, 0.85f};
-  bool blend_surface = true;   // C over surface colour by (1 − A)
+  // C over the surface colour by (1 − A): the paper-era look, off by default since a
+  // translucent TF then fades to the surface colour instead of looking like `vos dvr` of it
+  // (compose/composite.h resolve_ray); kept for files that ask for it.
+  bool blend_surface = false;
   float termination = 0.99f;   // early ray termination once A ≥ this
   std::string color_space = "RGB";  // ParaView's ColorSpace, kept for round trips only
 

@@ -30,8 +30,17 @@ std::string describe_model(const VosModel& m) {
   o << "\n";
   o << "lines       " << m.lines.cones << " cones x " << m.lines.lines_per_cone << " lines = " << m.lines.count()
     << " per vertex" << (m.lines.staggered ? ", staggered" : "") << "\n";
+  if (p.sampling == SamplingMode::Profile) {
+    o << "sampling    profile: trilinear every " << fmt(p.step) << " voxel (" << fmt(s.step_mm) << " mm, opacity unit "
+      << fmt(s.unit_mm) << " mm), tolerance " << fmt(p.profile_tolerance) << " of the value range"
+      << (s.shade.empty() ? ", no shading data" : ", head-light cosines") << "\n";
+  } else {
+    o << "sampling    paper: voxel DDA + high-pass threshold\n";
+  }
   o << "filter      ";
-  if (p.all_voxels) {
+  if (p.sampling == SamplingMode::Profile) {
+    o << "none (profile sampling keeps every lattice sample within the tolerance)";
+  } else if (p.all_voxels) {
     o << "none (all voxels kept)";
   } else {
     o << (p.filter == FilterKind::GradientMagnitude ? "gradient magnitude" : "|LoG|");
@@ -42,15 +51,23 @@ std::string describe_model(const VosModel& m) {
   o << "\n";
   o << "rays        end at " << (p.ray_end == RayEnd::FirstExit ? "first exit" : "last exit") << " (tolerance "
     << fmt(p.outside_tolerance) << " voxel diagonals), "
-    << s.ray_total() << " rays, " << s.sample_total() << " samples";
+    << s.ray_total() << " rays, " << s.sample_total() << (s.profile() ? " knots" : " samples");
   if (s.ray_total()) {
     std::snprintf(buf, sizeof buf, " (%.2f per ray)", double(s.sample_total()) / double(s.ray_total()));
     o << buf;
   }
   o << "\n";
   const double mib = double(s.byte_size()) / (1024.0 * 1024.0);
-  std::snprintf(buf, sizeof buf, "store       %.2f MiB, %.2f bytes/sample overall (3 per sample + 4 per ray + 8 per vertex)",
-                mib, s.sample_total() ? double(s.byte_size()) / double(s.sample_total()) : 0.0);
+  if (s.profile())
+    std::snprintf(buf, sizeof buf,
+                  "store       %.2f MiB, %.2f bytes/ray, %.2f bytes/knot overall (%d per knot + 2 per ray + 8 per vertex)",
+                  mib, s.ray_total() ? double(s.byte_size()) / double(s.ray_total()) : 0.0,
+                  s.sample_total() ? double(s.byte_size()) / double(s.sample_total()) : 0.0, s.shade.empty() ? 3 : 4);
+  else
+    std::snprintf(buf, sizeof buf,
+                  "store       %.2f MiB, %.2f bytes/ray, %.2f bytes/sample overall (3 per sample + 4 per ray + 8 per vertex)",
+                  mib, s.ray_total() ? double(s.byte_size()) / double(s.ray_total()) : 0.0,
+                  s.sample_total() ? double(s.byte_size()) / double(s.sample_total()) : 0.0);
   o << buf << "\n";
   std::snprintf(buf, sizeof buf, "intensity   real = %s + %s * q (uint16)", fmt(s.intensity_offset).c_str(),
                 fmt(s.intensity_scale).c_str());

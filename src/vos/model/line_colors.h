@@ -1,8 +1,9 @@
 #pragma once
 // LineColors: the composed colour of every ray, one RGBA8 per (vertex, observation line),
-// ray = vertex·k + line. Straight (not premultiplied) RGB of the final colour, with the
-// surface colour already blended in by compose() when that option is on; A = the ray's
-// accumulated opacity. This is what the renderer uploads.
+// ray = vertex·k + line. Straight (not premultiplied) RGB of the final colour and its alpha:
+// the ray's accumulated opacity A, drawn over the background by the renderer like a DVR ray;
+// with the legacy surface blend on (compose/composite.h), the surface colour is already
+// blended in and alpha is 255. This is what the renderer uploads.
 #include <cstdint>
 #include <vector>
 

@@ -2,6 +2,7 @@
 #include "vos/model/model_file.h"
 
 #include <bit>
+#include <cmath>
 #include <cstring>
 
 #include "vos/core/error.h"
@@ -20,11 +21,12 @@ constexpr std::uint32_t kParm = section_tag("PARM"), kMpos = section_tag("MPOS")
                         kMtri = section_tag("MTRI"), kLine = section_tag("LINE"), kStor = section_tag("STOR"),
                         kVoff = section_tag("VOFF"), kRcnt = section_tag("RCNT"), kRlen = section_tag("RLEN"),
                         kSint = section_tag("SINT"), kSpos = section_tag("SPOS"), kLcol = section_tag("LCOL"),
-                        kTfjs = section_tag("TFJS");
+                        kTfjs = section_tag("TFJS"), kSprf = section_tag("SPRF"), kSstp = section_tag("SSTP"),
+                        kSshd = section_tag("SSHD"), kSshm = section_tag("SSHM");
 
 bool is_core_tag(std::uint32_t t) {
   return t == kParm || t == kMpos || t == kMnrm || t == kMtri || t == kLine || t == kStor || t == kVoff ||
-         t == kRcnt || t == kRlen || t == kSint || t == kSpos;
+         t == kRcnt || t == kRlen || t == kSint || t == kSpos || t == kSprf || t == kSstp || t == kSshd || t == kSshm;
 }
 
 template <class T> void put(std::vector<std::byte>& b, T v) {
@@ -46,9 +48,13 @@ void save_model(const VosModel& m, const std::string& path, const LineColors* co
   if (m.lines.local.size() != k) throw Error(path, "cannot save: observation lines are inconsistent");
   const SampleStore& s = m.samples;
   if (s.vertex_count != nv || s.lines_per_vertex != k || s.vertex_offset.size() != nv + 1 ||
-      s.ray_count.size() != s.ray_total() || s.ray_length.size() != s.ray_total() ||
-      s.position.size() != s.intensity.size() || s.vertex_offset.back() != s.intensity.size())
+      s.ray_count.size() != s.ray_total() || s.vertex_offset.back() != s.intensity.size() ||
+      (s.profile() ? s.steps.size() != s.intensity.size() || (!s.shade.empty() && s.shade.size() != s.intensity.size()) ||
+                         s.shade_mid.size() != s.shade.size()
+                   : s.ray_length.size() != s.ray_total() || s.position.size() != s.intensity.size()))
     throw Error(path, "cannot save: the sample store does not match the mesh and lines");
+  if (s.profile() != (m.params.sampling == SamplingMode::Profile))
+    throw Error(path, "cannot save: the sample store's layout does not match the sampling parameter");
   if (colors && (colors->vertex_count != nv || colors->lines_per_vertex != k ||
                  colors->rgba.size() != std::size_t(nv) * k))
     throw Error(path, "cannot save: line colours (" + std::to_string(colors->vertex_count) + " x " +
@@ -76,9 +82,23 @@ void save_model(const VosModel& m, const std::string& path, const LineColors* co
   w.add_owned(kStor, std::move(stor));
   w.add(kVoff, s.vertex_offset.data(), s.vertex_offset.size() * 8);
   w.add(kRcnt, s.ray_count.data(), s.ray_count.size() * 2);
-  w.add(kRlen, s.ray_length.data(), s.ray_length.size() * 2);
   w.add(kSint, s.intensity.data(), s.intensity.size() * 2);
-  w.add(kSpos, s.position.data(), s.position.size());
+  if (s.profile()) {
+    std::vector<std::byte> prf;
+    put(prf, std::uint32_t(1));  // layout: profile
+    put(prf, s.step_mm);
+    put(prf, s.unit_mm);
+    put(prf, std::uint32_t(s.shade.empty() ? 0 : 1));
+    w.add_owned(kSprf, std::move(prf));
+    w.add(kSstp, s.steps.data(), s.steps.size());
+    if (!s.shade.empty()) {
+      w.add(kSshd, s.shade.data(), s.shade.size());
+      w.add(kSshm, s.shade_mid.data(), s.shade_mid.size());
+    }
+  } else {
+    w.add(kRlen, s.ray_length.data(), s.ray_length.size() * 2);
+    w.add(kSpos, s.position.data(), s.position.size());
+  }
   if (colors) {
     std::vector<std::byte> lcol;
     put(lcol, colors->vertex_count);
@@ -143,9 +163,35 @@ VosModel load_model(const std::string& path, LineColors* colors, std::string* tf
   }
   r.read_array(r.need(kVoff), s.vertex_offset, nv + 1);
   r.read_array(r.need(kRcnt), s.ray_count, s.ray_total());
-  r.read_array(r.need(kRlen), s.ray_length, s.ray_total());
   r.read_array(r.need(kSint), s.intensity, samples);
-  r.read_array(r.need(kSpos), s.position, samples);
+  const SectionEntry* prf = nullptr;
+  for (const SectionEntry& e : r.sections())
+    if (e.tag == kSprf) prf = &e;
+  if (prf) {
+    if (prf->size != 16) r.fail("section SPRF has a bad size");
+    std::byte b[16];
+    r.read(*prf, b);
+    const auto layout = get<std::uint32_t>(b), has_shade = get<std::uint32_t>(b + 12);
+    s.step_mm = get<float>(b + 4);
+    s.unit_mm = get<float>(b + 8);
+    if (layout != 1 || has_shade > 1 || !(s.step_mm > 0.0f) || !(s.unit_mm > 0.0f) || !std::isfinite(s.step_mm) ||
+        !std::isfinite(s.unit_mm))
+      r.fail("section SPRF is inconsistent");
+    s.layout = SampleLayout::Profile;
+    r.read_array(r.need(kSstp), s.steps, samples);
+    for (std::uint8_t st : s.steps)
+      if (st == 0) r.fail("corrupted: a profile knot with 0 steps");
+    if (has_shade) {
+      r.read_array(r.need(kSshd), s.shade, samples);
+      r.read_array(r.need(kSshm), s.shade_mid, samples);
+    }
+  } else {
+    s.layout = SampleLayout::Voxels;
+    r.read_array(r.need(kRlen), s.ray_length, s.ray_total());
+    r.read_array(r.need(kSpos), s.position, samples);
+  }
+  if (s.profile() != (m.params.sampling == SamplingMode::Profile))
+    r.fail("corrupted: the sample store's layout does not match the recorded sampling");
   {
     const std::uint32_t k = s.lines_per_vertex;
     if (s.vertex_offset[0] != 0 || s.vertex_offset[nv] != samples) r.fail("corrupted: sample offsets");

@@ -7,6 +7,9 @@
 //   1  the PARM record stores threshold_lo/threshold_hi and percentile_lo/percentile_hi
 //   2  the PARM record is written from the parameter table (model/precompute_params.h):
 //      "threshold=LO:HI", "percentile=P:Q" (empty when not used), switches as true/false
+//   3  sampling modes (model/sample_store.h layouts): the PARM record has sampling, step,
+//      profile_tolerance and record_shading (absent before: such models are paper models,
+//      sampling=paper); a Profile store has SPRF/SSTP/SSHD instead of RLEN/SPOS
 //
 // Sections (tag: contents):
 //   PARM  source information and every PrecomputeParams field as UTF-8 "key=value" lines
@@ -19,8 +22,13 @@
 //   STOR  sample-store header: u32 vertex count, u32 lines per vertex, f64 intensity
 //         offset, f64 intensity scale, u64 sample count
 //   VOFF  SampleStore::vertex_offset (u64)           RCNT  ray_count (u16)
-//   RLEN  ray_length (u16 half floats)               SINT  intensity (u16)
-//   SPOS  position (u8)
+//   SINT  intensity (u16)
+//   Voxels layout (paper sampling):
+//   RLEN  ray_length (u16 half floats)               SPOS  position (u8)
+//   Profile layout (version 3):
+//   SPRF  profile header: u32 layout (1), f32 step_mm, f32 unit_mm, u32 has shade codes (0/1)
+//   SSTP  steps (u8 per knot)                        SSHD  shade codes (u8 per knot; if has shade)
+//   SSHM  shade codes of the dropped samples (u8 per knot; if has shade)
 //   LCOL  optional LineColors: u32 vertex count, u32 lines per vertex, then RGBA8 per ray
 //   TFJS  optional transfer function: opaque UTF-8 text (JSON written by compose/)
 // Unknown tags are skipped on load (their checksums are still verified), so a later minor
@@ -43,7 +51,7 @@
 
 namespace vos {
 
-inline constexpr std::uint32_t kModelFormatVersion = 2;
+inline constexpr std::uint32_t kModelFormatVersion = 3;
 
 // Writes `model` (and, when given, the composed colours and the transfer-function text) to
 // `path` atomically. Throws vos::Error if colours do not match the model's rays.

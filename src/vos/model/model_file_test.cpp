@@ -33,6 +33,7 @@ void write_bytes(const fs::path& p, const std::vector<char>& b) {
 // and non-empty rays, intensity codes over the whole 16-bit range and positions over 0..255.
 VosModel small_model(int vertices = 24) {
   PrecomputeParams p;
+  p.sampling = SamplingMode::Paper;  // the paper's voxel samples are what this tests
   p.iso = 20.5;
   p.threshold_lo = 30.0;
   p.cones = 2;

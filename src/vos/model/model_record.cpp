@@ -118,6 +118,15 @@ void read_model_record(std::string_view text, std::uint32_t format_version, cons
     kv["threshold"] = format_interval(tlo, thi);
     kv["percentile"] = plo < 0.0 ? std::string() : format_interval(plo, phi);
   }
+  if (format_version <= 2) {
+    // Before version 3 every model used the paper's voxel sampling; the profile parameters
+    // did not exist (their values are irrelevant to a paper model, the defaults are kept).
+    const PrecomputeParams blank;
+    kv.try_emplace("sampling", "paper");
+    kv.try_emplace("step", format_number(blank.step));
+    kv.try_emplace("profile_tolerance", format_number(blank.profile_tolerance));
+    kv.try_emplace("record_shading", blank.record_shading ? "true" : "false");
+  }
   // Every recorded parameter must be present: a model explains itself completely.
   for (const Param<PrecomputeParams>& p : table.params)
     if (p.recorded) (void)r.str(p.name.c_str());

@@ -16,6 +16,11 @@ ParamTable<P> make_table() {
   t.defaults.percentile_hi = 100.0;
   auto& v = t.params;
 
+  v.push_back(choice_param<P, SamplingMode>(
+      "sampling",
+      "How rays are sampled: profile (trilinear at a fixed step, as vos dvr, kept as adaptive profiles) or paper "
+      "(voxel DDA + high-pass threshold)",
+      &P::sampling, {{"profile", SamplingMode::Profile}, {"paper", SamplingMode::Paper}}));
   Param<P> iso = number_param<P>("iso", "Iso value of the surface, in the volume's real units (prefer x.5 on integer data)",
                                  &P::iso, -1e300, 1e300, "V");
   iso.required = true;
@@ -93,6 +98,15 @@ ParamTable<P> make_table() {
   v.push_back(number_param<P>(
       "outside_tolerance", "Outside runs up to this long (voxel diagonals) neither delay the start nor end a ray",
       &P::outside_tolerance, 0.0, 16.0, "D"));
+  v.push_back(number_param<P>("step", "Profile sampling: lattice step in voxels of the smallest spacing, (0, 16]",
+                              &P::step, 0.0, 16.0, "S"));
+  v.push_back(number_param<P>("profile_tolerance",
+                              "Profile sampling: drop samples within this fraction of the value range of the linear "
+                              "interpolation of their knots, [0, 1] (0: lossless)",
+                              &P::profile_tolerance, 0.0, 1.0, "F"));
+  v.push_back(switch_param<P>("record_shading",
+                              "Profile sampling: store each knot's head-light cosine (shading at composition time)",
+                              &P::record_shading));
   Param<P> target = integer_param<P>("target_vertices", "Simplify the surface to about N vertices (0: no simplification)",
                                      &P::target_vertices, 0, 0xFFFFFFFFll);
   target.excludes = {"decimate"};
@@ -128,6 +142,9 @@ void validate_precompute_params(const PrecomputeParams& p) {
   if (!(p.outside_tolerance >= 0.0 && p.outside_tolerance <= 16.0))
     throw ParamError("outside_tolerance", "must be in 0..16 voxel diagonals");
   if (!(p.decimate > 0.0 && p.decimate <= 1.0)) throw ParamError("decimate", "must be in (0, 1]");
+  if (!(p.step > 0.0 && p.step <= 16.0)) throw ParamError("step", "must be in (0, 16] voxels");
+  if (!(p.profile_tolerance >= 0.0 && p.profile_tolerance <= 1.0))
+    throw ParamError("profile_tolerance", "must be a fraction of the value range in [0, 1]");
   if (p.smooth_iterations < 0 || p.smooth_iterations > 1000)
     throw ParamError("smooth_iterations", "must be in 0..1000");
 }

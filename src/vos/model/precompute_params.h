@@ -15,9 +15,18 @@ namespace vos {
 
 enum class FilterKind : std::uint8_t { GradientMagnitude, LaplacianOfGaussian };
 enum class RayEnd : std::uint8_t { FirstExit, LastExit };
+// How rays are sampled (model/sample_store.h layouts):
+//   Profile  DVR-consistent (the default): trilinear samples at a fixed step in mm, as
+//            `vos dvr` takes them, kept as an adaptive piecewise-linear profile
+//            (previs/profile_cast.h) and composed with opacity correction like the DVR.
+//   Paper    the paper's scheme (§3.1.2): voxels of an exact DDA whose high-pass value is
+//            within the threshold, one sample per voxel (previs/ray_cast.h). The filter,
+//            threshold and percentile parameters apply to this mode only.
+enum class SamplingMode : std::uint8_t { Profile, Paper };
 
 // All parameters of a precompute run, stored in the .vos file so a model explains itself.
 struct PrecomputeParams {
+  SamplingMode sampling = SamplingMode::Profile;
   double iso = 0.0;
   bool inside_above = true;
   bool largest_component = false;
@@ -37,6 +46,21 @@ struct PrecomputeParams {
   // voxel grid, not exits. A ray may skip at most this much (in voxel diagonals, |spacing|)
   // outside S before it enters, and (FirstExit) outside runs up to this long do not end it.
   double outside_tolerance = 1.0;
+  // Profile sampling (SamplingMode::Profile).
+  // Lattice step in voxels of the smallest spacing: `vos dvr`'s default step, so the stored
+  // samples are the ones the DVR takes along the same line.
+  double step = 0.5;
+  // Profile tolerance as a fraction of the volume's value range (max − min): samples within
+  // it of the linear interpolation of their neighbouring knots are dropped (previs/
+  // ray_profile.h). A fraction of the range, not of the noise or of a TF, because neither is
+  // known when the model is made, and the same number then means the same on 8-bit, 12-bit
+  // and float scans (profile_cast.h gives the measurements behind the default).
+  double profile_tolerance = 0.01;
+  // Store head-light cosines with the knots, so composition can shade every sample like
+  // `vos dvr --shading`. Off by default: shading is off by default in VoS as in `vos dvr`
+  // (docs/results.md shows why), and the cosines cost 2 bytes per knot and a gradient
+  // (32 voxel reads) per knot and per dropped run — about 40 % of the cast time.
+  bool record_shading = false;
   std::uint32_t target_vertices = 0;  // 0: no simplification
   double decimate = 1.0;              // ratio, 1: none
   int smooth_iterations = 0;

@@ -25,10 +25,13 @@
 //                 knot of a ray has steps 1
 //   shade[s]      head-light cosine ndl = |n̂·r| at the knot (r = the line direction, n̂ the
 //                 trilinear gradient direction) as an angle code (shade_code below); 255 = no
-//                 gradient (left unshaded).
-//                 Empty when the store was cast without shading information.
+//                 gradient (left unshaded)
+//   shade_mid[s]  the same at the middle one of the samples the knot dropped (255 when it
+//                 dropped none): what shades them
+//                 Both empty when the store was cast without shading information (the
+//                 default, `--record-shading` to keep them).
 //   ray_length and position are empty (lengths and positions follow from steps).
-//   3–4 bytes per knot + 2 bytes per ray + 8 bytes per vertex.
+//   3 bytes per knot (5 with shading) + 2 bytes per ray + 8 bytes per vertex.
 //   step_mm: the lattice step Δ; unit_mm: the distance a transfer function's opacity refers
 //   to (the volume's smallest spacing, as in `vos dvr`), for the opacity correction
 //   α = 1 − (1 − α₀)^(length/unit_mm).
@@ -78,6 +81,7 @@ struct SampleStore {
   float unit_mm = 1.0f;
   std::vector<std::uint8_t> steps;
   std::vector<std::uint8_t> shade;
+  std::vector<std::uint8_t> shade_mid;
 
   bool profile() const { return layout == SampleLayout::Profile; }
 

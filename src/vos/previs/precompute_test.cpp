@@ -29,6 +29,7 @@ NestedSpheres spec() {
 
 PrecomputeParams sphere_params() {
   PrecomputeParams p;
+  p.sampling = SamplingMode::Paper;  // the paper's voxel samples are what this tests
   p.iso = 20.5;
   p.threshold_lo = 45.0;  // |∇| ≤ √3·20 at the outer step, up to 80 per axis at the inner one
   p.cones = 3;
@@ -127,6 +128,7 @@ TEST(Precompute, OutputIsIdenticalForAnyThreadCount) {
   const auto dir = testing::temp_dir();
   const Volume v = make_fruit({64, 3, 10});
   PrecomputeParams p;
+  p.sampling = SamplingMode::Paper;  // the paper's voxel samples are what this tests
   p.iso = 60.5;
   p.percentile_lo = 80;
   p.percentile_hi = 100;
@@ -170,6 +172,7 @@ TEST(Precompute, OutputIsIdenticalForAnyThreadCount) {
 TEST(Precompute, ModelRecordsItsSourceAndResolvedThreshold) {
   const Volume v = make_fruit({48, 2, 6});
   PrecomputeParams p;
+  p.sampling = SamplingMode::Paper;  // the paper's voxel samples are what this tests
   p.iso = 60.5;
   p.percentile_lo = 90;
   p.percentile_hi = 100;
@@ -248,6 +251,7 @@ TEST(Precompute, RealScanChestBodySurface) {
   VOS_REQUIRE_SHARED_DATA(path, "ctchest_64x64x64_uint8.raw");
   const Volume v = read_volume(path);
   PrecomputeParams p;
+  p.sampling = SamplingMode::Paper;  // the paper's voxel samples are what this tests
   p.iso = 54.5;
   p.percentile_lo = 75;
   p.percentile_hi = 100;

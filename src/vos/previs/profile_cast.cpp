@@ -96,13 +96,17 @@ void cast_chunk(const MarchVolume& mv, const TrilinearSampler<T>& sampler, const
         const std::size_t grow = std::max(2 * c.intensity.size(), n + max_ray);
         c.intensity.resize(grow);
         c.steps.resize(grow);
-        if (enc.shade) c.shade.resize(grow);
+        if (enc.shade) {
+          c.shade.resize(grow);
+          c.shade_mid.resize(grow);
+        }
       }
       const glm::vec3 r = frame * local[l];
       const MarchResult m = march_ray(mv, sampler, origin, -r, c.values.data());
       const std::uint32_t kn =
           encode_profile_ray(enc, mv, sampler, m, c.values.data(), r, c.knots.data(), c.intensity.data() + n,
-                             c.steps.data() + n, enc.shade ? c.shade.data() + n : nullptr);
+                             c.steps.data() + n, enc.shade ? c.shade.data() + n : nullptr,
+                             enc.shade ? c.shade_mid.data() + n : nullptr);
       out.ray_count[std::uint64_t(v) * std::uint64_t(k) + std::uint64_t(l)] = static_cast<std::uint16_t>(kn);
       n += kn;
       vertex_items += kn;
@@ -141,7 +145,10 @@ void cast_profiles(const Volume& vol, const MarchVolume& mv, const PrecomputePar
   const ProfileEncoder enc = prepare_profile_store(vol, mv, params, out);
   out.ray_length.clear();
   out.position.clear();
-  if (!with_shade) out.shade.clear();
+  if (!with_shade) {
+    out.shade.clear();
+    out.shade_mid.clear();
+  }
   out.vertex_count = nv;
   out.lines_per_vertex = k;
   detail::resize_huge(out.ray_count, rays);
@@ -172,14 +179,20 @@ void cast_profiles(const Volume& vol, const MarchVolume& mv, const PrecomputePar
   const std::uint64_t total = base[nchunks];
   detail::resize_huge(out.intensity, total);
   detail::resize_huge(out.steps, total);
-  if (with_shade) detail::resize_huge(out.shade, total);
+  if (with_shade) {
+    detail::resize_huge(out.shade, total);
+    detail::resize_huge(out.shade_mid, total);
+  }
   detail::resize_huge(out.vertex_offset, std::size_t(nv) + 1);
   tbb::parallel_for(std::size_t(0), nchunks, [&](std::size_t c) {
     const ProfileChunk& ch = ws.chunks[c];
     if (ch.items) {
       std::memcpy(out.intensity.data() + base[c], ch.intensity.data(), ch.items * 2);
       std::memcpy(out.steps.data() + base[c], ch.steps.data(), ch.items);
-      if (with_shade) std::memcpy(out.shade.data() + base[c], ch.shade.data(), ch.items);
+      if (with_shade) {
+        std::memcpy(out.shade.data() + base[c], ch.shade.data(), ch.items);
+        std::memcpy(out.shade_mid.data() + base[c], ch.shade_mid.data(), ch.items);
+      }
     }
     std::uint64_t o = base[c];
     const std::size_t v0 = c * kCastChunkVertices;

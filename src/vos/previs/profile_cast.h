@@ -53,28 +53,35 @@ ProfileEncoder prepare_profile_store(const Volume& v, const MarchVolume& mv, con
                                      SampleStore& store);
 
 // Fits and encodes one marched ray (march_ray() output `m`, `values`) into knots: codes, steps
-// and (enc.shade) shade codes for a viewer looking along `light` (= −march direction). Writes
-// up to m.samples entries to q/steps/shade, using `scratch` (≥ m.samples knots). Returns the
-// knot count. The one encoding of cast_profiles() and of the exact profile reference.
+// and (enc.shade) shade codes at the knot and at the middle of its dropped samples for a viewer
+// looking along `light` (= −march direction). Writes up to m.samples entries to q/steps/shade/
+// shade_mid, using `scratch` (≥ m.samples knots). Returns the knot count. The one encoding of
+// cast_profiles() and of the exact profile reference.
 template <class T>
 inline std::uint32_t encode_profile_ray(const ProfileEncoder& enc, const MarchVolume& mv,
                                         const TrilinearSampler<T>& sampler, const MarchResult& m,
                                         const float* values, glm::vec3 light, ProfileKnot* scratch,
-                                        std::uint16_t* q, std::uint8_t* steps, std::uint8_t* shade) {
+                                        std::uint16_t* q, std::uint8_t* steps, std::uint8_t* shade,
+                                        std::uint8_t* shade_mid) {
   const std::uint32_t kn = fit_profile(values, m.samples, enc.eps_raw, 255, scratch);
   for (std::uint32_t i = 0; i < kn; ++i) {
     q[i] = enc.code(scratch[i].value);
     steps[i] = static_cast<std::uint8_t>(i + 1 < kn ? scratch[i + 1].index - scratch[i].index : 1);
   }
   if (enc.shade)
-    for (std::uint32_t i = 0; i < kn; ++i)
+    for (std::uint32_t i = 0; i < kn; ++i) {
       shade[i] = shade_code(sampler.shading_cosine(sample_position(m, mv, scratch[i].index), mv.inv_spacing, light));
+      shade_mid[i] = steps[i] < 2 ? kShadeNone
+                                  : shade_code(sampler.shading_cosine(
+                                        sample_position(m, mv, scratch[i].index + steps[i] / 2u), mv.inv_spacing,
+                                        light));
+    }
   return kn;
 }
 
 struct ProfileChunk {
   std::vector<std::uint16_t> intensity;
-  std::vector<std::uint8_t> steps, shade;
+  std::vector<std::uint8_t> steps, shade, shade_mid;
   std::vector<float> values;        // scratch: one ray's samples
   std::vector<ProfileKnot> knots;   // scratch: one ray's knots
   std::vector<std::uint64_t> vertex_items;

@@ -5,15 +5,20 @@
 // boundaries keep as many as their shape needs — so a model keeps what DVR would integrate at
 // a few bytes per ray, independent of the transfer function (which is unknown at this point).
 //
-// Algorithm: greedy "swing filter" (one pass, O(K)). A segment starts at knot (s, v_s) and
-// keeps the interval [lo, hi] of slopes whose line from the knot passes within ε of every
-// sample after it; sample j narrows it to [(v_j − ε − v_s)/(j − s), (v_j + ε − v_s)/(j − s)].
-// When sample j would empty the interval (or the segment would exceed max_steps samples), the
-// segment ends at e = j − 1 with the slope of [lo, hi] closest to sample e's own value, and a
-// knot (e, v_s + slope·(e − s)) starts the next one. The last sample is always a knot.
-// Guarantee: the linear interpolation of consecutive knots lies within ε of every sample
-// (knots included) — a bound in intensity units, whatever the transfer function.
-// ε = 0 keeps every sample not exactly collinear with its neighbours (lossless).
+// Algorithm: greedy chords between samples (one pass with bounded look-back). Knots are
+// samples, with their exact values; a segment from knot s may end at sample e when every
+// sample between lies within ε of the chord (s, v_s)–(e, v_e). The chord slopes allowed by the
+// samples met so far form an interval [lo, hi] (sample j admits slopes whose line from the knot
+// passes within ε of it: [(v_j − ε − v_s)/(j − s), (v_j + ε − v_s)/(j − s)]); sample e is a
+// feasible end when its own chord slope lies in the interval of the samples before it. The
+// scan goes on until the interval is empty (no later end can be feasible) or max_steps is
+// reached, and the segment ends at the furthest feasible end seen; the next one starts there.
+// Knot values are samples, not fitted values, because a fitted value may lie anywhere in the
+// ±ε band: on a homogeneous plateau next to a transfer-function edge (a TF step at a tissue's
+// value is common) that shifts the whole plateau across the edge, while a chord between two
+// plateau samples stays on the plateau. Guarantee: the linear interpolation of consecutive
+// knots lies within ε of every sample; ε = 0 keeps every sample not exactly collinear with its
+// neighbours (lossless).
 #include <algorithm>
 #include <cstdint>
 #include <limits>
@@ -42,35 +47,25 @@ inline std::uint32_t fit_profile(const float* values, std::uint32_t count, float
   if (count == 0) return 0;
   max_steps = std::clamp<std::uint32_t>(max_steps, 1, 255);
   const float* rcp = kProfileReciprocals.r;
+  constexpr float kInf = std::numeric_limits<float>::infinity();
   std::uint32_t n = 0;
   std::uint32_t s = 0;
-  float vs = values[0];
-  knots[n++] = {0, vs};
-  constexpr float kInf = std::numeric_limits<float>::infinity();
-  float lo = -kInf, hi = kInf;
-  for (std::uint32_t j = 1; j < count; ++j) {
-    const float rd = rcp[j - s];  // j − s ≤ max_steps + 1 ≤ 256
-    float l = (values[j] - epsilon - vs) * rd, h = (values[j] + epsilon - vs) * rd;
-    if (std::max(lo, l) > std::min(hi, h) || j - s > max_steps) {
-      // End the segment at e = j − 1 (j − 1 > s: a one-step segment is always feasible).
-      const std::uint32_t e = j - 1;
-      const float de = float(e - s);
-      const float slope = std::clamp((values[e] - vs) * rcp[e - s], lo, hi);
-      vs = vs + slope * de;
-      s = e;
-      knots[n++] = {e, vs};
-      l = values[j] - epsilon - vs;
-      h = values[j] + epsilon - vs;
-      lo = -kInf;
-      hi = kInf;
+  knots[n++] = {0, values[0]};
+  while (s + 1 < count) {
+    const float vs = values[s];
+    float lo = -kInf, hi = kInf;
+    std::uint32_t best = s + 1;  // a one-step segment is always feasible
+    const std::uint32_t last = std::min(count - 1, s + max_steps);
+    for (std::uint32_t j = s + 1; j <= last; ++j) {
+      const float rd = rcp[j - s];
+      const float chord = (values[j] - vs) * rd;
+      if (chord >= lo && chord <= hi) best = j;  // every sample in between is within ε of this chord
+      lo = std::max(lo, (values[j] - epsilon - vs) * rd);
+      hi = std::min(hi, (values[j] + epsilon - vs) * rd);
+      if (lo > hi) break;  // no later chord can pass near all of them
     }
-    lo = std::max(lo, l);
-    hi = std::min(hi, h);
-  }
-  if (s != count - 1) {
-    const float de = float(count - 1 - s);
-    const float slope = std::clamp((values[count - 1] - vs) * rcp[count - 1 - s], lo, hi);
-    knots[n++] = {count - 1, vs + slope * de};
+    s = best;
+    knots[n++] = {s, values[s]};
   }
   return n;
 }

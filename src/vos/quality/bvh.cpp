@@ -183,7 +183,10 @@ BvhHit TriangleBvh::intersect(glm::vec3 origin, glm::vec3 dir, float t_min, floa
     const glm::vec3 a = (nd.lo - origin) * inv, b = (nd.hi - origin) * inv;
     const glm::vec3 lo = glm::min(a, b), hi = glm::max(a, b);
     const float t0 = std::max({lo.x, lo.y, lo.z, t_min});
-    const float t1 = std::min({hi.x, hi.y, hi.z, best.t});
+    // The exit scaled by 1 + 2γ₃ (Ize 2013, "Robust BVH ray traversal"): a ray through a vertex
+    // or edge lies exactly on the faces of the boxes around it, where rounding could otherwise
+    // make every one of them look missed.
+    const float t1 = std::min({hi.x, hi.y, hi.z, best.t}) * 1.00000036f;
     return t0 <= t1 ? t0 : std::numeric_limits<float>::infinity();
   };
   std::uint32_t stack[256];  // depth ≤ kSahDepth + log2(n) + 1 < 256

@@ -53,8 +53,11 @@ void DvrReference::set_transfer_function(const TransferFunction& tf, const DvrRe
   if (options.profile) {
     eps_raw_ = prepare_profile_store(*vol_, mv_, params_, quant_).eps_raw;
     profile_table_ = profile_dvr_table(quant_, tf);
-    quant_.shade.assign(1, 0);  // marks "has shade codes" for make_profile_tables
-    profile_tables_ = make_profile_tables(quant_, profile_table_, tf, options.shading, options.light, tf.termination);
+    if (params_.record_shading) {  // marks "has shade codes" for make_profile_tables, as the model's store
+      quant_.shade.assign(1, 0);
+      quant_.shade_mid.assign(1, 0);
+    }
+    profile_tables_ = make_profile_tables(quant_, profile_table_, tf_, options.shading, options.light, tf.termination);
   }
   has_tf_ = true;
 }
@@ -86,13 +89,14 @@ RayAccumulator DvrReference::ray_t(const T* voxels, glm::vec3 origin, glm::vec3 
   // Profile kind: the model's own encoding and composition.
   thread_local std::vector<ProfileKnot> knots;
   thread_local std::vector<std::uint16_t> q;
-  thread_local std::vector<std::uint8_t> steps, shade;
+  thread_local std::vector<std::uint8_t> steps, shade, shade_mid;
   const std::size_t n = std::max<std::size_t>(m.samples, 1);
   if (knots.size() < n) {
     knots.resize(n);
     q.resize(n);
     steps.resize(n);
     shade.resize(n);
+    shade_mid.resize(n);
   }
   ProfileEncoder enc;
   enc.slope = vol_->slope();
@@ -100,10 +104,11 @@ RayAccumulator DvrReference::ray_t(const T* voxels, glm::vec3 origin, glm::vec3 
   enc.offset = quant_.intensity_offset;
   enc.inv_scale = 1.0 / quant_.intensity_scale;
   enc.eps_raw = eps_raw_;
-  enc.shade = true;
+  enc.shade = params_.record_shading;
   const std::uint32_t kn =
-      encode_profile_ray(enc, mv_, sampler, m, values.data(), light, knots.data(), q.data(), steps.data(), shade.data());
-  compose_profile_ray(profile_tables_, q.data(), steps.data(), shade.data(), int(kn), acc);
+      encode_profile_ray(enc, mv_, sampler, m, values.data(), light, knots.data(), q.data(), steps.data(), shade.data(),
+                         shade_mid.data());
+  compose_profile_ray(profile_tables_, q.data(), steps.data(), shade.data(), shade_mid.data(), int(kn), acc);
   return acc;
 }
 

@@ -66,7 +66,7 @@ public:
   // `mesh` and `volume` must outlive the reference; `params` are the model's (iso, inside,
   // step, tolerance, ray end, profile tolerance).
   DvrReference(const Mesh& mesh, const Volume& volume, const PrecomputeParams& params);
-  DvrReference(const DvrReference&) = delete;  // profile_tables_ points into profile_table_
+  DvrReference(const DvrReference&) = delete;  // profile_tables_ points at tf_
   DvrReference& operator=(const DvrReference&) = delete;
 
   // Bakes the TF (and, for the profile kind, the store-like quantization) for render()/ray_color().

@@ -23,6 +23,17 @@ double ms_since(std::chrono::steady_clock::time_point t0) {
 
 ImageView view_of(const Image& i) { return {i.width, i.height, i.rgba.data()}; }
 
+// The image as seen over opaque black: rgb·a, alpha 255.
+Image over_black(const Image& img) {
+  Image o = img;
+  for (glm::u8vec4& p : o.rgba) {
+    const float a = float(p.w) * (1.0f / 255.0f);
+    p = glm::u8vec4(unorm8(float(p.x) * (1.0f / 255.0f) * a), unorm8(float(p.y) * (1.0f / 255.0f) * a),
+                    unorm8(float(p.z) * (1.0f / 255.0f) * a), 255);
+  }
+  return o;
+}
+
 // Renders view i of the orbit with the renderer's current colours, times it (render + finish,
 // not the read-back) and scores it against reference view i; the image goes to `images`.
 ViewScore score_view(SurfaceRenderer& renderer, const Camera& camera, const RenderOptions& options,
@@ -36,12 +47,21 @@ ViewScore score_view(SurfaceRenderer& renderer, const Camera& camera, const Rend
   const Image img = renderer.read_back();
   v.azimuth_deg = camera.azimuth_deg;
   v.ref_ms = i < reference.ms.size() ? reference.ms[i] : 0.0;
-  v.metrics = compare_images(view_of(reference.images[i]), view_of(img), metrics);
+  v.metrics = score_images(reference.images[i], img, metrics);
   if (images) images->push_back(img);
   return v;
 }
 
 }  // namespace
+
+ImageMetrics score_images(const Image& reference, const Image& vos, const MetricsOptions& metrics) {
+  // Foreground = coverage (alpha > 0) in either image, then both seen over opaque black.
+  const std::vector<std::uint8_t> mask = foreground_union(view_of(reference), view_of(vos));
+  const Image a = over_black(reference), b = over_black(vos);
+  MetricsOptions m = metrics;
+  if (!m.mask) m.mask = &mask;
+  return compare_images(view_of(a), view_of(b), m);
+}
 
 std::vector<Camera> orbit_cameras(const Camera& base, int views) {
   if (views < 1 || views > 100000) throw ParamError("views", "must be in 1..100000");
@@ -72,6 +92,18 @@ ReferenceOrbit render_reference_orbit(const ExactReference& ref, const Reference
   for (const Camera& c : cameras) {
     ReferenceStats st;
     out.images.push_back(ref.render(c, tables, opt, &st));
+    out.ms.push_back(st.ms);
+    progress.advance();
+  }
+  return out;
+}
+
+ReferenceOrbit render_reference_orbit(const DvrReference& ref, const std::vector<Camera>& cameras) {
+  ReferenceOrbit out;
+  Progress progress("reference", cameras.size());
+  for (const Camera& c : cameras) {
+    DvrReferenceStats st;
+    out.images.push_back(ref.render(c, &st));
     out.ms.push_back(st.ms);
     progress.advance();
   }
@@ -152,8 +184,33 @@ LineColors exact_vertex_colors(const ExactReference& ref, const ReferenceTables&
   return c;
 }
 
+LineColors exact_vertex_colors(const DvrReference& ref, const Mesh& mesh, const Camera& camera) {
+  LineColors c;
+  c.vertex_count = static_cast<std::uint32_t>(mesh.vertex_count());
+  c.lines_per_vertex = 1;
+  c.rgba.resize(mesh.vertex_count());
+  constexpr std::size_t kChunk = 1024;
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, mesh.vertex_count(), kChunk),
+                    [&](const tbb::blocked_range<std::size_t>& r) {
+                      for (std::size_t v = r.begin(); v < r.end(); ++v) {
+                        const glm::vec3 p = mesh.positions[v];
+                        c.rgba[v] = ref.ray_color(p, -direction_to_viewer(camera, p));
+                      }
+                    },
+                    tbb::simple_partitioner());
+  return c;
+}
+
 OrbitScore score_oracle(GlContext& ctx, const ExactReference& ref, const ReferenceTables& tables, const Mesh& mesh,
                         const RenderOptions& options, const std::vector<Camera>& cameras,
+                        const ReferenceOrbit& reference, const MetricsOptions& metrics, std::vector<Image>* images) {
+  return score_oracle(
+      ctx, [&](const Camera& c) { return exact_vertex_colors(ref, tables, mesh, c); }, mesh, options, cameras,
+      reference, metrics, images);
+}
+
+OrbitScore score_oracle(GlContext& ctx, const std::function<LineColors(const Camera&)>& vertex_colors,
+                        const Mesh& mesh, const RenderOptions& options, const std::vector<Camera>& cameras,
                         const ReferenceOrbit& reference, const MetricsOptions& metrics, std::vector<Image>* images) {
   if (reference.images.size() != cameras.size())
     throw Error("evaluate", "reference images do not match the cameras");
@@ -166,7 +223,7 @@ OrbitScore score_oracle(GlContext& ctx, const ExactReference& ref, const Referen
   if (images) images->clear();
   Progress progress("oracle", cameras.size());
   for (std::size_t i = 0; i < cameras.size(); ++i) {
-    renderer.set_colors(exact_vertex_colors(ref, tables, mesh, cameras[i]));
+    renderer.set_colors(vertex_colors(cameras[i]));
     score.views.push_back(score_view(renderer, cameras[i], o, reference, i, metrics, images));
     progress.advance();
   }

@@ -45,6 +45,7 @@ TEST(Evaluate, SummaryTakesMeanAndWorst) {
 TEST(Evaluate, MoreConesApproachTheReference) {
   const Volume v = make_fruit({64, 1, 8});
   PrecomputeParams p;
+  p.sampling = SamplingMode::Paper;  // the paper's voxel samples are what this tests
   p.iso = 60.5;
   p.threshold_lo = 20.0;
   const CastVolume cv = prepare_cast(v, p);

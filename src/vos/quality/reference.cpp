@@ -119,7 +119,13 @@ Image ExactReference::render(const Camera& cam, const ReferenceTables& tables, c
             const float len = glm::length(n);
             base = shade(base, len > 0.0f ? n / len : n, -ray.direction, opt.light);
           }
-          out.at(px, py) = to_rgba8(glm::vec4(base, 1.0f));  // the renderer draws the surface opaque
+          // The renderer draws the line colour with its alpha over the background (render_options.h).
+          const float a = float(c.w) * (1.0f / 255.0f);
+          const float a_out = a + (1.0f - a) * opt.background.w;
+          out.at(px, py) = a_out > 0.0f ? to_rgba8(glm::vec4((a * base + (1.0f - a) * opt.background.w *
+                                                                             glm::vec3(opt.background)) / a_out,
+                                                             a_out))
+                                        : glm::u8vec4(0);
         }
     }
     n_hit += hit;

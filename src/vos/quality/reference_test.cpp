@@ -33,6 +33,7 @@ const Fixture& fixture() {
     s.values = {100, 200, 60};
     x.volume = make_smooth_nested_spheres(s);
     PrecomputeParams p;
+    p.sampling = SamplingMode::Paper;  // the paper's voxel samples are what this tests
     p.iso = 50.5;
     p.cones = 3;
     p.lines_per_cone = 8;
@@ -42,6 +43,7 @@ const Fixture& fixture() {
     x.tf.color = {{0, {0.1f, 0.1f, 0.8f}}, {100, {0.9f, 0.7f, 0.2f}}, {200, {0.9f, 0.1f, 0.1f}}};
     x.tf.opacity = {{0, 0.0f}, {80, 0.1f}, {150, 0.4f}, {200, 0.8f}};
     x.tf.surface_color = {0.2f, 0.6f, 0.3f};
+    x.tf.blend_surface = true;  // the paper-era look these tests were written for: opaque colours
     return x;
   }();
   return f;

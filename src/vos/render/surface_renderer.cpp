@@ -232,15 +232,17 @@ uniform vec3 u_view_dir;
 uniform int u_ortho;
 uniform vec3 u_surface_color;
 uniform vec4 u_light;  // ambient, diffuse, specular, shininess
+uniform vec4 u_background;  // straight RGBA, the clear colour
 layout(location = 0) out vec4 frag;
 void main() {
 #if defined(SURFACE_MODE)
-  vec3 base = u_surface_color;
+  vec4 base = vec4(u_surface_color, 1.0);
 #elif defined(FACE_AVERAGE)
-  vec3 base = unpackUnorm4x8(face_rgba[gl_PrimitiveID]).rgb;
+  vec4 base = unpackUnorm4x8(face_rgba[gl_PrimitiveID]);
 #else
-  vec3 base = v_color.rgb;
+  vec4 base = v_color;
 #endif
+  vec3 c = base.rgb;
 #ifdef SHADING
   vec3 n = normalize(v_nrm);
   vec3 r_o = u_view_dir;
@@ -250,11 +252,14 @@ void main() {
     r_o = normalize(u_eye - q.xyz / q.w);
   }
   float d = max(dot(n, r_o), 0.0);
-  vec3 c = base * (u_light.x + u_light.y * d) + vec3(u_light.z * pow(d, u_light.w));
-  frag = vec4(c, 1.0);
-#else
-  frag = vec4(base, 1.0);
+  c = c * (u_light.x + u_light.y * d) + vec3(u_light.z * pow(d, u_light.w));
 #endif
+  // A VoS colour is the straight colour of its line with the line's opacity A (compose.h):
+  // it is drawn over the background as `vos dvr` draws a ray over it,
+  // A_out = A + (1 − A)·bg.a, rgb = (A·c + (1 − A)·bg.a·bg.rgb) / A_out.
+  float a = base.a;
+  float a_out = a + (1.0 - a) * u_background.a;
+  frag = a_out > 0.0 ? vec4((a * c + (1.0 - a) * u_background.a * u_background.rgb) / a_out, a_out) : vec4(0.0);
 }
 )GLSL";
 
@@ -525,6 +530,7 @@ struct SurfaceRenderer::Impl {
     glProgramUniform3fv(p, loc(p, "u_view_dir"), 1, glm::value_ptr(view.view_dir));
     glProgramUniform1i(p, loc(p, "u_ortho"), view.ortho);
     glProgramUniform3fv(p, loc(p, "u_surface_color"), 1, glm::value_ptr(o.surface_color));
+    glProgramUniform4fv(p, loc(p, "u_background"), 1, glm::value_ptr(o.background));
     glProgramUniform4f(p, loc(p, "u_light"), o.light.ambient, o.light.diffuse, o.light.specular,
                        o.light.shininess);
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 5, face_color_buf);

@@ -527,6 +527,7 @@ TEST_F(Render, NestedSpheresEndToEnd) {
   const NestedSpheres spec = phantom_spec();
   const Volume vol = make_nested_spheres(spec);
   PrecomputeParams p;
+  p.sampling = SamplingMode::Paper;  // the paper's voxel samples are what this tests
   p.iso = 50.5;
   p.cones = 3;
   p.lines_per_cone = 8;

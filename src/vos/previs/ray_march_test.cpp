@@ -1,0 +1,186 @@
+#include "vos/previs/ray_march.h"
+
+#include <cmath>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "vos/core/parallel.h"
+#include "vos/phantom/phantom.h"
+#include "vos/previs/precompute.h"
+#include "vos/previs/profile_cast.h"
+
+namespace vos {
+namespace {
+
+PrecomputeParams sphere_params(double iso) {
+  PrecomputeParams p;
+  p.iso = iso;
+  p.cones = 2;
+  p.lines_per_cone = 4;
+  return p;
+}
+
+TEST(RayMarch, SamplesAreTheTrilinearFieldAtHalfSteps) {
+  const Volume v = make_radial_field(48, 100.0f, 4.0f);  // sphere of radius 15 at iso 40
+  const PrecomputeParams p = sphere_params(40.0);
+  const MarchVolume mv = prepare_march(v, p);
+  EXPECT_FLOAT_EQ(mv.step_mm, 0.5f);
+  std::vector<float> values(mv.max_samples);
+  const TrilinearSampler<float> s(v.data<float>(), 48, 48, 48);
+  const glm::vec3 origin(23.5f - 15.0f, 23.5f, 23.5f);  // on the sphere, ray through the centre
+  const MarchResult r = march_ray(mv, s, origin, glm::vec3(1, 0, 0), values.data());
+  ASSERT_GT(r.samples, 0u);
+  for (std::uint32_t k = 0; k < r.samples; ++k) {
+    const glm::vec3 pos = sample_position(r, mv, k);
+    EXPECT_FLOAT_EQ(values[k], s(pos));
+    EXPECT_NEAR(pos.x, origin.x + (float(k) + 0.5f) * 0.5f, 1e-4f);
+  }
+  // First exit at the far side: the chord is the diameter (30 mm), to within a sample.
+  EXPECT_NEAR(float(r.samples) * mv.step_mm, 30.0f, 0.75f);
+  // The exit run (> tolerance) was read before the ray was ended.
+  EXPECT_GT(r.marched, r.samples);
+}
+
+TEST(RayMarch, StartAndEndRules) {
+  // Two spheres on one line: first exit stops after the first, last exit runs through both.
+  NestedSpheres spec;
+  spec.size = 64;
+  spec.radii = {10.0f};
+  spec.values = {200};
+  const Volume one = make_smooth_nested_spheres(spec);
+  PrecomputeParams p = sphere_params(100.5);
+  const MarchVolume mv = prepare_march(one, p);
+  std::vector<float> values(mv.max_samples);
+  const TrilinearSampler<std::uint8_t> s(one.data<std::uint8_t>(), 64, 64, 64);
+  const glm::vec3 c(31.5f);
+  // A ray pointing away from the sphere (out of S at once) is empty.
+  MarchResult out = march_ray(mv, s, c - glm::vec3(10.0f, 0, 0), glm::vec3(-1, 0, 0), values.data());
+  EXPECT_EQ(out.samples, 0u);
+  MarchResult in = march_ray(mv, s, c - glm::vec3(10.0f, 0, 0), glm::vec3(1, 0, 0), values.data());
+  EXPECT_NEAR(float(in.samples) * mv.step_mm, 20.0f, 1.0f);
+  p.ray_end = RayEnd::LastExit;
+  const MarchVolume last = prepare_march(one, p);
+  MarchResult through = march_ray(last, s, c - glm::vec3(10.0f, 0, 0), glm::vec3(1, 0, 0), values.data());
+  EXPECT_EQ(through.samples, in.samples);  // nothing inside S after the sphere: the same end
+  EXPECT_GT(through.marched, in.marched);  // but marched to the border
+  // inside = below: the same ray starts outside S (the sphere is "outside") and is empty.
+  p.ray_end = RayEnd::FirstExit;
+  p.inside_above = false;
+  const MarchVolume below = prepare_march(one, p);
+  EXPECT_EQ(march_ray(below, s, c - glm::vec3(10.0f, 0, 0), glm::vec3(1, 0, 0), values.data()).samples, 0u);
+}
+
+TEST(ProfileCast, StoreIsConsistentAndThreadCountInvariant) {
+  NestedSpheres spec;
+  spec.size = 40;
+  spec.radii = {16.0f, 8.0f};
+  spec.values = {100, 200};
+  const Volume v = make_smooth_nested_spheres(spec);
+  PrecomputeParams p;
+  p.iso = 50.5;
+  p.cones = 3;
+  p.lines_per_cone = 6;
+  p.record_shading = true;
+  VosModel a, b;
+  {
+    ThreadLimit one(1);
+    a = precompute(v, p);
+  }
+  {
+    ThreadLimit two(2);
+    b = precompute(v, p);
+  }
+  const SampleStore& s = a.samples;
+  ASSERT_TRUE(s.profile());
+  EXPECT_EQ(s.intensity, b.samples.intensity);
+  EXPECT_EQ(s.steps, b.samples.steps);
+  EXPECT_EQ(s.shade, b.samples.shade);
+  EXPECT_EQ(s.ray_count, b.samples.ray_count);
+  EXPECT_EQ(s.vertex_offset, b.samples.vertex_offset);
+  EXPECT_TRUE(s.ray_length.empty());
+  EXPECT_TRUE(s.position.empty());
+  EXPECT_EQ(s.steps.size(), s.intensity.size());
+  EXPECT_EQ(s.shade.size(), s.intensity.size());
+  EXPECT_EQ(s.shade_mid.size(), s.intensity.size());
+  EXPECT_EQ(s.shade_mid, b.samples.shade_mid);
+  p.record_shading = false;  // the default: no cosines
+  EXPECT_TRUE(precompute(v, p).samples.shade.empty());
+  EXPECT_FLOAT_EQ(s.step_mm, 0.5f);
+  EXPECT_FLOAT_EQ(s.unit_mm, 1.0f);
+  // Every ray's last knot stands for itself only; the lattice is Σ steps.
+  std::uint64_t i = 0, lattice = 0, nonempty = 0;
+  for (std::uint64_t ray = 0; ray < s.ray_total(); ++ray) {
+    const int n = s.ray_count[ray];
+    for (int j = 0; j < n; ++j) lattice += s.steps[i + std::uint64_t(j)];
+    if (n) {
+      EXPECT_EQ(s.steps[i + std::uint64_t(n) - 1], 1);
+      ++nonempty;
+    }
+    i += std::uint64_t(n);
+  }
+  EXPECT_EQ(i, s.sample_total());
+  EXPECT_GT(nonempty, s.ray_total() / 2);
+  // Homogeneous shells: far fewer knots than lattice samples.
+  EXPECT_LT(s.sample_total() * 3, lattice);
+}
+
+TEST(ProfileCast, ToleranceZeroKeepsTheLatticeAndTheEncodingIsTheReferences) {
+  const Volume v = make_fruit({48, 2, 6});
+  PrecomputeParams p;
+  p.iso = 60.5;
+  p.cones = 2;
+  p.lines_per_cone = 4;
+  p.profile_tolerance = 0.0;
+  const VosModel lossless = precompute(v, p);
+  p.profile_tolerance = 0.02;
+  p.record_shading = true;
+  const VosModel lossy = precompute(v, p);
+  EXPECT_GT(lossless.samples.sample_total(), 2 * lossy.samples.sample_total());
+  EXPECT_EQ(lossless.mesh.vertex_count(), lossy.mesh.vertex_count());
+  // Re-encoding one stored line with encode_profile_ray() gives the stored knots exactly.
+  const MarchVolume mv = prepare_march(v, p);
+  SampleStore header;
+  const ProfileEncoder enc = prepare_profile_store(v, mv, p, header);
+  const TrilinearSampler<std::uint8_t> s(v.data<std::uint8_t>(), 48, 48, 48);
+  std::vector<float> values(mv.max_samples);
+  std::vector<ProfileKnot> knots(mv.max_samples);
+  std::vector<std::uint16_t> q(mv.max_samples);
+  std::vector<std::uint8_t> st(mv.max_samples), sh(mv.max_samples), sm(mv.max_samples);
+  const SampleStore& store = lossy.samples;
+  int checked = 0;
+  for (std::uint32_t vtx = 0; vtx < lossy.mesh.vertex_count(); vtx += 97) {
+    const glm::mat3 frame = tangent_frame(lossy.mesh.normals[vtx]);
+    std::uint64_t off = store.vertex_offset[vtx];
+    for (int l = 0; l < lossy.lines.count(); ++l) {
+      const glm::vec3 r = frame * lossy.lines.local[std::size_t(l)];
+      const MarchResult m = march_ray(mv, s, lossy.mesh.positions[vtx], -r, values.data());
+      const std::uint32_t n =
+          encode_profile_ray(enc, mv, s, m, values.data(), r, knots.data(), q.data(), st.data(), sh.data(), sm.data());
+      const std::uint32_t stored = store.ray_count[std::size_t(vtx) * lossy.lines.count() + std::size_t(l)];
+      ASSERT_EQ(n, stored);
+      for (std::uint32_t i = 0; i < n; ++i) {
+        EXPECT_EQ(q[i], store.intensity[off + i]);
+        EXPECT_EQ(st[i], store.steps[off + i]);
+        EXPECT_EQ(sh[i], store.shade[off + i]);
+        EXPECT_EQ(sm[i], store.shade_mid[off + i]);
+      }
+      off += stored;
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 20);
+}
+
+TEST(RayMarch, RejectsBadParameters) {
+  const Volume v = make_radial_field(16);
+  PrecomputeParams p = sphere_params(40.0);
+  p.step = 0.0;
+  EXPECT_THROW(prepare_march(v, p), Error);
+  p.step = 0.5;
+  p.outside_tolerance = -1.0;
+  EXPECT_THROW(prepare_march(v, p), Error);
+}
+
+}  // namespace
+}  // namespace vos
