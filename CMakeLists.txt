@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.22)
-project(vos VERSION 0.1.0 LANGUAGES C CXX)
+project(vos VERSION 0.2.0 LANGUAGES C CXX)
 
 # vos — Volume on Surface. One static library per pipeline stage (src/vos/<stage>/),
 # one test program per stage, the `vos` command in cmd/vos, benchmarks in bench/.
@@ -16,6 +16,8 @@ option(VOS_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(VOS_BUILD_BENCH "Build the benchmark programs" ON)
 option(VOS_WITH_VTK "Compare against VTK 9 in the benchmarks (optional, needs libvtk9-dev)" OFF)
 option(VOS_NATIVE "Tune for the build machine (-march=native)" OFF)
+set(VOS_SANITIZE "" CACHE STRING
+    "Sanitizers for our code and tests (-fsanitize=...): address,undefined | thread | empty for none")
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 # No FMA contraction anywhere: compose(), its reference, the exact references and the DVR
@@ -25,6 +27,11 @@ add_compile_options(-Wall -Wextra -Wpedantic)
 add_compile_options(-ffp-contract=off)
 if(VOS_NATIVE)
   add_compile_options(-march=native)
+endif()
+if(VOS_SANITIZE)
+  # Every report is fatal (no recovery), so a sanitizer finding fails the test that caused it.
+  add_compile_options(-fsanitize=${VOS_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${VOS_SANITIZE})
 endif()
 
 find_package(PkgConfig REQUIRED)
@@ -41,6 +48,10 @@ find_path(GLM_INCLUDE_DIR glm/glm.hpp REQUIRED)
 # reader itself is ours (see src/vos/io/nifti_reader.cpp for why).
 find_path(NIFTI_INCLUDE_DIR nifti1.h PATH_SUFFIXES nifti REQUIRED)
 find_package(meshoptimizer CONFIG REQUIRED)
+# DICOM (src/vos/io/dicom_*.cpp) through Debian's libgdcm-dev; GDCM's VTK bindings are not used.
+set(GDCM_SKIP_USE_VTK ON)
+find_package(GDCM CONFIG REQUIRED)
+include(cmake/ImGui.cmake)  # GLFW + Dear ImGui for the viewer (target vos_imgui)
 
 if(VOS_BUILD_TESTS)
   enable_testing()
@@ -51,13 +62,14 @@ endif()
 # The pipeline, bottom to top (cmake/VosStages.cmake: each folder's vos.module declares its
 # level and dependencies, and a stage can include only what it declares).
 include(cmake/VosStages.cmake)
-vos_add_stages(core io phantom surface model previs compose render quality)
+vos_add_stages(core io phantom surface model previs compose render quality view)
 target_compile_definitions(vos_core PUBLIC GLM_FORCE_XYZW_ONLY GLM_ENABLE_EXPERIMENTAL)
 target_include_directories(vos_core SYSTEM PUBLIC ${GLM_INCLUDE_DIR})
 target_include_directories(vos_io PRIVATE ${NIFTI_INCLUDE_DIR})
 if(VOS_BUILD_TESTS)
   add_test(NAME layering COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
                                  -P ${CMAKE_SOURCE_DIR}/cmake/check_layering.cmake)
+  include(cmake/ViewTests.cmake)  # viewer tests that need a display run under xvfb-run
 endif()
 
 add_subdirectory(cmd/vos)

@@ -62,9 +62,12 @@ namespace {
 double compose_ms(const SampleStore& store, const TransferFunction& tf, LineColors& out, const ComposeOptions& co,
                   int runs = 3) {
   std::vector<double> t;
+  ComposeWorkspace workspace;
+  ComposeOptions options = co;
+  options.workspace = &workspace;
   for (int i = 0; i < runs; ++i) {
     ComposeStats st;
-    compose_into(store, tf, out, co, &st);
+    compose_into(store, tf, out, options, &st);
     t.push_back(st.total_ms);
   }
   std::sort(t.begin(), t.end());

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <string>
 
+#include "vos/core/check.h"
 #include "vos/core/error.h"
 #include "vos/previs/high_pass.h"
 #include "vos/previs/profile_cast.h"
@@ -39,6 +40,13 @@ Mesh simplify_stage(Mesh mesh, const PrecomputeParams& p) {
   return mesh;
 }
 
+// The control's hooks, each a no-op without a control.
+void stage(const PrecomputeControl* c, std::string_view name) {
+  if (!c) return;
+  if (c->cancel && c->cancel->load()) throw Cancelled("precompute");
+  if (c->on_stage) c->on_stage(name);
+}
+
 }  // namespace
 
 void check_iso(const Volume& v, const PrecomputeParams& p) {
@@ -59,10 +67,10 @@ void validate_params(const PrecomputeParams& p) { validate_precompute_params(p);
 namespace {
 
 VosModel precompute_impl(const Volume& v, const CastVolume* cv, const PrecomputeParams& params,
-                         PrecomputeTiming* timing, CastWorkspace* workspace) {
+                         PrecomputeTiming* timing, CastWorkspace* workspace, const PrecomputeControl* control) {
   validate_params(params);
-  if (params.sampling == SamplingMode::Paper && (!cv || cv->volume != &v))
-    throw Error("precompute", "CastVolume was prepared for another volume");
+  if (params.sampling == SamplingMode::Paper)
+    VOS_CHECK(cv && cv->volume == &v, "precompute() with a CastVolume prepared for another volume");
   PrecomputeTiming t;
   const auto t_all = Clock::now();
   VosModel m;
@@ -78,11 +86,14 @@ VosModel precompute_impl(const Volume& v, const CastVolume* cv, const Precompute
   m.source_min = range.min;
   m.source_max = range.max;
 
+  stage(control, "surface");
   auto t0 = Clock::now();
   IsoSurfaceOptions iso;
   iso.iso = params.iso;
   iso.inside_above = params.inside_above;
   iso.largest_component = params.largest_component;
+  iso.component = params.component;
+  iso.close_boundary = params.close_boundary;
   Mesh mesh = iso_surface(v, iso);
   t.surface_ms = ms_since(t0);
   t.surface_vertices = mesh.vertex_count();
@@ -90,19 +101,31 @@ VosModel precompute_impl(const Volume& v, const CastVolume* cv, const Precompute
   if (mesh.empty()) check_iso(v, params);  // names the range when that is the reason
   if (mesh.empty()) throw ParamError("iso", "the surface at this iso value is empty");
 
+  const bool reshaped = params.target_vertices > 0 || params.decimate < 1.0 || params.smooth_iterations > 0;
+  if (control && control->on_surface && reshaped)  // the extracted surface, before the simplification
+    control->on_surface(mesh, make_observation_lines(params.cones, params.lines_per_cone, params.staggered), false);
+  stage(control, "simplify");
   t0 = Clock::now();
   m.mesh = simplify_stage(std::move(mesh), params);
   t.simplify_ms = ms_since(t0);
 
+  stage(control, "lines");
   t0 = Clock::now();
   m.lines = make_observation_lines(params.cones, params.lines_per_cone, params.staggered);
   t.lines_ms = ms_since(t0);
 
+  if (control && control->on_surface) control->on_surface(m.mesh, m.lines, true);
+  stage(control, "cast");
   if (params.sampling == SamplingMode::Profile) {
+    // Profile casts report no per-chunk progress; cancellation is checked between stages.
     const MarchVolume mv = prepare_march(v, params);
     cast_profiles(v, mv, params, m.mesh, m.lines, m.samples, &t.cast, &t.lattice_samples);
+    if (control && control->cast_vertices_done) control->cast_vertices_done->store(m.mesh.vertex_count());
+    stage(control, "store");
   } else {
-    cast_rays(*cv, m.mesh, m.lines, m.samples, &t.cast, workspace);
+    CastControl cast_control;
+    if (control) cast_control = {control->cancel, control->cast_vertices_done};
+    cast_rays(*cv, m.mesh, m.lines, m.samples, &t.cast, workspace, control ? &cast_control : nullptr);
   }
   t.cast_ms = t.cast.cast_ms;
   t.store_ms = t.cast.store_ms;
@@ -118,23 +141,25 @@ VosModel precompute_impl(const Volume& v, const CastVolume* cv, const Precompute
 }  // namespace
 
 VosModel precompute(const Volume& v, const CastVolume& cv, const PrecomputeParams& params,
-                    PrecomputeTiming* timing, CastWorkspace* workspace) {
-  return precompute_impl(v, &cv, params, timing, workspace);
+                    PrecomputeTiming* timing, CastWorkspace* workspace, const PrecomputeControl* control) {
+  return precompute_impl(v, &cv, params, timing, workspace, control);
 }
 
-VosModel precompute(const Volume& v, const PrecomputeParams& params, PrecomputeTiming* timing) {
+VosModel precompute(const Volume& v, const PrecomputeParams& params, PrecomputeTiming* timing,
+                    const PrecomputeControl* control) {
   validate_params(params);
   check_iso(v, params);
   PrecomputeTiming t;
   if (params.sampling == SamplingMode::Profile) {  // no high-pass filter: every sample is kept
-    VosModel m = precompute_impl(v, nullptr, params, &t, nullptr);
+    VosModel m = precompute_impl(v, nullptr, params, &t, nullptr, control);
     if (timing) *timing = t;
     return m;
   }
+  stage(control, "filter");
   const auto t0 = Clock::now();
   CastVolume cv = prepare_cast(v, params);
   t.filter_ms = ms_since(t0);
-  VosModel m = precompute_impl(v, &cv, params, &t, nullptr);
+  VosModel m = precompute_impl(v, &cv, params, &t, nullptr, control);
   if (timing) *timing = t;
   return m;
 }

@@ -13,8 +13,11 @@
 //                 adaptive profiles, no high-pass filter (step 1 is skipped);
 //                 Paper sampling: cast_rays() — voxel DDA + threshold
 // The result is identical byte for byte for any thread count (every stage is).
+#include <atomic>
 #include <cstdint>
+#include <functional>
 #include <string>
+#include <string_view>
 
 #include "vos/core/volume.h"
 #include "vos/previs/ray_cast.h"
@@ -31,6 +34,24 @@ struct PrecomputeTiming {
   std::uint64_t lattice_samples = 0;  // Profile sampling: Σ K, the DVR samples the knots stand for
 };
 
+// Progress, early results and cancellation for a precompute running in the background
+// (vos view). Every member is optional; without a control precompute() is unchanged.
+//   cancel          set from any thread: precompute() throws vos::Cancelled at its next
+//                   check — before each stage and after every cast chunk (kCastChunkVertices)
+//   on_stage        called on the calling thread as a stage begins: "filter", "surface",
+//                   "simplify", "lines", "cast"
+//   on_surface      a surface to show and the line table: the extracted surface as soon as
+//                   it exists (final = false when simplification or smoothing will change it),
+//                   then the final mesh, the model's, before the cast (final = true), so a
+//                   viewer can show the plain surface while the rest runs
+//   cast_vertices_done  advanced (relaxed) as cast chunks finish, from worker threads
+struct PrecomputeControl {
+  const std::atomic<bool>* cancel = nullptr;
+  std::function<void(std::string_view stage)> on_stage;
+  std::function<void(const Mesh& mesh, const ObservationLines& lines, bool final)> on_surface;
+  std::atomic<std::uint64_t>* cast_vertices_done = nullptr;
+};
+
 // Checks the parameters a user can get wrong (cones, lines, thresholds, percentiles,
 // sigma, decimate ratio, smoothing): validate_precompute_params(), which throws
 // vos::ParamError naming the parameter.
@@ -42,7 +63,8 @@ void check_iso(const Volume& v, const PrecomputeParams& p);
 
 // Throws vos::ParamError("iso", …) when the surface is empty. source_name/dims/spacing/
 // range/hash are filled from the volume (source_name left empty: the caller knows it).
-VosModel precompute(const Volume& v, const PrecomputeParams& params, PrecomputeTiming* timing = nullptr);
+VosModel precompute(const Volume& v, const PrecomputeParams& params, PrecomputeTiming* timing = nullptr,
+                    const PrecomputeControl* control = nullptr);
 
 // The same with a caller-provided CastVolume (e.g. reused across runs with different line
 // counts); `cv` must come from prepare_cast() on `v` with the same iso/inside/threshold
@@ -50,6 +72,7 @@ VosModel precompute(const Volume& v, const PrecomputeParams& params, PrecomputeT
 // timing->filter_ms is kept as passed in and added to total_ms. With Profile sampling `cv`
 // is not used (the march needs no per-voxel preparation).
 VosModel precompute(const Volume& v, const CastVolume& cv, const PrecomputeParams& params,
-                    PrecomputeTiming* timing = nullptr, CastWorkspace* workspace = nullptr);
+                    PrecomputeTiming* timing = nullptr, CastWorkspace* workspace = nullptr,
+                    const PrecomputeControl* control = nullptr);
 
 }  // namespace vos
