@@ -534,12 +534,21 @@ TEST_F(Render, NestedSpheresEndToEnd) {
   p.threshold_lo = 1.0;  // keep transition voxels only (gradient magnitude > 1)
   const VosModel model = precompute(vol, p);
   const TransferFunction tf = inner_tf();
-  const LineColors colors = compose(model.samples, tf);
+  // The paper's look (surface blend on): a ray that meets no sample shows the surface colour.
+  ComposeOptions blend;
+  blend.blend_surface = true;
+  const LineColors colors = compose(model.samples, tf, blend);
+  // The default (no blend): such a ray is transparent and shows the background, as in vos dvr.
+  const LineColors plain = compose(model.samples, tf);
   const glm::vec3 centre(0.5f * float(spec.size - 1));
   const glm::u8vec4 inner = to8(tf.color_at(60.0)), surface = to8(tf.surface_color);
+  RenderOptions on_grey;
+  on_grey.background = glm::vec4(0.25f, 0.5f, 0.75f, 1.0f);
+  const glm::u8vec4 grey = to8(glm::vec3(on_grey.background));
   for (float az : {0.0f, 120.0f}) {
     Camera cam = model_camera(model, az, -15.0f, 1.0f, 128, 128, false);
     const Image img = render_image(*context_, model, colors, {}, cam);
+    const Image img_plain = render_image(*context_, model, plain, on_grey, cam);
     const glm::ivec2 c = pixel_of(cam, centre);
     const glm::u8vec4 got = img.at(c.x, c.y);
     for (int ch = 0; ch < 3; ++ch)
@@ -548,6 +557,9 @@ TEST_F(Render, NestedSpheresEndToEnd) {
     const glm::ivec2 e = pixel_of(cam, centre + glm::normalize(glm::cross(r.direction, cam.up)) * 21.0f);
     const glm::u8vec4 edge = img.at(e.x, e.y);
     for (int ch = 0; ch < 3; ++ch) EXPECT_NEAR(edge[ch], surface[ch], 3) << "edge " << str(edge);
+    const glm::u8vec4 edge_plain = img_plain.at(e.x, e.y), centre_plain = img_plain.at(c.x, c.y);
+    for (int ch = 0; ch < 3; ++ch) EXPECT_NEAR(edge_plain[ch], grey[ch], 1) << "edge, no blend " << str(edge_plain);
+    EXPECT_NE(centre_plain, grey) << "the inner sphere still shows without the blend";
   }
 }
 
