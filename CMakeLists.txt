@@ -70,6 +70,7 @@ if(VOS_BUILD_TESTS)
   add_test(NAME layering COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
                                  -P ${CMAKE_SOURCE_DIR}/cmake/check_layering.cmake)
   include(cmake/ViewTests.cmake)  # viewer tests that need a display run under xvfb-run
+  include(cmake/FidelityTests.cmake)  # issue #10 through the vos program
 endif()
 
 add_subdirectory(cmd/vos)

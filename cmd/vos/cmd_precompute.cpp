@@ -59,13 +59,17 @@ void run_precompute(const PrecomputeArgs& a) {
   } catch (const Error& e) {
     throw Error(a.input, flag_message(e));
   }
+  // The high-pass filter serves the paper's sampling only; profile sampling keeps every
+  // lattice sample within its tolerance and needs no filter pass.
+  const bool paper = params.sampling == SamplingMode::Paper;
   t = clock::now();
-  const CastVolume cv = prepare_cast(v, params);
+  CastVolume cv;
+  if (paper) cv = prepare_cast(v, params);
   PrecomputeTiming tm;
   tm.filter_ms = ms_since(t);
   VosModel m;
   try {
-    m = precompute(v, cv, params, &tm);
+    m = paper ? precompute(v, cv, params, &tm) : precompute(v, params, &tm);
   } catch (const Error& e) {
     // Name the input: "scan.nii: --iso: no surface at iso ..."
     throw Error(a.input, flag_message(e));
@@ -82,15 +86,20 @@ void run_precompute(const PrecomputeArgs& a) {
   const SampleStore& s = m.samples;
   std::printf("input       %s  %dx%dx%d %s  spacing %g %g %g\n", a.input.c_str(), d.x, d.y, d.z,
               std::string(to_string(v.type())).c_str(), v.spacing().x, v.spacing().y, v.spacing().z);
-  std::printf("filter      %s", params.all_voxels ? "none (all voxels)"
+  std::printf("filter      %s", !paper              ? "none (profile sampling: trilinear lattice, no high-pass filter)"
+                                : params.all_voxels ? "none (all voxels)"
                                 : params.filter == FilterKind::GradientMagnitude ? "gradient magnitude" : "|LoG|");
-  if (!params.all_voxels) {
+  if (!paper) {
+    std::printf("\nsampling    profile, step %g voxels, tolerance %g of the value range%s\n", params.step,
+                params.profile_tolerance, params.record_shading ? ", head-light cosines recorded" : "");
+  } else if (!params.all_voxels) {
     std::printf(", keep [%g, %s]", cv.params.threshold_lo,
                 cv.params.threshold_hi >= 1e300 ? "inf" : std::to_string(cv.params.threshold_hi).c_str());
     if (params.percentile_lo >= 0) std::printf(" = percentiles %g:%g of the inside voxels", params.percentile_lo, params.percentile_hi);
   }
-  std::printf("\n            %llu voxels inside the surface, %llu voxels kept by the filter\n",
-              static_cast<unsigned long long>(cv.inside_voxels), static_cast<unsigned long long>(cv.kept_voxels));
+  if (paper)
+    std::printf("\n            %llu voxels inside the surface, %llu voxels kept by the filter\n",
+                static_cast<unsigned long long>(cv.inside_voxels), static_cast<unsigned long long>(cv.kept_voxels));
   const std::string kept = params.largest_component ? ", largest component"
                            : params.component >= 0 ? ", component " + std::to_string(params.component)
                                                    : std::string();
@@ -109,9 +118,13 @@ void run_precompute(const PrecomputeArgs& a) {
               tm.cast.rays ? double(tm.cast.samples) / double(tm.cast.rays) : 0.0,
               static_cast<unsigned long long>(tm.cast.voxel_steps),
               tm.cast.rays ? double(tm.cast.voxel_steps) / double(tm.cast.rays) : 0.0);
-  std::printf("store       %.2f MiB: 3 bytes/sample + 4 bytes/ray + 8 bytes/vertex = %.2f bytes/sample overall\n",
+  std::printf("store       %.2f MiB: %s + 8 bytes/vertex = %.2f bytes/sample, %.2f bytes/ray overall\n",
               double(s.byte_size()) / (1024.0 * 1024.0),
-              s.sample_total() ? double(s.byte_size()) / double(s.sample_total()) : 0.0);
+              !s.profile()        ? "3 bytes/sample + 4 bytes/ray"
+              : s.shade.empty() ? "3 bytes/knot + 2 bytes/ray"
+                                : "5 bytes/knot + 2 bytes/ray",
+              s.sample_total() ? double(s.byte_size()) / double(s.sample_total()) : 0.0,
+              s.ray_total() ? double(s.byte_size()) / double(s.ray_total()) : 0.0);
   std::printf("output      %s (%.2f MiB)\n", a.output.c_str(), double(file_size) / (1024.0 * 1024.0));
   const double cast_s = tm.cast_ms / 1000.0;
   std::printf("timing ms   (%d threads)\n", active_threads());

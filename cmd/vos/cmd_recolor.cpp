@@ -118,6 +118,9 @@ Command add_recolor_command(CLI::App& app) {
             ComposeStats stats;
             ComposeOptions co;
             co.shading = o->shading == "auto" ? kDefaultSampleShading : o->shading == "on";
+            if (o->shading == "on" && model.samples.profile() && model.samples.shade.empty())
+              throw Error("--shading", "on shades every sample with the head-light cosines stored at precompute time, and this "
+                        "model has none: precompute it with --record-shading");
             const LineColors colors = compose(model.samples, tf, co, &stats);
             const std::string tf_json = to_json(tf);
             const auto t2 = clock::now();

@@ -135,6 +135,9 @@ Command add_render_command(CLI::App& app) {
 
             if (ro.mode == RenderMode::VoS) {
               // An explicit --shading on/off changes what the colours are: recompose a profile model.
+              if (o->shading == "on" && model.samples.profile() && model.samples.shade.empty())
+                throw Error("--shading", "on shades every sample with the head-light cosines stored at precompute time, and this "
+                          "model has none: precompute it with --record-shading (or use --shading surface)");
               const bool reshade = (o->shading == "on" || o->shading == "off") && model.samples.profile();
               const bool stored = colors.vertex_count > 0 && o->tf.empty() && !reshade;
               if (stored) {

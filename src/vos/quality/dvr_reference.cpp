@@ -41,7 +41,7 @@ void DvrReference::set_transfer_function(const TransferFunction& tf, const DvrRe
   tf_ = tf;
   opt_ = options;
   stop_t_ = stop_transmittance(tf.termination);
-  blend_ = tf.blend_surface;
+  blend_ = options.profile && tf.blend_surface;  // the DVR kind never blends, as `vos dvr` (header, step 4)
   surface_ = tf.surface_color;
   // As quality/dvr.cpp: the TF over the volume's range, opacity corrected for the step.
   const ValueRange r = vol_->range();

@@ -18,8 +18,10 @@
 //      entries, α corrected for Δ per the smallest spacing), head-light Blinn–Phong with the
 //      trilinear gradient when shading is on, the TF's early termination;
 //   4. the pixel is the composited colour over the background with DVR's formula
-//      (A_out = A + (1 − A)·bg.a, rgb = (C + (1 − A)·bg.a·bg.rgb)/A_out); with the TF's legacy
-//      surface blend on (vosBlendSurface), C + T·surface colour, opaque, as compose() resolves it.
+//      (A_out = A + (1 − A)·bg.a, rgb = (C + (1 − A)·bg.a·bg.rgb)/A_out). The TF's legacy
+//      surface blend (vosBlendSurface) is ignored, as `vos dvr` ignores it: the yardstick is
+//      what users compare VoS with, so a blended VoS picture is scored against the unblended
+//      volume rendering. (The Profile kind below does blend: it is VoS's own look.)
 // Hence: where a DVR ray never leaves S before the volume border (eye inside S), the reference
 // equals `vos dvr` pixel for pixel; and ray_color(vertex, −line direction) equals what a
 // lossless (tolerance 0) profile store holds for that line.

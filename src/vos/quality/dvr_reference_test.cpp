@@ -103,6 +103,31 @@ void aim(Camera& c, glm::vec3 r) {
   c.azimuth_deg = glm::degrees(std::atan2(r.x, -r.y));
 }
 
+TEST(DvrReference, DvrKindIgnoresTheLegacySurfaceBlendAsVosDvrDoes) {
+  // The yardstick is what `vos dvr` shows, which has no surface colour: a TF with the legacy
+  // vosBlendSurface gives the DVR kind the same image as without it; the vos kind of a profile
+  // model (VoS's own look) does blend.
+  const Bulk& bk = bulk();
+  TransferFunction plain = bulk_tf(), blended = bulk_tf();
+  blended.blend_surface = true;
+  blended.surface_color = glm::vec3(0.2f, 0.9f, 0.3f);
+  const Camera cam = model_camera(bk.model, 35.0f, 25.0f, 1.0f, 41, 41);
+  DvrReference ref(bk.model.mesh, bk.volume, bk.model.params);
+  DvrReferenceOptions o;
+  o.background = glm::vec4(0.0f, 0.0f, 0.0f, 1.0f);
+  ref.set_transfer_function(plain, o);
+  const Image a = ref.render(cam);
+  ref.set_transfer_function(blended, o);
+  const Image b = ref.render(cam);
+  EXPECT_EQ(a.rgba, b.rgba);
+  o.profile = true;
+  ref.set_transfer_function(plain, o);
+  const Image c = ref.render(cam);
+  ref.set_transfer_function(blended, o);
+  const Image d = ref.render(cam);
+  EXPECT_NE(c.rgba, d.rgba);
+}
+
 TEST(DvrReference, AVoSLineAlongTheViewRayReproducesTheReference) {
   // Lossless profiles (tolerance 0): what a line stores is the DVR's samples along it.
   NestedSpheres s;
