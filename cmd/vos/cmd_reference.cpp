@@ -101,8 +101,9 @@ Command add_reference_command(CLI::App& app) {
             }
             const bool exact_paper = o->kind == "vos" && model.params.sampling == SamplingMode::Paper;
             std::string tf_source;
-            const TransferFunction tf =
-                resolve_tf(o->tf, model.source_min, model.source_max, stored_tf, o->input, &tf_source);
+            const ResolvedTf resolved = resolve_tf(o->tf, tf_context(model, stored_tf, o->input));
+            const TransferFunction& tf = resolved.tf;
+            tf_source = resolved.source + (resolved.placement.empty() ? "" : ", " + resolved.placement);
             CastVolume cv;
             std::unique_ptr<ExactReference> eref;
             std::unique_ptr<DvrReference> dref;

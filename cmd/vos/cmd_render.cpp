@@ -2,14 +2,14 @@
 // line that best matches the direction to the viewer (paper §3.2), or the plain shaded
 // iso-surface (--mode surface) for comparison.
 //
-//   vos render model.vos [--tf FILE|PRESET [--tf-name N] [--range LO,HI] [--rescale]]
+//   vos render model.vos [--tf FILE|PRESET [--tf-name N] [--range LO,HI] [--no-rescale]]
 //              [--az A --el E --zoom Z --size WxH --ortho --up AXIS --fov F]
 //              [--mode vos|surface] [--select nearest|blend|soft] [--face average|smooth]
 //              [--shading auto|on|off|surface] [--sharpness K] [--samples N] [--background R,G,B[,A]]
-//              [--orbit N] [--egl-device auto|surfaceless|INDEX] -o out.png
+//              [--orbit N] [--level full|coarse] [--egl-device auto|surfaceless|INDEX] -o out.png
 //
-// Colours: with --tf the stored samples are recomposed with that transfer function (presets
-// land on the model's intensity range exactly as in `vos recolor`); without it the colours
+// Colours: with --tf the stored samples are recomposed with that transfer function (placed on
+// the model's intensity information exactly as in `vos recolor`, tf_flags.h); without it the colours
 // stored by `vos recolor` are used; a model without stored colours is composed with the
 // transfer function stored in it, or else the ct-soft-tissue preset (a note says so).
 // --orbit N renders N views, azimuth advanced by 360°/N each, into out_000.png, out_001.png, …
@@ -23,10 +23,10 @@
 #include <vector>
 
 #include "camera_flags.h"
+#include "tf_flags.h"
 #include "commands.h"
 #include "vos/compose/compose.h"
-#include "vos/compose/tf_json.h"
-#include "vos/compose/transfer_function.h"
+#include "vos/compose/compose_blocks.h"
 #include "vos/core/error.h"
 #include "vos/model/model_file.h"
 #include "vos/render/gl_context.h"
@@ -38,25 +38,18 @@ namespace vos::cmd {
 Command add_render_command(CLI::App& app) {
   auto* sub = app.add_subcommand("render", "Render a .vos model (VoS or plain surface) to PNG");
   struct Opts {
-    std::string model, output, tf, tf_name, mode = "vos", select = "nearest", face = "average",
-                                           shading = "auto", device;
-    std::vector<double> range;
+    std::string model, output, mode = "vos", select = "nearest", face = "average", shading = "auto", device;
     std::vector<float> background;
-    bool rescale = false;
+    TfFlags tf;
     float sharpness = 0.0f;
     int samples = 4, orbit = 0;
+    std::string level = "full";
     CameraFlags camera;
   };
   auto o = std::make_shared<Opts>();
   sub->add_option("model", o->model, "Model file (.vos) from `vos precompute`")->required();
   sub->add_option("-o,--output", o->output, "Output PNG (with --orbit: the numbered files' base name)")->required();
-  sub->add_option("--tf", o->tf, "Transfer function: JSON file (ParaView preset format) or built-in preset "
-                                 "(ct-soft-tissue, ct-bone, mri, fruit); default: the model's stored colours");
-  sub->add_option("--tf-name", o->tf_name, "Preset to pick from a file holding several");
-  sub->add_option("--range", o->range, "Intensity range LO,HI for built-in presets (default: from the model)")
-      ->expected(2)
-      ->delimiter(',');
-  sub->add_flag("--rescale", o->rescale, "Map a TF file's first..last point onto the range");
+  add_tf_flags(sub, o->tf);
   add_camera_flags(sub, o->camera);
   sub->add_option("--mode", o->mode, "vos (volume on surface) or surface (plain shaded iso-surface)")
       ->check(CLI::IsMember({"vos", "surface"}))
@@ -78,6 +71,10 @@ Command add_render_command(CLI::App& app) {
   sub->add_option("--sharpness", o->sharpness, "Sharpness kappa of --select soft (default: ln10/(1-cos(90deg/cones)))");
   sub->add_option("--samples", o->samples, "MSAA samples (1 = off)")->check(CLI::Range(1, 16))->capture_default_str();
   sub->add_option("--background", o->background, "Background R,G,B[,A] in [0,1] (default 0,0,0,1)")->delimiter(',');
+  sub->add_option("--level", o->level,
+                  "Which level of the model: full, or coarse (the coarse level stored for progressive display)")
+      ->check(CLI::IsMember({"full", "coarse"}))
+      ->capture_default_str();
   sub->add_option("--orbit", o->orbit, "Render N views around the object into numbered PNGs")
       ->check(CLI::Range(1, 100000));
   sub->add_option("--egl-device", o->device, "EGL device: auto, surfaceless or an index (default: $VOS_EGL_DEVICE or auto)");
@@ -108,7 +105,6 @@ Command add_render_command(CLI::App& app) {
               ro.background = glm::vec4(o->background[0], o->background[1], o->background[2],
                                         o->background.size() == 4 ? o->background[3] : 1.0f);
             }
-            if (!o->range.empty() && !(o->range[1] > o->range[0])) throw Error("--range", "needs LO < HI");
 
             {  // fail before the expensive steps if the output folder does not exist
               const auto dir = std::filesystem::path(o->output).parent_path();
@@ -118,7 +114,16 @@ Command add_render_command(CLI::App& app) {
             const auto t0 = clock::now();
             LineColors colors;
             std::string tf_json;
-            const VosModel model = load_model(o->model, &colors, &tf_json);
+            // The model's mesh now; its samples only block by block while composing (never the
+            // whole store in memory: compose/compose_blocks.h).
+            const ModelReader reader(o->model);
+            if (o->level == "coarse" && reader.level_count() < 2)
+              throw Error(o->model, "has no coarse level (vos precompute --coarse)");
+            const int level = o->level == "coarse" ? 0 : reader.finest();
+            const VosModel model = reader.load_head(level);
+            // Stored colours belong to the full level.
+            if (reader.has_colors() && level == reader.finest()) colors = reader.read_colors();
+            if (reader.has_transfer_function()) tf_json = reader.read_transfer_function();
             const Bounds box = bounds(model.mesh);
             const Camera first = orbit_view(o->camera, box, 0, std::max(o->orbit, 1));  // checks the flags
             const auto t1 = clock::now();
@@ -135,37 +140,23 @@ Command add_render_command(CLI::App& app) {
 
             if (ro.mode == RenderMode::VoS) {
               // An explicit --shading on/off changes what the colours are: recompose a profile model.
-              if (o->shading == "on" && model.samples.profile() && model.samples.shade.empty())
+              // (`model` is the level's head: the store's arrays are not loaded, its layout is.)
+              if (o->shading == "on" && model.samples.profile() && !model.params.record_shading)
                 throw Error("--shading", "on shades every sample with the head-light cosines stored at precompute time, and this "
                           "model has none: precompute it with --record-shading (or use --shading surface)");
               const bool reshade = (o->shading == "on" || o->shading == "off") && model.samples.profile();
-              const bool stored = colors.vertex_count > 0 && o->tf.empty() && !reshade;
+              const bool stored = colors.vertex_count > 0 && o->tf.choice.tf.empty() && !reshade;  // full level only
               if (stored) {
                 std::printf("colours: stored in the model (from vos recolor)\n");
               } else {
-                TransferFunction tf;
-                std::string source;
-                TfLoadOptions lo;
-                lo.range = o->range.empty() ? preset_range_for(model.source_min, model.source_max)
-                                            : IntensityRange{o->range[0], o->range[1]};
-                lo.rescale_file = o->rescale;
-                lo.preset_name = o->tf_name;
-                if (!o->tf.empty()) {
-                  tf = load_transfer_function(o->tf, lo);
-                  source = o->tf;
-                } else if (!tf_json.empty()) {
-                  tf = from_json(tf_json, o->model + ": stored transfer function");
-                  source = "the model's stored transfer function";
-                } else {
-                  tf = load_transfer_function("ct-soft-tissue", lo);
-                  source = "ct-soft-tissue (default: the model holds no colours; give --tf)";
-                }
+                const ResolvedTf r = resolve_tf(o->tf, tf_context(model, tf_json, o->model));
                 ComposeStats stats;
                 ComposeOptions co;
                 co.shading = sample_shading;
-                compose_into(model.samples, tf, colors, co, &stats);
-                std::printf("colours: composed with %s in %.1f ms (%llu samples)\n", source.c_str(),
-                            stats.total_ms, (unsigned long long)stats.samples_composed);
+                compose_model(reader, level, r.tf, colors, co, &stats);
+                std::printf("colours: composed with %s%s in %.1f ms (%llu samples)\n", r.source.c_str(),
+                            r.placement.empty() ? "" : (", " + r.placement).c_str(), stats.total_ms,
+                            (unsigned long long)stats.samples_composed);
               }
             }
 

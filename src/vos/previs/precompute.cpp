@@ -8,6 +8,7 @@
 
 #include "vos/core/check.h"
 #include "vos/core/error.h"
+#include "vos/io/volume_summary.h"
 #include "vos/previs/high_pass.h"
 #include "vos/previs/profile_cast.h"
 #include "vos/surface/iso_surface.h"
@@ -64,27 +65,27 @@ void check_iso(const Volume& v, const PrecomputeParams& p) {
 
 void validate_params(const PrecomputeParams& p) { validate_precompute_params(p); }
 
-namespace {
-
-VosModel precompute_impl(const Volume& v, const CastVolume* cv, const PrecomputeParams& params,
-                         PrecomputeTiming* timing, CastWorkspace* workspace, const PrecomputeControl* control) {
-  validate_params(params);
-  if (params.sampling == SamplingMode::Paper)
-    VOS_CHECK(cv && cv->volume == &v, "precompute() with a CastVolume prepared for another volume");
-  PrecomputeTiming t;
-  const auto t_all = Clock::now();
+VosModel precompute_head(const Volume& v, const PrecomputeParams& params, PrecomputeTiming* timing,
+                         const PrecomputeControl* control) {
+  PrecomputeTiming local;
+  PrecomputeTiming& t = timing ? *timing : local;
   VosModel m;
   m.params = params;
-  if (cv) {
-    m.params.threshold_lo = cv->params.threshold_lo;  // resolved percentiles
-    m.params.threshold_hi = cv->params.threshold_hi;
-  }
   m.source_hash = content_hash(v);
   m.source_dims = v.dims();
   m.source_spacing = v.spacing();
   const ValueRange range = v.range();
   m.source_min = range.min;
   m.source_max = range.max;
+  // What transfer-function placement needs later, when only the model is at hand
+  // (compose/tf_placement.h): the unit and the robust percentiles of the values.
+  m.source_unit = v.unit == IntensityUnit::Hounsfield ? "HU" : "";
+  {
+    const double pct[2] = {0.5, 99.5};
+    const std::vector<double> p = value_percentiles(v, pct);
+    m.source_p_low = p[0];
+    m.source_p_high = p[1];
+  }
 
   stage(control, "surface");
   auto t0 = Clock::now();
@@ -113,6 +114,24 @@ VosModel precompute_impl(const Volume& v, const CastVolume* cv, const Precompute
   t0 = Clock::now();
   m.lines = make_observation_lines(params.cones, params.lines_per_cone, params.staggered);
   t.lines_ms = ms_since(t0);
+  return m;
+}
+
+namespace {
+
+// The pipeline after the filter; `cv` is needed (and used) by paper sampling only.
+VosModel precompute_impl(const Volume& v, const CastVolume* cv, const PrecomputeParams& params,
+                         PrecomputeTiming* timing, CastWorkspace* workspace, const PrecomputeControl* control) {
+  validate_params(params);
+  if (params.sampling == SamplingMode::Paper)
+    VOS_CHECK(cv && cv->volume == &v, "precompute() with a CastVolume prepared for another volume");
+  PrecomputeTiming t;
+  const auto t_all = Clock::now();
+  VosModel m = precompute_head(v, params, &t, control);
+  if (cv) {
+    m.params.threshold_lo = cv->params.threshold_lo;  // resolved percentiles
+    m.params.threshold_hi = cv->params.threshold_hi;
+  }
 
   if (control && control->on_surface) control->on_surface(m.mesh, m.lines, true);
   stage(control, "cast");
