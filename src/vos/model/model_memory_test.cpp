@@ -14,6 +14,7 @@ namespace {
 
 VosModel tetrahedron() {
   VosModel m;
+  m.params.sampling = SamplingMode::Paper;  // a hand-made voxel-layout store
   m.params.iso = 1.5;
   m.params.cones = 1;
   m.params.lines_per_cone = 2;

@@ -30,6 +30,7 @@ std::vector<char> file_bytes(const fs::path& p) {
 // deterministic store with empty and full rays.
 VosModel sphere_model(int vertices, std::uint32_t seed = 7) {
   VosModel m;
+  m.params.sampling = SamplingMode::Paper;  // a hand-made voxel-layout store
   m.params.iso = 20.5;
   m.params.cones = 2;
   m.params.lines_per_cone = 3;

@@ -15,7 +15,7 @@ TEST(ModelRecord, UnitAndPercentilesRoundTripAndAreOptional) {
   m.source_name = "head";
   m.source_min = -1024;
   m.source_max = 782;
-  m.source_unit = "HU";
+  m.source_unit = std::string("HU");  // not = "HU": a GCC 12 -Wmaybe-uninitialized false positive
   m.source_p_low = -1000.5;
   m.source_p_high = 412.25;
   const std::string rec = model_record(m);

@@ -11,6 +11,7 @@
 #include <tbb/parallel_pipeline.h>
 #include <tbb/task_group.h>
 
+#include "vos/core/check.h"
 #include "vos/core/error.h"
 #include "vos/core/parallel.h"
 #include "vos/core/progress.h"
@@ -149,6 +150,7 @@ VosModel cast_coarse_level(const CastVolume& cv, const VosModel& head, std::uint
 
 std::uint64_t precompute_to_file(const CastVolume& cv, const VosModel& head, const std::string& path,
                                  const StreamOptions& options, PrecomputeTiming* timing) {
+  VOS_CHECK(head.params.sampling == SamplingMode::Paper, "the streamed writer casts paper samples only");
   const auto t0 = Clock::now();
   const std::uint32_t nb = model_block_count(head, options);
   const std::uint32_t coarse = coarse_target(head.mesh.vertex_count(), options);
@@ -204,6 +206,7 @@ std::uint64_t precompute_to_file(const CastVolume& cv, const VosModel& head, con
 
 void cast_part(const CastVolume& cv, const VosModel& head, std::uint32_t b0, std::uint32_t b1,
                const std::string& part_path, const StreamOptions& options, CastStats* stats) {
+  VOS_CHECK(head.params.sampling == SamplingMode::Paper, "the streamed writer casts paper samples only");
   const std::uint32_t nb = model_block_count(head, options);
   if (b0 > b1 || b1 > nb) throw Error(part_path, "blocks " + std::to_string(b0) + ".." + std::to_string(b1) +
                                                      " outside the model's " + std::to_string(nb));

@@ -16,6 +16,9 @@
 // thread count. A coarse level (progressive display) is the surface simplified to about
 // coarse_vertices (surface/simplify.h, run while the fine blocks are cast), cast the same way.
 //
+// Paper sampling only (params.sampling == Paper, checked): profile models (the default,
+// previs/profile_cast.h) are cast in memory by precompute() and written by save_model().
+//
 // Beyond one process (MPI ranks, cluster jobs): cast_part() casts blocks [b0, b1) into a
 // part file, join_parts() joins the parts of all blocks, in order, into the model file —
 // byte-identical to the single-process file. Parts are container files themselves (header,

@@ -26,6 +26,7 @@ struct Fixture {
   Volume v = make_fruit(Fruit{48, 3, 8});
   PrecomputeParams p;
   Fixture() {
+    p.sampling = SamplingMode::Paper;  // the streamed writer casts paper samples
     p.iso = 60.5;
     p.cones = 3;
     p.lines_per_cone = 4;
