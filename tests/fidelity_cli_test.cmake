@@ -4,7 +4,7 @@ cmake_minimum_required(VERSION 3.22)
 # - the default precompute samples profiles, --sampling paper the paper's voxels (vos info says which)
 # - vos render of the default model looks like vos dvr of the same TF and camera (PSNR by
 #   vos compare), by at least 3 dB more than the paper's model with its surface blend
-# - --shading on of a model without recorded cosines is one error line naming the flag
+# - --shading on shades the samples of a model with recorded cosines
 if(NOT VOS OR NOT WORK)
   message(FATAL_ERROR "usage: cmake -DVOS=... -DWORK=... -P fidelity_cli_test.cmake")
 endif()
@@ -56,14 +56,13 @@ if(gap LESS 3)
   message(FATAL_ERROR "default ${p_profile} dB is not >= 3 dB above the paper look ${p_paper} dB")
 endif()
 
-execute_process(COMMAND ${VOS} render ${WORK}/profile.vos --tf fruit ${cam} --shading on -o ${WORK}/x.png
-                RESULT_VARIABLE rc OUTPUT_QUIET ERROR_VARIABLE err)
-string(STRIP "${err}" err)
-if(NOT rc EQUAL 1 OR NOT err MATCHES "^vos: --shading: " OR err MATCHES "\n")
-  message(FATAL_ERROR "--shading on without cosines: want one line 'vos: --shading: ...', exit 1; got ${rc}: ${err}")
-endif()
-if(EXISTS ${WORK}/x.png)
-  message(FATAL_ERROR "--shading on without cosines left an output file")
-endif()
+# --shading on: of every sample where the model recorded cosines (recomposed), which changes
+# the picture; of the surface where it did not.
+run_ok(${VOS} render ${WORK}/profile.vos --tf fruit ${cam} --shading on -o ${WORK}/surface_shaded.png)
 run_ok(${VOS} precompute phantom:fruit:48 --iso 60.5 --cones 4 --lines 8 --record-shading -o ${WORK}/shaded.vos)
 run_ok(${VOS} render ${WORK}/shaded.vos --tf fruit ${cam} --shading on -o ${WORK}/shaded.png)
+run_ok(${VOS} render ${WORK}/shaded.vos --tf fruit ${cam} -o ${WORK}/unshaded.png)
+psnr_of(${WORK}/unshaded.png ${WORK}/shaded.png p_shade)
+if(NOT p_shade LESS 60)
+  message(FATAL_ERROR "sample shading did not change the picture (${p_shade} dB)")
+endif()

@@ -58,7 +58,8 @@ screenshot ${WORK}/view.png
 quit
 ")
 run_ok(${VOS} view ${WORK}/fruit.vos --tf fruit --size 900x500 --script ${WORK}/session.txt)
-# The VoS view is the window minus the 420-pixel panel.
+# The VoS view is the window minus the 420-pixel panel. The saved TF holds data values and says so
+# ("vosDataValues"), so vos render uses it as it is, without --no-rescale.
 run_ok(${VOS} render ${WORK}/fruit.vos --tf ${WORK}/edited.json --az 35 --el 12 --zoom 1.1 --size 480x500
        --select blend -o ${WORK}/render.png)
 run_ok(${VOS} compare ${WORK}/view.png ${WORK}/render.png --json)

@@ -1,10 +1,9 @@
 // vos evaluate — VoS against a reference over an orbit (quality/evaluate.h).
 //
-//   vos evaluate model.vos --volume PATH [raw flags] [--views 36] [--against dvr|vos]
-//                [--select nearest|blend|both] [--face average|smooth] [--shading auto|on|off]
-//                [--samples 1] [--sharpness K] [--tf FILE|PRESET ...]
-//                [camera flags: start azimuth, elevation, zoom, size ...]
-//                [--configs 3x8,6x8,8x8] [--sampling profile,paper] [--reference-surface model|full]
+//   vos evaluate model.vos [--volume PATH [raw flags]] [--views 36] [--against dvr|vos]
+//                [--select nearest|blend|both] [--face average|smooth] [--shading on|off] [--samples 1]
+//                [--sharpness K] [--tf FILE|PRESET ...] [camera flags: start azimuth, elevation, zoom, size ...]
+//                [--configs 3x8,6x8,8x8] [--sampling-modes profile,paper] [--reference-surface model|full]
 //                [--oracle] [--per-view] [--save DIR] [--json FILE] [--egl-device D]
 //
 // Every view i of the orbit (azimuth advanced by 360°·i/views, as vos render --orbit) is
@@ -20,7 +19,7 @@
 // mean frame time of each renderer.
 //
 // --configs precomputes the model's volume once per configuration (same surface, same filter
-// and threshold, only cones × lines changed) — and with --sampling once per sampling mode
+// and threshold, only cones × lines changed) — and with --sampling-modes once per sampling mode
 // too (e.g. profile,paper: the paper's scheme and the DVR-consistent profiles against the SAME
 // reference images) — and prints one table row per configuration: the
 // paper's Table 1 quantities measured here (pre-visualization time = ray casting + store,
@@ -30,6 +29,12 @@
 // --reference-surface full compares against the reference on the full-resolution iso-surface
 // (no simplification) — the question of how much a simplified mesh costs in quality.
 // --save DIR writes view 0 of the reference and of every VoS variant, for figures.
+//
+// The volume is the one the model records (vos precompute writes its path and read options),
+// or --volume PATH; it must be the model's source (content hash). Outputs (--json, --save)
+// are written only after the whole evaluation succeeded (cmd/vos/outputs.h).
+// Defaults that differ from vos render (docs/cli.md): --views 36 (an orbit, not one
+// picture), --samples 1 (pixel-exact silhouettes like the reference) and --select both.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -44,10 +49,13 @@
 #include "camera_flags.h"
 #include "cli_util.h"
 #include "commands.h"
+#include "global_flags.h"
+#include "outputs.h"
 #include "quality_flags.h"
 #include "vos/compose/compose.h"
 #include "vos/core/atomic_file.h"
 #include "vos/core/error.h"
+#include "vos/core/progress.h"
 #include "vos/model/model_file.h"
 #include "vos/previs/precompute.h"
 #include "vos/previs/ray_cast.h"
@@ -122,21 +130,18 @@ nlohmann::json score_json(const OrbitScore& s, bool per_view) {
 Command add_evaluate_command(CLI::App& app) {
   auto* sub = app.add_subcommand("evaluate", "Score VoS against the DVR (or exact VoS) reference over an orbit of views");
   struct Opts {
-    std::string model, volume, select = "both", face = "average", shading = "auto", configs, reference_surface = "model",
-                                    save, json, device, against = "dvr", sampling;
+    std::string model, volume, select = "both", configs, reference_surface = "model", save, json, device, against = "dvr", sampling;
     std::shared_ptr<RawFlags> raw;
     TfFlags tf;
     CameraFlags camera;
-    int views = 36, samples = 1;
-    float sharpness = 0.0f;
+    RenderFlags picture;
     bool per_view = false, oracle = false;
   };
   auto o = std::make_shared<Opts>();
   sub->add_option("model", o->model, "Model file (.vos) from `vos precompute`")->required();
-  sub->add_option("--volume", o->volume, "The model's source volume (checked against the model's content hash)")
-      ->required();
+  sub->add_option("--volume", o->volume,
+                  "The model's source volume (default: the one the model records; checked against its content hash)");
   o->raw = add_raw_options(sub);
-  sub->add_option("--views", o->views, "Views in the orbit")->check(CLI::Range(1, 3600))->capture_default_str();
   sub->add_option("--against", o->against,
                   "Reference: dvr (volume rendering of the true view ray inside the surface, like vos dvr) or vos "
                   "(the model's own sampling along the true view ray)")
@@ -145,22 +150,15 @@ Command add_evaluate_command(CLI::App& app) {
   sub->add_option("--select", o->select, "Line selection to score: nearest, blend or both")
       ->check(CLI::IsMember({"nearest", "blend", "both"}))
       ->capture_default_str();
-  sub->add_option("--face", o->face, "VoS face colour: average (paper) or smooth")
-      ->check(CLI::IsMember({"average", "smooth"}))
-      ->capture_default_str();
-  sub->add_option("--shading", o->shading,
-                  "Head-light shading of the samples in both images (auto: the VoS default; paper models get surface "
-                  "shading)")
-      ->check(CLI::IsMember({"auto", "on", "off"}))
-      ->capture_default_str();
-  sub->add_option("--samples", o->samples, "VoS MSAA samples (1: pixel-exact silhouettes like the reference)")
-      ->check(CLI::Range(1, 16))
-      ->capture_default_str();
-  sub->add_option("--sharpness", o->sharpness, "Blend sharpness kappa (0: the renderer's default)");
   add_tf_flags(sub, o->tf);
-  add_camera_flags(sub, o->camera);
+  CameraParams orbit = camera_param_table().defaults;
+  orbit.views = 36;  // an evaluation is an orbit
+  add_camera_flags(sub, o->camera, {}, &orbit);
+  RenderOptions scored = render_param_table().defaults;
+  scored.samples = 1;  // pixel-exact silhouettes, like the reference
+  add_render_flags(sub, o->picture, {"face", "shading", "samples", "sharpness"}, &scored);
   sub->add_option("--configs", o->configs, "Precompute and score each CONESxLINES configuration, e.g. 3x8,6x8,8x8");
-  sub->add_option("--sampling", o->sampling,
+  sub->add_option("--sampling-modes", o->sampling,
                   "With or without --configs: precompute and score these sampling modes, e.g. profile,paper "
                   "(default: the model's)");
   sub->add_option("--reference-surface", o->reference_surface,
@@ -180,8 +178,6 @@ Command add_evaluate_command(CLI::App& app) {
             auto ms = [](clock::time_point a, clock::time_point b) {
               return std::chrono::duration<double, std::milli>(b - a).count();
             };
-            if (!(o->sharpness >= 0.0f) || !std::isfinite(o->sharpness))
-              throw Error("--sharpness", "must be a positive number (0 = default)");
             const std::vector<glm::ivec2> configs = o->configs.empty() ? std::vector<glm::ivec2>{}
                                                                        : parse_configs(o->configs);
             std::vector<SamplingMode> samplings;
@@ -192,25 +188,49 @@ Command add_evaluate_command(CLI::App& app) {
                 const std::string w = o->sampling.substr(i, j - i);
                 if (w == "profile") samplings.push_back(SamplingMode::Profile);
                 else if (w == "paper") samplings.push_back(SamplingMode::Paper);
-                else throw Error("--sampling", "expected profile and/or paper, comma separated, got '" + w + "'");
+                else throw Error("--sampling-modes", "expected profile and/or paper, comma separated, got '" + w + "'");
                 i = j + 1;
               }
             }
-            const bool shading = o->shading == "auto" ? kDefaultSampleShading : o->shading == "on";
-            RenderOptions ro;
-            ro.face = o->face == "smooth" ? FaceColoring::Smooth : FaceColoring::Average;
-            ro.samples = o->samples;
-            ro.blend_sharpness = o->sharpness;
+            RenderOptions ro = o->picture.options;
+            validate_render_options(ro);
+            validate_camera_params(o->camera.params);
+            // --shading: of every sample in both images (profile models compose it; paper models,
+            // which keep no gradients, get the renderer's surface shading instead).
+            const bool shade = ro.shading;
             ro.background = glm::vec4(0.0f);  // transparent: the foreground mask is the coverage
             std::vector<LineSelection> selections;
             if (o->select != "blend") selections.push_back(LineSelection::Nearest);
             if (o->select != "nearest") selections.push_back(LineSelection::Blend);
-            if (!o->save.empty()) std::filesystem::create_directories(o->save);
+            const int n_views = o->camera.params.views;
+            const char* shading = ro.shading ? "on" : "off";
+            const char* face = ro.face == FaceColoring::Smooth ? "smooth" : "average";
+            // Outputs: checked now, written only when everything succeeded.
+            if (!o->json.empty()) check_output(o->json, {o->model, o->volume});
+            if (!o->save.empty()) {
+              namespace fs = std::filesystem;
+              std::error_code ec;
+              if (fs::exists(o->save, ec) && !fs::is_directory(o->save, ec))
+                throw Error(o->save, "--save needs a folder, this is a file");
+              // An existing folder must be writable; a new one is made at the end, in a writable folder.
+              check_output(fs::is_directory(o->save, ec) ? (fs::path(o->save) / "reference.png").string() : o->save);
+            }
+            std::vector<std::pair<std::string, Image>> saved;  // --save: file name, picture
+            auto save = [&](const std::string& name, const Image& img) {
+              if (!o->save.empty()) saved.emplace_back(name, img);
+            };
 
             const auto t0 = clock::now();
-            std::string stored_tf;
-            VosModel model = load_model(o->model, nullptr, &stored_tf);
-            const Volume volume = load_source_volume(o->volume, *o->raw, model);
+            std::string stored_tf, volume_path;
+            VosModel model;
+            {
+              const Activity step("load " + o->model);
+              model = load_model(o->model, nullptr, &stored_tf);
+            }
+            const Volume volume = [&] {
+              const Activity step("read volume");
+              return load_model_volume(model, o->model, o->volume, *o->raw, &volume_path);
+            }();
             if (samplings.empty()) samplings.push_back(model.params.sampling);
             std::string tf_source;
             const ResolvedTf resolved = resolve_tf(o->tf, tf_context(model, stored_tf, o->model));
@@ -218,7 +238,7 @@ Command add_evaluate_command(CLI::App& app) {
             tf_source = resolved.source + (resolved.placement.empty() ? "" : ", " + resolved.placement);
             const Bounds box = bounds(model.mesh);
             std::vector<Camera> cams;
-            for (int i = 0; i < o->views; ++i) cams.push_back(orbit_view(o->camera, box, i, o->views));
+            for (int i = 0; i < n_views; ++i) cams.push_back(orbit_view(o->camera.params, box, i, n_views));
             // Paper sampling needs the high-pass flags (computed once, for every paper row).
             PrecomputeParams paper_params = model.params;
             paper_params.sampling = SamplingMode::Paper;
@@ -226,7 +246,10 @@ Command add_evaluate_command(CLI::App& app) {
                 std::find(samplings.begin(), samplings.end(), SamplingMode::Paper) != samplings.end() ||
                 (o->against == "vos" && model.params.sampling == SamplingMode::Paper);
             CastVolume cv;
-            if (need_cast) cv = prepare_cast(volume, paper_params);
+            if (need_cast) {
+              const Activity step("filter");
+              cv = prepare_cast(volume, paper_params);
+            }
             const auto t1 = clock::now();
 
             // Reference images, once.
@@ -242,7 +265,7 @@ Command add_evaluate_command(CLI::App& app) {
               ref_mesh = &full.mesh;
             }
             DvrReferenceOptions dro;
-            dro.shading = shading;
+            dro.shading = shade;
             dro.background = glm::vec4(0.0f);
             dro.profile = o->against == "vos";
             const bool exact_paper = o->against == "vos" && model.params.sampling == SamplingMode::Paper;
@@ -255,7 +278,7 @@ Command add_evaluate_command(CLI::App& app) {
               eref = std::make_unique<ExactReference>(*ref_mesh, cv);
               tables = make_reference_tables(tf, cv);
               RenderOptions r = ro;
-              r.shading = shading;
+              r.shading = shade;
               ref_orbit = render_reference_orbit(*eref, tables, cams, reference_options_for(r));
               bvh_ms = eref->bvh_ms();
             } else {
@@ -264,30 +287,29 @@ Command add_evaluate_command(CLI::App& app) {
               ref_orbit = render_reference_orbit(*dref, cams);
               bvh_ms = dref->bvh_ms();
             }
-            if (!o->save.empty()) write_png((std::filesystem::path(o->save) / "reference.png").string(), ref_orbit.images[0]);
+            save("reference.png", ref_orbit.images[0]);
             std::printf("model %s: %zu vertices, %d x %d lines; volume %s; transfer function %s (load + prepare %.0f ms)\n",
                         o->model.c_str(), model.mesh.vertex_count(), model.lines.cones, model.lines.lines_per_cone,
-                        o->volume.c_str(), tf_source.c_str(), ms(t0, t1));
+                        volume_path.c_str(), tf_source.c_str(), ms(t0, t1));
             std::printf("reference: %s (%s surface, %zu triangles), BVH %.0f ms, %.1f ms/frame (CPU, %dx%d), %d views, "
                         "shading %s\n",
                         o->against == "dvr" ? "volume rendering" : "exact VoS", o->reference_surface.c_str(),
-                        ref_mesh->triangle_count(), bvh_ms, ref_orbit.mean_ms(), cams[0].width, cams[0].height, o->views,
-                        shading ? "on" : "off");
+                        ref_mesh->triangle_count(), bvh_ms, ref_orbit.mean_ms(), cams[0].width, cams[0].height, n_views, shading);
 
             GlContext::Options gco;
             gco.device = o->device;
             GlContext ctx(gco);
-            std::printf("VoS: OpenGL %s; face %s, %dx MSAA\n", ctx.description().c_str(), o->face.c_str(), o->samples);
+            std::printf("VoS: OpenGL %s; face %s, %dx MSAA\n", ctx.description().c_str(), face, ro.samples);
 
             nlohmann::json out = {{"model", o->model},
-                                  {"volume", o->volume},
+                                  {"volume", volume_path},
                                   {"tf", tf_source},
-                                  {"views", o->views},
+                                  {"views", n_views},
                                   {"width", cams[0].width},
                                   {"height", cams[0].height},
-                                  {"elevation", o->camera.elevation},
-                                  {"face", o->face},
-                                  {"shading", shading ? "on" : "off"},
+                                  {"elevation", o->camera.params.camera.elevation_deg},
+                                  {"face", face},
+                                  {"shading", shading},
                                   {"against", o->against},
                                   {"reference_surface", o->reference_surface},
                                   {"reference_ms", ref_orbit.mean_ms()},
@@ -299,7 +321,7 @@ Command add_evaluate_command(CLI::App& app) {
               // The oracle's vertices are the model's (a simplified model is sampled coarser).
               std::vector<Image> imgs;
               RenderOptions r = ro;
-              r.shading = exact_paper && shading;
+              r.shading = exact_paper && shade;
               OrbitScore s;
               if (exact_paper) {
                 const ExactReference model_ref(model.mesh, cv);
@@ -313,7 +335,7 @@ Command add_evaluate_command(CLI::App& app) {
                     cams, ref_orbit, {}, o->save.empty() ? nullptr : &imgs);
               }
               out["oracle"] = score_json(s, o->per_view);
-              if (!o->save.empty()) write_png((std::filesystem::path(o->save) / "oracle.png").string(), imgs[0]);
+              if (!imgs.empty()) save("oracle.png", imgs[0]);
               std::printf("oracle   PSNR mean %s dB, worst %s dB; SSIM mean %.4f, worst %.4f "
                           "(the reference's ray at every vertex: the surface-sampling part of the error)\n",
                           fmt(s.mean_psnr).c_str(), fmt(s.worst_psnr).c_str(), s.mean_ssim, s.worst_ssim);
@@ -338,14 +360,15 @@ Command add_evaluate_command(CLI::App& app) {
                   p.cones = cfg.x;
                   p.lines_per_cone = cfg.y;
                   PrecomputeTiming timing;
+                  const Activity step("precompute " + std::to_string(cfg.x) + "x" + std::to_string(cfg.y));
                   computed = smp == SamplingMode::Paper ? precompute(volume, cv, p, &timing) : precompute(volume, p, &timing);
                   m = &computed;
                   row["previs_ms"] = timing.cast_ms + timing.store_ms;
                 }
                 ComposeOptions co;
-                co.shading = shading;
+                co.shading = shade;
                 RenderOptions rv = ro;
-                rv.shading = shading && smp == SamplingMode::Paper;  // paper models: surface shading
+                rv.shading = shade && smp == SamplingMode::Paper;  // paper models: surface shading
                 LineColors colors;
                 row["compose_ms"] = compose_ms(m->samples, tf, colors, co);
                 if (table) {
@@ -372,12 +395,10 @@ Command add_evaluate_command(CLI::App& app) {
                   vos_ms = score.mean_vos_ms;
                   const int col = selections[s] == LineSelection::Blend ? 1 : 0;
                   cells[col] = fmt(score.mean_psnr) + " / " + fmt(score.worst_psnr) + "  " + fmt(score.mean_ssim, 4);
-                  if (!o->save.empty())
-                    write_png((std::filesystem::path(o->save) /
-                               ((samplings.size() > 1 ? std::string(smp_name) + "_" : std::string()) +
-                                std::to_string(cfg.x) + "x" + std::to_string(cfg.y) + "_" + name + ".png"))
-                                  .string(),
-                              imgs[0]);
+                  if (!imgs.empty())
+                    save((samplings.size() > 1 ? std::string(smp_name) + "_" : std::string()) + std::to_string(cfg.x) +
+                             "x" + std::to_string(cfg.y) + "_" + name + ".png",
+                         imgs[0]);
                   if (!table)
                     std::printf("%-8s PSNR mean %s dB, worst %s dB (view %d, az %.0f); SSIM mean %.4f, worst %.4f; "
                                 "VoS %.2f ms/frame, reference %.1f ms/frame\n",
@@ -399,11 +420,16 @@ Command add_evaluate_command(CLI::App& app) {
                 rows.push_back(row);
               }
             out["configs"] = rows;
-            if (!o->json.empty()) {
-              const std::string text = out.dump(2) + "\n";
-              write_file_atomic(o->json, std::as_bytes(std::span(text.data(), text.size())));
-              std::printf("wrote %s\n", o->json.c_str());
+            // Everything succeeded: now the files.
+            Outputs outputs;
+            if (!o->save.empty()) {
+              std::filesystem::create_directories(o->save);
+              for (const auto& [name, img] : saved) outputs.add_png((std::filesystem::path(o->save) / name).string(), img);
             }
+            if (!o->json.empty()) outputs.add_text(o->json, out.dump(2) + "\n");
+            outputs.commit();
+            if (!o->save.empty()) std::printf("wrote %zu pictures into %s\n", saved.size(), o->save.c_str());
+            if (!o->json.empty()) std::printf("wrote %s\n", o->json.c_str());
           }};
 }
 

@@ -22,12 +22,15 @@
 #include <vector>
 
 #include "commands.h"
+#include "global_flags.h"
+#include "outputs.h"
 #include "tf_flags.h"
 #include "vos/compose/compose.h"
 #include "vos/compose/tf_json.h"
 #include "vos/compose/transfer_function.h"
 #include "vos/core/atomic_file.h"
 #include "vos/core/error.h"
+#include "vos/core/progress.h"
 #include "vos/model/model_file.h"
 
 namespace vos::cmd {
@@ -75,8 +78,13 @@ Command add_recolor_command(CLI::App& app) {
               return std::chrono::duration<double, std::milli>(b - a).count();
             };
             const std::string out_path = o->output.empty() ? o->model : o->output;
+            check_output(out_path);  // may be the input: recolor rewrites a model in place
+            if (!o->save_tf.empty()) check_output(o->save_tf, {o->model, out_path});
             const auto t0 = clock::now();
-            const VosModel model = load_model(o->model);
+            const VosModel model = [&] {
+              const Activity step("load " + o->model);
+              return load_model(o->model);
+            }();
             const auto t1 = clock::now();
 
             const ResolvedTf r = resolve_tf(o->tf, tf_context(model, std::string(), o->model));
@@ -90,7 +98,10 @@ Command add_recolor_command(CLI::App& app) {
             if (o->shading == "on" && model.samples.profile() && model.samples.shade.empty())
               throw Error("--shading", "on shades every sample with the head-light cosines stored at precompute time, and this "
                         "model has none: precompute it with --record-shading");
-            const LineColors colors = compose(model.samples, tf, co, &stats);
+            const LineColors colors = [&] {
+              const Activity step("compose");
+              return compose(model.samples, tf, co, &stats);
+            }();
             const std::string tf_json = to_json(tf);
             const auto t2 = clock::now();
             // The TF file is staged (temp file written) before the model is replaced and committed
@@ -119,7 +130,8 @@ Command add_recolor_command(CLI::App& app) {
                         (unsigned long long)stats.samples_composed,
                         stats.samples ? 100.0 * double(stats.samples_composed) / double(stats.samples) : 0.0,
                         stats.samples_per_second(), stats.mean_alpha());
-            std::printf("wrote %s (%.1f ms)\n", out_path.c_str(), ms(t2, t3));
+            std::printf("wrote %s%s\n", out_path.c_str(), o->save_tf.empty() ? "" : (" and " + o->save_tf).c_str());
+            if (verbose()) std::printf("write %.1f ms\n", ms(t2, t3));
           }};
 }
 

@@ -49,46 +49,36 @@ Command add_view_command(CLI::App& app) {
   auto* sub =
       app.add_subcommand("view", "Interactive viewer: rotate, edit the transfer function live (needs a display)");
   struct Opts {
-    std::string input, volume, script, frame_log, mode = "vos", select = "nearest", face = "average", shading = "auto";
+    std::string input, volume, script, frame_log;
     std::shared_ptr<RawFlags> raw;
     TfFlags tf;
     CameraFlags camera;
+    RenderFlags render;  // render_param_table(): --mode --select --face --shading --sharpness --samples --background
     PrecomputeParams params;  // precompute_param_table().defaults plus the flags given
     std::shared_ptr<std::map<std::string, CLI::Option*>> param_options;
-    int samples = 4;
     bool dvr = false, no_ui = false, no_vsync = false;
-    float sharpness = 0.0f;
-    std::vector<float> background;
   };
   auto o = std::make_shared<Opts>();
-  o->camera.size = "1280x800";
+  // The camera flags of vos render except --views (no orbit here); --size defaults to a window.
+  CameraParams camera_defaults = camera_param_table().defaults;
+  camera_defaults.camera.width = 1280;
+  camera_defaults.camera.height = 800;
   sub->add_option("input", o->input, "A model (.vos from vos precompute) or a scan (" + input_help() + ")")->required();
   sub->add_option("--volume", o->volume, "The model's source scan: enables the DVR view and the volume histogram");
   o->raw = add_raw_options(sub);
   add_tf_flags(sub, o->tf);
-  add_camera_flags(sub, o->camera);
-  sub->get_option("--size")->description("Window size WxH (screenshots: the size of the VoS view inside it)");
+  std::vector<std::string> camera_names;
+  for (const auto& p : camera_param_table().params)
+    if (p.name != "views") camera_names.push_back(p.name);
+  add_camera_flags(sub, o->camera, camera_names, &camera_defaults);
+  sub->get_option("--size")->description("Window size WxH (screenshots: the size of the VoS view inside it) (default: " +
+                                         format_image_size(camera_defaults.camera.width, camera_defaults.camera.height) +
+                                         ")");
   // The pre-visualization flags of `vos precompute`, from its parameter table (same names,
   // syntax, defaults); --iso is required for a scan only.
   o->param_options = add_param_flags(sub, precompute_param_table(), o->params, "Pre-visualization (scan input)", {},
                                      /*enforce_required=*/false);
-  sub->add_option("--mode", o->mode, "vos or surface (plain shaded iso-surface)")
-      ->check(CLI::IsMember({"vos", "surface"}))
-      ->capture_default_str();
-  sub->add_option("--select", o->select, "Line selection: nearest, blend or soft (as vos render)")
-      ->check(CLI::IsMember({"nearest", "blend", "soft"}))
-      ->capture_default_str();
-  sub->add_option("--face", o->face, "Face colour: average or smooth")
-      ->check(CLI::IsMember({"average", "smooth"}))
-      ->capture_default_str();
-  sub->add_option("--shading", o->shading, "Head-light shading of the VoS colours: auto (off), on, off")
-      ->check(CLI::IsMember({"auto", "on", "off"}))
-      ->capture_default_str();
-  sub->add_option("--samples", o->samples, "MSAA samples of the view (1 = off)")
-      ->check(CLI::Range(1, 16))
-      ->capture_default_str();
-  sub->add_option("--sharpness", o->sharpness, "Sharpness kappa of --select soft (as vos render)");
-  sub->add_option("--background", o->background, "Background R,G,B[,A] in [0,1] (default 0,0,0,1)")->delimiter(',');
+  add_render_flags(sub, o->render);
   sub->add_flag("--dvr", o->dvr, "Start with the side-by-side volume rendering (needs the scan)");
   sub->add_option("--script", o->script, "Run viewer commands from FILE (docs/viewer.md), one a line");
   sub->add_option("--frame-log", o->frame_log, "Write one JSON line per frame (timings) to FILE");
@@ -98,23 +88,13 @@ Command add_view_command(CLI::App& app) {
   return {sub, [o] {
             // Cheap checks first: flags, the script, the display; then the (slow) data.
             ViewerConfig cfg;
-            RenderOptions& ro = cfg.render;
-            ro.mode = o->mode == "surface" ? RenderMode::Surface : RenderMode::VoS;
-            ro.selection = o->select == "blend"  ? LineSelection::Blend
-                           : o->select == "soft" ? LineSelection::Soft
-                                                 : LineSelection::Nearest;
-            ro.face = o->face == "smooth" ? FaceColoring::Smooth : FaceColoring::Average;
-            ro.shading = o->shading == "on";
-            ro.samples = o->samples;
-            if (o->sharpness < 0.0f || !std::isfinite(o->sharpness))
-              throw Error("--sharpness", "must be a positive number (0 = default)");
-            ro.blend_sharpness = o->sharpness;
-            ro.background = parse_background(o->background, ro.background);
-            const glm::ivec2 size = parse_size(o->camera.size);
-            cfg.width = size.x;
-            cfg.height = size.y;
+            validate_camera_params(o->camera.params);
+            validate_render_options(o->render.options);
+            cfg.render = o->render.options;
+            cfg.width = o->camera.params.camera.width;
+            cfg.height = o->camera.params.camera.height;
             // The camera template: the flags' camera around a unit sphere (the viewer frames the mesh).
-            cfg.camera = make_camera(o->camera, Bounds{glm::vec3(-1.0f), glm::vec3(1.0f)});
+            cfg.camera = frame_camera(o->camera.params, Bounds{glm::vec3(-1.0f), glm::vec3(1.0f)});
             if (!o->script.empty()) cfg.script = load_script(o->script);
             cfg.frame_log = o->frame_log;
             cfg.dvr = o->dvr;
@@ -123,14 +103,13 @@ Command add_view_command(CLI::App& app) {
             require_display();
 
             std::string stored_tf;
-            double lo = 0.0, hi = 255.0;
+            TfContext tf_ctx;
             if (is_model_path(o->input)) {
               for (const auto& [name, option] : *o->param_options)
                 if (option->count() > 0)
                   throw Error(flag_for(name), "applies to a scan; " + o->input + " is a model (precomputed already)");
               auto model = std::make_shared<VosModel>(load_model(o->input, nullptr, &stored_tf));
-              lo = model->source_min;
-              hi = model->source_max;
+              tf_ctx = tf_context(*model, stored_tf, o->input);
               if (!o->volume.empty()) {
                 cfg.volume = std::make_shared<const Volume>(load_source_volume(o->volume, *o->raw, *model));
                 cfg.volume_name = o->volume;
@@ -148,28 +127,26 @@ Command add_view_command(CLI::App& app) {
               } catch (const Error& e) {
                 throw Error(o->input, e.what());
               }
-              const ValueRange r = volume->range();
-              lo = r.min;
-              hi = r.max;
+              tf_ctx = tf_context(*volume);
               cfg.volume = std::move(volume);
               cfg.volume_name = o->input;
               cfg.precompute = p;
             }
-            std::string what;
-            cfg.tf = resolve_tf(o->tf, lo, hi, stored_tf, o->input, &what);
+            const TfChoice& choice = o->tf.choice;
+            cfg.tf = resolve_tf(o->tf, tf_ctx).tf;
             // The --tf words that reproduce this TF in `vos render` (empty: it must be saved first).
-            if (!o->tf.tf.empty()) {
-              cfg.tf_source = o->tf.tf;
-              if (!o->tf.tf_name.empty()) cfg.tf_source += " --tf-name " + o->tf.tf_name;
-              if (!o->tf.range.empty())
-                cfg.tf_source += " --range " + number(o->tf.range[0]) + "," + number(o->tf.range[1]);
-              if (o->tf.rescale) cfg.tf_source += " --rescale";
+            if (!choice.tf.empty()) {
+              cfg.tf_source = choice.tf;
+              if (!choice.tf_name.empty()) cfg.tf_source += " --tf-name " + choice.tf_name;
+              if (choice.has_range)
+                cfg.tf_source += " --range " + number(choice.range.lo) + "," + number(choice.range.hi);
+              if (!choice.rescale) cfg.tf_source += " --no-rescale";
             } else if (stored_tf.empty()) {
-              cfg.tf_source = "ct-soft-tissue";
+              cfg.tf_source = tf_ctx.default_preset;
             }
-            cfg.tf_load.range =
-                o->tf.range.empty() ? preset_range_for(lo, hi) : IntensityRange{o->tf.range[0], o->tf.range[1]};
-            cfg.tf_load.rescale_file = o->tf.rescale;
+            // Presets and files loaded in the viewer land as --range/--rescale place them here.
+            cfg.tf_load.range = choice.has_range ? choice.range : preset_range_for(tf_ctx.data);
+            cfg.tf_load.rescale_file = choice.rescale;
             run_viewer(std::move(cfg));
           }};
 }

@@ -3,6 +3,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 
 #include "param_flags.h"
 #include "vos/core/error.h"
@@ -36,6 +37,67 @@ Volume load_source_volume(const std::string& path, const RawFlags& raw, const Vo
                                 (model.source_name.empty() ? std::string("volume") : model.source_name) + " has " +
                                 hex(model.source_hash) + "; check the file and its --spacing/--dims/--type)");
   return v;
+}
+
+Volume load_model_volume(const VosModel& model, const std::string& model_path, const std::string& volume,
+                         const RawFlags& raw, std::string* used) {
+  namespace fs = std::filesystem;
+  if (!volume.empty()) {
+    if (used) *used = volume;
+    return load_source_volume(volume, raw, model);
+  }
+  if (model.source_path.empty())
+    throw Error(model_path, "does not record where its volume is (made by an older vos); give --volume PATH");
+  std::string path = model.source_path;
+  std::error_code ec;
+  if (!is_phantom(path) && !fs::exists(path, ec)) {
+    const fs::path beside = fs::path(model_path).parent_path() / fs::path(path).filename();
+    if (!fs::exists(beside, ec))
+      throw Error(model_path, "its volume " + path + " is not there (moved or deleted?); give --volume PATH");
+    path = beside.string();
+  }
+  RawFlags read = raw;  // the recorded read options; a flag given overrides its one
+  if (read.crop.empty()) read.crop = model.source_crop;
+  if (read.series.empty()) read.series = model.source_series;
+  if (!model.source_resample) read.no_resample = true;
+  if (model.source_any_data_file) read.any_data_file = true;
+  Volume v;
+  if (is_phantom(path)) {
+    v = load_volume_arg(path, read);
+  } else {
+    RawOptions o = model.source_raw;  // as recorded, each raw flag given overrides its field
+    const RawOptions given = raw.options();
+    if (given.dims) o.dims = given.dims;
+    if (given.type) o.type = given.type;
+    if (given.spacing) o.spacing = given.spacing;
+    if (given.big_endian) o.big_endian = true;
+    if (given.header_bytes) o.header_bytes = given.header_bytes;
+    ReadOptions ro = read.read_options();
+    ro.raw = o;
+    v = read_volume(path, ro);
+  }
+  const std::uint64_t h = content_hash(v);
+  if (h != model.source_hash)
+    throw Error(model_path, "its volume " + path + " has changed since the model was made (content hash " + hex(h) +
+                                ", the model expects " + hex(model.source_hash) + "); give --volume PATH");
+  if (used) *used = path;
+  return v;
+}
+
+void record_source(VosModel& model, const std::string& input, const RawFlags& raw) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (is_phantom(input)) {
+    model.source_path = input;
+  } else {
+    const fs::path abs = fs::absolute(input, ec);
+    model.source_path = ec ? input : abs.lexically_normal().string();
+  }
+  model.source_raw = is_phantom(input) ? RawOptions{} : raw.options();
+  model.source_crop = raw.crop;
+  model.source_series = raw.series;
+  model.source_resample = !raw.no_resample;
+  model.source_any_data_file = raw.any_data_file;
 }
 
 void add_previs_flags(CLI::App* sub, PrevisFlags& f) {

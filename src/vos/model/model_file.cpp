@@ -647,15 +647,7 @@ struct ModelReader::Impl {
 
   VosModel head(int level_index) const {
     const Level& L = level(level_index);
-    VosModel m;
-    m.params = meta.params;
-    m.lines = meta.lines;
-    m.source_hash = meta.source_hash;
-    m.source_name = meta.source_name;
-    m.source_dims = meta.source_dims;
-    m.source_spacing = meta.source_spacing;
-    m.source_min = meta.source_min;
-    m.source_max = meta.source_max;
+    VosModel m = meta;  // every PARM field (source, where to read it, unit, percentiles, params) and lines
     m.mesh = read_mesh(L);
     m.samples = L.head;
     validate_model(m, r.path());  // mesh contents (the store's arrays are empty here)

@@ -8,6 +8,7 @@
 
 #include "vos/core/check.h"
 #include "vos/core/error.h"
+#include "vos/core/progress.h"
 #include "vos/io/volume_summary.h"
 #include "vos/previs/high_pass.h"
 #include "vos/previs/profile_cast.h"
@@ -77,9 +78,10 @@ VosModel precompute_head(const Volume& v, const PrecomputeParams& params, Precom
   const ValueRange range = v.range();
   m.source_min = range.min;
   m.source_max = range.max;
+  m.source_type = std::string(to_string(v.type()));
   // What transfer-function placement needs later, when only the model is at hand
   // (compose/tf_placement.h): the unit and the robust percentiles of the values.
-  m.source_unit = v.unit == IntensityUnit::Hounsfield ? "HU" : "";
+  if (v.unit == IntensityUnit::Hounsfield) m.source_unit = "HU";  // else empty: unknown
   {
     const double pct[2] = {0.5, 99.5};
     const std::vector<double> p = value_percentiles(v, pct);
@@ -95,7 +97,10 @@ VosModel precompute_head(const Volume& v, const PrecomputeParams& params, Precom
   iso.largest_component = params.largest_component;
   iso.component = params.component;
   iso.close_boundary = params.close_boundary;
-  Mesh mesh = iso_surface(v, iso);
+  Mesh mesh = [&] {
+    const Activity step("surface");
+    return iso_surface(v, iso);
+  }();
   t.surface_ms = ms_since(t0);
   t.surface_vertices = mesh.vertex_count();
   t.surface_triangles = mesh.triangle_count();
@@ -107,7 +112,10 @@ VosModel precompute_head(const Volume& v, const PrecomputeParams& params, Precom
     control->on_surface(mesh, make_observation_lines(params.cones, params.lines_per_cone, params.staggered), false);
   stage(control, "simplify");
   t0 = Clock::now();
-  m.mesh = simplify_stage(std::move(mesh), params);
+  {
+    const Activity step("simplify");
+    m.mesh = simplify_stage(std::move(mesh), params);
+  }
   t.simplify_ms = ms_since(t0);
 
   stage(control, "lines");
@@ -176,7 +184,10 @@ VosModel precompute(const Volume& v, const PrecomputeParams& params, PrecomputeT
   }
   stage(control, "filter");
   const auto t0 = Clock::now();
-  CastVolume cv = prepare_cast(v, params);
+  CastVolume cv = [&] {
+    const Activity step("filter");
+    return prepare_cast(v, params);
+  }();
   t.filter_ms = ms_since(t0);
   VosModel m = precompute_impl(v, &cv, params, &t, nullptr, control);
   if (timing) *timing = t;
