@@ -94,6 +94,13 @@ std::unique_ptr<Prepared> prepare(const PrecomputeArgs& a) {
   } catch (const Error& e) {
     throw Error(a.input, flag_message(e));
   }
+  // The high-pass filter serves the paper's sampling only; profile sampling keeps every
+  // lattice sample within its tolerance and needs no filter pass.
+  if (params.sampling == SamplingMode::Profile) {  // run_local() runs the whole pipeline
+    p->head.source_name = std::filesystem::path(a.input).filename().string();
+    if (p->head.source_name.empty()) p->head.source_name = a.input;
+    return p;
+  }
   t = clock::now();
   {
     const Activity step("filter");
@@ -127,19 +134,27 @@ void print_summary(const PrecomputeArgs& a, const Prepared& p, const StreamOptio
   const auto file_size = std::filesystem::file_size(a.output);
   const glm::ivec3 d = v.dims();
   const std::uint64_t rays = tm.cast.rays, vertices = m.mesh.vertex_count();
-  const double store_bytes = 3.0 * double(samples) + 4.0 * double(rays) + 8.0 * double(vertices);
+  const bool paper = params.sampling == SamplingMode::Paper;
+  // Profile knots: u16 value + u8 steps (+ 2 shade codes); rays: u16 count (no length).
+  const double sample_bytes = paper ? 3.0 : params.record_shading ? 5.0 : 3.0, ray_bytes = paper ? 4.0 : 2.0;
+  const double store_bytes = sample_bytes * double(samples) + ray_bytes * double(rays) + 8.0 * double(vertices);
   std::printf("input       %s  %dx%dx%d %s  spacing %g %g %g\n", a.input.c_str(), d.x, d.y, d.z,
               std::string(to_string(v.type())).c_str(), v.spacing().x, v.spacing().y, v.spacing().z);
   if (verbose()) {
-    std::printf("filter      %s", params.all_voxels ? "none (all voxels)"
+    std::printf("filter      %s", !paper              ? "none (profile sampling: trilinear lattice, no high-pass filter)"
+                                  : params.all_voxels ? "none (all voxels)"
                                   : params.filter == FilterKind::GradientMagnitude ? "gradient magnitude" : "|LoG|");
-    if (!params.all_voxels) {
+    if (!paper) {
+      std::printf("\nsampling    profile, step %g voxels, tolerance %g of the value range%s\n", params.step,
+                  params.profile_tolerance, params.record_shading ? ", head-light cosines recorded" : "");
+    } else if (!params.all_voxels) {
       std::printf(", keep [%g, %s]", cv.params.threshold_lo,
                   cv.params.threshold_hi >= 1e300 ? "inf" : std::to_string(cv.params.threshold_hi).c_str());
       if (params.percentile_lo >= 0) std::printf(" = percentiles %g:%g of the inside voxels", params.percentile_lo, params.percentile_hi);
     }
-    std::printf("\n            %llu voxels inside the surface, %llu voxels kept by the filter\n",
-                static_cast<unsigned long long>(cv.inside_voxels), static_cast<unsigned long long>(cv.kept_voxels));
+    if (paper)
+      std::printf("\n            %llu voxels inside the surface, %llu voxels kept by the filter\n",
+                  static_cast<unsigned long long>(cv.inside_voxels), static_cast<unsigned long long>(cv.kept_voxels));
   }
   const std::string kept = params.largest_component ? ", largest component"
                            : params.component >= 0 ? ", component " + std::to_string(params.component)
@@ -160,11 +175,14 @@ void print_summary(const PrecomputeArgs& a, const Prepared& p, const StreamOptio
               tm.cast.rays ? double(tm.cast.samples) / double(tm.cast.rays) : 0.0,
               static_cast<unsigned long long>(tm.cast.voxel_steps),
               tm.cast.rays ? double(tm.cast.voxel_steps) / double(tm.cast.rays) : 0.0);
-  std::printf("store       %.2f MiB: 3 bytes/sample + 4 bytes/ray + 8 bytes/vertex = %.2f bytes/sample overall\n",
-              store_bytes / (1024.0 * 1024.0), samples ? store_bytes / double(samples) : 0.0);
-  std::printf("output      %s (%.2f MiB, %.2f of the store%s); the store was streamed, never whole in memory\n",
-              a.output.c_str(), double(file_size) / (1024.0 * 1024.0), store_bytes > 0 ? double(file_size) / store_bytes : 0.0,
-              so.coarse_vertices ? (", coarse level of " + std::to_string(so.coarse_vertices) + " vertices").c_str() : "");
+  std::printf("store       %.2f MiB: %g bytes/%s + %g bytes/ray + 8 bytes/vertex = %.2f bytes/sample, %.2f bytes/ray "
+              "overall\n",
+              store_bytes / (1024.0 * 1024.0), sample_bytes, paper ? "sample" : "knot", ray_bytes,
+              samples ? store_bytes / double(samples) : 0.0, rays ? store_bytes / double(rays) : 0.0);
+  std::printf("output      %s (%.2f MiB, %.2f of the store%s); %s\n", a.output.c_str(),
+              double(file_size) / (1024.0 * 1024.0), store_bytes > 0 ? double(file_size) / store_bytes : 0.0,
+              so.coarse_vertices ? (", coarse level of " + std::to_string(so.coarse_vertices) + " vertices").c_str() : "",
+              paper ? "the store was streamed, never whole in memory" : "profile store cast in memory, then written");
   if (!verbose()) return;  // timings with --verbose only (global_flags.h)
   const double cast_s = tm.cast_ms / 1000.0;
   if (ranks > 1)
@@ -197,6 +215,25 @@ void run_local(const PrecomputeArgs& a) {
   check_args(a);
   std::unique_ptr<Prepared> p = prepare(a);
   StreamOptions so;
+  if (a.params.sampling == SamplingMode::Profile) {
+    // Profile sampling is cast in memory (previs/profile_cast.h) and saved whole; no coarse
+    // level (the streamed, coarse-level writer casts paper samples only).
+    const auto t = clock::now();
+    VosModel m;
+    try {
+      m = precompute(p->volume, a.params, &p->timing);
+    } catch (const Error& e) {
+      throw Error(a.input, flag_message(e));
+    }
+    m.source_name = p->head.source_name;
+    record_source(m, a.input, *a.raw);  // so reference/evaluate/dvr MODEL find the volume
+    save_model(m, a.output);
+    p->timing.cast_ms = ms_since(t) - p->timing.surface_ms - p->timing.simplify_ms - p->timing.lines_ms;  // + write
+    const std::uint64_t samples = m.samples.sample_total();
+    p->head = std::move(m);
+    print_summary(a, *p, so, samples, ms_since(t_all), 1);
+    return;
+  }
   so.coarse_vertices = coarse_vertices(a.coarse, p->head.mesh.vertex_count());
   const std::uint64_t samples = precompute_to_file(p->cv, p->head, a.output, so, &p->timing);
   print_summary(a, *p, so, samples, ms_since(t_all), 1);
@@ -210,6 +247,8 @@ void run_local(const PrecomputeArgs& a) {
 void run_distributed(const PrecomputeArgs& a, const MpiWorld& w) {
   using clock = std::chrono::steady_clock;
   const auto t_all = clock::now();
+  if (a.params.sampling == SamplingMode::Profile)  // every rank sees the same flags: all stop here
+    throw Error("--sampling", "MPI ranks cast paper samples only; give --sampling paper or run one process");
   if (w.rank() != 0) set_progress_enabled(false);
   const std::uint64_t job = w.broadcast(std::uint64_t(::getpid()));
   auto part = [&](int r) {

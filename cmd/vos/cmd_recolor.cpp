@@ -57,7 +57,7 @@ void check_output_folder(const std::string& path, const char* flag) {
 Command add_recolor_command(CLI::App& app) {
   auto* sub = app.add_subcommand("recolor", "Recompose a .vos model's colours with a transfer function (no recasting)");
   struct Opts {
-    std::string model, output, save_tf;
+    std::string model, output, save_tf, shading = "auto";
     TfFlags tf;
   };
   auto o = std::make_shared<Opts>();
@@ -65,6 +65,11 @@ Command add_recolor_command(CLI::App& app) {
   sub->add_option("-o,--output", o->output, "Output model (default: rewrite the input; written atomically)");
   add_tf_flags(sub, o->tf, /*with_overrides=*/true);
   o->tf.options->at("tf")->required();
+  sub->add_option("--shading", o->shading,
+                  "Head-light shading of every sample along its line, like vos dvr --shading (profile models "
+                  "precomputed with --record-shading; auto = the default, off)")
+      ->check(CLI::IsMember({"auto", "on", "off"}))
+      ->capture_default_str();
   sub->add_option("--save-tf", o->save_tf, "Also write the transfer function used as JSON");
 
   return {sub, [o] {
@@ -88,9 +93,14 @@ Command add_recolor_command(CLI::App& app) {
             check_output_folder(out_path, "-o");
 
             ComposeStats stats;
+            ComposeOptions co;
+            co.shading = o->shading == "auto" ? kDefaultSampleShading : o->shading == "on";
+            if (o->shading == "on" && model.samples.profile() && model.samples.shade.empty())
+              throw Error("--shading", "on shades every sample with the head-light cosines stored at precompute time, and this "
+                        "model has none: precompute it with --record-shading");
             const LineColors colors = [&] {
               const Activity step("compose");
-              return compose(model.samples, tf, {}, &stats);
+              return compose(model.samples, tf, co, &stats);
             }();
             const std::string tf_json = to_json(tf);
             const auto t2 = clock::now();
@@ -108,9 +118,11 @@ Command add_recolor_command(CLI::App& app) {
             std::printf("model %s: %u vertices x %u lines, %llu samples (load %.1f ms)\n", o->model.c_str(),
                         model.samples.vertex_count, model.samples.lines_per_vertex,
                         (unsigned long long)stats.samples, ms(t0, t1));
-            std::printf("transfer function \"%s\" (%s; %s): opacity by %s, termination %.3g, surface blend %s\n",
+            std::printf("transfer function \"%s\" (%s; %s): opacity by %s, termination %.3g, surface blend %s; "
+                        "sample shading %s\n",
                         tf.name.c_str(), r.source.c_str(), r.placement.c_str(), mode_text(tf.mode),
-                        double(tf.termination), tf.blend_surface ? "on" : "off");
+                        double(tf.termination), tf.blend_surface ? "on" : "off",
+                        !model.samples.profile() ? "n/a (paper samples)" : *co.shading ? "on" : "off");
             std::printf("compose %.2f ms (table bake %.3f ms): %llu rays (%llu empty, %llu terminated early), "
                         "%llu samples composed (%.1f%%), %.3g samples/s, mean alpha %.3f\n",
                         stats.total_ms, stats.bake_ms, (unsigned long long)stats.rays,

@@ -74,7 +74,7 @@ Command add_render_command(CLI::App& app) {
               return std::chrono::duration<double, std::milli>(b - a).count();
             };
             // Cheap checks before the expensive steps: flags, then every output path.
-            const RenderOptions ro = o->render.options;
+            RenderOptions ro = o->render.options;
             validate_render_options(ro);
             validate_camera_params(o->camera.params);
             const int views = o->camera.params.views;
@@ -110,13 +110,21 @@ Command add_render_command(CLI::App& app) {
             const double context_ms = ms(tc, clock::now());
 
             if (ro.mode == RenderMode::VoS) {
-              const bool stored = colors.vertex_count > 0 && o->tf.choice.tf.empty();  // full level only
+              // --shading on for a profile model with recorded head-light cosines shades every sample
+              // along its line, like vos dvr --shading (recomposed), instead of the surface under it;
+              // without cosines it shades the surface, as for paper models. (`model` is the level's
+              // head: the store's arrays are not loaded, its layout and parameters are.)
+              const bool sample_shading = model.samples.profile() && model.params.record_shading && ro.shading;
+              if (sample_shading) ro.shading = false;
+              const bool stored = colors.vertex_count > 0 && o->tf.choice.tf.empty() && !sample_shading;  // full level only
               if (stored) {
                 std::printf("colours: stored in the model (from vos recolor)\n");
               } else {
                 const ResolvedTf r = resolve_tf(o->tf, tf_context(model, tf_json, o->model));
                 ComposeStats stats;
-                compose_model(reader, level, r.tf, colors, {}, &stats);
+                ComposeOptions co;
+                co.shading = sample_shading;
+                compose_model(reader, level, r.tf, colors, co, &stats);
                 std::printf("colours: composed with %s%s in %.1f ms (%llu samples)\n", r.source.c_str(),
                             r.placement.empty() ? "" : (", " + r.placement).c_str(), stats.total_ms,
                             (unsigned long long)stats.samples_composed);

@@ -23,10 +23,13 @@
 // contraction off (it is on by default in GCC's C++ modes once -march enables FMA); a caller
 // that must match compose() bit for bit under VOS_NATIVE has to do the same.
 //
-// Resolve: with surface blending the ray's colour is C + T·S (the surface colour S shows
-// through whatever the samples leave; an empty ray is just S); without it the straight
-// colour C / A (black where A = 0). In both cases the stored alpha is A.
+// Resolve: with surface blending (the TF's legacy vosBlendSurface) the ray's colour is
+// C + T·S, opaque (the surface colour S shows through whatever the samples leave; an empty
+// ray is just S); without it (the default) the straight colour C / A with alpha A (black,
+// transparent where A = 0), which the renderer draws over the background exactly as
+// `vos dvr` draws a ray over it — so a translucent TF looks the same in both.
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 
 #include <glm/glm.hpp>
@@ -64,9 +67,22 @@ inline bool ray_done(const RayAccumulator& ray, float stop_t) { return ray.trans
 // Final straight RGB + A of a ray (see the header comment).
 inline glm::vec4 resolve_ray(const RayAccumulator& ray, bool blend_surface, glm::vec3 surface_color) {
   const float a = ray.opacity();
-  if (blend_surface) return glm::vec4(ray.color + ray.transmittance * surface_color, a);
+  if (blend_surface) return glm::vec4(ray.color + ray.transmittance * surface_color, 1.0f);
   if (a <= 0.0f) return glm::vec4(0.0f);
   return glm::vec4(ray.color / a, a);
+}
+
+// Head-light Blinn–Phong of one volume sample, as `vos dvr --shading` does it (the light sits
+// at the eye, so L = V = H and the one cosine ndl = |n̂·l| of the sample's gradient direction
+// drives diffuse and specular alike; two-sided):
+//   c' = c·(ambient + diffuse·ndl) + specular·ndl^shininess        (ndl < 0: no gradient, c unchanged)
+// The premultiplied colour is then c'·α, as for an unshaded sample.
+struct SampleLight {
+  float ambient = 0.3f, diffuse = 0.7f, specular = 0.25f, shininess = 32.0f;
+};
+inline glm::vec3 shade_with_cosine(glm::vec3 c, float ndl, const SampleLight& l) {
+  if (ndl < 0.0f) return c;
+  return c * (l.ambient + l.diffuse * ndl) + glm::vec3(l.specular * std::pow(ndl, l.shininess));
 }
 
 // Rounds a [0,1] value to 8 bits (clamped; NaN → 0).

@@ -30,7 +30,8 @@ constexpr FileKind kModelKind{{'V', 'O', 'S', 'M', 'O', 'D', 'E', 'L'}, ".vos mo
 
 constexpr std::uint32_t kParm = section_tag("PARM"), kLine = section_tag("LINE"), kVoff = section_tag("VOFF"),
                         kRcnt = section_tag("RCNT"), kRlen = section_tag("RLEN"), kSint = section_tag("SINT"),
-                        kSpos = section_tag("SPOS"), kLcol = section_tag("LCOL"), kTfjs = section_tag("TFJS");
+                        kSpos = section_tag("SPOS"), kLcol = section_tag("LCOL"), kTfjs = section_tag("TFJS"),
+                        kSstp = section_tag("SSTP"), kSshd = section_tag("SSHD"), kSshm = section_tag("SSHM");
 
 // The tags of one level: the full model's, or the coarse level's (lower-case 'c' first).
 struct LevelTags {
@@ -184,6 +185,18 @@ void validate_model(const VosModel& m, const std::string& what) {
   if (const std::size_t i = first_bad(nr, [&](std::size_t r) { return half_not_finite(s.ray_length[r]); }); i < nr)
     throw Error(what, "ray " + std::to_string(i) + " (vertex " + std::to_string(i / s.lines_per_vertex) +
                           ") has a NaN or infinite length");
+  // The store's layout follows the recorded sampling (model/precompute_params.h).
+  if (s.profile() != (m.params.sampling == SamplingMode::Profile))
+    throw Error(what, "the sample store's layout does not match the recorded sampling");
+  if (s.profile()) {
+    const std::size_t n = s.intensity.size();
+    if (s.steps.size() != n || s.shade.size() != s.shade_mid.size() || (!s.shade.empty() && s.shade.size() != n))
+      throw Error(what, "the profile store's arrays differ in length");
+    if (!(s.step_mm > 0.0f) || !std::isfinite(s.step_mm) || !(s.unit_mm > 0.0f) || !std::isfinite(s.unit_mm))
+      throw Error(what, "the profile store has a bad step");
+    if (const std::size_t i = first_bad(n, [&](std::size_t k) { return s.steps[k] == 0; }); i < n)
+      throw Error(what, "profile knot " + std::to_string(i) + " has 0 steps");
+  }
 }
 
 // ---- writing ---------------------------------------------------------------------------------
@@ -378,6 +391,7 @@ void save_model(const VosModel& m, const std::string& path, const LineColors* co
   if (options.coarse) check_savable(*options.coarse, path + " (coarse level)", nullptr);
   const SampleStore& s = m.samples;
   if (!options.compress) {
+    if (s.profile()) throw Error(path, "cannot save: profile stores have the block layout only (compress on)");
     // The flat layout: every array one uncompressed section (what version 1 wrote).
     SectionWriter w;
     w.add_owned(kParm, model_record(m));
@@ -491,9 +505,20 @@ struct ModelReader::Impl {
            std::to_string(k) + " lines)");
     if (!std::isfinite(s.intensity_offset) || !(s.intensity_scale > 0.0) || !std::isfinite(s.intensity_scale))
       fail("sample store has a bad intensity quantization");
+    if (meta.params.sampling == SamplingMode::Profile) {
+      // The profile lattice follows from the recorded parameters exactly as the cast derived
+      // it (previs/profile_cast.cpp prepare_march): unit = the smallest spacing, Δ = step·unit.
+      const glm::vec3 sp = meta.source_spacing;
+      s.layout = SampleLayout::Profile;
+      s.unit_mm = std::min({sp.x, sp.y, sp.z});
+      s.step_mm = float(meta.params.step) * s.unit_mm;
+      if (!(s.unit_mm > 0.0f) || !std::isfinite(s.unit_mm) || !(s.step_mm > 0.0f) || !std::isfinite(s.step_mm))
+        fail("a profile model with a bad spacing or step");
+    }
     L.blocked = r.find(t.samp) != nullptr;
     if (!L.blocked) {
       if (b.size() != 32) fail("section " + section_tag_name(t.stor) + " has a bad size");
+      if (s.profile()) fail("a profile model without its block stream");
       if (t.pos != kFine.pos) fail("coarse level without its block stream");
       open_flat(L);
       return owned;
@@ -514,6 +539,16 @@ struct ModelReader::Impl {
       L.arrays.push_back(a);
     }
     if (!has_rcnt) fail("the store has no ray counts");
+    {
+      auto has = [&](std::uint32_t tag) {
+        for (const StoreArray* a : L.arrays)
+          if (a->tag == tag) return true;
+        return false;
+      };
+      if (s.profile() ? (!has(kSstp) && L.samples > 0) || has(kSshd) != has(kSshm) || has(kSpos) || has(kRlen)
+                      : has(kSstp) || has(kSshd) || has(kSshm))
+        fail("the store's arrays do not match the recorded sampling");
+    }
     const std::uint64_t nb = (L.vertices + L.block_vertices - 1) / L.block_vertices;
     const SectionEntry& ie = r.need(t.sidx);
     const std::vector<std::byte> ib = r.read_bytes(ie);
@@ -658,6 +693,9 @@ struct ModelReader::Impl {
     }
     const std::uint64_t end = rebuild_offsets(out, v_out, v_out + (v1 - v0), sample0);
     if (end != sample0 + samples) fail("corrupted: ray counts of block " + std::to_string(b) + " do not add up");
+    if (!out.steps.empty() && std::find(skip.begin(), skip.end(), kSstp) == skip.end())
+      for (std::uint64_t i = 0; i < samples; ++i)
+        if (out.steps[sample0 + i] == 0) fail("corrupted: a profile knot with 0 steps in block " + std::to_string(b));
     const bool lengths = !out.ray_length.empty() && std::find(skip.begin(), skip.end(), kRlen) == skip.end();
     if (lengths)
       for (std::uint64_t i = 0; i < rays; ++i)
@@ -671,6 +709,9 @@ struct ModelReader::Impl {
     s.lines_per_vertex = L.head.lines_per_vertex;
     s.intensity_offset = L.head.intensity_offset;
     s.intensity_scale = L.head.intensity_scale;
+    s.layout = L.head.layout;
+    s.step_mm = L.head.step_mm;
+    s.unit_mm = L.head.unit_mm;
     const std::uint64_t rays = std::uint64_t(vertices) * s.lines_per_vertex;
     for (const StoreArray& a : store_arrays()) {
       const bool present = std::find(L.arrays.begin(), L.arrays.end(), &a) != L.arrays.end();

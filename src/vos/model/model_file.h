@@ -13,6 +13,11 @@
 //      of vertex blocks (model/store_blocks.h: SAMP + SIDX, vertex offsets rebuilt from the
 //      ray counts); an optional coarse level. The flat store sections still load in a
 //      version-2 file (ModelWriteOptions::compress = false writes them, uncompressed).
+//   3  sampling modes (model/sample_store.h layouts): the PARM record has sampling, step,
+//      profile_tolerance and record_shading (absent before: such models are paper models,
+//      sampling=paper). A profile store is blocked only, with the arrays RCNT SINT SSTP
+//      [SSHD SSHM] (knot steps, head-light codes) instead of RLEN SPOS; its lattice step and
+//      opacity unit follow from PARM (unit = smallest source spacing, step = step·unit).
 //
 // Sections (tag: contents; "zstd F" = encoded with filter F, core/section_codec.h):
 //   PARM  source information and every PrecomputeParams field as UTF-8 "key=value" lines
@@ -67,7 +72,7 @@
 
 namespace vos {
 
-inline constexpr std::uint32_t kModelFormatVersion = 2;
+inline constexpr std::uint32_t kModelFormatVersion = 3;
 
 struct ModelWriteOptions {
   bool compress = true;  // false: the flat, uncompressed store sections (for tests and tools)

@@ -50,6 +50,10 @@ const std::vector<StoreArray>& table() {
       make_array<&SampleStore::ray_length>("RLEN", false, SectionEncoding::zstd(ByteFilter::Shuffle, 2)),
       make_array<&SampleStore::intensity>("SINT", true, SectionEncoding::zstd(ByteFilter::Shuffle, 2)),
       make_array<&SampleStore::position>("SPOS", true, SectionEncoding::zstd(ByteFilter::Delta, 1)),
+      // Profile stores (format version 3, sampling=profile): knot steps and head-light codes.
+      make_array<&SampleStore::steps>("SSTP", true, SectionEncoding::zstd(ByteFilter::None), false),
+      make_array<&SampleStore::shade>("SSHD", true, SectionEncoding::zstd(ByteFilter::None), false),
+      make_array<&SampleStore::shade_mid>("SSHM", true, SectionEncoding::zstd(ByteFilter::None), false),
   };
   return t;
 }

@@ -11,6 +11,7 @@
 #include "vos/core/progress.h"
 #include "vos/io/volume_summary.h"
 #include "vos/previs/high_pass.h"
+#include "vos/previs/profile_cast.h"
 #include "vos/surface/iso_surface.h"
 #include "vos/surface/simplify.h"
 
@@ -124,21 +125,35 @@ VosModel precompute_head(const Volume& v, const PrecomputeParams& params, Precom
   return m;
 }
 
-VosModel precompute(const Volume& v, const CastVolume& cv, const PrecomputeParams& params,
-                    PrecomputeTiming* timing, CastWorkspace* workspace, const PrecomputeControl* control) {
+namespace {
+
+// The pipeline after the filter; `cv` is needed (and used) by paper sampling only.
+VosModel precompute_impl(const Volume& v, const CastVolume* cv, const PrecomputeParams& params,
+                         PrecomputeTiming* timing, CastWorkspace* workspace, const PrecomputeControl* control) {
   validate_params(params);
-  VOS_CHECK(cv.volume == &v, "precompute() with a CastVolume prepared for another volume");
+  if (params.sampling == SamplingMode::Paper)
+    VOS_CHECK(cv && cv->volume == &v, "precompute() with a CastVolume prepared for another volume");
   PrecomputeTiming t;
   const auto t_all = Clock::now();
   VosModel m = precompute_head(v, params, &t, control);
-  m.params.threshold_lo = cv.params.threshold_lo;  // resolved percentiles
-  m.params.threshold_hi = cv.params.threshold_hi;
+  if (cv) {
+    m.params.threshold_lo = cv->params.threshold_lo;  // resolved percentiles
+    m.params.threshold_hi = cv->params.threshold_hi;
+  }
 
   if (control && control->on_surface) control->on_surface(m.mesh, m.lines, true);
   stage(control, "cast");
-  CastControl cast_control;
-  if (control) cast_control = {control->cancel, control->cast_vertices_done};
-  cast_rays(cv, m.mesh, m.lines, m.samples, &t.cast, workspace, control ? &cast_control : nullptr);
+  if (params.sampling == SamplingMode::Profile) {
+    // Profile casts report no per-chunk progress; cancellation is checked between stages.
+    const MarchVolume mv = prepare_march(v, params);
+    cast_profiles(v, mv, params, m.mesh, m.lines, m.samples, &t.cast, &t.lattice_samples);
+    if (control && control->cast_vertices_done) control->cast_vertices_done->store(m.mesh.vertex_count());
+    stage(control, "store");
+  } else {
+    CastControl cast_control;
+    if (control) cast_control = {control->cancel, control->cast_vertices_done};
+    cast_rays(*cv, m.mesh, m.lines, m.samples, &t.cast, workspace, control ? &cast_control : nullptr);
+  }
   t.cast_ms = t.cast.cast_ms;
   t.store_ms = t.cast.store_ms;
   t.total_ms = ms_since(t_all);
@@ -150,19 +165,31 @@ VosModel precompute(const Volume& v, const CastVolume& cv, const PrecomputeParam
   return m;
 }
 
+}  // namespace
+
+VosModel precompute(const Volume& v, const CastVolume& cv, const PrecomputeParams& params,
+                    PrecomputeTiming* timing, CastWorkspace* workspace, const PrecomputeControl* control) {
+  return precompute_impl(v, &cv, params, timing, workspace, control);
+}
+
 VosModel precompute(const Volume& v, const PrecomputeParams& params, PrecomputeTiming* timing,
                     const PrecomputeControl* control) {
   validate_params(params);
   check_iso(v, params);
+  PrecomputeTiming t;
+  if (params.sampling == SamplingMode::Profile) {  // no high-pass filter: every sample is kept
+    VosModel m = precompute_impl(v, nullptr, params, &t, nullptr, control);
+    if (timing) *timing = t;
+    return m;
+  }
   stage(control, "filter");
   const auto t0 = Clock::now();
   CastVolume cv = [&] {
     const Activity step("filter");
     return prepare_cast(v, params);
   }();
-  PrecomputeTiming t;
   t.filter_ms = ms_since(t0);
-  VosModel m = precompute(v, cv, params, &t, nullptr, control);
+  VosModel m = precompute_impl(v, &cv, params, &t, nullptr, control);
   if (timing) *timing = t;
   return m;
 }

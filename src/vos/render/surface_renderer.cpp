@@ -162,6 +162,7 @@ struct SurfaceRenderer::Impl {
     glProgramUniform3fv(p, loc("u_view_dir"), 1, glm::value_ptr(view.view_dir));
     glProgramUniform1i(p, loc("u_ortho"), view.ortho);
     glProgramUniform3fv(p, loc("u_surface_color"), 1, glm::value_ptr(o.surface_color));
+    glProgramUniform4fv(p, loc("u_background"), 1, glm::value_ptr(o.background));
     glProgramUniform4f(p, loc("u_light"), o.light.ambient, o.light.diffuse, o.light.specular,
                        o.light.shininess);
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 5, face_color_buf.get());

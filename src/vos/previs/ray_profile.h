@@ -1,0 +1,73 @@
+#pragma once
+// Adaptive ray profiles: a ray's lattice of trilinear samples (previs/ray_march.h) reduced to
+// the knots of a piecewise-linear function that stays within a tolerance ε of every sample.
+// Homogeneous interiors and linear ramps (most of a ray through tissue) collapse to two knots,
+// boundaries keep as many as their shape needs — so a model keeps what DVR would integrate at
+// a few bytes per ray, independent of the transfer function (which is unknown at this point).
+//
+// Algorithm: greedy chords between samples (one pass with bounded look-back). Knots are
+// samples, with their exact values; a segment from knot s may end at sample e when every
+// sample between lies within ε of the chord (s, v_s)–(e, v_e). The chord slopes allowed by the
+// samples met so far form an interval [lo, hi] (sample j admits slopes whose line from the knot
+// passes within ε of it: [(v_j − ε − v_s)/(j − s), (v_j + ε − v_s)/(j − s)]); sample e is a
+// feasible end when its own chord slope lies in the interval of the samples before it. The
+// scan goes on until the interval is empty (no later end can be feasible) or max_steps is
+// reached, and the segment ends at the furthest feasible end seen; the next one starts there.
+// Knot values are samples, not fitted values, because a fitted value may lie anywhere in the
+// ±ε band: on a homogeneous plateau next to a transfer-function edge (a TF step at a tissue's
+// value is common) that shifts the whole plateau across the edge, while a chord between two
+// plateau samples stays on the plateau. Guarantee: the linear interpolation of consecutive
+// knots lies within ε of every sample; ε = 0 keeps every sample not exactly collinear with its
+// neighbours (lossless).
+#include <algorithm>
+#include <cstdint>
+#include <limits>
+
+namespace vos {
+
+struct ProfileKnot {
+  std::uint32_t index;  // lattice sample
+  float value;
+};
+
+// Fits values[0 … count−1]; writes the knots (ascending index, first 0, last count−1) into
+// `knots` (room for `count` entries) and returns how many. max_steps (clamped to 1 … 255)
+// bounds knots[i+1].index − knots[i].index. count = 0 gives 0 knots.
+// 1/d for d = 0 … 256 (entry 0 unused): the fit multiplies instead of dividing.
+struct ProfileReciprocals {
+  float r[257];
+  constexpr ProfileReciprocals() : r{} {
+    for (int d = 1; d <= 256; ++d) r[d] = 1.0f / float(d);
+  }
+};
+inline constexpr ProfileReciprocals kProfileReciprocals{};
+
+inline std::uint32_t fit_profile(const float* values, std::uint32_t count, float epsilon, std::uint32_t max_steps,
+                                 ProfileKnot* knots) {
+  if (count == 0) return 0;
+  max_steps = std::clamp<std::uint32_t>(max_steps, 1, 255);
+  const float* rcp = kProfileReciprocals.r;
+  constexpr float kInf = std::numeric_limits<float>::infinity();
+  std::uint32_t n = 0;
+  std::uint32_t s = 0;
+  knots[n++] = {0, values[0]};
+  while (s + 1 < count) {
+    const float vs = values[s];
+    float lo = -kInf, hi = kInf;
+    std::uint32_t best = s + 1;  // a one-step segment is always feasible
+    const std::uint32_t last = std::min(count - 1, s + max_steps);
+    for (std::uint32_t j = s + 1; j <= last; ++j) {
+      const float rd = rcp[j - s];
+      const float chord = (values[j] - vs) * rd;
+      if (chord >= lo && chord <= hi) best = j;  // every sample in between is within ε of this chord
+      lo = std::max(lo, (values[j] - epsilon - vs) * rd);
+      hi = std::min(hi, (values[j] + epsilon - vs) * rd);
+      if (lo > hi) break;  // no later chord can pass near all of them
+    }
+    s = best;
+    knots[n++] = {s, values[s]};
+  }
+  return n;
+}
+
+}  // namespace vos

@@ -1,0 +1,68 @@
+cmake_minimum_required(VERSION 3.22)
+# End-to-end test of issue #10 through the real program (registered by cmake/FidelityTests.cmake):
+#   cmake -DVOS=<vos> -DWORK=<scratch dir> -P tests/fidelity_cli_test.cmake
+# - the default precompute samples profiles, --sampling paper the paper's voxels (vos info says which)
+# - vos render of the default model looks like vos dvr of the same TF and camera (PSNR by
+#   vos compare), by at least 3 dB more than the paper's model with its surface blend
+# - --shading on shades the samples of a model with recorded cosines
+if(NOT VOS OR NOT WORK)
+  message(FATAL_ERROR "usage: cmake -DVOS=... -DWORK=... -P fidelity_cli_test.cmake")
+endif()
+file(REMOVE_RECURSE ${WORK})
+file(MAKE_DIRECTORY ${WORK})
+
+function(run_ok)
+  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "failed (${rc}): ${ARGN}\n${out}\n${err}")
+  endif()
+  set(last_out "${out}" PARENT_SCOPE)
+endfunction()
+
+function(psnr_of a b var)
+  run_ok(${VOS} compare ${a} ${b})
+  if(NOT last_out MATCHES "PSNR ([0-9.]+) dB")
+    message(FATAL_ERROR "no PSNR in: ${last_out}")
+  endif()
+  set(${var} ${CMAKE_MATCH_1} PARENT_SCOPE)
+endfunction()
+
+set(cam --az 30 --el 20 --size 128x128)
+run_ok(${VOS} precompute phantom:fruit:48 --iso 60.5 --cones 4 --lines 8 -o ${WORK}/profile.vos)
+run_ok(${VOS} precompute phantom:fruit:48 --iso 60.5 --cones 4 --lines 8 --sampling paper -o ${WORK}/paper.vos)
+run_ok(${VOS} info ${WORK}/profile.vos)
+if(NOT last_out MATCHES "sampling +profile")
+  message(FATAL_ERROR "default model is not a profile model:\n${last_out}")
+endif()
+run_ok(${VOS} info ${WORK}/paper.vos)
+if(NOT last_out MATCHES "sampling +paper")
+  message(FATAL_ERROR "--sampling paper model is not a paper model:\n${last_out}")
+endif()
+
+run_ok(${VOS} dvr phantom:fruit:48 --tf fruit ${cam} --frame ${WORK}/profile.vos -o ${WORK}/dvr.png)
+run_ok(${VOS} render ${WORK}/profile.vos --tf fruit ${cam} -o ${WORK}/profile.png)
+run_ok(${VOS} recolor ${WORK}/paper.vos --tf fruit --blend -o ${WORK}/paper_blend.vos)
+run_ok(${VOS} render ${WORK}/paper_blend.vos ${cam} -o ${WORK}/paper.png)
+psnr_of(${WORK}/dvr.png ${WORK}/profile.png p_profile)
+psnr_of(${WORK}/dvr.png ${WORK}/paper.png p_paper)
+message(STATUS "vs vos dvr: profile default ${p_profile} dB, paper with surface blend ${p_paper} dB")
+if(p_profile LESS 21.0)
+  message(FATAL_ERROR "the default VoS picture is ${p_profile} dB from vos dvr (want >= 21)")
+endif()
+string(REGEX REPLACE "\\..*" "" pi "${p_profile}")
+string(REGEX REPLACE "\\..*" "" qi "${p_paper}")
+math(EXPR gap "${pi} - ${qi}")
+if(gap LESS 3)
+  message(FATAL_ERROR "default ${p_profile} dB is not >= 3 dB above the paper look ${p_paper} dB")
+endif()
+
+# --shading on: of every sample where the model recorded cosines (recomposed), which changes
+# the picture; of the surface where it did not.
+run_ok(${VOS} render ${WORK}/profile.vos --tf fruit ${cam} --shading on -o ${WORK}/surface_shaded.png)
+run_ok(${VOS} precompute phantom:fruit:48 --iso 60.5 --cones 4 --lines 8 --record-shading -o ${WORK}/shaded.vos)
+run_ok(${VOS} render ${WORK}/shaded.vos --tf fruit ${cam} --shading on -o ${WORK}/shaded.png)
+run_ok(${VOS} render ${WORK}/shaded.vos --tf fruit ${cam} -o ${WORK}/unshaded.png)
+psnr_of(${WORK}/unshaded.png ${WORK}/shaded.png p_shade)
+if(NOT p_shade LESS 60)
+  message(FATAL_ERROR "sample shading did not change the picture (${p_shade} dB)")
+endif()
