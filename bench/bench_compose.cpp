@@ -56,9 +56,8 @@ SampleStore synthetic_store(std::uint32_t vertices, std::uint32_t k, int mean_sa
   st.ray_count.resize(rays);
   st.ray_length.assign(rays, 0x4900);  // 10 mm as a half float
   const int span = 2 * mean_samples + 1;
-  tbb::parallel_for(std::uint64_t(0), rays, [&](std::uint64_t r) {
-    st.ray_count[r] = static_cast<std::uint16_t>(hash32(r * 2 + 1) % span);
-  });
+  tbb::parallel_for(std::uint64_t(0), rays,
+                    [&](std::uint64_t r) { st.ray_count[r] = static_cast<std::uint16_t>(hash32(r * 2 + 1) % span); });
   st.vertex_offset.resize(std::size_t(vertices) + 1);
   st.vertex_offset[0] = 0;
   for (std::uint32_t v = 0; v < vertices; ++v) {
@@ -177,12 +176,14 @@ int main(int argc, char** argv) {
     else if (a == "--surfaces") surfaces = next();
     else if (a == "--kernel") {
       const std::string k = next();
-      g_options.kernel = k == "portable" ? ComposeKernel::Portable : k == "avx2" ? ComposeKernel::Avx2 : ComposeKernel::Auto;
-    }
-    else {
-      std::fprintf(stderr, "usage: bench_compose [--synthetic] [--vertices N] [--mean-samples S] [--runs R] "
-                           "[--threads T] [--percentile P] [--iso V] [--data FILE] [--sampling profile|paper] "
-                           "[--tolerance F] [--surfaces full,84k]\n");
+      g_options.kernel = k == "portable" ? ComposeKernel::Portable
+                         : k == "avx2"   ? ComposeKernel::Avx2
+                                         : ComposeKernel::Auto;
+    } else {
+      std::fprintf(stderr,
+                   "usage: bench_compose [--synthetic] [--vertices N] [--mean-samples S] [--runs R] "
+                   "[--threads T] [--percentile P] [--iso V] [--data FILE] [--sampling profile|paper] "
+                   "[--tolerance F] [--surfaces full,84k]\n");
       return 2;
     }
   }
@@ -194,7 +195,8 @@ int main(int argc, char** argv) {
   try {
     if (synthetic) {
       for (int cones : cone_counts) {
-        Config c{std::to_string(cones) + "x8", "synthetic", synthetic_store(vertices, std::uint32_t(cones * 8), mean_samples)};
+        Config c{std::to_string(cones) + "x8", "synthetic",
+                 synthetic_store(vertices, std::uint32_t(cones * 8), mean_samples)};
         results.push_back(run(c, runs, source_max));
       }
     } else {
@@ -235,8 +237,8 @@ int main(int argc, char** argv) {
   }
 
   const bool avx2 = g_options.kernel != ComposeKernel::Portable && compose_avx2_available();
-  std::printf("compose (recolour) on %d threads, %s kernel, %s; median of %d runs after a cold run\n",
-              active_threads(), avx2 ? "avx2" : "portable", synthetic ? "synthetic stores" : data.c_str(), runs);
+  std::printf("compose (recolour) on %d threads, %s kernel, %s; median of %d runs after a cold run\n", active_threads(),
+              avx2 ? "avx2" : "portable", synthetic ? "synthetic stores" : data.c_str(), runs);
   std::printf("%-6s %-9s %9s %10s %11s %8s | %9s %9s %9s | %9s %9s %9s %8s | %10s %8s\n", "lines", "surface",
               "vertices", "rays", "samples", "smp/ray", "best ms", "min", "cold", "worst ms", "min", "cold", "Gsmp/s",
               "typical ms", "bake ms");
@@ -244,25 +246,24 @@ int main(int argc, char** argv) {
     std::printf("%-6s %-9s %9u %10llu %11llu %8.2f | %9.3f %9.3f %9.3f | %9.3f %9.3f %9.3f %8.3f | %10.3f %8.3f\n",
                 r.name.c_str(), r.surface.c_str(), r.vertices, (unsigned long long)r.rays,
                 (unsigned long long)r.samples, double(r.samples) / double(std::max<std::uint64_t>(1, r.rays)),
-                r.best.median_ms, r.best.min_ms, r.best.first_ms, r.worst.median_ms, r.worst.min_ms,
-                r.worst.first_ms, double(r.samples) / (r.worst.median_ms * 1e6),
-                r.typical.median_ms, r.bake_ms);
+                r.best.median_ms, r.best.min_ms, r.best.first_ms, r.worst.median_ms, r.worst.min_ms, r.worst.first_ms,
+                double(r.samples) / (r.worst.median_ms * 1e6), r.typical.median_ms, r.bake_ms);
 
   // Headline: the ~84k-vertex 8×8 model (the synthetic 8×8; the full 8×8 if 84k was skipped).
   const Result* head = nullptr;
   for (const Result& r : results)
     if (r.name == "8x8" && (r.surface == "84k" || r.surface == "synthetic" || !head)) head = &r;
   std::string json = "{\"bench\":\"compose\",\"mode\":\"" + std::string(synthetic ? "synthetic" : "stent") +
-                     "\",\"sampling\":\"" + (synthetic ? std::string("paper") : sampling) +
-                     "\",\"kernel\":\"" + (avx2 ? "avx2" : "portable") + "\",\"threads\":" +
-                     std::to_string(active_threads()) + ",\"runs\":" + std::to_string(runs);
+                     "\",\"sampling\":\"" + (synthetic ? std::string("paper") : sampling) + "\",\"kernel\":\"" +
+                     (avx2 ? "avx2" : "portable") + "\",\"threads\":" + std::to_string(active_threads()) +
+                     ",\"runs\":" + std::to_string(runs);
   char buf[512];
   if (head) {
     std::snprintf(buf, sizeof buf,
                   ",\"headline\":\"%s %s\",\"compose_best_ms\":%.4f,\"compose_worst_ms\":%.4f,\"samples\":%llu,"
                   "\"worst_samples_per_s\":%.4g",
-                  head->name.c_str(), head->surface.c_str(), head->best.median_ms, head->worst.median_ms, (unsigned long long)head->samples,
-                  double(head->samples) / (head->worst.median_ms * 1e-3));
+                  head->name.c_str(), head->surface.c_str(), head->best.median_ms, head->worst.median_ms,
+                  (unsigned long long)head->samples, double(head->samples) / (head->worst.median_ms * 1e-3));
     json += buf;
   }
   json += ",\"configs\":[";
@@ -274,8 +275,8 @@ int main(int argc, char** argv) {
                   "\"compose_worst_cold_ms\":%.4f,\"worst_samples_per_s\":%.4g,\"compose_typical_ms\":%.4f,"
                   "\"typical_samples_composed\":%llu,\"bake_ms\":%.4f,\"precompute_ms\":%.1f}",
                   i ? "," : "", r.name.c_str(), r.surface.c_str(), r.vertices, (unsigned long long)r.rays,
-                  (unsigned long long)r.samples, r.best.median_ms, r.best.first_ms, r.worst.median_ms,
-                  r.worst.first_ms, double(r.samples) / (r.worst.median_ms * 1e-3), r.typical.median_ms,
+                  (unsigned long long)r.samples, r.best.median_ms, r.best.first_ms, r.worst.median_ms, r.worst.first_ms,
+                  double(r.samples) / (r.worst.median_ms * 1e-3), r.typical.median_ms,
                   (unsigned long long)r.typical_composed, r.bake_ms, r.precompute_ms);
     json += buf;
   }

@@ -100,8 +100,8 @@ vtkSmartPointer<vtkImageData> to_vtk(const vos::Volume& v) {
 }
 
 // VTK's render time per frame over the same views (median of runs), or < 0 if unavailable.
-vos::bench::Timing vtk_dvr(const vos::Volume& v, const vos::TransferFunction& tf,
-                           const std::vector<vos::Camera>& cams, const vos::DvrOptions& opt, int runs) {
+vos::bench::Timing vtk_dvr(const vos::Volume& v, const vos::TransferFunction& tf, const std::vector<vos::Camera>& cams,
+                           const vos::DvrOptions& opt, int runs) {
   auto img = to_vtk(v);
   vtkNew<vtkFixedPointVolumeRayCastMapper> mapper;
   mapper->SetInputData(img);
@@ -145,12 +145,14 @@ vos::bench::Timing vtk_dvr(const vos::Volume& v, const vos::TransferFunction& tf
     vc->SetViewAngle(c.fov_y_deg);
     vc->SetClippingRange(0.01 * glm::length(eye - c.target), 3.0 * glm::length(eye - c.target));
   };
-  return vos::bench::time_runs([&] {
-    for (const auto& c : cams) {
-      place(c);
-      win->Render();
-    }
-  }, runs);
+  return vos::bench::time_runs(
+      [&] {
+        for (const auto& c : cams) {
+          place(c);
+          win->Render();
+        }
+      },
+      runs);
 }
 #endif
 
@@ -205,14 +207,15 @@ int main(int argc, char** argv) {
   (void)use_vtk;
   std::printf("VTK comparison not built (configure with -DVOS_WITH_VTK=ON)\n");
 #endif
-  std::printf("DVR %dx%d, step %.2g voxel, shading %s, empty-space skipping %s, %d threads, 4 views/run, median of %d\n",
-              size, size, double(opt.step), opt.shading ? "on" : "off", opt.empty_space_skipping ? "on" : "off",
-              vos::active_threads(), runs);
+  std::printf(
+      "DVR %dx%d, step %.2g voxel, shading %s, empty-space skipping %s, %d threads, 4 views/run, median of %d\n", size,
+      size, double(opt.step), opt.shading ? "on" : "off", opt.empty_space_skipping ? "on" : "off",
+      vos::active_threads(), runs);
   std::printf("%-38s %-14s %-15s %9s %9s %11s %8s %9s %7s\n", "volume", "dims", "tf", "cold ms", "ms/frame",
               "samples/fr", "empty %", "VTK ms", "ratio");
-  std::string json = "{\"bench\":\"dvr\",\"size\":" + std::to_string(size) + ",\"threads\":" +
-                     std::to_string(vos::active_threads()) + ",\"shading\":" + (opt.shading ? "true" : "false") +
-                     ",\"volumes\":[";
+  std::string json = "{\"bench\":\"dvr\",\"size\":" + std::to_string(size) +
+                     ",\"threads\":" + std::to_string(vos::active_threads()) +
+                     ",\"shading\":" + (opt.shading ? "true" : "false") + ",\"volumes\":[";
   bool first = true;
   for (const Entry& e : todo) {
     try {
@@ -228,7 +231,8 @@ int main(int argc, char** argv) {
       const std::string tf_name = tf_spec.empty() ? e.preset : tf_spec;
       const vos::TransferFunction tf = vos::load_transfer_function(tf_name, lo);
       std::vector<vos::Camera> cams;
-      for (float az : {30.0f, 120.0f, 210.0f, 300.0f}) cams.push_back(vos::volume_camera(v, az, 20.0f, 1.0f, size, size));
+      for (float az : {30.0f, 120.0f, 210.0f, 300.0f})
+        cams.push_back(vos::volume_camera(v, az, 20.0f, 1.0f, size, size));
 
       double cold = 0;
       vos::DvrStats st;
@@ -239,13 +243,15 @@ int main(int argc, char** argv) {
         dvr.set_transfer_function(tf);
         vos::Image img = dvr.render(cams[0], &st);
         cold = vos::bench::now_ms() - t0;
-        const vos::bench::Timing t = vos::bench::time_runs([&] {
-          samples = 0;
-          for (const auto& c : cams) {
-            dvr.render_into(c, img, &st);
-            samples += st.samples;
-          }
-        }, runs);
+        const vos::bench::Timing t = vos::bench::time_runs(
+            [&] {
+              samples = 0;
+              for (const auto& c : cams) {
+                dvr.render_into(c, img, &st);
+                samples += st.samples;
+              }
+            },
+            runs);
         const double per_frame = t.median_ms / double(cams.size());
         double vtk_ms = -1;
 #ifdef VOS_HAVE_VTK
@@ -259,15 +265,16 @@ int main(int argc, char** argv) {
           std::snprintf(vtk_txt, sizeof vtk_txt, "%.1f", vtk_ms);
           std::snprintf(ratio_txt, sizeof ratio_txt, "%.2f", per_frame / vtk_ms);
         }
-        std::printf("%-38s %-14s %-15s %9.1f %9.1f %11.3g %8.1f %9s %7s\n", std::filesystem::path(e.file).filename().c_str(),
-                    dims, tf_name.c_str(), cold, per_frame, double(samples) / double(cams.size()),
-                    100.0 * dvr.empty_fraction(), vtk_txt, ratio_txt);
+        std::printf("%-38s %-14s %-15s %9.1f %9.1f %11.3g %8.1f %9s %7s\n",
+                    std::filesystem::path(e.file).filename().c_str(), dims, tf_name.c_str(), cold, per_frame,
+                    double(samples) / double(cams.size()), 100.0 * dvr.empty_fraction(), vtk_txt, ratio_txt);
         char buf[512];
-        std::snprintf(buf, sizeof buf,
-                      "%s{\"volume\":\"%s\",\"tf\":\"%s\",\"cold_ms\":%.2f,\"ms_per_frame\":%.2f,\"samples_per_frame\":%.0f,"
-                      "\"empty_cell_fraction\":%.3f,\"vtk_ms_per_frame\":%.2f}",
-                      first ? "" : ",", std::filesystem::path(e.file).filename().c_str(), tf_name.c_str(), cold,
-                      per_frame, double(samples) / double(cams.size()), dvr.empty_fraction(), vtk_ms);
+        std::snprintf(
+            buf, sizeof buf,
+            "%s{\"volume\":\"%s\",\"tf\":\"%s\",\"cold_ms\":%.2f,\"ms_per_frame\":%.2f,\"samples_per_frame\":%.0f,"
+            "\"empty_cell_fraction\":%.3f,\"vtk_ms_per_frame\":%.2f}",
+            first ? "" : ",", std::filesystem::path(e.file).filename().c_str(), tf_name.c_str(), cold, per_frame,
+            double(samples) / double(cams.size()), dvr.empty_fraction(), vtk_ms);
         json += buf;
         first = false;
       }

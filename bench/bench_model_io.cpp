@@ -80,8 +80,8 @@ int main(int argc, char** argv) {
                     "%s{\"model\":\"%s\",\"flat_mb\":%.3f,\"compressed_mb\":%.3f,\"ratio\":%.4f,"
                     "\"load_flat_ms\":%.2f,\"load_compressed_ms\":%.2f,\"save_flat_ms\":%.2f,"
                     "\"save_compressed_ms\":%.2f,\"runs\":%d}",
-                    mi ? "," : "", fs::path(path).filename().c_str(), fs_mb, ps_mb, ps_mb / fs_mb,
-                    load_flat.median_ms, load_packed.median_ms, save_flat.median_ms, save_packed.median_ms, runs);
+                    mi ? "," : "", fs::path(path).filename().c_str(), fs_mb, ps_mb, ps_mb / fs_mb, load_flat.median_ms,
+                    load_packed.median_ms, save_flat.median_ms, save_packed.median_ms, runs);
       json += buf;
     }
   } catch (const Error& e) {

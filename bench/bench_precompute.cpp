@@ -16,9 +16,9 @@
 // Exits 0 with a message when the data file is absent.
 #include <algorithm>
 #include <cstdio>
-#include <ctime>
 #include <cstdlib>
 #include <cstring>
+#include <ctime>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -57,9 +57,10 @@ double cpu_ms() {
 
 [[noreturn]] void usage(const char* msg) {
   std::fprintf(stderr, "bench_precompute: %s\n", msg);
-  std::fprintf(stderr, "usage: bench_precompute [--file PATH] [--iso V] [--percentile P:Q] "
-                       "[--target-vertices N] [--runs N] [--threads N]\n"
-                       "                        [--sampling paper|profile|both] [--tolerance F] [--step S] [--no-full]\n");
+  std::fprintf(stderr,
+               "usage: bench_precompute [--file PATH] [--iso V] [--percentile P:Q] "
+               "[--target-vertices N] [--runs N] [--threads N]\n"
+               "                        [--sampling paper|profile|both] [--tolerance F] [--step S] [--no-full]\n");
   std::exit(2);
 }
 
@@ -136,8 +137,9 @@ int main(int argc, char** argv) {
                 pct_hi, cv.params.threshold_lo, cv.params.threshold_hi);
     std::printf("  inside voxels %llu, kept voxels %llu; first exit, tolerance 1 voxel diagonal\n",
                 static_cast<unsigned long long>(cv.inside_voxels), static_cast<unsigned long long>(cv.kept_voxels));
-    std::printf("  load %.1f ms, filter+flags %.1f ms, surface %.1f ms (%zu vertices), simplify %.1f ms (%zu vertices)\n\n",
-                load_ms, filter_ms, surface_ms, full.vertex_count(), simplify_ms, reduced.vertex_count());
+    std::printf(
+        "  load %.1f ms, filter+flags %.1f ms, surface %.1f ms (%zu vertices), simplify %.1f ms (%zu vertices)\n\n",
+        load_ms, filter_ms, surface_ms, full.vertex_count(), simplify_ms, reduced.vertex_count());
 
     std::vector<Row> rows;
     const double paper[3] = {41.0, 96.0, 130.0};  // Table 1, Pentium 4, 83,949 vertices
@@ -148,33 +150,33 @@ int main(int argc, char** argv) {
     for (int which = with_full ? 0 : 1; which < 2; ++which) {
       const vos::Mesh& m = which == 0 ? full : reduced;
       for (int ci = 0; ci < 3; ++ci)
-      for (const std::string& smp : samplings) {
-        const int cones = ci == 0 ? 3 : ci == 1 ? 6 : 8;
-        const vos::ObservationLines ol = vos::make_observation_lines(cones, 8);
-        vos::SampleStore store;
-        vos::CastWorkspace ws;
-        vos::ProfileWorkspace pws;
-        Row r;
-        r.sampling = smp;
-        r.mesh = which == 0 ? "full" : "simplified";
-        r.cones = cones;
-        r.vertices = m.vertex_count();
-        std::vector<double> cpu;
-        r.t = vos::bench::time_runs(
-            [&] {
-              const double c0 = cpu_ms();
-              if (smp == "paper") vos::cast_rays(cv, m, ol, store, &r.stats, &ws);
-              else vos::cast_profiles(v, mv, p, m, ol, store, &r.stats, &r.lattice, &pws);
-              cpu.push_back(cpu_ms() - c0);
-            },
-            runs);
-        std::sort(cpu.begin() + 1, cpu.end());
-        r.cpu_ms = cpu[1 + (cpu.size() - 1) / 2];
-        r.mib = double(store.byte_size()) / (1024.0 * 1024.0);
-        r.bytes_per_sample = store.sample_total() ? double(store.byte_size()) / double(store.sample_total()) : 0.0;
-        r.paper_s = which == 1 ? paper[ci] : 0.0;
-        rows.push_back(r);
-      }
+        for (const std::string& smp : samplings) {
+          const int cones = ci == 0 ? 3 : ci == 1 ? 6 : 8;
+          const vos::ObservationLines ol = vos::make_observation_lines(cones, 8);
+          vos::SampleStore store;
+          vos::CastWorkspace ws;
+          vos::ProfileWorkspace pws;
+          Row r;
+          r.sampling = smp;
+          r.mesh = which == 0 ? "full" : "simplified";
+          r.cones = cones;
+          r.vertices = m.vertex_count();
+          std::vector<double> cpu;
+          r.t = vos::bench::time_runs(
+              [&] {
+                const double c0 = cpu_ms();
+                if (smp == "paper") vos::cast_rays(cv, m, ol, store, &r.stats, &ws);
+                else vos::cast_profiles(v, mv, p, m, ol, store, &r.stats, &r.lattice, &pws);
+                cpu.push_back(cpu_ms() - c0);
+              },
+              runs);
+          std::sort(cpu.begin() + 1, cpu.end());
+          r.cpu_ms = cpu[1 + (cpu.size() - 1) / 2];
+          r.mib = double(store.byte_size()) / (1024.0 * 1024.0);
+          r.bytes_per_sample = store.sample_total() ? double(store.byte_size()) / double(store.sample_total()) : 0.0;
+          r.paper_s = which == 1 ? paper[ci] : 0.0;
+          rows.push_back(r);
+        }
     }
 
     std::printf("  profile sampling: step %g voxel (%.4g mm), tolerance %g of the value range\n\n", step,
@@ -184,37 +186,42 @@ int main(int argc, char** argv) {
                 "B/sample", "B/ray", "paper s");
     for (const Row& r : rows) {
       const double ms = r.t.median_ms;
-      std::printf("%-10s %-8s %2dx%-2d %9zu %10llu %11llu %12llu %9.1f %9.1f %8.2f %9.1f %9.2f %8.1f %8.2f %8.2f %9s\n",
-                  r.mesh.c_str(), r.sampling.c_str(), r.cones, r.lines, r.vertices, static_cast<unsigned long long>(r.stats.rays),
-                  static_cast<unsigned long long>(r.stats.samples), static_cast<unsigned long long>(r.stats.voxel_steps),
-                  r.t.first_ms, ms, double(r.stats.rays) / ms / 1e3, double(r.stats.voxel_steps) / ms / 1e3,
-                  double(r.stats.rays) / r.cpu_ms / 1e3, r.mib, r.bytes_per_sample,
-                  r.mib * 1048576.0 / double(r.stats.rays), r.paper_s > 0 ? std::to_string(int(r.paper_s)).c_str() : "-");
+      std::printf(
+          "%-10s %-8s %2dx%-2d %9zu %10llu %11llu %12llu %9.1f %9.1f %8.2f %9.1f %9.2f %8.1f %8.2f %8.2f %9s\n",
+          r.mesh.c_str(), r.sampling.c_str(), r.cones, r.lines, r.vertices,
+          static_cast<unsigned long long>(r.stats.rays), static_cast<unsigned long long>(r.stats.samples),
+          static_cast<unsigned long long>(r.stats.voxel_steps), r.t.first_ms, ms, double(r.stats.rays) / ms / 1e3,
+          double(r.stats.voxel_steps) / ms / 1e3, double(r.stats.rays) / r.cpu_ms / 1e3, r.mib, r.bytes_per_sample,
+          r.mib * 1048576.0 / double(r.stats.rays), r.paper_s > 0 ? std::to_string(int(r.paper_s)).c_str() : "-");
     }
-    std::printf("\n(cast ms = median of %d steady runs after a cold one; store reused. Mrays/cpu = millions of rays "
-                "per CPU-second, all threads together. Paper: Pentium 4, 83,949 vertices, ~41k rays/s.)\n",
-                runs);
+    std::printf(
+        "\n(cast ms = median of %d steady runs after a cold one; store reused. Mrays/cpu = millions of rays "
+        "per CPU-second, all threads together. Paper: Pentium 4, 83,949 vertices, ~41k rays/s.)\n",
+        runs);
 
     std::string json = "{\"benchmark\":\"precompute\",\"file\":\"" + std::filesystem::path(file).filename().string() +
                        "\",\"iso\":" + std::to_string(iso) + ",\"threads\":" + std::to_string(vos::active_threads()) +
                        ",\"percentile\":[" + std::to_string(pct_lo) + "," + std::to_string(pct_hi) +
-                       "],\"filter_ms\":" + std::to_string(filter_ms) + ",\"surface_ms\":" + std::to_string(surface_ms) +
+                       "],\"filter_ms\":" + std::to_string(filter_ms) +
+                       ",\"surface_ms\":" + std::to_string(surface_ms) +
                        ",\"simplify_ms\":" + std::to_string(simplify_ms) + ",\"configs\":[";
     for (std::size_t i = 0; i < rows.size(); ++i) {
       const Row& r = rows[i];
       const double ms = r.t.median_ms;
       char buf[768];
-      std::snprintf(buf, sizeof buf,
-                    "%s{\"mesh\":\"%s\",\"sampling\":\"%s\",\"lattice_samples\":%llu,\"cones\":%d,\"lines\":%d,\"vertices\":%zu,\"rays\":%llu,\"samples\":%llu,"
-                    "\"voxel_steps\":%llu,\"cast_ms\":%.3f,\"cold_ms\":%.3f,\"min_ms\":%.3f,\"rays_per_s\":%.0f,"
-                    "\"steps_per_s\":%.0f,\"cpu_ms\":%.3f,\"rays_per_cpu_s\":%.0f,\"MiB\":%.3f,\"bytes_per_sample\":%.3f,"
-                    "\"empty_rays\":%llu}",
-                    i ? "," : "", r.mesh.c_str(), r.sampling.c_str(), static_cast<unsigned long long>(r.lattice), r.cones, r.lines, r.vertices,
-                    static_cast<unsigned long long>(r.stats.rays), static_cast<unsigned long long>(r.stats.samples),
-                    static_cast<unsigned long long>(r.stats.voxel_steps), ms, r.t.first_ms, r.t.min_ms,
-                    double(r.stats.rays) / ms * 1e3, double(r.stats.voxel_steps) / ms * 1e3, r.cpu_ms,
-                    double(r.stats.rays) / r.cpu_ms * 1e3, r.mib,
-                    r.bytes_per_sample, static_cast<unsigned long long>(r.stats.empty_rays));
+      std::snprintf(
+          buf, sizeof buf,
+          "%s{\"mesh\":\"%s\",\"sampling\":\"%s\",\"lattice_samples\":%llu,\"cones\":%d,\"lines\":%d,\"vertices\":%zu,"
+          "\"rays\":%llu,\"samples\":%llu,"
+          "\"voxel_steps\":%llu,\"cast_ms\":%.3f,\"cold_ms\":%.3f,\"min_ms\":%.3f,\"rays_per_s\":%.0f,"
+          "\"steps_per_s\":%.0f,\"cpu_ms\":%.3f,\"rays_per_cpu_s\":%.0f,\"MiB\":%.3f,\"bytes_per_sample\":%.3f,"
+          "\"empty_rays\":%llu}",
+          i ? "," : "", r.mesh.c_str(), r.sampling.c_str(), static_cast<unsigned long long>(r.lattice), r.cones,
+          r.lines, r.vertices, static_cast<unsigned long long>(r.stats.rays),
+          static_cast<unsigned long long>(r.stats.samples), static_cast<unsigned long long>(r.stats.voxel_steps), ms,
+          r.t.first_ms, r.t.min_ms, double(r.stats.rays) / ms * 1e3, double(r.stats.voxel_steps) / ms * 1e3, r.cpu_ms,
+          double(r.stats.rays) / r.cpu_ms * 1e3, r.mib, r.bytes_per_sample,
+          static_cast<unsigned long long>(r.stats.empty_rays));
       json += buf;
     }
     json += "]}";

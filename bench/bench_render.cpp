@@ -35,16 +35,16 @@
 //                [--save-models DIR]     (keep the built models as DIR/stent-full.vos, stent-84k.vos)
 // The last line is one JSON object.
 #include <algorithm>
+#include <condition_variable>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
-#include <condition_variable>
 #include <functional>
 #include <memory>
 #include <mutex>
-#include <thread>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "bench_util.h"
@@ -161,7 +161,8 @@ struct VtkScene {
   }
   // One frame of view i, closed by WaitForCompletion (glFinish); returns ms.
   double frame(int i) {
-    const Camera c = orbit_camera(box.center(), box.radius(), 360.0f * float(i) / float(views), 20.0f, 1.0f, size, size);
+    const Camera c =
+        orbit_camera(box.center(), box.radius(), 360.0f * float(i) / float(views), 20.0f, 1.0f, size, size);
     const glm::vec3 eye = eye_position(c);
     vtkCamera* cam = ren->GetActiveCamera();
     cam->SetPosition(eye.x, eye.y, eye.z);
@@ -183,7 +184,10 @@ class VtkThread {
 public:
   VtkThread() : thread_([this] { loop(); }) {}
   ~VtkThread() {
-    run([this] { scenes_.clear(); done_ = true; });
+    run([this] {
+      scenes_.clear();
+      done_ = true;
+    });
     thread_.join();
   }
   void run(std::function<void()> job) {
@@ -299,7 +303,8 @@ int main(int argc, char** argv) {
       }
       models.push_back(std::move(small));
       if (!save_dir.empty())
-        for (const auto& m : models) save_model(m.model, (std::filesystem::path(save_dir) / (m.name + ".vos")).string());
+        for (const auto& m : models)
+          save_model(m.model, (std::filesystem::path(save_dir) / (m.name + ".vos")).string());
     }
 
     TfLoadOptions lo;
@@ -439,11 +444,11 @@ int main(int argc, char** argv) {
       results.push_back(std::move(r));
     }
 
-    std::printf("\n%dx%d, %d-view orbit, median of %d orbits after one cold orbit (loaded 2-core machine)\n",
-                size, size, views, runs);
+    std::printf("\n%dx%d, %d-view orbit, median of %d orbits after one cold orbit (loaded 2-core machine)\n", size,
+                size, views, runs);
     for (const auto& r : results) {
-      std::printf("\n%s: %zu vertices, %zu triangles, %d lines/vertex (%s)\n", r.name.c_str(), r.vertices,
-                  r.triangles, r.lines, r.note.c_str());
+      std::printf("\n%s: %zu vertices, %zu triangles, %d lines/vertex (%s)\n", r.name.c_str(), r.vertices, r.triangles,
+                  r.lines, r.note.c_str());
       std::printf("  %-20s %5s %10s %8s %10s %10s\n", "mode", "MSAA", "ms/frame", "fps", "best ms", "cold ms");
       for (const auto& x : r.rows)
         std::printf("  %-20s %4dx %10.2f %8.1f %10.2f %10.2f\n", x.mode.c_str(), x.samples, x.ms, 1000.0 / x.ms,
@@ -455,22 +460,25 @@ int main(int argc, char** argv) {
       for (const auto& [name, t] : r.stages)
         std::printf("  stages %-22s select %7.2f ms  draw+resolve %7.2f ms  readback %6.2f ms\n", name.c_str(),
                     t.select_ms, t.draw_ms, t.readback_ms);
-      std::printf("  TF edit (median): %.1f ms with a 4x MSAA frame, %.1f ms without "
-                  "(mean parts: compose %.1f + upload %.1f + frame %.1f / %.1f)\n",
-                  r.tf_edit_ms, r.tf_edit_nomsaa_ms, r.tf_compose_ms, r.tf_upload_ms, r.tf_frame_ms,
-                  r.tf_frame_nomsaa_ms);
+      std::printf(
+          "  TF edit (median): %.1f ms with a 4x MSAA frame, %.1f ms without "
+          "(mean parts: compose %.1f + upload %.1f + frame %.1f / %.1f)\n",
+          r.tf_edit_ms, r.tf_edit_nomsaa_ms, r.tf_compose_ms, r.tf_upload_ms, r.tf_frame_ms, r.tf_frame_nomsaa_ms);
       const double vtk = row_ms(r, "vtk-surface", 0);
       if (vtk > 0)
-        std::printf("  VoS fps / VTK plain-surface fps, measured side by side: %.2f (ours 4x MSAA vs VTK none), "
-                    "%.2f (both without MSAA)\n", vtk / v4, vtk / v1);
+        std::printf(
+            "  VoS fps / VTK plain-surface fps, measured side by side: %.2f (ours 4x MSAA vs VTK none), "
+            "%.2f (both without MSAA)\n",
+            vtk / v4, vtk / v1);
       else if (r.name == "stent-full")
         std::printf("  VoS fps / VTK 9.1 plain-surface fps (%.1f, PLATFORM.md): %.2f (4x MSAA), %.2f (no MSAA)\n",
                     kVtkStentFullFps, 1000.0 / v4 / kVtkStentFullFps, 1000.0 / v1 / kVtkStentFullFps);
     }
 
-    std::printf("{\"bench\":\"render\",\"renderer\":\"%s\",\"size\":%d,\"views\":%d,\"runs\":%d,"
-                "\"vtk_stent_full_fps\":%.1f,\"models\":[",
-                context.renderer().c_str(), size, views, runs, kVtkStentFullFps);
+    std::printf(
+        "{\"bench\":\"render\",\"renderer\":\"%s\",\"size\":%d,\"views\":%d,\"runs\":%d,"
+        "\"vtk_stent_full_fps\":%.1f,\"models\":[",
+        context.renderer().c_str(), size, views, runs, kVtkStentFullFps);
     for (std::size_t i = 0; i < results.size(); ++i) {
       const auto& r = results[i];
       std::printf("%s{\"name\":\"%s\",\"vertices\":%zu,\"triangles\":%zu,\"lines\":%d", i ? "," : "", r.name.c_str(),
@@ -486,9 +494,10 @@ int main(int argc, char** argv) {
       const double vtk = row_ms(r, "vtk-surface", 0), v1 = row_ms(r, "vos-nearest", 1);
       if (vtk > 0) std::printf(",\"vtk_ratio\":%.3f,\"vtk_ratio_msaa\":%.3f", vtk / v1, vtk / v4);
       std::printf(",\"vos_overhead_nomsaa\":%.4f", v1 / row_ms(r, "surface", 1) - 1.0);
-      std::printf(",\"vos_overhead\":%.4f,\"tf_edit_ms\":%.2f,\"tf_compose_ms\":%.2f,\"tf_upload_ms\":%.2f,"
-                  "\"tf_frame_ms\":%.2f,\"tf_edit_nomsaa_ms\":%.2f}",
-                  v4 / s4 - 1.0, r.tf_edit_ms, r.tf_compose_ms, r.tf_upload_ms, r.tf_frame_ms, r.tf_edit_nomsaa_ms);
+      std::printf(
+          ",\"vos_overhead\":%.4f,\"tf_edit_ms\":%.2f,\"tf_compose_ms\":%.2f,\"tf_upload_ms\":%.2f,"
+          "\"tf_frame_ms\":%.2f,\"tf_edit_nomsaa_ms\":%.2f}",
+          v4 / s4 - 1.0, r.tf_edit_ms, r.tf_compose_ms, r.tf_upload_ms, r.tf_frame_ms, r.tf_edit_nomsaa_ms);
     }
     std::printf("]}\n");
   } catch (const Error& e) {

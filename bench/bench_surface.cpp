@@ -18,13 +18,13 @@
 // (-DVOS_WITH_VTK=ON) it also runs vtkFlyingEdges3D (ComputeNormals on, ComputeScalars off —
 // we output no scalars — same iso, same thread count through vtkSMPTools' TBB backend) on the
 // same voxels in the same process, and prints the ratios ours/VTK. The last line is JSON.
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <string>
 #include <vector>
-#include <algorithm>
 
 #if defined(__GLIBC__) || defined(__linux__)
 #include <malloc.h>
@@ -38,8 +38,8 @@
 #include "vos/surface/mesh_topology.h"
 
 #ifdef VOS_HAVE_VTK
-#include <vtkFlyingEdges3D.h>
 #include <vtkFloatArray.h>
+#include <vtkFlyingEdges3D.h>
 #include <vtkImageData.h>
 #include <vtkNew.h>
 #include <vtkPointData.h>
@@ -193,7 +193,8 @@ int main(int argc, char** argv) {
                 vol.dims().z, std::string(vos::to_string(vol.type())).c_str(), iso, threads);
     std::printf("load %.1f ms   malloc: %s\n", load_ms, default_malloc ? "glibc defaults" : "no unmap/trim (mallopt)");
     std::printf("%-28s %10s %10s %10s\n", "", "cold ms", "median ms", "min ms");
-    std::printf("%-28s %10.2f %10.2f %10.2f\n", "vos iso_surface (+normals)", ours.first_ms, ours.median_ms, ours.min_ms);
+    std::printf("%-28s %10.2f %10.2f %10.2f\n", "vos iso_surface (+normals)", ours.first_ms, ours.median_ms,
+                ours.min_ms);
     std::printf("%-28s %10.2f %10.2f %10.2f\n", "vos build_topology", adj.first_ms, adj.median_ms, adj.min_ms);
     std::printf("  last run: classify %.2f  count %.2f  vertices+normals %.2f  triangles %.2f\n", last.classify_ms,
                 last.count_ms, last.vertices_ms, last.triangles_ms);
@@ -212,8 +213,8 @@ int main(int argc, char** argv) {
     std::printf("%-28s %10.2f %10.2f %10.2f\n", "vtkFlyingEdges3D (+normals)", vt.first_ms, vt.median_ms, vt.min_ms);
     std::printf("  VTK (backend %s, %d threads): points %lld  triangles %lld\n", vtkSMPTools::GetBackend(),
                 vtkSMPTools::GetEstimatedNumberOfThreads(), vtk_points, vtk_tris);
-    std::printf("ratio ours/VTK: extract %.3f   extract+topology %.3f   (cold runs: %.3f)\n",
-                ours.median_ms / vtk_ms, (ours.median_ms + adj.median_ms) / vtk_ms, ours.first_ms / vtk_cold);
+    std::printf("ratio ours/VTK: extract %.3f   extract+topology %.3f   (cold runs: %.3f)\n", ours.median_ms / vtk_ms,
+                (ours.median_ms + adj.median_ms) / vtk_ms, ours.first_ms / vtk_cold);
 #endif
     std::printf(
         "{\"bench\":\"surface\",\"file\":\"%s\",\"iso\":%g,\"threads\":%d,\"runs\":%d,\"vertices\":%zu,"
@@ -221,9 +222,9 @@ int main(int argc, char** argv) {
         "\"count_ms\":%.3f,\"vertices_ms\":%.3f,\"triangles_ms\":%.3f,\"vtk_ms\":%.3f,\"vtk_cold_ms\":%.3f,"
         "\"vtk_triangles\":%lld,\"ratio\":%.4f,\"ratio_with_topology\":%.4f,\"default_malloc\":%s}\n",
         name.c_str(), iso, threads, runs, mesh.vertex_count(), mesh.triangle_count(), ours.median_ms, ours.first_ms,
-        adj.median_ms, last.classify_ms, last.count_ms, last.vertices_ms, last.triangles_ms, vtk_ms, vtk_cold,
-        vtk_tris, vtk_ms > 0 ? ours.median_ms / vtk_ms : 0.0,
-        vtk_ms > 0 ? (ours.median_ms + adj.median_ms) / vtk_ms : 0.0, default_malloc ? "true" : "false");
+        adj.median_ms, last.classify_ms, last.count_ms, last.vertices_ms, last.triangles_ms, vtk_ms, vtk_cold, vtk_tris,
+        vtk_ms > 0 ? ours.median_ms / vtk_ms : 0.0, vtk_ms > 0 ? (ours.median_ms + adj.median_ms) / vtk_ms : 0.0,
+        default_malloc ? "true" : "false");
   } catch (const vos::Error& e) {
     std::fprintf(stderr, "bench_surface: %s\n", e.what());
     return 1;

@@ -29,6 +29,6 @@ inline std::filesystem::path temp_dir() {
 
 }  // namespace vos::testing
 
-#define VOS_REQUIRE_SHARED_DATA(var, name)                                            \
-  const std::string var = ::vos::testing::shared_data(name);                          \
+#define VOS_REQUIRE_SHARED_DATA(var, name)                   \
+  const std::string var = ::vos::testing::shared_data(name); \
   if (!std::filesystem::exists(var)) GTEST_SKIP() << "shared data absent: " << var

@@ -103,8 +103,9 @@ std::shared_ptr<RawFlags> add_raw_options(CLI::App* sub) {
 }
 
 std::string input_help() {
-  return std::string("Volume: a DICOM folder, DICOMDIR or file (.dcm), .raw/.raw.gz (NAME_XxYxZ_TYPE.raw, or give "
-                     "--dims/--type), .nrrd/.nhdr, .nii/.nii.gz, .mhd/.mha; or a built-in phantom: ") +
+  return std::string(
+             "Volume: a DICOM folder, DICOMDIR or file (.dcm), .raw/.raw.gz (NAME_XxYxZ_TYPE.raw, or give "
+             "--dims/--type), .nrrd/.nhdr, .nii/.nii.gz, .mhd/.mha; or a built-in phantom: ") +
          kPhantomNames + " (optionally :SIZE, e.g. phantom:fruit:128)";
 }
 
@@ -125,10 +126,8 @@ Volume make_phantom(std::string_view input) {
       const std::string_view s = rest.substr(5);
       int n = 0;
       const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), n);
-      if (ec == std::errc() && end == s.data() + s.size())
-        spec.dims = glm::ivec3(n, n, std::max(16, 3 * n / 4));
-      else
-        spec.dims = parse_dims_flag(s, what);
+      if (ec == std::errc() && end == s.data() + s.size()) spec.dims = glm::ivec3(n, n, std::max(16, 3 * n / 4));
+      else spec.dims = parse_dims_flag(s, what);
     }
     return make_body_phantom(spec);
   }

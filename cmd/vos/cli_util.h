@@ -37,10 +37,10 @@ struct RawFlags {
   std::uint64_t header_bytes = 0;
 
   // The input flags of every reading command (io/read_volume.h, io/crop.h, io/dicom_reader.h).
-  std::string crop;             // "X0:X1,Y0:Y1,Z0:Z1" voxels, or the same ending in "mm"
-  std::string series;           // DICOM SeriesNumber or SeriesInstanceUID
-  bool no_resample = false;     // DICOM: refuse gantry tilt / uneven spacing instead of resampling
-  bool any_data_file = false;   // detached data files anywhere, not only beside their header
+  std::string crop;            // "X0:X1,Y0:Y1,Z0:Z1" voxels, or the same ending in "mm"
+  std::string series;          // DICOM SeriesNumber or SeriesInstanceUID
+  bool no_resample = false;    // DICOM: refuse gantry tilt / uneven spacing instead of resampling
+  bool any_data_file = false;  // detached data files anywhere, not only beside their header
 
   // Raw-data flags only (phantoms and files with headers refuse them).
   bool any() const { return !dims.empty() || !type.empty() || !spacing.empty() || big_endian || header_bytes; }

@@ -15,8 +15,8 @@
 // --diff writes |a − b| per channel ×4 over the mask (opaque black elsewhere).
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 #include <cstdio>
+#include <cstdlib>
 #include <memory>
 #include <string>
 #include <vector>
@@ -45,8 +45,8 @@ glm::u8vec3 parse_compare_background(const std::string& text) {
     whole.push_back(v);
     i = j + 1;
   }
-  const bool eight_bit = integers && whole.size() == 3 &&
-                         std::any_of(whole.begin(), whole.end(), [](long v) { return v > 1; });
+  const bool eight_bit =
+      integers && whole.size() == 3 && std::any_of(whole.begin(), whole.end(), [](long v) { return v > 1; });
   if (eight_bit) {
     for (long v : whole)
       if (v < 0 || v > 255) throw ParamError("background", "0..255 components must be in 0..255, got '" + text + "'");
@@ -112,11 +112,12 @@ Command add_compare_command(CLI::App& app) {
             char psnr[32] = "inf";
             if (!std::isinf(r.psnr)) std::snprintf(psnr, sizeof psnr, "%.2f", r.psnr);
             if (o->json) {
-              std::printf("{\"psnr\":%s,\"ssim\":%.6f,\"mse\":%.6f,\"max_abs\":%.0f,\"pixels\":%zu,\"total_pixels\":%zu}\n",
-                          std::isinf(r.psnr) ? "null" : psnr, r.ssim, r.mse, r.max_abs, r.pixels, mask.size());
+              std::printf(
+                  "{\"psnr\":%s,\"ssim\":%.6f,\"mse\":%.6f,\"max_abs\":%.0f,\"pixels\":%zu,\"total_pixels\":%zu}\n",
+                  std::isinf(r.psnr) ? "null" : psnr, r.ssim, r.mse, r.max_abs, r.pixels, mask.size());
             } else {
-              std::printf("PSNR %s dB  SSIM %.4f  (%zu foreground pixels of %zu; MSE %.3f, max difference %.0f)\n", psnr,
-                          r.ssim, r.pixels, mask.size(), r.mse, r.max_abs);
+              std::printf("PSNR %s dB  SSIM %.4f  (%zu foreground pixels of %zu; MSE %.3f, max difference %.0f)\n",
+                          psnr, r.ssim, r.pixels, mask.size(), r.mse, r.max_abs);
             }
           }};
 }

@@ -25,8 +25,8 @@
 #include "vos/compose/transfer_function.h"
 #include "vos/core/error.h"
 #include "vos/core/progress.h"
-#include "vos/phantom/phantom.h"
 #include "vos/model/model_file.h"
+#include "vos/phantom/phantom.h"
 #include "vos/previs/precompute.h"
 #include "vos/render/gl_context.h"
 #include "vos/render/png.h"
@@ -96,11 +96,16 @@ void run_demo(const DemoOptions& o) {
   const IntensityRange range = preset_range_for(model.source_min, model.source_max);
   const Picture pictures[] = {
       {"vos_intensity.png", "VoS, opacity by intensity", "fruit", OpacityMode::Intensity, {}},
-      {"vos_position_ends.png", "VoS, opacity by position: ray ends (borders)", "fruit",
-       OpacityMode::Position, {{0.0, 1.0f}, {0.15, 0.0f}, {0.85, 0.0f}, {1.0, 1.0f}}},
-      {"vos_position_mid.png", "VoS, opacity by position: mid-ray (inner hole)", "fruit",
-       OpacityMode::Position, {{0.0, 0.0f}, {0.39, 0.0f}, {0.43, 0.8f}, {0.47, 0.0f},
-                               {0.53, 0.0f}, {0.58, 0.8f}, {0.64, 0.0f}, {1.0, 0.0f}}},
+      {"vos_position_ends.png",
+       "VoS, opacity by position: ray ends (borders)",
+       "fruit",
+       OpacityMode::Position,
+       {{0.0, 1.0f}, {0.15, 0.0f}, {0.85, 0.0f}, {1.0, 1.0f}}},
+      {"vos_position_mid.png",
+       "VoS, opacity by position: mid-ray (inner hole)",
+       "fruit",
+       OpacityMode::Position,
+       {{0.0, 0.0f}, {0.39, 0.0f}, {0.43, 0.8f}, {0.47, 0.0f}, {0.53, 0.0f}, {0.58, 0.8f}, {0.64, 0.0f}, {1.0, 0.0f}}},
   };
 
   GlContext context;
@@ -139,19 +144,21 @@ void run_demo(const DemoOptions& o) {
   for (const auto& [file, img] : pictures_made) outputs.add_png((std::filesystem::path(o.out) / file).string(), img);
   save_model(model, model_path, &first_colors, &first_tf);  // commits itself: after every picture was made
   outputs.commit();
-  std::printf("wrote      %s/ (surface.png, vos_intensity.png, vos_position_ends.png, "
-              "vos_position_mid.png, fruit.vos)\n", o.out.c_str());
+  std::printf(
+      "wrote      %s/ (surface.png, vos_intensity.png, vos_position_ends.png, "
+      "vos_position_mid.png, fruit.vos)\n",
+      o.out.c_str());
 }
 
 }  // namespace
 
 Command add_demo_command(CLI::App& app) {
-  auto* sub = app.add_subcommand(
-      "demo", "Run the whole VoS pipeline on the built-in fruit phantom and write pictures");
+  auto* sub = app.add_subcommand("demo", "Run the whole VoS pipeline on the built-in fruit phantom and write pictures");
   auto o = std::make_shared<DemoOptions>();
   sub->add_option("-o,--out,--output", o->out, "Folder for the pictures and the model")->capture_default_str();
   add_camera_flags(sub, o->camera, {"azimuth", "elevation", "zoom", "size", "orthographic", "up", "fov"});
-  add_param_flags(sub, precompute_param_table(), o->lines, "Observation lines", {"cones", "lines_per_cone", "staggered"});
+  add_param_flags(sub, precompute_param_table(), o->lines, "Observation lines",
+                  {"cones", "lines_per_cone", "staggered"});
   return {sub, [o] { run_demo(*o); }};
 }
 

@@ -48,7 +48,9 @@ Command add_dvr_command(CLI::App& app) {
   sub->add_option("input", o->input,
                   "Volume to render (" + input_help() + "), or a .vos model: the volume it was computed from")
       ->required();
-  sub->add_option("--volume", o->volume, "With a model input: its source volume (default: the one the model records; checked against its content hash)");
+  sub->add_option(
+      "--volume", o->volume,
+      "With a model input: its source volume (default: the one the model records; checked against its content hash)");
   o->raw = add_raw_options(sub);
   sub->add_option("-o,--output", o->output, "Output PNG (with --views: the numbered files' base name)")->required();
   add_tf_flags(sub, o->tf);
@@ -127,10 +129,11 @@ Command add_dvr_command(CLI::App& app) {
                         views > 1 ? (" and " + std::to_string(views - 1) + " more").c_str() : "", img.width,
                         img.height);
             if (verbose())
-              std::printf("dvr %.1f ms/frame over %d view(s): step %.3g voxel, shading %s, %.3g samples/frame, "
-                          "%.0f%% of macro cells empty for this TF\n",
-                          total_ms / views, views, double(o->dvr.step), o->dvr.shading ? "on" : "off",
-                          double(samples) / views, 100.0 * dvr.empty_fraction());
+              std::printf(
+                  "dvr %.1f ms/frame over %d view(s): step %.3g voxel, shading %s, %.3g samples/frame, "
+                  "%.0f%% of macro cells empty for this TF\n",
+                  total_ms / views, views, double(o->dvr.step), o->dvr.shading ? "on" : "off", double(samples) / views,
+                  100.0 * dvr.empty_fraction());
           }};
 }
 

@@ -31,7 +31,8 @@
 namespace vos::cmd {
 
 Command add_export_command(CLI::App& app) {
-  auto* sub = app.add_subcommand("export", "Write a model's surface with the colours of one view as .glb, .gltf, .ply or .obj");
+  auto* sub =
+      app.add_subcommand("export", "Write a model's surface with the colours of one view as .glb, .gltf, .ply or .obj");
   struct Opts {
     std::string model, output, select = "nearest";
     float sharpness = 0.0f;
@@ -94,8 +95,8 @@ Command add_export_command(CLI::App& app) {
             std::snprintf(view, sizeof view, "az %g el %g zoom %g%s, %s selection", double(camera.azimuth_deg),
                           double(camera.elevation_deg), double(camera.zoom), camera.orthographic ? " ortho" : "",
                           o->select.c_str());
-            wo.comment = "vos export of " + std::filesystem::path(o->model).filename().string() + "; colours of the view " +
-                         view + "; " + colour_source;
+            wo.comment = "vos export of " + std::filesystem::path(o->model).filename().string() +
+                         "; colours of the view " + view + "; " + colour_source;
             for (char& c : wo.comment)
               if (c == '\n' || c == '\r') c = ' ';
             write_mesh(o->output, model.mesh, wo);

@@ -28,8 +28,7 @@ struct InfoArgs {
 };
 
 // Prints everything `vos info` says about a loaded volume. `info` is null for phantoms.
-void print_volume_info(const std::string& input, const Volume& v, const ReadInfo* info,
-                       const SummaryOptions& options) {
+void print_volume_info(const std::string& input, const Volume& v, const ReadInfo* info, const SummaryOptions& options) {
   const std::string text = describe_volume(v, input, info, options);
   std::fwrite(text.data(), 1, text.size(), stdout);
   std::fflush(stdout);

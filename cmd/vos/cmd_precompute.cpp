@@ -28,15 +28,14 @@
 #include "cli_util.h"
 #include "commands.h"
 #include "global_flags.h"
+#include "mpi_world.h"
 #include "outputs.h"
 #include "param_flags.h"
 #include "quality_flags.h"
-#include "mpi_world.h"
-#include "param_flags.h"
 #include "vos/compose/tf_params.h"
 #include "vos/core/error.h"
-#include "vos/core/params.h"
 #include "vos/core/parallel.h"
+#include "vos/core/params.h"
 #include "vos/core/progress.h"
 #include "vos/model/describe_model.h"
 #include "vos/model/model_file.h"
@@ -141,24 +140,26 @@ void print_summary(const PrecomputeArgs& a, const Prepared& p, const StreamOptio
   std::printf("input       %s  %dx%dx%d %s  spacing %g %g %g\n", a.input.c_str(), d.x, d.y, d.z,
               std::string(to_string(v.type())).c_str(), v.spacing().x, v.spacing().y, v.spacing().z);
   if (verbose()) {
-    std::printf("filter      %s", !paper              ? "none (profile sampling: trilinear lattice, no high-pass filter)"
-                                  : params.all_voxels ? "none (all voxels)"
-                                  : params.filter == FilterKind::GradientMagnitude ? "gradient magnitude" : "|LoG|");
+    std::printf("filter      %s", !paper ? "none (profile sampling: trilinear lattice, no high-pass filter)"
+                                  : params.all_voxels                              ? "none (all voxels)"
+                                  : params.filter == FilterKind::GradientMagnitude ? "gradient magnitude"
+                                                                                   : "|LoG|");
     if (!paper) {
       std::printf("\nsampling    profile, step %g voxels, tolerance %g of the value range%s\n", params.step,
                   params.profile_tolerance, params.record_shading ? ", head-light cosines recorded" : "");
     } else if (!params.all_voxels) {
       std::printf(", keep [%g, %s]", cv.params.threshold_lo,
                   cv.params.threshold_hi >= 1e300 ? "inf" : std::to_string(cv.params.threshold_hi).c_str());
-      if (params.percentile_lo >= 0) std::printf(" = percentiles %g:%g of the inside voxels", params.percentile_lo, params.percentile_hi);
+      if (params.percentile_lo >= 0)
+        std::printf(" = percentiles %g:%g of the inside voxels", params.percentile_lo, params.percentile_hi);
     }
     if (paper)
       std::printf("\n            %llu voxels inside the surface, %llu voxels kept by the filter\n",
                   static_cast<unsigned long long>(cv.inside_voxels), static_cast<unsigned long long>(cv.kept_voxels));
   }
   const std::string kept = params.largest_component ? ", largest component"
-                           : params.component >= 0 ? ", component " + std::to_string(params.component)
-                                                   : std::string();
+                           : params.component >= 0  ? ", component " + std::to_string(params.component)
+                                                    : std::string();
   std::printf("surface     iso %g (inside %s%s%s): %zu vertices, %zu triangles", params.iso,
               params.inside_above ? "above" : "below", kept.c_str(),
               params.close_boundary ? ", closed at the volume border" : "", tm.surface_vertices, tm.surface_triangles);
@@ -169,26 +170,27 @@ void print_summary(const PrecomputeArgs& a, const Prepared& p, const StreamOptio
               m.lines.count(), m.lines.staggered ? ", staggered" : "");
   if (verbose())
     std::printf("rays        %llu (%llu empty), ending at the %s exit\n", static_cast<unsigned long long>(tm.cast.rays),
-                static_cast<unsigned long long>(tm.cast.empty_rays), params.ray_end == RayEnd::FirstExit ? "first" : "last");
+                static_cast<unsigned long long>(tm.cast.empty_rays),
+                params.ray_end == RayEnd::FirstExit ? "first" : "last");
   std::printf("samples     %llu (%.2f per ray), %llu voxel steps (%.1f per ray)\n",
               static_cast<unsigned long long>(tm.cast.samples),
               tm.cast.rays ? double(tm.cast.samples) / double(tm.cast.rays) : 0.0,
               static_cast<unsigned long long>(tm.cast.voxel_steps),
               tm.cast.rays ? double(tm.cast.voxel_steps) / double(tm.cast.rays) : 0.0);
-  std::printf("store       %.2f MiB: %g bytes/%s + %g bytes/ray + 8 bytes/vertex = %.2f bytes/sample, %.2f bytes/ray "
-              "overall\n",
-              store_bytes / (1024.0 * 1024.0), sample_bytes, paper ? "sample" : "knot", ray_bytes,
-              samples ? store_bytes / double(samples) : 0.0, rays ? store_bytes / double(rays) : 0.0);
-  std::printf("output      %s (%.2f MiB, %.2f of the store%s); %s\n", a.output.c_str(),
-              double(file_size) / (1024.0 * 1024.0), store_bytes > 0 ? double(file_size) / store_bytes : 0.0,
-              so.coarse_vertices ? (", coarse level of " + std::to_string(so.coarse_vertices) + " vertices").c_str() : "",
-              paper ? "the store was streamed, never whole in memory" : "profile store cast in memory, then written");
+  std::printf(
+      "store       %.2f MiB: %g bytes/%s + %g bytes/ray + 8 bytes/vertex = %.2f bytes/sample, %.2f bytes/ray "
+      "overall\n",
+      store_bytes / (1024.0 * 1024.0), sample_bytes, paper ? "sample" : "knot", ray_bytes,
+      samples ? store_bytes / double(samples) : 0.0, rays ? store_bytes / double(rays) : 0.0);
+  std::printf(
+      "output      %s (%.2f MiB, %.2f of the store%s); %s\n", a.output.c_str(), double(file_size) / (1024.0 * 1024.0),
+      store_bytes > 0 ? double(file_size) / store_bytes : 0.0,
+      so.coarse_vertices ? (", coarse level of " + std::to_string(so.coarse_vertices) + " vertices").c_str() : "",
+      paper ? "the store was streamed, never whole in memory" : "profile store cast in memory, then written");
   if (!verbose()) return;  // timings with --verbose only (global_flags.h)
   const double cast_s = tm.cast_ms / 1000.0;
-  if (ranks > 1)
-    std::printf("timing ms   (rank 0 of %d MPI ranks, %d threads each)\n", ranks, active_threads());
-  else
-    std::printf("timing ms   (%d threads)\n", active_threads());
+  if (ranks > 1) std::printf("timing ms   (rank 0 of %d MPI ranks, %d threads each)\n", ranks, active_threads());
+  else std::printf("timing ms   (%d threads)\n", active_threads());
   std::printf("  load          %9.2f\n", p.load_ms);
   std::printf("  filter        %9.2f\n", tm.filter_ms);
   std::printf("  surface       %9.2f\n", tm.surface_ms);
@@ -326,10 +328,11 @@ void print_model_info(const std::string& path) {
   std::fwrite(text.data(), 1, text.size(), stdout);
   // Which transfer-function placement applies to this model's data (compose/tf_placement.h).
   const IntensityInfo data = intensity_info(m);
-  std::printf("intensity   unit %s, robust range %s\n", data.hounsfield ? "HU (Hounsfield)" : "unknown (not marked HU)",
-              data.has_percentiles() ? (format_number(data.p_low) + " .. " + format_number(data.p_high) +
-                                        " (0.5 % .. 99.5 % percentiles)").c_str()
-                                     : "not recorded (model from an older vos)");
+  std::printf(
+      "intensity   unit %s, robust range %s\n", data.hounsfield ? "HU (Hounsfield)" : "unknown (not marked HU)",
+      data.has_percentiles()
+          ? (format_number(data.p_low) + " .. " + format_number(data.p_high) + " (0.5 % .. 99.5 % percentiles)").c_str()
+          : "not recorded (model from an older vos)");
   for (const std::string& line : describe_placement(data)) std::printf("placement   %s\n", line.c_str());
   std::printf("composed    %s\n", info.has_colors ? "yes (line colours stored)" : "no");
   std::printf("transfer    %s\n", info.has_transfer_function
@@ -349,8 +352,8 @@ void print_model_info(const std::string& path) {
 }
 
 Command add_precompute_command(CLI::App& app) {
-  auto* sub = app.add_subcommand(
-      "precompute", "VoS pre-visualization: filter, surface, observation lines, ray casting -> model.vos");
+  auto* sub = app.add_subcommand("precompute",
+                                 "VoS pre-visualization: filter, surface, observation lines, ray casting -> model.vos");
   auto a = std::make_shared<PrecomputeArgs>();
   add_input_argument(sub, a->input);
   a->raw = add_raw_options(sub);

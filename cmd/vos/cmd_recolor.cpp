@@ -96,8 +96,9 @@ Command add_recolor_command(CLI::App& app) {
             ComposeOptions co;
             co.shading = o->shading == "auto" ? kDefaultSampleShading : o->shading == "on";
             if (o->shading == "on" && model.samples.profile() && model.samples.shade.empty())
-              throw Error("--shading", "on shades every sample with the head-light cosines stored at precompute time, and this "
-                        "model has none: precompute it with --record-shading");
+              throw Error("--shading",
+                          "on shades every sample with the head-light cosines stored at precompute time, and this "
+                          "model has none: precompute it with --record-shading");
             const LineColors colors = [&] {
               const Activity step("compose");
               return compose(model.samples, tf, co, &stats);
@@ -116,20 +117,23 @@ Command add_recolor_command(CLI::App& app) {
             const auto t3 = clock::now();
 
             std::printf("model %s: %u vertices x %u lines, %llu samples (load %.1f ms)\n", o->model.c_str(),
-                        model.samples.vertex_count, model.samples.lines_per_vertex,
-                        (unsigned long long)stats.samples, ms(t0, t1));
-            std::printf("transfer function \"%s\" (%s; %s): opacity by %s, termination %.3g, surface blend %s; "
-                        "sample shading %s\n",
-                        tf.name.c_str(), r.source.c_str(), r.placement.c_str(), mode_text(tf.mode),
-                        double(tf.termination), tf.blend_surface ? "on" : "off",
-                        !model.samples.profile() ? "n/a (paper samples)" : *co.shading ? "on" : "off");
-            std::printf("compose %.2f ms (table bake %.3f ms): %llu rays (%llu empty, %llu terminated early), "
-                        "%llu samples composed (%.1f%%), %.3g samples/s, mean alpha %.3f\n",
-                        stats.total_ms, stats.bake_ms, (unsigned long long)stats.rays,
-                        (unsigned long long)stats.empty_rays, (unsigned long long)stats.terminated_rays,
-                        (unsigned long long)stats.samples_composed,
-                        stats.samples ? 100.0 * double(stats.samples_composed) / double(stats.samples) : 0.0,
-                        stats.samples_per_second(), stats.mean_alpha());
+                        model.samples.vertex_count, model.samples.lines_per_vertex, (unsigned long long)stats.samples,
+                        ms(t0, t1));
+            std::printf(
+                "transfer function \"%s\" (%s; %s): opacity by %s, termination %.3g, surface blend %s; "
+                "sample shading %s\n",
+                tf.name.c_str(), r.source.c_str(), r.placement.c_str(), mode_text(tf.mode), double(tf.termination),
+                tf.blend_surface ? "on" : "off",
+                !model.samples.profile() ? "n/a (paper samples)"
+                : *co.shading            ? "on"
+                                         : "off");
+            std::printf(
+                "compose %.2f ms (table bake %.3f ms): %llu rays (%llu empty, %llu terminated early), "
+                "%llu samples composed (%.1f%%), %.3g samples/s, mean alpha %.3f\n",
+                stats.total_ms, stats.bake_ms, (unsigned long long)stats.rays, (unsigned long long)stats.empty_rays,
+                (unsigned long long)stats.terminated_rays, (unsigned long long)stats.samples_composed,
+                stats.samples ? 100.0 * double(stats.samples_composed) / double(stats.samples) : 0.0,
+                stats.samples_per_second(), stats.mean_alpha());
             std::printf("wrote %s%s\n", out_path.c_str(), o->save_tf.empty() ? "" : (" and " + o->save_tf).c_str());
             if (verbose()) std::printf("write %.1f ms\n", ms(t2, t3));
           }};

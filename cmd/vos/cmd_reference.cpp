@@ -92,7 +92,7 @@ Command add_reference_command(CLI::App& app) {
                 volume = load_volume_arg(o->input, *o->raw);
               }
               volume_path = o->input;
-              p.cones = 1;  // the surface (and its simplification) exactly as precompute makes it;
+              p.cones = 1;           // the surface (and its simplification) exactly as precompute makes it;
               p.lines_per_cone = 1;  // one line per vertex keeps the unused cast negligible
               try {
                 model = precompute(volume, p);
@@ -143,10 +143,11 @@ Command add_reference_command(CLI::App& app) {
                         views > 1 ? (" and " + std::to_string(views - 1) + " more").c_str() : "", last.width,
                         last.height);
             if (verbose())
-              std::printf("reference %.1f ms/frame over %d view(s): %.0f surface pixels/frame, %.1f samples per ray, "
-                          "shading %s\n",
-                          total / views, views, double(hits) / views, hits ? double(samples) / double(hits) : 0.0,
-                          ro.shading ? "on" : "off");
+              std::printf(
+                  "reference %.1f ms/frame over %d view(s): %.0f surface pixels/frame, %.1f samples per ray, "
+                  "shading %s\n",
+                  total / views, views, double(hits) / views, hits ? double(samples) / double(hits) : 0.0,
+                  ro.shading ? "on" : "off");
           }};
 }
 

@@ -25,11 +25,11 @@
 #include <vector>
 
 #include "camera_flags.h"
-#include "tf_flags.h"
 #include "commands.h"
 #include "global_flags.h"
 #include "outputs.h"
 #include "quality_flags.h"
+#include "tf_flags.h"
 #include "vos/compose/compose.h"
 #include "vos/compose/compose_blocks.h"
 #include "vos/core/error.h"
@@ -66,109 +66,110 @@ Command add_render_command(CLI::App& app) {
                   "Which level of the model: full, or coarse (the coarse level stored for progressive display)")
       ->check(CLI::IsMember({"full", "coarse"}))
       ->capture_default_str();
-  sub->add_option("--egl-device", o->device, "EGL device: auto, surfaceless or an index (default: $VOS_EGL_DEVICE or auto)");
+  sub->add_option("--egl-device", o->device,
+                  "EGL device: auto, surfaceless or an index (default: $VOS_EGL_DEVICE or auto)");
 
-  return {sub, [o] {
-            using clock = std::chrono::steady_clock;
-            auto ms = [](clock::time_point a, clock::time_point b) {
-              return std::chrono::duration<double, std::milli>(b - a).count();
-            };
-            // Cheap checks before the expensive steps: flags, then every output path.
-            RenderOptions ro = o->render.options;
-            validate_render_options(ro);
-            validate_camera_params(o->camera.params);
-            const int views = o->camera.params.views;
-            const bool numbered = o->camera.orbit();
-            auto path_of = [&](int i) { return numbered ? numbered_path(o->output, i, views) : o->output; };
-            for (int i = 0; i < views; ++i) check_output(path_of(i), {o->model});
+  return {
+      sub, [o] {
+        using clock = std::chrono::steady_clock;
+        auto ms = [](clock::time_point a, clock::time_point b) {
+          return std::chrono::duration<double, std::milli>(b - a).count();
+        };
+        // Cheap checks before the expensive steps: flags, then every output path.
+        RenderOptions ro = o->render.options;
+        validate_render_options(ro);
+        validate_camera_params(o->camera.params);
+        const int views = o->camera.params.views;
+        const bool numbered = o->camera.orbit();
+        auto path_of = [&](int i) { return numbered ? numbered_path(o->output, i, views) : o->output; };
+        for (int i = 0; i < views; ++i) check_output(path_of(i), {o->model});
 
-            const auto t0 = clock::now();
-            LineColors colors;
-            std::string tf_json;
-            // The model's mesh now; its samples only block by block while composing (never the
-            // whole store in memory: compose/compose_blocks.h).
-            const ModelReader reader(o->model);
-            if (o->level == "coarse" && reader.level_count() < 2)
-              throw Error(o->model, "has no coarse level (vos precompute --coarse)");
-            const int level = o->level == "coarse" ? 0 : reader.finest();
-            const VosModel model = reader.load_head(level);
-            // Stored colours belong to the full level.
-            if (reader.has_colors() && level == reader.finest()) colors = reader.read_colors();
-            if (reader.has_transfer_function()) tf_json = reader.read_transfer_function();
-            const Bounds box = bounds(model.mesh);
-            const auto t1 = clock::now();
-            if (verbose())
-              std::printf("model %s: %zu vertices, %zu triangles, %d x %d lines (load %.1f ms)\n", o->model.c_str(),
-                          model.mesh.vertex_count(), model.mesh.triangle_count(), model.lines.cones,
-                          model.lines.lines_per_cone, ms(t0, t1));
+        const auto t0 = clock::now();
+        LineColors colors;
+        std::string tf_json;
+        // The model's mesh now; its samples only block by block while composing (never the
+        // whole store in memory: compose/compose_blocks.h).
+        const ModelReader reader(o->model);
+        if (o->level == "coarse" && reader.level_count() < 2)
+          throw Error(o->model, "has no coarse level (vos precompute --coarse)");
+        const int level = o->level == "coarse" ? 0 : reader.finest();
+        const VosModel model = reader.load_head(level);
+        // Stored colours belong to the full level.
+        if (reader.has_colors() && level == reader.finest()) colors = reader.read_colors();
+        if (reader.has_transfer_function()) tf_json = reader.read_transfer_function();
+        const Bounds box = bounds(model.mesh);
+        const auto t1 = clock::now();
+        if (verbose())
+          std::printf("model %s: %zu vertices, %zu triangles, %d x %d lines (load %.1f ms)\n", o->model.c_str(),
+                      model.mesh.vertex_count(), model.mesh.triangle_count(), model.lines.cones,
+                      model.lines.lines_per_cone, ms(t0, t1));
 
-            // The GL context next: a machine without OpenGL 4.5 fails before any composing.
-            GlContext::Options co;
-            co.device = o->device;
-            const auto tc = clock::now();
-            GlContext context(co);
-            const double context_ms = ms(tc, clock::now());
+        // The GL context next: a machine without OpenGL 4.5 fails before any composing.
+        GlContext::Options co;
+        co.device = o->device;
+        const auto tc = clock::now();
+        GlContext context(co);
+        const double context_ms = ms(tc, clock::now());
 
-            if (ro.mode == RenderMode::VoS) {
-              // --shading on for a profile model with recorded head-light cosines shades every sample
-              // along its line, like vos dvr --shading (recomposed), instead of the surface under it;
-              // without cosines it shades the surface, as for paper models. (`model` is the level's
-              // head: the store's arrays are not loaded, its layout and parameters are.)
-              const bool sample_shading = model.samples.profile() && model.params.record_shading && ro.shading;
-              if (sample_shading) ro.shading = false;
-              const bool stored = colors.vertex_count > 0 && o->tf.choice.tf.empty() && !sample_shading;  // full level only
-              if (stored) {
-                std::printf("colours: stored in the model (from vos recolor)\n");
-              } else {
-                const ResolvedTf r = resolve_tf(o->tf, tf_context(model, tf_json, o->model));
-                ComposeStats stats;
-                ComposeOptions co;
-                co.shading = sample_shading;
-                compose_model(reader, level, r.tf, colors, co, &stats);
-                std::printf("colours: composed with %s%s in %.1f ms (%llu samples)\n", r.source.c_str(),
-                            r.placement.empty() ? "" : (", " + r.placement).c_str(), stats.total_ms,
-                            (unsigned long long)stats.samples_composed);
-              }
-            }
+        if (ro.mode == RenderMode::VoS) {
+          // --shading on for a profile model with recorded head-light cosines shades every sample
+          // along its line, like vos dvr --shading (recomposed), instead of the surface under it;
+          // without cosines it shades the surface, as for paper models. (`model` is the level's
+          // head: the store's arrays are not loaded, its layout and parameters are.)
+          const bool sample_shading = model.samples.profile() && model.params.record_shading && ro.shading;
+          if (sample_shading) ro.shading = false;
+          const bool stored = colors.vertex_count > 0 && o->tf.choice.tf.empty() && !sample_shading;  // full level only
+          if (stored) {
+            std::printf("colours: stored in the model (from vos recolor)\n");
+          } else {
+            const ResolvedTf r = resolve_tf(o->tf, tf_context(model, tf_json, o->model));
+            ComposeStats stats;
+            ComposeOptions co;
+            co.shading = sample_shading;
+            compose_model(reader, level, r.tf, colors, co, &stats);
+            std::printf("colours: composed with %s%s in %.1f ms (%llu samples)\n", r.source.c_str(),
+                        r.placement.empty() ? "" : (", " + r.placement).c_str(), stats.total_ms,
+                        (unsigned long long)stats.samples_composed);
+          }
+        }
 
-            const auto t2 = clock::now();
-            SurfaceRenderer renderer;
-            renderer.set_mesh(model.mesh, model.lines);
-            if (ro.mode == RenderMode::VoS) renderer.set_colors(colors);
-            const auto t3 = clock::now();
-            if (verbose())
-              std::printf("OpenGL: %s (context %.1f ms, upload %.1f ms)\n", context.description().c_str(), context_ms,
-                          ms(t2, t3));
+        const auto t2 = clock::now();
+        SurfaceRenderer renderer;
+        renderer.set_mesh(model.mesh, model.lines);
+        if (ro.mode == RenderMode::VoS) renderer.set_colors(colors);
+        const auto t3 = clock::now();
+        if (verbose())
+          std::printf("OpenGL: %s (context %.1f ms, upload %.1f ms)\n", context.description().c_str(), context_ms,
+                      ms(t2, t3));
 
-            Outputs outputs;
-            double first_ms = 0.0, rest_ms = 0.0;
-            Camera first;
-            {
-              Progress progress("render", std::uint64_t(views));
-              for (int i = 0; i < views; ++i) {
-                const Camera cam = orbit_view(o->camera.params, box, i, views);
-                if (i == 0) first = cam;
-                const auto a = clock::now();
-                renderer.render_offscreen(cam, ro);
-                renderer.finish();
-                (i == 0 ? first_ms : rest_ms) += ms(a, clock::now());
-                outputs.add_png(path_of(i), renderer.read_back());
-                progress.advance();
-              }
-            }
-            outputs.commit();
-            std::printf("wrote %s%s (%dx%d, az %.1f el %.1f%s)\n", path_of(views - 1).c_str(),
-                        views > 1 ? (" and " + std::to_string(views - 1) + " more").c_str() : "", first.width,
-                        first.height, double(first.azimuth_deg), double(first.elevation_deg),
-                        first.orthographic ? ", orthographic" : "");
-            if (verbose()) {
-              std::printf("render: first frame %.1f ms (shader compilation included)", first_ms);
-              if (views > 1) std::printf(", then %.1f ms/frame over %d views", rest_ms / (views - 1), views - 1);
-              std::printf(" (%s, %s, %s faces, shading %s, %dx MSAA)\n", ro.mode == RenderMode::Surface ? "surface" : "vos",
-                          word(ro.selection), ro.face == FaceColoring::Smooth ? "smooth" : "average",
-                          ro.mode == RenderMode::Surface || ro.shading ? "on" : "off", ro.samples);
-            }
-          }};
+        Outputs outputs;
+        double first_ms = 0.0, rest_ms = 0.0;
+        Camera first;
+        {
+          Progress progress("render", std::uint64_t(views));
+          for (int i = 0; i < views; ++i) {
+            const Camera cam = orbit_view(o->camera.params, box, i, views);
+            if (i == 0) first = cam;
+            const auto a = clock::now();
+            renderer.render_offscreen(cam, ro);
+            renderer.finish();
+            (i == 0 ? first_ms : rest_ms) += ms(a, clock::now());
+            outputs.add_png(path_of(i), renderer.read_back());
+            progress.advance();
+          }
+        }
+        outputs.commit();
+        std::printf("wrote %s%s (%dx%d, az %.1f el %.1f%s)\n", path_of(views - 1).c_str(),
+                    views > 1 ? (" and " + std::to_string(views - 1) + " more").c_str() : "", first.width, first.height,
+                    double(first.azimuth_deg), double(first.elevation_deg), first.orthographic ? ", orthographic" : "");
+        if (verbose()) {
+          std::printf("render: first frame %.1f ms (shader compilation included)", first_ms);
+          if (views > 1) std::printf(", then %.1f ms/frame over %d views", rest_ms / (views - 1), views - 1);
+          std::printf(" (%s, %s, %s faces, shading %s, %dx MSAA)\n", ro.mode == RenderMode::Surface ? "surface" : "vos",
+                      word(ro.selection), ro.face == FaceColoring::Smooth ? "smooth" : "average",
+                      ro.mode == RenderMode::Surface || ro.shading ? "on" : "off", ro.samples);
+        }
+      }};
 }
 
 }  // namespace vos::cmd

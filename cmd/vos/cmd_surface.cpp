@@ -20,11 +20,11 @@
 #include "commands.h"
 #include "vos/core/error.h"
 #include "vos/core/parallel.h"
+#include "vos/exchange/write_mesh.h"
 #include "vos/surface/component_stats.h"
 #include "vos/surface/components.h"
 #include "vos/surface/iso_surface.h"
 #include "vos/surface/mesh_topology.h"
-#include "vos/exchange/write_mesh.h"
 
 namespace vos::cmd {
 namespace {
@@ -58,7 +58,8 @@ void run_surface(const SurfaceArgs& a) {
   opt.iso = a.iso;
   opt.inside_above = a.inside != "below";
   opt.close_boundary = a.close_boundary;
-  if (a.largest && a.component >= 0) throw Error("--component", "cannot be combined with --largest-component: choose one");
+  if (a.largest && a.component >= 0)
+    throw Error("--component", "cannot be combined with --largest-component: choose one");
   IsoSurfaceTiming tm;
   IsoSurfaceWorkspace ws;
   Mesh m;
@@ -113,7 +114,7 @@ void run_surface(const SurfaceArgs& a) {
   std::printf("triangles   %zu\n", m.triangle_count());
   std::printf("edges       %zu\n", topo.edge_count());
   std::printf("components  %u%s\n", all.count,
-              a.largest ? " (largest component kept)"
+              a.largest          ? " (largest component kept)"
               : a.component >= 0 ? (" (component " + std::to_string(a.component) + " kept)").c_str()
                                  : "");
   {
@@ -128,8 +129,8 @@ void run_surface(const SurfaceArgs& a) {
     for (std::size_t i = 0; i < shown; ++i) {
       const ComponentSummary& s = *order[i];
       char vox[96], mm[128];
-      std::snprintf(vox, sizeof vox, "%d..%d, %d..%d, %d..%d", s.min_voxel.x, s.max_voxel.x, s.min_voxel.y, s.max_voxel.y,
-                    s.min_voxel.z, s.max_voxel.z);
+      std::snprintf(vox, sizeof vox, "%d..%d, %d..%d, %d..%d", s.min_voxel.x, s.max_voxel.x, s.min_voxel.y,
+                    s.max_voxel.y, s.min_voxel.z, s.max_voxel.z);
       std::snprintf(mm, sizeof mm, "(%.1f, %.1f, %.1f) .. (%.1f, %.1f, %.1f)", s.min_mm.x, s.min_mm.y, s.min_mm.z,
                     s.max_mm.x, s.max_mm.y, s.max_mm.z);
       // Closed components enclose a volume (outward normals) or a cavity (normals inward:
@@ -139,8 +140,8 @@ void run_surface(const SurfaceArgs& a) {
       else if (s.enclosed_mm3 >= 0)
         std::snprintf(encl, sizeof encl, "%.4g mm3 (%.2f%% of the volume)", s.enclosed_mm3, 100.0 * s.fraction);
       else std::snprintf(encl, sizeof encl, "a cavity of %.4g mm3", -s.enclosed_mm3);
-      std::printf("  %4u %10zu %10zu  %-6s %-26s %-44s %s\n", s.id, s.vertices, s.triangles, s.closed ? "yes" : "no", vox,
-                  mm, encl);
+      std::printf("  %4u %10zu %10zu  %-6s %-26s %-44s %s\n", s.id, s.vertices, s.triangles, s.closed ? "yes" : "no",
+                  vox, mm, encl);
     }
     if (order.size() > shown) {
       std::size_t tri = 0;
@@ -165,7 +166,8 @@ void run_surface(const SurfaceArgs& a) {
   if (a.largest || a.component >= 0) std::printf("  keep component      %9.2f\n", tm.components_ms);
   std::printf("  label components    %9.2f\n", label_ms);
   std::printf("  topology + check    %9.2f\n", topo_ms);
-  if (!a.output.empty()) std::printf("  write %-13s %9.2f\n", std::string(to_string(mesh_format_for(a.output))).c_str(), write_ms);
+  if (!a.output.empty())
+    std::printf("  write %-13s %9.2f\n", std::string(to_string(mesh_format_for(a.output))).c_str(), write_ms);
   std::printf("  total               %9.2f\n", ms_since(t_all));
 }
 

@@ -71,9 +71,9 @@ Command add_view_command(CLI::App& app) {
   for (const auto& p : camera_param_table().params)
     if (p.name != "views") camera_names.push_back(p.name);
   add_camera_flags(sub, o->camera, camera_names, &camera_defaults);
-  sub->get_option("--size")->description("Window size WxH (screenshots: the size of the VoS view inside it) (default: " +
-                                         format_image_size(camera_defaults.camera.width, camera_defaults.camera.height) +
-                                         ")");
+  sub->get_option("--size")->description(
+      "Window size WxH (screenshots: the size of the VoS view inside it) (default: " +
+      format_image_size(camera_defaults.camera.width, camera_defaults.camera.height) + ")");
   // The pre-visualization flags of `vos precompute`, from its parameter table (same names,
   // syntax, defaults); --iso is required for a scan only.
   o->param_options = add_param_flags(sub, precompute_param_table(), o->params, "Pre-visualization (scan input)", {},

@@ -128,7 +128,8 @@ std::string parse_error_message(const CLI::ParseError& e, const CLI::App& app, c
       // A word that is not a command (skipping global flags and the value of --threads).
       for (std::size_t i = 0; i < args.size(); ++i) {
         if (args[i] == "--threads") ++i;
-        else if (!args[i].empty() && args[i][0] != '-') return args[i] + ": unknown command, one of " + names + " (see vos --help)";
+        else if (!args[i].empty() && args[i][0] != '-')
+          return args[i] + ": unknown command, one of " + names + " (see vos --help)";
       }
       return "command: missing, one of " + names + " (see vos --help)";
     }
@@ -142,8 +143,7 @@ std::string parse_error_message(const CLI::ParseError& e, const CLI::App& app, c
   }
   if (dynamic_cast<const CLI::ExcludesError*>(&e)) {
     const std::size_t ex = msg.find(" excludes ");
-    if (ex != std::string::npos)
-      return msg.substr(0, ex) + ": cannot be combined with " + msg.substr(ex + 10);
+    if (ex != std::string::npos) return msg.substr(0, ex) + ": cannot be combined with " + msg.substr(ex + 10);
   }
   if (dynamic_cast<const CLI::RequiresError*>(&e)) {
     const std::size_t rq = msg.find(" requires ");

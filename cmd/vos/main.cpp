@@ -25,28 +25,21 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   vos::cmd::GlobalOptions global;
   vos::cmd::add_global_flags(app, global);  // --threads, --quiet, --verbose (anywhere on the line)
-  std::string max_memory;  // core/memory_limit.h: caps every big allocation, checked before allocating
+  std::string max_memory;                   // core/memory_limit.h: caps every big allocation, checked before allocating
   app.add_option("--max-memory", max_memory,
                  "Largest allocation vos may make (a volume, a model, an array), e.g. 4G, 512M, 80% "
                  "(default: the memory available)");
-  app.set_version_flag("--version", std::string("vos ") + VOS_VERSION + " (.vos model format " +
-                                        std::to_string(vos::kModelFormatVersion) + ", reads 1.." +
-                                        std::to_string(vos::kModelFormatVersion) + ")",
+  app.set_version_flag("--version",
+                       std::string("vos ") + VOS_VERSION + " (.vos model format " +
+                           std::to_string(vos::kModelFormatVersion) + ", reads 1.." +
+                           std::to_string(vos::kModelFormatVersion) + ")",
                        "Print the vos version and the .vos model format it writes, then exit");
 
   std::vector<vos::cmd::Command> commands = {
-      vos::cmd::add_info_command(app),
-      vos::cmd::add_surface_command(app),
-      vos::cmd::add_precompute_command(app),
-      vos::cmd::add_demo_command(app),
-      vos::cmd::add_recolor_command(app),
-      vos::cmd::add_render_command(app),
-      vos::cmd::add_reference_command(app),
-      vos::cmd::add_dvr_command(app),
-      vos::cmd::add_compare_command(app),
-      vos::cmd::add_evaluate_command(app),
-      vos::cmd::add_view_command(app),
-      vos::cmd::add_export_command(app),
+      vos::cmd::add_info_command(app),      vos::cmd::add_surface_command(app), vos::cmd::add_precompute_command(app),
+      vos::cmd::add_demo_command(app),      vos::cmd::add_recolor_command(app), vos::cmd::add_render_command(app),
+      vos::cmd::add_reference_command(app), vos::cmd::add_dvr_command(app),     vos::cmd::add_compare_command(app),
+      vos::cmd::add_evaluate_command(app),  vos::cmd::add_view_command(app),    vos::cmd::add_export_command(app),
   };
 
   std::vector<std::string> args = vos::cmd::normalize_args(argc, argv, /*reversed=*/false);

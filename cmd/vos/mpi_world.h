@@ -23,8 +23,8 @@ public:
   bool distributed() const { return size_ > 1; }
 
   void barrier() const;
-  bool all(bool ok) const;                       // true when ok on every rank
-  std::uint64_t sum(std::uint64_t v) const;      // over ranks
+  bool all(bool ok) const;                         // true when ok on every rank
+  std::uint64_t sum(std::uint64_t v) const;        // over ranks
   std::uint64_t broadcast(std::uint64_t v) const;  // rank 0's value
 
   static MpiWorld* current();  // the process's world (set by the constructor), or nullptr

@@ -21,8 +21,8 @@ std::map<std::string, SwitchSpelling>& switch_registry() {
 std::string flag_for(std::string_view param) {
   // Flags that predate the parameter names (a contract: README and issues use them).
   static const std::map<std::string, std::string, std::less<>> renamed = {
-      {"lines_per_cone", "--lines"}, {"smooth_iterations", "--smooth"}, {"staggered", "--stagger"},
-      {"azimuth", "--az"},           {"elevation", "--el"},             {"orthographic", "--ortho"},
+      {"lines_per_cone", "--lines"}, {"smooth_iterations", "--smooth"}, {"staggered", "--stagger"}, {"azimuth", "--az"},
+      {"elevation", "--el"},         {"orthographic", "--ortho"},
   };
   if (auto it = renamed.find(param); it != renamed.end()) return it->second;
   std::string f = "--";

@@ -60,7 +60,8 @@ template <class T> std::string param_help(const Param<T>& p, const T& defaults) 
   if (p.required) return h + " (required)";
   const std::string d = p.help_default.empty() ? p.get(defaults) : p.help_default;
   if (p.kind == ParamKind::Switch)
-    return h + (d == "true" ? " (default: on; " : " (default: off; ") + "--no-" + flag_for(p.name).substr(2) + " = off)";
+    return h + (d == "true" ? " (default: on; " : " (default: off; ") + "--no-" + flag_for(p.name).substr(2) +
+           " = off)";
   if (p.kind == ParamKind::Choice) {
     std::string list;
     for (const auto& c : p.choices) list += (list.empty() ? "" : "|") + c;
@@ -79,12 +80,9 @@ inline const std::vector<std::string>& switch_words() {
 // command runs table.validate for the combinations). `only`, when not empty, limits the flags
 // to those parameter names; with enforce_required false the command checks required ones
 // itself (e.g. --iso only for a volume input). Returns the CLI11 options by parameter name.
-template <class T>
-std::shared_ptr<std::map<std::string, CLI::Option*>> add_param_flags(CLI::App* sub, const ParamTable<T>& table,
-                                                                     T& target, std::string_view group,
-                                                                     const std::vector<std::string>& only = {},
-                                                                     bool enforce_required = true,
-                                                                     const T* defaults = nullptr) {
+template <class T> std::shared_ptr<std::map<std::string, CLI::Option*>> add_param_flags(
+    CLI::App* sub, const ParamTable<T>& table, T& target, std::string_view group,
+    const std::vector<std::string>& only = {}, bool enforce_required = true, const T* defaults = nullptr) {
   const T& start = defaults ? *defaults : table.defaults;
   target = start;
   auto options = std::make_shared<std::map<std::string, CLI::Option*>>();

@@ -27,7 +27,8 @@ TEST(CliGlobal, ArgumentErrorsAreOneLineWithExitOne) {
   expect_error(vos({"render", "m.vos", "-o"}), "--output: a value is missing");
   expect_error(vos({"render", "m.vos", "-o", "x.png", "--az"}), "--az: a value is missing");
   expect_error(vos({"render", "m.vos", "-o", "x.png", "--az", "1", "--az", "2"}), "--az: given more than once");
-  expect_error(vos({"render", "m.vos", "-o", "x.png", "--ortho", "--no-ortho"}), "--no-ortho: cannot be combined with --ortho");
+  expect_error(vos({"render", "m.vos", "-o", "x.png", "--ortho", "--no-ortho"}),
+               "--no-ortho: cannot be combined with --ortho");
   expect_error(vos({"precompute", "phantom:spheres:16", "--iso", "150", "--threshold", "1:2", "--percentile", "1:2",
                     "-o", "x.vos"}),
                "--threshold: cannot be combined with --percentile");
@@ -52,28 +53,29 @@ TEST(CliGlobal, GlobalFlagsAreAcceptedAnywhere) {
   const Result before = vos({"--threads", "1", "info", "phantom:spheres:16"});
   expect_ok(before);
   for (const auto& args : std::vector<std::vector<std::string>>{{"info", "--threads", "1", "phantom:spheres:16"},
-                                                                 {"info", "phantom:spheres:16", "--threads", "1"},
-                                                                 {"info", "phantom:spheres:16", "--threads=1"}}) {
+                                                                {"info", "phantom:spheres:16", "--threads", "1"},
+                                                                {"info", "phantom:spheres:16", "--threads=1"}}) {
     const Result r = vos(args);
     expect_ok(r);
     EXPECT_EQ(r.out, before.out);
   }
   for (const auto& args : std::vector<std::vector<std::string>>{{"-q", "info", "phantom:spheres:16"},
-                                                                 {"info", "phantom:spheres:16", "--quiet"},
-                                                                 {"info", "phantom:spheres:16", "-q"},
-                                                                 {"info", "phantom:spheres:16", "--quiet", "on"}}) {
+                                                                {"info", "phantom:spheres:16", "--quiet"},
+                                                                {"info", "phantom:spheres:16", "-q"},
+                                                                {"info", "phantom:spheres:16", "--quiet", "on"}}) {
     const Result r = vos(args);
     expect_ok(r);
     EXPECT_EQ(r.out, "") << show(r);
     EXPECT_EQ(r.err, "") << show(r);
   }
-  expect_error(vos({"info", "phantom:spheres:16", "--quiet", "--verbose"}), "--quiet: cannot be combined with --verbose");
+  expect_error(vos({"info", "phantom:spheres:16", "--quiet", "--verbose"}),
+               "--quiet: cannot be combined with --verbose");
 }
 
 TEST(CliGlobal, QuietKeepsErrorsAndVerboseAddsTimings) {
   const auto dir = testing::temp_dir();
   const Result q = vos({"precompute", "phantom:spheres:24", "--iso", "150", "--cones", "1", "--lines", "2", "-o",
-                     (dir / "a.vos").string(), "-q"});
+                        (dir / "a.vos").string(), "-q"});
   expect_ok(q);
   EXPECT_EQ(q.out + q.err, "");
   EXPECT_TRUE(fs::exists(dir / "a.vos"));
@@ -81,12 +83,12 @@ TEST(CliGlobal, QuietKeepsErrorsAndVerboseAddsTimings) {
   expect_error(vos({"-q", "info", (dir / "missing.nrrd").string()}));
 
   const Result normal = vos({"precompute", "phantom:spheres:24", "--iso", "150", "--cones", "1", "--lines", "2", "-o",
-                          (dir / "b.vos").string()});
+                             (dir / "b.vos").string()});
   expect_ok(normal);
   EXPECT_NE(normal.out.find("output"), std::string::npos) << show(normal);
   EXPECT_EQ(normal.out.find("timing"), std::string::npos) << show(normal);
   const Result verbose = vos({"precompute", "phantom:spheres:24", "--iso", "150", "--cones", "1", "--lines", "2", "-o",
-                           (dir / "c.vos").string(), "--verbose"});
+                              (dir / "c.vos").string(), "--verbose"});
   expect_ok(verbose);
   EXPECT_NE(verbose.out.find("timing ms"), std::string::npos) << show(verbose);
   EXPECT_NE(verbose.out.find("  cast"), std::string::npos) << show(verbose);

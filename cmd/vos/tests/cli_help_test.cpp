@@ -9,8 +9,8 @@
 namespace vos::cli {
 namespace {
 
-const std::vector<std::string> kCommands = {"info",      "surface", "precompute", "demo",    "recolor",
-                                            "render",    "reference", "dvr",     "compare", "evaluate", "view"};
+const std::vector<std::string> kCommands = {"info",      "surface", "precompute", "demo",     "recolor", "render",
+                                            "reference", "dvr",     "compare",    "evaluate", "view"};
 
 // flag → the text of its "(default: ...)" in `help` (flags without one are left out).
 std::map<std::string, std::string> defaults_in(const std::string& help) {
@@ -55,8 +55,8 @@ TEST(CliHelp, SameFlagSameDefaultEverywhere) {
   // Deliberate, documented exceptions (docs/cli.md): command → flags.
   const std::map<std::string, std::set<std::string>> exceptions = {
       {"evaluate", {"--views", "--orbit", "--samples", "--select"}},  // an orbit, scored pixel-exact
-      {"compare", {"--background"}},                                   // each image's own corner
-      {"view", {"--size"}},     // a window, not a picture
+      {"compare", {"--background"}},                                  // each image's own corner
+      {"view", {"--size"}},                                           // a window, not a picture
       {"recolor", {"--mode"}},  // the TF's opacity mode, an alias of --opacity-mode (a contract)
   };
   std::map<std::string, std::map<std::string, std::string>> seen;  // flag → command → default
@@ -95,16 +95,24 @@ TEST(CliHelp, ShownDefaultsAreTheOnesUsed) {
   ASSERT_TRUE(help.count("--az") && help.count("--el") && help.count("--zoom") && help.count("--samples") &&
               help.count("--background") && help.count("--fov"));
   expect_ok(vos({"render", m, "--size", "40", "-o", (dir / "default.png").string()}));
-  expect_ok(vos({"render", m, "--size", "40", "--az", help.at("--az"), "--el", help.at("--el"), "--zoom",
-                 help.at("--zoom"), "--samples", help.at("--samples"), "--background", help.at("--background"),
-                 "--fov", help.at("--fov"), "--select", help.at("--select"), "--face", help.at("--face"), "-o",
-                 (dir / "explicit.png").string()}));
+  expect_ok(vos({"render",       m,
+                 "--size",       "40",
+                 "--az",         help.at("--az"),
+                 "--el",         help.at("--el"),
+                 "--zoom",       help.at("--zoom"),
+                 "--samples",    help.at("--samples"),
+                 "--background", help.at("--background"),
+                 "--fov",        help.at("--fov"),
+                 "--select",     help.at("--select"),
+                 "--face",       help.at("--face"),
+                 "-o",           (dir / "explicit.png").string()}));
   EXPECT_EQ(slurp(dir / "default.png"), slurp(dir / "explicit.png"));
   const auto pre = defaults_in(vos({"precompute", "--help"}).out);
   const std::string a = (dir / "a.vos").string(), b = (dir / "b.vos").string();
   expect_ok(vos({"precompute", "phantom:spheres:24", "--iso", "150", "-o", a}));
-  expect_ok(vos({"precompute", "phantom:spheres:24", "--iso", "150", "--cones", pre.at("--cones"), "--lines",
-                 pre.at("--lines"), "--percentile", pre.at("--percentile"), "--ray-end", pre.at("--ray-end"), "-o", b}));
+  expect_ok(
+      vos({"precompute", "phantom:spheres:24", "--iso", "150", "--cones", pre.at("--cones"), "--lines",
+           pre.at("--lines"), "--percentile", pre.at("--percentile"), "--ray-end", pre.at("--ray-end"), "-o", b}));
   EXPECT_EQ(slurp(a), slurp(b));
 }
 

@@ -33,7 +33,8 @@ TEST(CliSurface, WritesPlyAndLeavesNothingOnFailure) {
 TEST(CliPrecompute, SuccessAndErrorsLeaveNoFile) {
   const auto dir = testing::temp_dir();
   const std::string out = (dir / "m.vos").string();
-  const Result ok = vos({"precompute", "phantom:spheres:24", "--iso", "150", "--cones", "2", "--lines", "3", "-o", out});
+  const Result ok =
+      vos({"precompute", "phantom:spheres:24", "--iso", "150", "--cones", "2", "--lines", "3", "-o", out});
   expect_ok(ok);
   EXPECT_NE(ok.out.find("2 cones x 3 lines"), std::string::npos) << show(ok);
   const std::string bytes = slurp(out);
@@ -92,8 +93,8 @@ TEST(CliModelSource, CommandsFindTheVolumeTheModelWasMadeFrom) {
   const auto dir = testing::temp_dir();
   write_ball(dir / "ball.bin");
   const std::string model = (dir / "ball.vos").string();
-  expect_ok(vos({"precompute", (dir / "ball.bin").string(), "--dims", "20,20,20", "--type", "uint8", "--spacing",
-                 "0.5", "--iso", "100", "--cones", "2", "--lines", "2", "-o", model}));
+  expect_ok(vos({"precompute", (dir / "ball.bin").string(), "--dims", "20,20,20", "--type", "uint8", "--spacing", "0.5",
+                 "--iso", "100", "--cones", "2", "--lines", "2", "-o", model}));
   const Result info = vos({"info", model});
   EXPECT_NE(info.out.find("read from   " + (dir / "ball.bin").string()), std::string::npos) << show(info);
   EXPECT_NE(info.out.find("--dims 20,20,20 --type uint8 --spacing 0.5,0.5,0.5"), std::string::npos) << show(info);
@@ -113,7 +114,8 @@ TEST(CliModelSource, CommandsFindTheVolumeTheModelWasMadeFrom) {
   fs::create_directories(moved);
   fs::rename(dir / "ball.bin", moved / "ball.bin");
   fs::rename(model, moved / "ball.vos");
-  const Result again = vos({"reference", (moved / "ball.vos").string(), "--size", "24", "-o", (dir / "ref2.png").string()});
+  const Result again =
+      vos({"reference", (moved / "ball.vos").string(), "--size", "24", "-o", (dir / "ref2.png").string()});
   expect_ok(again);
   EXPECT_EQ(slurp(dir / "ref.png"), slurp(dir / "ref2.png"));
   // A raw flag overrides the recorded one (here: a wrong spacing, caught by the content hash).
@@ -122,7 +124,8 @@ TEST(CliModelSource, CommandsFindTheVolumeTheModelWasMadeFrom) {
                (moved / "ball.vos").string() + ": its volume");
   // Gone: the error names the model and says what to do.
   fs::remove(moved / "ball.bin");
-  const Result gone = vos({"reference", (moved / "ball.vos").string(), "--size", "24", "-o", (dir / "ref3.png").string()});
+  const Result gone =
+      vos({"reference", (moved / "ball.vos").string(), "--size", "24", "-o", (dir / "ref3.png").string()});
   expect_error(gone, (moved / "ball.vos").string() + ": its volume");
   EXPECT_NE(gone.err.find("--volume"), std::string::npos) << show(gone);
   EXPECT_FALSE(fs::exists(dir / "ref3.png"));

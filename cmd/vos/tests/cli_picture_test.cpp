@@ -26,10 +26,13 @@ TEST(CliRender, PicturesOrbitsAndFailures) {
   EXPECT_EQ(slurp(dir / "o_000.png"), slurp(dir / "a.png"));
 
   const auto before = listing(dir);
-  expect_error(vos({"render", m, "--size", "0", "-o", (dir / "c.png").string()}), "--size: image sides must be 1..16384");
-  expect_error(vos({"render", m, "--samples", "17", "-o", (dir / "c.png").string()}), "--samples: must be between 1 and 16");
+  expect_error(vos({"render", m, "--size", "0", "-o", (dir / "c.png").string()}),
+               "--size: image sides must be 1..16384");
+  expect_error(vos({"render", m, "--samples", "17", "-o", (dir / "c.png").string()}),
+               "--samples: must be between 1 and 16");
   expect_error(vos({"render", m, "--background", "2,0,0", "-o", (dir / "c.png").string()}), "--background:");
-  expect_error(vos({"render", m, "--mode", "x-ray", "-o", (dir / "c.png").string()}), "--mode: 'x-ray' is not one of vos, surface");
+  expect_error(vos({"render", m, "--mode", "x-ray", "-o", (dir / "c.png").string()}),
+               "--mode: 'x-ray' is not one of vos, surface");
   expect_error(vos({"render", m, "-o", (dir / "nope/c.png").string()}), (dir / "nope/c.png").string() + ": folder");
   expect_error(vos({"render", m, "-o", m}), m + ": is also an input");
   expect_error(vos({"render", (dir / "missing.vos").string(), "-o", (dir / "c.png").string()}),
@@ -91,9 +94,9 @@ TEST(CliCompare, MetricsBackgroundSyntaxAndErrors) {
   EXPECT_NE(black.out, a.out);  // the colour matters: other pixels are foreground
   expect_ok(vos({"render", m, "--size", "20", "-o", (dir / "small.png").string()}));
   const auto before = listing(dir);
-  expect_error(vos({"compare", (dir / "r.png").string(), (dir / "small.png").string(), "--diff",
-                    (dir / "diff.png").string()}),
-               (dir / "small.png").string() + ": is 20x20");
+  expect_error(
+      vos({"compare", (dir / "r.png").string(), (dir / "small.png").string(), "--diff", (dir / "diff.png").string()}),
+      (dir / "small.png").string() + ": is 20x20");
   expect_error(vos({"compare", (dir / "r.png").string()}), "compare: the b argument is missing");
   expect_error(vos({"compare", (dir / "r.png").string(), (dir / "d.png").string(), "--background", "300,0,0"}),
                "--background:");
@@ -104,7 +107,7 @@ TEST(CliEvaluate, ScoresAndWritesOutputsOnlyOnSuccess) {
   const auto dir = testing::temp_dir();
   const std::string m = spheres_model().string();
   const Result ok = vos({"evaluate", m, "--views", "2", "--size", "24", "--json", (dir / "e.json").string(), "--save",
-                      (dir / "pics").string()});
+                         (dir / "pics").string()});
   expect_ok(ok);
   EXPECT_NE(ok.out.find("nearest  PSNR"), std::string::npos) << show(ok);
   EXPECT_NE(ok.out.find("blend    PSNR"), std::string::npos) << show(ok);
@@ -115,7 +118,8 @@ TEST(CliEvaluate, ScoresAndWritesOutputsOnlyOnSuccess) {
   expect_error(vos({"evaluate", m, "--views", "2", "--size", "24", "--volume", "phantom:spheres:32", "--json",
                     (dir / "f.json").string(), "--save", (dir / "fpics").string()}),
                "--volume:");
-  expect_error(vos({"evaluate", m, "--views", "0", "--json", (dir / "f.json").string()}), "--views: must be between 1 and 3600");
+  expect_error(vos({"evaluate", m, "--views", "0", "--json", (dir / "f.json").string()}),
+               "--views: must be between 1 and 3600");
   expect_error(vos({"evaluate", m, "--configs", "3x", "--json", (dir / "f.json").string()}), "--configs:");
   expect_error(vos({"evaluate", m, "--select", "all"}), "--select:");
   EXPECT_EQ(listing(dir), before);
@@ -125,11 +129,13 @@ TEST(CliDemo, MakesItsFolderOnlyWhenDone) {
   const auto dir = testing::temp_dir();
   const Result ok = vos({"demo", "-o", (dir / "demo").string(), "--size", "48", "--cones", "2", "--lines", "4"});
   expect_ok(ok);
-  for (const char* f : {"surface.png", "vos_intensity.png", "vos_position_ends.png", "vos_position_mid.png", "fruit.vos"})
+  for (const char* f :
+       {"surface.png", "vos_intensity.png", "vos_position_ends.png", "vos_position_mid.png", "fruit.vos"})
     EXPECT_TRUE(fs::exists(dir / "demo" / f)) << f;
   expect_ok(vos({"info", (dir / "demo/fruit.vos").string()}));
   expect_error(vos({"demo", "-o", (dir / "demo2").string(), "--size", "48", "--cones", "0"}), "--cones:");
-  expect_error(vos({"demo", "-o", (dir / "no/such/demo").string(), "--size", "48"}), (dir / "no/such/demo").string() + ": folder");
+  expect_error(vos({"demo", "-o", (dir / "no/such/demo").string(), "--size", "48"}),
+               (dir / "no/such/demo").string() + ": folder");
   EXPECT_FALSE(fs::exists(dir / "demo2"));
 }
 

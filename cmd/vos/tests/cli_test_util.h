@@ -38,10 +38,10 @@ inline std::string slurp(const fs::path& p) {
 // Runs `vos args...` in `cwd` (stdin /dev/null, not a terminal: no progress lines).
 inline Result vos(const std::vector<std::string>& args, const fs::path& cwd = fs::current_path()) {
   static int counter = 0;
-  const fs::path out = fs::temp_directory_path() / ("vos_cli_" + std::to_string(::getpid()) + "_" +
-                                                     std::to_string(counter) + ".out");
-  const fs::path err = fs::temp_directory_path() / ("vos_cli_" + std::to_string(::getpid()) + "_" +
-                                                     std::to_string(counter++) + ".err");
+  const fs::path out =
+      fs::temp_directory_path() / ("vos_cli_" + std::to_string(::getpid()) + "_" + std::to_string(counter) + ".out");
+  const fs::path err =
+      fs::temp_directory_path() / ("vos_cli_" + std::to_string(::getpid()) + "_" + std::to_string(counter++) + ".err");
   std::vector<std::string> argv_s = {VOS_EXE};
   argv_s.insert(argv_s.end(), args.begin(), args.end());
   std::vector<char*> argv;
@@ -70,7 +70,9 @@ inline Result vos(const std::vector<std::string>& args, const fs::path& cwd = fs
   return r;
 }
 
-inline std::string show(const Result& r) { return "rc " + std::to_string(r.rc) + "\nstdout:\n" + r.out + "stderr:\n" + r.err; }
+inline std::string show(const Result& r) {
+  return "rc " + std::to_string(r.rc) + "\nstdout:\n" + r.out + "stderr:\n" + r.err;
+}
 
 // An argument or input error: exit 1, exactly one line on stderr, "vos: " + starting with
 // `prefix` (when given); nothing on stdout unless `allow_stdout`.
@@ -104,7 +106,8 @@ inline fs::path spheres_model() {
     fs::remove_all(dir);
     fs::create_directories(dir);
     const fs::path m = dir / "spheres.vos";
-    const Result r = vos({"precompute", "phantom:spheres:24", "--iso", "150", "--cones", "2", "--lines", "4", "-o", m.string()});
+    const Result r =
+        vos({"precompute", "phantom:spheres:24", "--iso", "150", "--cones", "2", "--lines", "4", "-o", m.string()});
     EXPECT_EQ(r.rc, 0) << show(r);
     return m;
   }();

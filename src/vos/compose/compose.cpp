@@ -49,8 +49,8 @@ Settings settings_for(const TransferFunction& tf, const ComposeOptions& o) {
   const glm::vec3 s = o.surface_color.value_or(tf.surface_color);
   for (int c = 0; c < 3; ++c)
     if (!(s[c] >= 0.0f && s[c] <= 1.0f)) throw Error("compose: surface colour", "component outside [0, 1]");
-  return {termination, stop_transmittance(termination), o.blend_surface.value_or(tf.blend_surface), s,
-          o.shading.value_or(kDefaultSampleShading), o.light};
+  return {termination, stop_transmittance(termination),           o.blend_surface.value_or(tf.blend_surface),
+          s,           o.shading.value_or(kDefaultSampleShading), o.light};
 }
 
 void check_store(const SampleStore& st) {
@@ -136,16 +136,18 @@ Tables bake(const SampleStore& st, const TransferFunction& tf, ComposeWorkspace:
   };
   const std::size_t q_lo = code_of(x_lo, false), q_hi = code_of(x_hi, true);
   if (q_hi - q_lo + 1 > 8192) {
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(q_lo, q_hi + 1, 4096), [&](const auto& range) {
-      for (std::size_t q = range.begin(); q != range.end(); ++q) eval(q);
-    }, tbb::simple_partitioner());
+    tbb::parallel_for(
+        tbb::blocked_range<std::size_t>(q_lo, q_hi + 1, 4096),
+        [&](const auto& range) {
+          for (std::size_t q = range.begin(); q != range.end(); ++q) eval(q);
+        },
+        tbb::simple_partitioner());
   } else {
     for (std::size_t q = q_lo; q <= q_hi; ++q) eval(q);
   }
   std::fill(lut, lut + q_lo, lut[q_lo]);
   std::fill(lut + q_hi + 1, lut + kCodes, lut[q_hi]);
-  for (int q = 0; q < 256; ++q)
-    pos[q] = tf.position_factor(SampleStore::position_value(static_cast<std::uint8_t>(q)));
+  for (int q = 0; q < 256; ++q) pos[q] = tf.position_factor(SampleStore::position_value(static_cast<std::uint8_t>(q)));
   return {lut, pos};
 }
 
@@ -244,9 +246,7 @@ VOS_AVX2 inline __m256i unorm8_unclamped_avx2(__m256 v) {
   return _mm256_cvttps_epi32(_mm256_add_ps(_mm256_mul_ps(v, _mm256_set1_ps(255.0f)), _mm256_set1_ps(0.5f)));
 }
 
-VOS_AVX2 inline __m128 load_entry(const LutEntry* lut, std::uint32_t q) {
-  return _mm_load_ps(&lut[q].r);
-}
+VOS_AVX2 inline __m128 load_entry(const LutEntry* lut, std::uint32_t q) { return _mm_load_ps(&lut[q].r); }
 
 template <bool WithT>
 VOS_AVX2 std::uint64_t rays_avx2(const Job& j, std::size_t r0, std::size_t r1, std::uint64_t s, ChunkStats& cs) {
@@ -281,8 +281,7 @@ VOS_AVX2 std::uint64_t rays_avx2(const Job& j, std::size_t r0, std::size_t r1, s
     // Inclusive prefix sum of the 8 counts: within each 128-bit half, then carry the low half.
     __m256i incl = _mm256_add_epi32(n, _mm256_slli_si256(n, 4));
     incl = _mm256_add_epi32(incl, _mm256_slli_si256(incl, 8));
-    incl = _mm256_add_epi32(
-        incl, _mm256_and_si256(_mm256_permutevar8x32_epi32(incl, _mm256_set1_epi32(3)), high_half));
+    incl = _mm256_add_epi32(incl, _mm256_and_si256(_mm256_permutevar8x32_epi32(incl, _mm256_set1_epi32(3)), high_half));
     const std::uint32_t group = static_cast<std::uint32_t>(_mm256_extract_epi32(incl, 7));
     __m256i m = _mm256_max_epu32(n, _mm256_permute2x128_si256(n, n, 1));
     m = _mm256_max_epu32(m, _mm256_shuffle_epi32(m, 0x4e));
@@ -304,7 +303,8 @@ VOS_AVX2 std::uint64_t rays_avx2(const Job& j, std::size_t r0, std::size_t r1, s
     __m256i composed = zero_i;
     for (int i = 0; i < max_n; ++i) {
       const __m256i iv = _mm256_set1_epi32(i);
-      const __m256 act = _mm256_and_ps(_mm256_castsi256_ps(_mm256_cmpgt_epi32(n, iv)), _mm256_cmp_ps(t, stop, _CMP_GT_OQ));
+      const __m256 act =
+          _mm256_and_ps(_mm256_castsi256_ps(_mm256_cmpgt_epi32(n, iv)), _mm256_cmp_ps(t, stop, _CMP_GT_OQ));
       if (_mm256_testz_ps(act, act)) break;
       const std::uint16_t* q = j.qi + s + i;
       // Entries of lanes (l, l+4) share a register; a 4×4 transpose per 128-bit half then
@@ -419,8 +419,8 @@ double ms_since(std::chrono::steady_clock::time_point t0) {
 }
 
 // Profile layout: every ray through compose_profile_ray() (profile_ray.h).
-ChunkStats compose_profile_chunk(const SampleStore& st, const ProfileTables& tab, const Settings& set,
-                                 glm::u8vec4* out, std::uint32_t v0, std::uint32_t v1) {
+ChunkStats compose_profile_chunk(const SampleStore& st, const ProfileTables& tab, const Settings& set, glm::u8vec4* out,
+                                 std::uint32_t v0, std::uint32_t v1) {
   ChunkStats cs;
   const std::uint32_t k = st.lines_per_vertex;
   const std::uint64_t total = st.intensity.size();
@@ -474,8 +474,8 @@ bool compose_avx2_available() {
 #endif
 }
 
-void compose_into(const SampleStore& store, const TransferFunction& tf, LineColors& out,
-                  const ComposeOptions& options, ComposeStats* stats) {
+void compose_into(const SampleStore& store, const TransferFunction& tf, LineColors& out, const ComposeOptions& options,
+                  ComposeStats* stats) {
   const auto t0 = std::chrono::steady_clock::now();
   tf.validate();
   check_store(store);
@@ -525,8 +525,8 @@ void compose_into(const SampleStore& store, const TransferFunction& tf, LineColo
   out.vertex_count = store.vertex_count;
   out.lines_per_vertex = store.lines_per_vertex;
   out.rgba.resize(store.ray_total());
-  const Job job{store.ray_count.data(), store.intensity.data(), store.position.data(), store.intensity.size(),
-                tab, set, out.rgba.data()};
+  const Job job{store.ray_count.data(), store.intensity.data(), store.position.data(), store.intensity.size(), tab, set,
+                out.rgba.data()};
   const std::uint32_t chunk = std::max<std::uint32_t>(1, options.chunk_vertices);
   const bool with_t = tf.mode != OpacityMode::Intensity;
   const bool avx2 = options.kernel != ComposeKernel::Portable && compose_avx2_available();

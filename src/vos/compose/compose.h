@@ -47,10 +47,10 @@
 #include <memory>
 #include <optional>
 
-#include "vos/model/line_colors.h"
 #include "vos/compose/composite.h"
 #include "vos/compose/dvr_table.h"
 #include "vos/compose/transfer_function.h"
+#include "vos/model/line_colors.h"
 #include "vos/model/sample_store.h"
 
 namespace vos {
@@ -109,13 +109,13 @@ bool compose_avx2_available();
 
 struct ComposeStats {
   std::uint64_t rays = 0;
-  std::uint64_t empty_rays = 0;        // rays without samples (show the surface colour)
-  std::uint64_t terminated_rays = 0;   // stopped early (A ≥ termination before the last sample)
-  std::uint64_t samples = 0;           // stored samples
-  std::uint64_t samples_composed = 0;  // samples actually composited
-  std::uint64_t alpha_sum = 0;         // Σ of the 8-bit A of all rays (mean_alpha())
-  double bake_ms = 0.0;                // table bake
-  double total_ms = 0.0;               // bake + composition, wall clock
+  std::uint64_t empty_rays = 0;                    // rays without samples (show the surface colour)
+  std::uint64_t terminated_rays = 0;               // stopped early (A ≥ termination before the last sample)
+  std::uint64_t samples = 0;                       // stored samples
+  std::uint64_t samples_composed = 0;              // samples actually composited
+  std::uint64_t alpha_sum = 0;                     // Σ of the 8-bit A of all rays (mean_alpha())
+  double bake_ms = 0.0;                            // table bake
+  double total_ms = 0.0;                           // bake + composition, wall clock
   ComposeKernel kernel = ComposeKernel::Portable;  // the one that ran
 
   double mean_alpha() const { return rays ? double(alpha_sum) / (255.0 * double(rays)) : 0.0; }
@@ -124,8 +124,8 @@ struct ComposeStats {
 
 // Throws vos::Error if the TF is invalid (TransferFunction::validate), the store is
 // inconsistent, or intensity_scale is not finite and > 0.
-LineColors compose(const SampleStore& store, const TransferFunction& tf,
-                   const ComposeOptions& options = {}, ComposeStats* stats = nullptr);
+LineColors compose(const SampleStore& store, const TransferFunction& tf, const ComposeOptions& options = {},
+                   ComposeStats* stats = nullptr);
 
 // Same, into `out` (resized; its storage is reused when large enough).
 void compose_into(const SampleStore& store, const TransferFunction& tf, LineColors& out,
@@ -134,7 +134,7 @@ void compose_into(const SampleStore& store, const TransferFunction& tf, LineColo
 // The straightforward version: per sample TransferFunction::color_at / intensity_factor /
 // position_factor on the real intensity, composite.h compositing, single-threaded. For tests
 // and as the definition compose() must match; ~10–50× slower.
-LineColors compose_reference(const SampleStore& store, const TransferFunction& tf,
-                             const ComposeOptions& options = {}, ComposeStats* stats = nullptr);
+LineColors compose_reference(const SampleStore& store, const TransferFunction& tf, const ComposeOptions& options = {},
+                             ComposeStats* stats = nullptr);
 
 }  // namespace vos

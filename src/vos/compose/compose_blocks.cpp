@@ -49,40 +49,36 @@ void compose_model(const ModelReader& reader, int level, const TransferFunction&
   std::uint32_t next = 0;
   tbb::parallel_pipeline(
       pool.size(),
-      tbb::make_filter<void, Token*>(tbb::filter_mode::serial_in_order,
-                                     [&](tbb::flow_control& fc) -> Token* {
-                                       if (next >= nb) {
-                                         fc.stop();
-                                         return nullptr;
-                                       }
-                                       Token* t = nullptr;
-                                       if (!free.try_pop(t)) throw Error("compose", "internal: no free block buffer");
-                                       t->block = next++;
-                                       return t;
-                                     }) &
-          tbb::make_filter<Token*, Token*>(tbb::filter_mode::parallel,
-                                           [&](Token* t) {
-                                             reader.read_block(level, t->block, t->store, &t->read, skip);
-                                             ComposeOptions o = options;
-                                             o.workspace = &t->compose;
-                                             compose_into(t->store, tf, t->colors, o, &t->stats);
-                                             const std::uint32_t v0 = reader.block_range(level, t->block).first;
-                                             if (!t->colors.rgba.empty())
-                                               std::memcpy(out.rgba.data() + std::size_t(v0) * k, t->colors.rgba.data(),
-                                                           t->colors.rgba.size() * sizeof(glm::u8vec4));
-                                             return t;
-                                           }) &
-          tbb::make_filter<Token*, void>(tbb::filter_mode::serial_in_order, [&](Token* t) {
-            total.rays += t->stats.rays;
-            total.empty_rays += t->stats.empty_rays;
-            total.terminated_rays += t->stats.terminated_rays;
-            total.samples += t->stats.samples;
-            total.samples_composed += t->stats.samples_composed;
-            total.alpha_sum += t->stats.alpha_sum;
-            total.bake_ms += t->stats.bake_ms;
-            total.kernel = t->stats.kernel;
-            free.push(t);
-          }));
+      tbb::make_filter<void, Token*>(tbb::filter_mode::serial_in_order, [&](tbb::flow_control& fc) -> Token* {
+        if (next >= nb) {
+          fc.stop();
+          return nullptr;
+        }
+        Token* t = nullptr;
+        if (!free.try_pop(t)) throw Error("compose", "internal: no free block buffer");
+        t->block = next++;
+        return t;
+      }) & tbb::make_filter<Token*, Token*>(tbb::filter_mode::parallel, [&](Token* t) {
+        reader.read_block(level, t->block, t->store, &t->read, skip);
+        ComposeOptions o = options;
+        o.workspace = &t->compose;
+        compose_into(t->store, tf, t->colors, o, &t->stats);
+        const std::uint32_t v0 = reader.block_range(level, t->block).first;
+        if (!t->colors.rgba.empty())
+          std::memcpy(out.rgba.data() + std::size_t(v0) * k, t->colors.rgba.data(),
+                      t->colors.rgba.size() * sizeof(glm::u8vec4));
+        return t;
+      }) & tbb::make_filter<Token*, void>(tbb::filter_mode::serial_in_order, [&](Token* t) {
+        total.rays += t->stats.rays;
+        total.empty_rays += t->stats.empty_rays;
+        total.terminated_rays += t->stats.terminated_rays;
+        total.samples += t->stats.samples;
+        total.samples_composed += t->stats.samples_composed;
+        total.alpha_sum += t->stats.alpha_sum;
+        total.bake_ms += t->stats.bake_ms;
+        total.kernel = t->stats.kernel;
+        free.push(t);
+      }));
   total.total_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   if (stats) *stats = total;
 }

@@ -324,7 +324,8 @@ TEST(Compose, KernelsAgreeOnEveryRayLayout) {
       const std::size_t v = ray / k;
       for (std::size_t w = v + 1; w < st.vertex_offset.size(); ++w) st.vertex_offset[w] -= n;
       const std::size_t start = st.vertex_offset[v + 1];  // the removed samples were the vertex's last
-      st.intensity.erase(st.intensity.begin() + std::ptrdiff_t(start), st.intensity.begin() + std::ptrdiff_t(start + n));
+      st.intensity.erase(st.intensity.begin() + std::ptrdiff_t(start),
+                         st.intensity.begin() + std::ptrdiff_t(start + n));
       st.position.erase(st.position.begin() + std::ptrdiff_t(start), st.position.begin() + std::ptrdiff_t(start + n));
     }
     TransferFunction tf;

@@ -90,14 +90,11 @@ inline std::uint8_t unorm8(float v) {
   const float c = v > 0.0f ? (v < 1.0f ? v : 1.0f) : 0.0f;  // also maps NaN to 0
   return static_cast<std::uint8_t>(c * 255.0f + 0.5f);
 }
-inline glm::u8vec4 to_rgba8(glm::vec4 c) {
-  return {unorm8(c.x), unorm8(c.y), unorm8(c.z), unorm8(c.w)};
-}
+inline glm::u8vec4 to_rgba8(glm::vec4 c) { return {unorm8(c.x), unorm8(c.y), unorm8(c.z), unorm8(c.w)}; }
 
 // Composites samples 0..n−1 front to back; `sample(i)` returns the ShadedSample of sample i.
 // Returns the number of samples composed (< n when the ray terminated early).
-template <class SampleFn>
-inline int composite_ray(RayAccumulator& ray, int n, float termination, SampleFn&& sample) {
+template <class SampleFn> inline int composite_ray(RayAccumulator& ray, int n, float termination, SampleFn&& sample) {
   const float stop_t = stop_transmittance(termination);
   for (int i = 0; i < n; ++i) {
     composite_sample(ray, sample(i));

@@ -7,8 +7,8 @@
 // Entries. n entries e = 0 … n−1 over the real values [lo, hi] (the volume's range):
 // x_e = lo + e·w, w = (hi − lo)/(n − 1); entry e holds the TF's straight colour c_e and
 // opacity α0_e = clamp(intensity_factor(x_e), 0, 1) (intensity opacity; 1 in Position mode,
-// whose position factor only VoS rays can apply — conventional DVR refuses such a TF). A value x uses the nearest entry: e(x) = ⌊(x − lo)/w + ½⌋,
-// clamped (what VTK's fixed-point ray caster does with its tables).
+// whose position factor only VoS rays can apply — conventional DVR refuses such a TF). A value x uses the nearest
+// entry: e(x) = ⌊(x − lo)/w + ½⌋, clamped (what VTK's fixed-point ray caster does with its tables).
 //
 // Opacity unit distance. α0 is the opacity of a slab one `unit_mm` thick (the volume's smallest
 // spacing). A sample standing for a step Δ mm gets α = 1 − (1 − α0)^(Δ/unit) (opacity
@@ -40,11 +40,11 @@ struct DvrTable {
   double entries_per_unit = 0.0;  // (n − 1)/(hi − lo): x → (x − lo)·this + ½ = entry coordinate
   double step_ratio = 1.0;        // Δ/unit of point[]
   double unit_mm = 1.0;
-  std::vector<glm::vec4> point;   // straight rgb, corrected α
-  std::vector<float> alpha0;      // α0_e (uncorrected), for position-opacity modes
-  std::vector<double> tau;        // τ_e per mm
-  std::vector<double> I;          // n + 1: I at the lower boundary of entry e (I[n]: upper end)
-  std::vector<glm::dvec3> J;      // n + 1
+  std::vector<glm::vec4> point;  // straight rgb, corrected α
+  std::vector<float> alpha0;     // α0_e (uncorrected), for position-opacity modes
+  std::vector<double> tau;       // τ_e per mm
+  std::vector<double> I;         // n + 1: I at the lower boundary of entry e (I[n]: upper end)
+  std::vector<glm::dvec3> J;     // n + 1
 
   // Entry coordinate u = (x − lo)·entries_per_unit + ½ (entry = ⌊u⌋, clamped to [0, n−1]).
   int entry_of(double x) const;

@@ -23,10 +23,10 @@
 // middle sample repeated m_i − 1 times.
 // Early termination after any step once T ≤ 1 − termination (compose/composite.h).
 #include <algorithm>
-#include <utility>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <utility>
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -47,20 +47,20 @@ struct ShadeTable {
 ShadeTable make_shade_table(const SampleLight& light);
 
 struct ProfileTables {
-  int n = 0;                    // DVR table entries
+  int n = 0;  // DVR table entries
   // Code q → entry coordinate u = q·code_a + code_b (DvrTable::entry_of's u: entry = ⌊u⌋).
   double code_a = 1.0, code_b = 0.5;
-  double step_mm = 1.0;         // Δ
-  double inv_w = 1.0;           // 1 / entry width (real units)
+  double step_mm = 1.0;  // Δ
+  double inv_w = 1.0;    // 1 / entry width (real units)
   // Per entry e: the point sample (premultiplied c·α and α for the step Δ), the straight
   // colour, the prefix integrals at the entry's lower boundary and their slopes inside it.
-  std::vector<glm::vec4> point;     // (c·α, α)
-  std::vector<glm::vec3> color;     // c
-  std::vector<double> alpha0;       // α0 (uncorrected; position-opacity modes)
-  std::vector<double> I, tw;        // I(lower boundary), τ·w
-  std::vector<glm::dvec3> J, ctw;   // J(lower boundary), c·τ·w
-  std::vector<double> tau;          // τ per mm
-  double step_ratio = 1.0;          // Δ / unit
+  std::vector<glm::vec4> point;    // (c·α, α)
+  std::vector<glm::vec3> color;    // c
+  std::vector<double> alpha0;      // α0 (uncorrected; position-opacity modes)
+  std::vector<double> I, tw;       // I(lower boundary), τ·w
+  std::vector<glm::dvec3> J, ctw;  // J(lower boundary), c·τ·w
+  std::vector<double> tau;         // τ per mm
+  double step_ratio = 1.0;         // Δ / unit
   bool shading = false;
   ShadeTable shade{};
   OpacityMode mode = OpacityMode::Intensity;
@@ -94,14 +94,18 @@ namespace detail {
 inline float one_minus_exp_neg(float x) {
   if (!(x > 0.0f)) return 0.0f;
   if (x < 0.5f)
-    return x * (1.0f - x * (0.5f - x * (1.0f / 6.0f -
-                                        x * (1.0f / 24.0f - x * (1.0f / 120.0f - x * (1.0f / 720.0f - x * (1.0f / 5040.0f)))))));
+    return x * (1.0f -
+                x * (0.5f - x * (1.0f / 6.0f - x * (1.0f / 24.0f - x * (1.0f / 120.0f -
+                                                                        x * (1.0f / 720.0f - x * (1.0f / 5040.0f)))))));
   if (x > 87.0f) return 1.0f;
-  const float t = -x * 1.4426950408889634f;  // ≤ −0.72
-  const int i = static_cast<int>(t - 0.5f);  // round to nearest (t < 0: truncation of t − ½)
+  const float t = -x * 1.4426950408889634f;             // ≤ −0.72
+  const int i = static_cast<int>(t - 0.5f);             // round to nearest (t < 0: truncation of t − ½)
   const float f = (t - float(i)) * 0.693147180559945f;  // ln 2 · [−½, ½]
   const float p =
-      1.0f + f * (1.0f + f * (0.5f + f * (1.0f / 6.0f + f * (1.0f / 24.0f + f * (1.0f / 120.0f + f * (1.0f / 720.0f + f * (1.0f / 5040.0f)))))));
+      1.0f +
+      f * (1.0f +
+           f * (0.5f + f * (1.0f / 6.0f +
+                            f * (1.0f / 24.0f + f * (1.0f / 120.0f + f * (1.0f / 720.0f + f * (1.0f / 5040.0f)))))));
   std::uint32_t bits;
   std::memcpy(&bits, &p, 4);
   bits += static_cast<std::uint32_t>(i) << 23;  // p·2^i (i ≥ −126 here)
@@ -113,8 +117,6 @@ inline float one_minus_exp_neg(float x) {
 inline glm::vec3 shaded(const ProfileTables& t, glm::vec3 c, int code) {
   return t.shading ? c * t.shade.diffuse[code] + glm::vec3(t.shade.specular[code]) : c;
 }
-
-
 
 }  // namespace detail
 
@@ -195,8 +197,8 @@ inline KnotContribution knot_contribution(const ProfileTables& t, std::uint16_t 
   // value span, N = ⌈D / kMaxPieceDepth⌉ (at most one per dropped sample), composited front to
   // back — the point-sampled sum in the limit, one piece for the thin segments that dominate.
   constexpr double kMaxPieceDepth = 0.25;
-  const int pieces = whole.first <= kMaxPieceDepth ? 1
-                     : int(std::min(double(m - 1), std::ceil(whole.first / kMaxPieceDepth)));
+  const int pieces =
+      whole.first <= kMaxPieceDepth ? 1 : int(std::min(double(m - 1), std::ceil(whole.first / kMaxPieceDepth)));
   auto add = [&](double optical, glm::vec3 col, int code) {
     const float alpha = detail::one_minus_exp_neg(float(optical));
     if (!(alpha > 0.0f)) return;
@@ -228,8 +230,9 @@ inline int compose_profile_ray(const ProfileTables& t, const std::uint16_t* q, c
     for (int i = 0; i < n; ++i) K += steps[i];
   for (int i = 0; i < n; ++i) {
     const int m = i + 1 < n ? steps[i] : 1;
-    const KnotContribution kc = knot_contribution(t, q[i], m, shade ? shade[i] : kShadeNone,
-                                                  shade_mid ? shade_mid[i] : kShadeNone, i + 1 < n ? q[i + 1] : q[i], k, K);
+    const KnotContribution kc =
+        knot_contribution(t, q[i], m, shade ? shade[i] : kShadeNone, shade_mid ? shade_mid[i] : kShadeNone,
+                          i + 1 < n ? q[i + 1] : q[i], k, K);
     composite_sample(acc, kc.premultiplied, kc.alpha);
     k += steps[i];
     if (ray_done(acc, t.stop_t)) return i + 1;

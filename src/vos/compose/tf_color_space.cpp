@@ -41,9 +41,12 @@ bool parse_color_space(std::string_view text, ColorSpace& out) {
   std::string t;
   for (char c : text) t += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   static const std::pair<const char*, ColorSpace> names[] = {
-      {"rgb", ColorSpace::RGB},          {"hsv", ColorSpace::HSV},
-      {"lab", ColorSpace::Lab},          {"lab/ciede2000", ColorSpace::CIEDE2000},
-      {"ciede2000", ColorSpace::CIEDE2000}, {"diverging", ColorSpace::Diverging},
+      {"rgb", ColorSpace::RGB},
+      {"hsv", ColorSpace::HSV},
+      {"lab", ColorSpace::Lab},
+      {"lab/ciede2000", ColorSpace::CIEDE2000},
+      {"ciede2000", ColorSpace::CIEDE2000},
+      {"diverging", ColorSpace::Diverging},
       {"step", ColorSpace::Step},
   };
   for (const auto& [name, cs] : names)

@@ -99,16 +99,15 @@ TEST(ColorSpace, CoolToWarmAndBlueToRedRainbowAreParaViews) {
   c2w.color = {{0.0, {0.23137254902f, 0.298039215686f, 0.752941176471f}},
                {0.5, {0.865f, 0.865f, 0.865f}},
                {1.0, {0.705882352941f, 0.0156862745098f, 0.149019607843f}}};
-  const glm::dvec3 c2w_vtk[9] = {{0.231373, 0.298039, 0.752941}, {0.384119, 0.508827, 0.916791},
-                                 {0.553524, 0.688407, 0.994915}, {0.722258, 0.813498, 0.976195},
-                                 {0.865006, 0.865021, 0.865006}, {0.958908, 0.769631, 0.677996},
-                                 {0.958279, 0.602921, 0.481727}, {0.869508, 0.378497, 0.299759},
-                                 {0.705880, 0.015813, 0.149021}};
+  const glm::dvec3 c2w_vtk[9] = {
+      {0.231373, 0.298039, 0.752941}, {0.384119, 0.508827, 0.916791}, {0.553524, 0.688407, 0.994915},
+      {0.722258, 0.813498, 0.976195}, {0.865006, 0.865021, 0.865006}, {0.958908, 0.769631, 0.677996},
+      {0.958279, 0.602921, 0.481727}, {0.869508, 0.378497, 0.299759}, {0.705880, 0.015813, 0.149021}};
   TransferFunction b2r;
   b2r.color_space = ColorSpace::HSV;
   b2r.color = {{0.0, {0.0f, 0.0f, 1.0f}}, {1.0, {1.0f, 0.0f, 0.0f}}};
-  const glm::dvec3 b2r_vtk[9] = {{0, 0, 1}, {0, 0.5, 1}, {0, 1, 1}, {0, 1, 0.5}, {0, 1, 0},
-                                 {0.5, 1, 0}, {1, 1, 0}, {1, 0.5, 0}, {1, 0, 0}};
+  const glm::dvec3 b2r_vtk[9] = {{0, 0, 1},   {0, 0.5, 1}, {0, 1, 1},   {0, 1, 0.5}, {0, 1, 0},
+                                 {0.5, 1, 0}, {1, 1, 0},   {1, 0.5, 0}, {1, 0, 0}};
   for (int i = 0; i <= 8; ++i) {
     const glm::vec3 a = c2w.color_at(i / 8.0), b = b2r.color_at(i / 8.0);
     for (int k = 0; k < 3; ++k) {
@@ -146,8 +145,8 @@ TEST(ColorSpace, StepMapsAreSteps) {
 }
 
 TEST(ColorSpace, NamesRoundTrip) {
-  for (ColorSpace cs : {ColorSpace::RGB, ColorSpace::HSV, ColorSpace::Lab, ColorSpace::CIEDE2000,
-                        ColorSpace::Diverging, ColorSpace::Step}) {
+  for (ColorSpace cs : {ColorSpace::RGB, ColorSpace::HSV, ColorSpace::Lab, ColorSpace::CIEDE2000, ColorSpace::Diverging,
+                        ColorSpace::Step}) {
     ColorSpace back = ColorSpace::RGB;
     ASSERT_TRUE(parse_color_space(to_string(cs), back)) << to_string(cs);
     EXPECT_EQ(back, cs);
@@ -179,9 +178,12 @@ TEST(ColorSpace, ConversionsAreInverse) {
 TEST(ColorSpace, AgreesWithVtkItself) {
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> u(0.0, 1.0);
-  const std::pair<int, ColorSpace> spaces[] = {{VTK_CTF_RGB, ColorSpace::RGB},           {VTK_CTF_HSV, ColorSpace::HSV},
-                                               {VTK_CTF_LAB, ColorSpace::Lab},           {VTK_CTF_DIVERGING, ColorSpace::Diverging},
-                                               {VTK_CTF_LAB_CIEDE2000, ColorSpace::CIEDE2000}, {VTK_CTF_STEP, ColorSpace::Step}};
+  const std::pair<int, ColorSpace> spaces[] = {{VTK_CTF_RGB, ColorSpace::RGB},
+                                               {VTK_CTF_HSV, ColorSpace::HSV},
+                                               {VTK_CTF_LAB, ColorSpace::Lab},
+                                               {VTK_CTF_DIVERGING, ColorSpace::Diverging},
+                                               {VTK_CTF_LAB_CIEDE2000, ColorSpace::CIEDE2000},
+                                               {VTK_CTF_STEP, ColorSpace::Step}};
   for (const auto& [vtk_space, space] : spaces)
     for (int wrap = 0; wrap < 2; ++wrap)
       for (int t = 0; t < (space == ColorSpace::CIEDE2000 ? 6 : 200); ++t) {
@@ -229,7 +231,9 @@ TEST(ColorSpace, AgreesWithVtkItself) {
   }
 }
 #else
-TEST(ColorSpace, AgreesWithVtkItself) { GTEST_SKIP() << "built without VTK (-DVOS_WITH_VTK=ON, scripts/setup.sh --with-vtk)"; }
+TEST(ColorSpace, AgreesWithVtkItself) {
+  GTEST_SKIP() << "built without VTK (-DVOS_WITH_VTK=ON, scripts/setup.sh --with-vtk)";
+}
 #endif
 
 }  // namespace

@@ -60,7 +60,8 @@ std::string what_else(std::string_view t) {
   if (starts("\x1f\x8b")) return "a gzip-compressed file (a volume?)";
   if (starts("ply")) return "a PLY mesh";
   if (starts("glTF")) return "a glTF mesh";
-  if (t.size() >= 348 && (t.substr(344, 4) == std::string_view("n+1\0", 4) || t.substr(344, 4) == std::string_view("ni1\0", 4)))
+  if (t.size() >= 348 &&
+      (t.substr(344, 4) == std::string_view("n+1\0", 4) || t.substr(344, 4) == std::string_view("ni1\0", 4)))
     return "a NIfTI-1 volume";
   if (t.size() >= 132 && t.substr(128, 4) == "DICM") return "a DICOM file";
   if (starts("ObjectType") || starts("NDims")) return "a MetaImage header";
@@ -119,8 +120,8 @@ TfSource load_file(const std::string& path, const std::string& preset_name) {
     // stored in a model; any other ParaView preset is relative and follows the data.
     const bool data_values = text.find("\"vosDataValues\": true") != std::string::npos;
     s.units = data_values ? TfUnits::Absolute : TfUnits::Relative;
-    s.description = (data_values ? "vos transfer function " : "ParaView preset ") + quoted_name(s.tf.name) +
-                    " from " + path;
+    s.description =
+        (data_values ? "vos transfer function " : "ParaView preset ") + quoted_name(s.tf.name) + " from " + path;
     return s;
   }
   throw Error(path, what_else(text) + " (vos reads ParaView JSON presets and Slicer presets.xml, .vp and .vp.json)");
@@ -143,8 +144,9 @@ TfSource load_tf_source(const std::string& spec, const std::string& preset_name)
     if (!is_slicer_preset(name)) {
       std::string list;
       for (const auto& n : slicer_preset_names()) list += (list.empty() ? "" : ", ") + n;
-      throw Error(spec, "not a built-in Slicer preset (" + list + "); for another one give Slicer's presets.xml: "
-                        "--tf presets.xml --tf-name NAME");
+      throw Error(spec, "not a built-in Slicer preset (" + list +
+                            "); for another one give Slicer's presets.xml: "
+                            "--tf presets.xml --tf-name NAME");
     }
     return from_slicer(slicer_preset(name), "Slicer preset " + name + " (built-in copy)");
   }

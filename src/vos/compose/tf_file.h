@@ -43,9 +43,9 @@ std::string known_tf_names();
 // ---- compatibility (callers before tf_placement existed) ------------------------------------
 
 struct TfLoadOptions {
-  IntensityRange range;        // where built-in presets land (see preset_range_for)
-  bool rescale_file = false;   // also map a file's [first x, last x] onto `range`
-  std::string preset_name;     // pick this preset from a file holding several
+  IntensityRange range;       // where built-in presets land (see preset_range_for)
+  bool rescale_file = false;  // also map a file's [first x, last x] onto `range`
+  std::string preset_name;    // pick this preset from a file holding several
 };
 // vos presets placed on options.range; files and Slicer presets as written (or, with
 // rescale_file, mapped onto options.range as ParaView would).

@@ -118,8 +118,8 @@ namespace {
 // ---- reading ----------------------------------------------------------------------------------
 
 // A flat number array whose length is a multiple of `group`.
-std::vector<double> number_array(std::string_view what, const Json::Value& a, const char* field,
-                                 std::size_t group, const char* layout) {
+std::vector<double> number_array(std::string_view what, const Json::Value& a, const char* field, std::size_t group,
+                                 const char* layout) {
   if (!a.isArray()) fail(what, field, "expected an array, got " + json_kind(a));
   std::vector<double> v;
   v.reserve(a.size());
@@ -132,8 +132,9 @@ std::vector<double> number_array(std::string_view what, const Json::Value& a, co
     v.push_back(d);
   }
   if (v.size() % group != 0)
-    fail(what, field, std::to_string(v.size()) + " numbers is not a multiple of " + std::to_string(group) + " (" +
-                          layout + " per point)");
+    fail(what, field,
+         std::to_string(v.size()) + " numbers is not a multiple of " + std::to_string(group) + " (" + layout +
+             " per point)");
   return v;
 }
 
@@ -176,9 +177,8 @@ double annotation_value(std::string_view what, const Json::Value& v, Json::Array
 }
 
 TransferFunction parse_preset(const Json::Value& obj, std::string_view what) {
-  static const char* ours[] = {"vosPositionOpacity", "vosOpacityMode",  "vosSurfaceColor",
-                               "vosBlendSurface",    "vosTermination", "vosRGBShape",
-                               "vosDataValues"};
+  static const char* ours[] = {"vosPositionOpacity", "vosOpacityMode", "vosSurfaceColor", "vosBlendSurface",
+                               "vosTermination",     "vosRGBShape",    "vosDataValues"};
   for (const std::string& k : obj.getMemberNames())
     if (k.rfind("vos", 0) == 0 && std::find(std::begin(ours), std::end(ours), k) == std::end(ours))
       fail(what, printable(k.substr(0, 60)),
@@ -205,12 +205,13 @@ TransferFunction parse_preset(const Json::Value& obj, std::string_view what) {
   if (obj.isMember("RGBPoints")) {
     const auto rgb = number_array(what, obj["RGBPoints"], "RGBPoints", 4, "x, r, g, b");
     for (std::size_t i = 0; i < rgb.size(); i += 4)
-      tf.color.push_back({rgb[i], {unit_component(rgb[i + 1]), unit_component(rgb[i + 2]), unit_component(rgb[i + 3])}});
+      tf.color.push_back(
+          {rgb[i], {unit_component(rgb[i + 1]), unit_component(rgb[i + 2]), unit_component(rgb[i + 3])}});
     if (obj.isMember("vosRGBShape")) {
       const auto sh = number_array(what, obj["vosRGBShape"], "vosRGBShape", 2, "midpoint, sharpness");
       if (sh.size() != 2 * tf.color.size())
-        fail(what, "vosRGBShape", std::to_string(sh.size() / 2) + " pairs for " + std::to_string(tf.color.size()) +
-                                      " RGBPoints points");
+        fail(what, "vosRGBShape",
+             std::to_string(sh.size() / 2) + " pairs for " + std::to_string(tf.color.size()) + " RGBPoints points");
       for (std::size_t i = 0; i < tf.color.size(); ++i)
         tf.color[i].midpoint = as_float(sh[2 * i]), tf.color[i].sharpness = as_float(sh[2 * i + 1]);
     }
@@ -218,7 +219,8 @@ TransferFunction parse_preset(const Json::Value& obj, std::string_view what) {
     tf.indexed = true;
     const auto rgb = number_array(what, obj["IndexedColors"], "IndexedColors", 3, "r, g, b");
     for (std::size_t i = 0; i < rgb.size(); i += 3)
-      tf.color.push_back({double(i / 3), {unit_component(rgb[i]), unit_component(rgb[i + 1]), unit_component(rgb[i + 2])}});
+      tf.color.push_back(
+          {double(i / 3), {unit_component(rgb[i]), unit_component(rgb[i + 1]), unit_component(rgb[i + 2])}});
     if (obj.isMember("Annotations")) {
       const Json::Value& a = obj["Annotations"];
       if (!a.isArray() || a.size() % 2 != 0)

@@ -128,8 +128,7 @@ TEST(TransferFunctionJson, ReadsParaViewPresetFiles) {
   expect_error([] { from_json(kParaViewFile, "presets.json", "nope"); },
                {"presets.json", "no preset named \"nope\"", "Cool to Warm", "bone-ish"});
   // A single preset object works too.
-  const TransferFunction one =
-      from_json(R"({"Name":"x","RGBPoints":[0,1,0,0],"Points":[0,0.25,0.5,0]})", "one.json");
+  const TransferFunction one = from_json(R"({"Name":"x","RGBPoints":[0,1,0,0],"Points":[0,0.25,0.5,0]})", "one.json");
   EXPECT_EQ(one.color_at(7.0), glm::vec3(1, 0, 0));
   EXPECT_FLOAT_EQ(one.opacity_at(7.0), 0.25f);
 }
@@ -158,16 +157,14 @@ TEST(TransferFunctionJson, RefusesMalformedInputNamingTheField) {
   expect_error(parse("{\"RGBPoints\": [0, 1, 1, 1], \"Points\": [0, 1, 0.5]}"), {"Points", "multiple of 4"});
   expect_error(parse("{\"RGBPoints\": [0, 1, 1, 1], \"Points\": [0, 1.5, 0.5, 0]}"), {"Points", "opacity 1.5"});
   expect_error(parse("{\"RGBPoints\": [0, 1, 1, 1], \"Points\": [0, 1, 0.5, -2]}"), {"Points", "sharpness"});
-  expect_error(parse("{\"RGBPoints\": [0, 1, 1, 1], \"Points\": [9, 1, 0.5, 0, 1, 0, 0.5, 0]}"),
-               {"Points", "sorted"});
+  expect_error(parse("{\"RGBPoints\": [0, 1, 1, 1], \"Points\": [9, 1, 0.5, 0, 1, 0, 0.5, 0]}"), {"Points", "sorted"});
   expect_error(parse("{\"RGBPoints\": [0, 1, 1, 1], \"vosPositionOpacity\": [0, 1, 0.5]}"),
                {"vosPositionOpacity", "multiple of 2"});
   expect_error(parse("{\"RGBPoints\": [0, 1, 1, 1], \"vosPositionOpacity\": [0, 1, 1.5, 0]}"),
                {"vosPositionOpacity", "t 1.5", "[0, 1]"});
   expect_error(parse("{\"RGBPoints\": [0, 1, 1, 1], \"vosPositionOpacity\": [0.5, 1, 0.2, 0]}"),
                {"vosPositionOpacity", "sorted"});
-  expect_error(parse("{\"RGBPoints\": [0, 1, 1, 1], \"vosOpacityMode\": \"depth\"}"),
-               {"vosOpacityMode", "\"depth\""});
+  expect_error(parse("{\"RGBPoints\": [0, 1, 1, 1], \"vosOpacityMode\": \"depth\"}"), {"vosOpacityMode", "\"depth\""});
   expect_error(parse("{\"RGBPoints\": [0, 1, 1, 1], \"vosOpacityMode\": \"position\"}"),
                {"vosPositionOpacity", "position"});
   expect_error(parse("{\"RGBPoints\": [0, 1, 1, 1], \"vosSurfaceColor\": [1, 1]}"), {"vosSurfaceColor"});

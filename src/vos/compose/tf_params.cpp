@@ -18,7 +18,8 @@ IntensityRange parse_range(std::string_view s, std::string_view param) {
   const double lo = parse_number(s.substr(0, sep), param);
   const double hi = parse_number(s.substr(sep + 1), param);
   if (!(hi > lo)) throw ParamError(param, "needs LO < HI, got " + format_number(lo) + "," + format_number(hi));
-  if (!std::isfinite(hi - lo)) throw ParamError(param, "the range " + format_number(lo) + "," + format_number(hi) + " is too wide");
+  if (!std::isfinite(hi - lo))
+    throw ParamError(param, "the range " + format_number(lo) + "," + format_number(hi) + " is too wide");
   return {lo, hi};
 }
 
@@ -43,8 +44,9 @@ ParamTable<TfChoice> make_choice_table() {
 
   Param<C> tf;
   tf.name = "tf";
-  tf.help = "Transfer function: a ParaView preset JSON, Slicer presets.xml/.vp/.vp.json, a vos preset (ct-soft-tissue, "
-            "ct-bone, mri, fruit) or a Slicer preset name (CT-Bone, ...; also slicer:NAME)";
+  tf.help =
+      "Transfer function: a ParaView preset JSON, Slicer presets.xml/.vp/.vp.json, a vos preset (ct-soft-tissue, "
+      "ct-bone, mri, fruit) or a Slicer preset name (CT-Bone, ...; also slicer:NAME)";
   tf.kind = ParamKind::Text;
   tf.syntax = "FILE|PRESET";
   tf.get = [](const C& c) { return c.tf; };
@@ -64,8 +66,9 @@ ParamTable<TfChoice> make_choice_table() {
 
   Param<C> range;
   range.name = "range";
-  range.help = "Place the preset's reference interval (its points; [0,1] for vos presets; HU -1000..1000 for "
-               "Hounsfield presets) on LO..HI";
+  range.help =
+      "Place the preset's reference interval (its points; [0,1] for vos presets; HU -1000..1000 for "
+      "Hounsfield presets) on LO..HI";
   range.kind = ParamKind::Text;
   range.syntax = "LO,HI";
   range.get = [](const C& c) {
@@ -129,7 +132,9 @@ ParamTable<TfOverrides> make_override_table() {
   blend.name = "blend";
   blend.help = "Blend the rays over the surface colour";
   blend.kind = ParamKind::Switch;
-  blend.get = [](const O& o) { return o.blend_surface ? std::string(*o.blend_surface ? "true" : "false") : std::string(); };
+  blend.get = [](const O& o) {
+    return o.blend_surface ? std::string(*o.blend_surface ? "true" : "false") : std::string();
+  };
   blend.set = [](O& o, std::string_view s) { o.blend_surface = parse_switch(s, "blend"); };
   blend.help_default = "true";  // the TF's default (vosBlendSurface)
   v.push_back(blend);

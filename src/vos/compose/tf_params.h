@@ -57,8 +57,8 @@ void apply_overrides(TransferFunction& tf, const TfOverrides& o, std::string_vie
 // What the command knows besides the flags.
 struct TfContext {
   IntensityInfo data;
-  std::string stored_json;   // the TF stored in the model (empty: none)
-  std::string stored_what;   // names it in messages ("head.vos")
+  std::string stored_json;  // the TF stored in the model (empty: none)
+  std::string stored_what;  // names it in messages ("head.vos")
   std::string default_preset = "ct-soft-tissue";
 };
 // The data description of a model's source volume.
@@ -66,8 +66,8 @@ IntensityInfo intensity_info(const VosModel& model);
 
 struct ResolvedTf {
   TransferFunction tf;
-  std::string source;     // where it came from ("ParaView preset \"Cool to Warm\" from cm.json")
-  std::string placement;  // how it was placed (tf_placement.h PlacedTf::how); empty for a stored TF
+  std::string source;                 // where it came from ("ParaView preset \"Cool to Warm\" from cm.json")
+  std::string placement;              // how it was placed (tf_placement.h PlacedTf::how); empty for a stored TF
   std::vector<std::string> warnings;  // print them ("vos: warning: ...")
 };
 ResolvedTf resolve_transfer_function(const TfChoice& choice, const TfContext& context,

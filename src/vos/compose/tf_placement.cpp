@@ -159,10 +159,10 @@ PlacedTf place_transfer_function(TransferFunction tf, TfUnits units, const Inten
       rescale_intensities(tf, {0.0, 1.0}, to, what);
       tidy(tf, to);
       out.how = "vos preset on " + interval(to.lo, to.hi) +
-                (o.has_range ? " (--range)"
-                 : data.hounsfield ? " (the 12-bit CT range, Hounsfield data)"
+                (o.has_range                            ? " (--range)"
+                 : data.hounsfield                      ? " (the 12-bit CT range, Hounsfield data)"
                  : data.min >= 0.0 && data.max <= 255.0 ? " (8-bit data)"
-                                                         : " (the data range)");
+                                                        : " (the data range)");
       break;
     }
     case TfUnits::Hounsfield: {
@@ -184,9 +184,10 @@ PlacedTf place_transfer_function(TransferFunction tf, TfUnits units, const Inten
         rescale_intensities(tf, hu, to, what);
         out.how = "Hounsfield preset on non-HU data, HU " + interval(hu.lo, hu.hi) + " placed on min..max " +
                   interval(to.lo, to.hi);
-        out.warnings.push_back(src + ": the data have no robust percentiles (a model from an older vos?); the "
-                                     "Hounsfield preset is placed on min..max, which follows outliers; re-run "
-                                     "`vos precompute`, or give --range or --no-rescale");
+        out.warnings.push_back(src +
+                               ": the data have no robust percentiles (a model from an older vos?); the "
+                               "Hounsfield preset is placed on min..max, which follows outliers; re-run "
+                               "`vos precompute`, or give --range or --no-rescale");
       }
       break;
     }
@@ -195,7 +196,8 @@ PlacedTf place_transfer_function(TransferFunction tf, TfUnits units, const Inten
   const IntensityRange s = span_of(tf);
   if (!tf.indexed && (s.hi < data.min || s.lo > data.max))
     out.warnings.push_back(src + ": the transfer function spans " + interval(s.lo, s.hi) + " but the data lie in " +
-                           interval(data.min, data.max) + ": every sample shows its end colour (give --range, or "
+                           interval(data.min, data.max) +
+                           ": every sample shows its end colour (give --range, or "
                            "drop --no-rescale)");
   out.tf = std::move(tf);
   return out;
@@ -207,18 +209,19 @@ std::vector<std::string> describe_placement(const IntensityInfo& d) {
                   " (--no-rescale keeps their values)");
   const IntensityRange r = preset_range_for(d);
   lines.push_back("vos presets (ct-soft-tissue, ct-bone, mri, fruit): on " + interval(r.lo, r.hi) +
-                  (d.hounsfield ? " (12-bit CT range, Hounsfield data)"
+                  (d.hounsfield                     ? " (12-bit CT range, Hounsfield data)"
                    : d.min >= 0.0 && d.max <= 255.0 ? " (8-bit data)"
-                                                     : " (data range)"));
+                                                    : " (data range)"));
   if (d.hounsfield)
     lines.push_back("Hounsfield presets (CT-Bone, CT-Soft-Tissue, ...): used as they are (the data are HU)");
   else if (d.has_percentiles())
     lines.push_back("Hounsfield presets (CT-Bone, CT-Soft-Tissue, ...): the data are not marked HU; HU -1000 -> " +
-                    fmt(d.p_low) + " (" + fmt(kPercentileLow) + " % percentile), HU +1000 -> " + fmt(d.p_high) +
-                    " (" + fmt(kPercentileHigh) + " % percentile); --no-rescale uses them as HU");
+                    fmt(d.p_low) + " (" + fmt(kPercentileLow) + " % percentile), HU +1000 -> " + fmt(d.p_high) + " (" +
+                    fmt(kPercentileHigh) + " % percentile); --no-rescale uses them as HU");
   else
-    lines.push_back("Hounsfield presets (CT-Bone, CT-Soft-Tissue, ...): the data are not marked HU and have no "
-                    "percentiles; HU [-1000, 1000] -> min..max");
+    lines.push_back(
+        "Hounsfield presets (CT-Bone, CT-Soft-Tissue, ...): the data are not marked HU and have no "
+        "percentiles; HU [-1000, 1000] -> min..max");
   return lines;
 }
 

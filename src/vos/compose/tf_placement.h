@@ -49,10 +49,10 @@ std::string_view to_string(TfUnits u);
 
 // What placement needs to know about the data (a model's source volume, or a volume).
 struct IntensityInfo {
-  double min = 0.0, max = 255.0;  // real value range
+  double min = 0.0, max = 255.0;                             // real value range
   double p_low = std::numeric_limits<double>::quiet_NaN();   // 0.5 % percentile (NaN: unknown)
   double p_high = std::numeric_limits<double>::quiet_NaN();  // 99.5 % percentile
-  bool hounsfield = false;  // values are Hounsfield units (only when the file says so)
+  bool hounsfield = false;                                   // values are Hounsfield units (only when the file says so)
   bool has_percentiles() const { return p_low == p_low && p_high == p_high && p_high > p_low; }
 };
 
@@ -61,8 +61,8 @@ struct IntensityRange {
   double hi = 255.0;
 };
 
-inline constexpr double kHuAnchorLow = -1000.0;   // air
-inline constexpr double kHuAnchorHigh = 1000.0;   // dense bone
+inline constexpr double kHuAnchorLow = -1000.0;  // air
+inline constexpr double kHuAnchorHigh = 1000.0;  // dense bone
 inline constexpr double kPercentileLow = 0.5, kPercentileHigh = 99.5;
 
 // See above. Throws vos::Error for a non-finite or reversed range.
@@ -70,8 +70,8 @@ IntensityRange preset_range_for(const IntensityInfo& data);
 IntensityRange preset_range_for(double source_min, double source_max);  // non-HU data
 
 struct PlacementOptions {
-  bool rescale = true;            // false: --no-rescale
-  bool has_range = false;         // --range LO,HI given
+  bool rescale = true;     // false: --no-rescale
+  bool has_range = false;  // --range LO,HI given
   IntensityRange range;
 };
 

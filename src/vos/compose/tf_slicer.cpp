@@ -56,8 +56,7 @@ std::vector<double> slicer_numbers(std::string_view text, std::string_view what,
     const auto r = std::from_chars(tok.data(), tok.data() + tok.size(), d);
     if (r.ec != std::errc() || r.ptr != tok.data() + tok.size() || !std::isfinite(d))
       throw Error(at, "number " + std::to_string(v.size() + 1) + " is " + short_text(tok) + ", not a finite number");
-    if (static_cast<long long>(v.size()) == n)
-      throw Error(at, "has more numbers than its count " + std::to_string(n));
+    if (static_cast<long long>(v.size()) == n) throw Error(at, "has more numbers than its count " + std::to_string(n));
     v.push_back(d);
   }
   if (static_cast<long long>(v.size()) != n)
@@ -125,8 +124,7 @@ SlicerPreset make_slicer_preset(std::string name, std::string_view scalar_opacit
 std::vector<SlicerPreset> read_slicer_presets_xml(std::string_view text, std::string_view what) {
   pugi::xml_document doc;
   const pugi::xml_parse_result r = doc.load_buffer(text.data(), text.size(), pugi::parse_default, pugi::encoding_auto);
-  if (!r)
-    throw Error(what, "invalid XML at byte " + std::to_string(r.offset) + ": " + std::string(r.description()));
+  if (!r) throw Error(what, "invalid XML at byte " + std::to_string(r.offset) + ": " + std::string(r.description()));
   const pugi::xml_node root = doc.document_element();
   const std::string root_name = root.name();
   std::vector<pugi::xml_node> props;
@@ -136,8 +134,9 @@ std::vector<SlicerPreset> read_slicer_presets_xml(std::string_view text, std::st
     for (pugi::xml_node n : root.children("VolumeProperty")) props.push_back(n);
     if (props.empty()) throw Error(what, "a Slicer MRML scene without VolumeProperty nodes (no transfer function)");
   } else if (root_name == "ColorMaps" || root_name == "ColorMap") {
-    throw Error(what, "a ParaView legacy XML colour map, which vos does not read: export it from ParaView as JSON "
-                      "(Choose Preset > Export)");
+    throw Error(what,
+                "a ParaView legacy XML colour map, which vos does not read: export it from ParaView as JSON "
+                "(Choose Preset > Export)");
   } else {
     throw Error(what, "an XML file with root <" + printable(root_name.substr(0, 40)) +
                           ">, not a Slicer presets file (<MRML> with <VolumeProperty> nodes)");
@@ -172,9 +171,10 @@ SlicerPreset read_slicer_vp(std::string_view text, std::string_view what, std::s
   }
   while (!lines.empty() && lines.back().find_first_not_of(" \t") == std::string_view::npos) lines.pop_back();
   if (lines.size() < 9)
-    throw Error(what, "a Slicer .vp file needs 9 lines (interpolation, shade, 4 lighting values, scalar opacity, "
-                      "gradient opacity, colour transfer); this one has " +
-                          std::to_string(lines.size()));
+    throw Error(what,
+                "a Slicer .vp file needs 9 lines (interpolation, shade, 4 lighting values, scalar opacity, "
+                "gradient opacity, colour transfer); this one has " +
+                    std::to_string(lines.size()));
   // Lines 1..6 are single numbers; check them so a file that is not a .vp says so early.
   static const char* names[] = {"interpolation", "shade", "diffuse", "ambient", "specular", "specular power"};
   for (int k = 0; k < 6; ++k) {
@@ -225,7 +225,8 @@ std::vector<SlicerPreset> read_slicer_vp_json(std::string_view text, std::string
   if (!root.isObject() || !root.isMember("volumeProperties"))
     throw Error(what, "not a Slicer .vp.json file (expected an object with \"volumeProperties\")");
   const Json::Value& props = root["volumeProperties"];
-  if (!props.isArray()) throw Error(std::string(what) + ": volumeProperties", "expected an array, got " + json_kind(props));
+  if (!props.isArray())
+    throw Error(std::string(what) + ": volumeProperties", "expected an array, got " + json_kind(props));
   if (props.empty()) throw Error(what, "a Slicer .vp.json file with no volume properties");
   std::vector<SlicerPreset> out;
   for (Json::ArrayIndex i = 0; i < props.size(); ++i) {
@@ -239,9 +240,9 @@ std::vector<SlicerPreset> read_slicer_vp_json(std::string_view text, std::string
     const std::string cat = at + ".components[0]";
     if (!c.isObject()) throw Error(cat, "expected an object, got " + json_kind(c));
     TransferFunction tf;
-    tf.name = vp.isMember("name") && vp["name"].isString()
-                  ? vp["name"].asString()
-                  : props.size() == 1 ? fallback_name : fallback_name + " " + std::to_string(i + 1);
+    tf.name = vp.isMember("name") && vp["name"].isString() ? vp["name"].asString()
+              : props.size() == 1                          ? fallback_name
+                                                           : fallback_name + " " + std::to_string(i + 1);
     const Json::Value& op = points_of(c, "scalarOpacity", cat);
     for (Json::ArrayIndex k = 0; k < op.size(); ++k) {
       const std::string pat = cat + ".scalarOpacity.points[" + std::to_string(k) + "]";
@@ -283,8 +284,8 @@ SlicerPreset pick_slicer_preset(std::vector<SlicerPreset> presets, std::string_v
     if (names.size() < 300) names += (names.empty() ? "" : ", ") + printable(p.tf.name.substr(0, 40));
     else if (names.back() != '.') names += ", ...";
   }
-  throw Error(what, "a Slicer presets file without a preset named \"" + printable(name.substr(0, 60)) +
-                        "\" (it has " + names + ")");
+  throw Error(what, "a Slicer presets file without a preset named \"" + printable(name.substr(0, 60)) + "\" (it has " +
+                        names + ")");
 }
 
 }  // namespace vos

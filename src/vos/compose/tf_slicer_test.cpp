@@ -103,9 +103,11 @@ TEST(SlicerPresets, VpFiles) {
   EXPECT_EQ(s.tf.color.size(), 4u);
   // What vos cannot read says what it is and why.
   std::string bad = vp;
-  bad.replace(bad.find("8 -3024 0 -16.4458"), std::string("8 -3024 0 -16.4458 0 641.385 0.715686 3071 0.705882").size(), "0");
+  bad.replace(bad.find("8 -3024 0 -16.4458"), std::string("8 -3024 0 -16.4458 0 641.385 0.715686 3071 0.705882").size(),
+              "0");
   expect_error([&] { read_slicer_vp(bad, "x.vp", "x"); }, {"x.vp", "Slicer .vp", "0 opacity points"});
-  expect_error([&] { read_slicer_vp("1\n1\n0.9\n", "y.vp", "y"); }, {"y.vp", "a Slicer .vp file needs 9 lines", "has 3"});
+  expect_error([&] { read_slicer_vp("1\n1\n0.9\n", "y.vp", "y"); },
+               {"y.vp", "a Slicer .vp file needs 9 lines", "has 3"});
   expect_error([&] { read_slicer_vp("hello\n1\n1\n1\n1\n1\n2 0 0\n2 0 1\n4 0 1 1 1\n", "z.vp", "z"); },
                {"z.vp", "not a Slicer .vp file", "line 1"});
   std::string short_count = vp;
@@ -165,10 +167,13 @@ TEST(SlicerPresets, VpJsonFiles) {
 
 TEST(SlicerPresets, BadXmlIsNamed) {
   expect_error([] { read_slicer_presets_xml("<MRML><VolumeProperty name=\"x\"", "b.xml"); }, {"b.xml", "invalid XML"});
-  expect_error([] { read_slicer_presets_xml("<svg/>", "s.xml"); }, {"s.xml", "root <svg>", "not a Slicer presets file"});
-  expect_error([] { read_slicer_presets_xml("<MRML><Camera/></MRML>", "c.mrml"); }, {"c.mrml", "without VolumeProperty"});
-  expect_error([] { read_slicer_presets_xml("<MRML><VolumeProperty name=\"a\" colorTransfer=\"4 0 1 1 1\"/></MRML>", "a.xml"); },
-               {"a.xml", "VolumeProperty 'a'", "no scalarOpacity"});
+  expect_error([] { read_slicer_presets_xml("<svg/>", "s.xml"); },
+               {"s.xml", "root <svg>", "not a Slicer presets file"});
+  expect_error([] { read_slicer_presets_xml("<MRML><Camera/></MRML>", "c.mrml"); },
+               {"c.mrml", "without VolumeProperty"});
+  expect_error(
+      [] { read_slicer_presets_xml("<MRML><VolumeProperty name=\"a\" colorTransfer=\"4 0 1 1 1\"/></MRML>", "a.xml"); },
+      {"a.xml", "VolumeProperty 'a'", "no scalarOpacity"});
   expect_error(
       [] {
         read_slicer_presets_xml(

@@ -22,8 +22,8 @@ template <class P> std::size_t first_at_or_above(const std::vector<P>& pts, doub
 // Where x falls between the points: the segment [i−1, i] and the linear position s in it,
 // measured in log10 when `log` (VTK: log scale applies only when the first x is > 0).
 // Returns false when x is at or outside the ends (then `end` holds the point to take).
-template <class P> bool locate(const std::vector<P>& pts, bool log_scale, double x, std::size_t& i, double& s,
-                               std::size_t& end) {
+template <class P>
+bool locate(const std::vector<P>& pts, bool log_scale, double x, std::size_t& i, double& s, std::size_t& end) {
   const bool log = log_scale && pts.front().x > 0.0;
   double lx = 0.0;
   if (log) {
@@ -59,10 +59,8 @@ double shaped_segment(double s, double y1, double y2, double midpoint, double sh
   if (sharpness < 0.01) return (1 - s) * y1 + s * y2;
   // Hermite curve with both end slopes (1 − sharpness)·Δy, position compressed towards the
   // midpoint by the power 1 + 10·sharpness (sharper = closer to a step).
-  if (s < 0.5)
-    s = 0.5 * std::pow(s * 2, 1.0 + 10 * sharpness);
-  else if (s > 0.5)
-    s = 1.0 - 0.5 * std::pow((1.0 - s) * 2, 1 + 10 * sharpness);
+  if (s < 0.5) s = 0.5 * std::pow(s * 2, 1.0 + 10 * sharpness);
+  else if (s > 0.5) s = 1.0 - 0.5 * std::pow((1.0 - s) * 2, 1 + 10 * sharpness);
   const double ss = s * s, sss = ss * s;
   const double h1 = 2 * sss - 3 * ss + 1, h2 = -2 * sss + 3 * ss, h3 = sss - 2 * ss + s, h4 = sss - ss;
   const double t = (1.0 - sharpness) * (y2 - y1);
@@ -103,15 +101,13 @@ void check_unit(std::string_view what, std::string_view field, std::size_t point
     fail(what, field, "point " + std::to_string(point) + ": " + name + " " + fmt(v) + " is outside [0, 1]");
 }
 
-template <class P>
-void check_sorted(std::string_view what, std::string_view field, const std::vector<P>& pts) {
+template <class P> void check_sorted(std::string_view what, std::string_view field, const std::vector<P>& pts) {
   for (std::size_t i = 0; i < pts.size(); ++i) {
-    if (!std::isfinite(pts[i].x))
-      fail(what, field, "point " + std::to_string(i) + ": x is not a finite number");
+    if (!std::isfinite(pts[i].x)) fail(what, field, "point " + std::to_string(i) + ": x is not a finite number");
     if (i > 0 && pts[i].x < pts[i - 1].x)
-      fail(what, field, "point " + std::to_string(i) + " (x = " + fmt(pts[i].x) + ") comes before point " +
-                            std::to_string(i - 1) + " (x = " + fmt(pts[i - 1].x) +
-                            "); points must be sorted by x");
+      fail(what, field,
+           "point " + std::to_string(i) + " (x = " + fmt(pts[i].x) + ") comes before point " + std::to_string(i - 1) +
+               " (x = " + fmt(pts[i - 1].x) + "); points must be sorted by x");
   }
 }
 
@@ -132,8 +128,8 @@ glm::vec3 TransferFunction::color_at(double x) const {
   if (!locate(color, log_scale, x, i, s, end)) return color[end].rgb;
   const ColorPoint& a = color[i - 1];
   const ColorPoint& b = color[i];
-  return glm::vec3(interpolate_segment(color_space, hsv_wrap, glm::dvec3(a.rgb), glm::dvec3(b.rgb), s, a.midpoint,
-                                       a.sharpness));
+  return glm::vec3(
+      interpolate_segment(color_space, hsv_wrap, glm::dvec3(a.rgb), glm::dvec3(b.rgb), s, a.midpoint, a.sharpness));
 }
 
 float TransferFunction::opacity_at(double x) const {
@@ -208,13 +204,13 @@ void TransferFunction::validate(std::string_view what) const {
     check_unit(what, "vosPositionOpacity", i, "opacity", position_opacity[i].alpha);
   }
   if (mode != OpacityMode::Intensity && position_opacity.empty())
-    fail(what, "vosPositionOpacity", std::string("needed by vosOpacityMode \"") +
-                                         (mode == OpacityMode::Position ? "position" : "product") +
-                                         "\" but has no points");
+    fail(what, "vosPositionOpacity",
+         std::string("needed by vosOpacityMode \"") + (mode == OpacityMode::Position ? "position" : "product") +
+             "\" but has no points");
   for (int c = 0; c < 3; ++c) {
     if (!(surface_color[c] >= 0.0f && surface_color[c] <= 1.0f))
-      fail(what, "vosSurfaceColor", "component " + std::to_string(c) + " = " + fmt(surface_color[c]) +
-                                        " is outside [0, 1]");
+      fail(what, "vosSurfaceColor",
+           "component " + std::to_string(c) + " = " + fmt(surface_color[c]) + " is outside [0, 1]");
     if (!(nan_color[c] >= 0.0f && nan_color[c] <= 1.0f))
       fail(what, "NanColor", "component " + std::to_string(c) + " = " + fmt(nan_color[c]) + " is outside [0, 1]");
   }

@@ -89,18 +89,18 @@ struct TransferFunction {
   // translucent TF then fades to the surface colour instead of looking like `vos dvr` of it
   // (compose/composite.h resolve_ray); kept for files that ask for it.
   bool blend_surface = false;
-  float termination = 0.99f;   // early ray termination once A ≥ this
+  float termination = 0.99f;  // early ray termination once A ≥ this
   ColorSpace color_space = ColorSpace::RGB;
-  bool hsv_wrap = false;   // HSV hue the short way round; ParaView's default for presets is off
-  bool log_scale = false;  // ParaView's UseLogScale
+  bool hsv_wrap = false;                  // HSV hue the short way round; ParaView's default for presets is off
+  bool log_scale = false;                 // ParaView's UseLogScale
   glm::vec3 nan_color{1.0f, 1.0f, 0.0f};  // ParaView's default NaN colour (yellow)
   float nan_opacity = 1.0f;
-  bool indexed = false;                  // categorical map (IndexedColors)
-  std::vector<Annotation> annotations;   // categorical values (empty: 0..n−1)
+  bool indexed = false;                 // categorical map (IndexedColors)
+  std::vector<Annotation> annotations;  // categorical values (empty: 0..n−1)
 
-  glm::vec3 color_at(double x) const;             // black if there are no colour points
-  float opacity_at(double x) const;               // 1 if there are no opacity points
-  float position_opacity_at(double t) const;      // 1 if there are no position points
+  glm::vec3 color_at(double x) const;         // black if there are no colour points
+  float opacity_at(double x) const;           // 1 if there are no opacity points
+  float position_opacity_at(double t) const;  // 1 if there are no position points
   // The two factors of the sample opacity α = intensity_factor·position_factor, per mode.
   float intensity_factor(double x) const { return mode == OpacityMode::Position ? 1.0f : opacity_at(x); }
   float position_factor(double t) const { return mode == OpacityMode::Intensity ? 1.0f : position_opacity_at(t); }

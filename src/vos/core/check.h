@@ -22,7 +22,7 @@ namespace detail {
 
 }  // namespace vos
 
-#define VOS_CHECK(condition, message)                                                   \
-  do {                                                                                  \
+#define VOS_CHECK(condition, message)                                                       \
+  do {                                                                                      \
     if (!(condition)) ::vos::detail::check_failed(#condition, __FILE__, __LINE__, message); \
   } while (false)

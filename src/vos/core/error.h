@@ -61,7 +61,9 @@ inline std::string printable_text(std::string_view s, std::size_t max = kMaxErro
       ok = (d & 0xc0) == 0x80;
       cp = (cp << 6) | (d & 0x3f);
     }
-    if (ok) ok = !(len == 3 && (cp < 0x800 || (cp >= 0xd800 && cp <= 0xdfff))) && !(len == 4 && (cp < 0x10000 || cp > 0x10ffff));
+    if (ok)
+      ok = !(len == 3 && (cp < 0x800 || (cp >= 0xd800 && cp <= 0xdfff))) &&
+           !(len == 4 && (cp < 0x10000 || cp > 0x10ffff));
     if (!ok) {
       esc(c);
       ++i;

@@ -14,15 +14,12 @@ struct ThreadLimit::Impl {
 
 int hardware_threads() { return tbb::info::default_concurrency(); }
 
-ThreadLimit::ThreadLimit(int n) : threads_(n > 0 ? n : hardware_threads()) {
-  impl_ = std::make_unique<Impl>(threads_);
-}
+ThreadLimit::ThreadLimit(int n) : threads_(n > 0 ? n : hardware_threads()) { impl_ = std::make_unique<Impl>(threads_); }
 
 ThreadLimit::~ThreadLimit() = default;
 
 int active_threads() {
-  return static_cast<int>(
-      tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
+  return static_cast<int>(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
 }
 
 }  // namespace vos

@@ -76,8 +76,8 @@ long long parse_integer(std::string_view text, std::string_view param, long long
                                             std::to_string(hi));
   if (r.ec != std::errc() || r.ptr != e) throw ParamError(param, "'" + printable(text) + "' is not a whole number");
   if (v < lo || v > hi)
-    throw ParamError(param, "must be between " + std::to_string(lo) + " and " + std::to_string(hi) + ", got " +
-                                std::to_string(v));
+    throw ParamError(
+        param, "must be between " + std::to_string(lo) + " and " + std::to_string(hi) + ", got " + std::to_string(v));
   return v;
 }
 

@@ -34,17 +34,17 @@ enum class ParamKind {
 };
 
 template <class T> struct Param {
-  std::string name;        // snake_case, unique in its table
-  std::string help;        // one sentence, without the default (added from the table)
+  std::string name;  // snake_case, unique in its table
+  std::string help;  // one sentence, without the default (added from the table)
   ParamKind kind = ParamKind::Text;
-  std::string syntax;      // for help: "N", "LO:HI", "R,G,B[,A]"
-  std::vector<std::string> choices;              // Choice: the accepted words
-  std::function<std::string(const T&)> get;      // canonical text of the value
+  std::string syntax;                             // for help: "N", "LO:HI", "R,G,B[,A]"
+  std::vector<std::string> choices;               // Choice: the accepted words
+  std::function<std::string(const T&)> get;       // canonical text of the value
   std::function<void(T&, std::string_view)> set;  // parses and checks; throws ParamError
-  bool recorded = true;    // written by write_record()
-  bool required = false;   // a command must be given it (no meaningful default)
-  std::string help_default;  // shown in help instead of get(defaults) when set
-  std::vector<std::string> excludes;  // parameters that may not be given together with it
+  bool recorded = true;                           // written by write_record()
+  bool required = false;                          // a command must be given it (no meaningful default)
+  std::string help_default;                       // shown in help instead of get(defaults) when set
+  std::vector<std::string> excludes;              // parameters that may not be given together with it
 };
 
 template <class T> struct ParamTable {
@@ -80,9 +80,8 @@ std::string printable(std::string_view text);
 
 // ---- building tables ------------------------------------------------------------------------
 
-template <class T, class M>
-Param<T> number_param(std::string name, std::string help, M T::*member, double lo, double hi,
-                      std::string syntax = "X") {
+template <class T, class M> Param<T> number_param(std::string name, std::string help, M T::*member, double lo,
+                                                  double hi, std::string syntax = "X") {
   Param<T> p;
   p.name = std::move(name);
   p.help = std::move(help);
@@ -92,16 +91,15 @@ Param<T> number_param(std::string name, std::string help, M T::*member, double l
   p.set = [member, lo, hi, n = p.name](T& t, std::string_view s) {
     const double v = parse_number(s, n);
     if (v < lo || v > hi)
-      throw ParamError(n, "must be between " + format_number(lo) + " and " + format_number(hi) + ", got " +
-                              format_number(v));
+      throw ParamError(
+          n, "must be between " + format_number(lo) + " and " + format_number(hi) + ", got " + format_number(v));
     t.*member = static_cast<M>(v);
   };
   return p;
 }
 
-template <class T, class M>
-Param<T> integer_param(std::string name, std::string help, M T::*member, long long lo, long long hi,
-                       std::string syntax = "N") {
+template <class T, class M> Param<T> integer_param(std::string name, std::string help, M T::*member, long long lo,
+                                                   long long hi, std::string syntax = "N") {
   Param<T> p;
   p.name = std::move(name);
   p.help = std::move(help);
@@ -114,8 +112,7 @@ Param<T> integer_param(std::string name, std::string help, M T::*member, long lo
   return p;
 }
 
-template <class T>
-Param<T> switch_param(std::string name, std::string help, bool T::*member) {
+template <class T> Param<T> switch_param(std::string name, std::string help, bool T::*member) {
   Param<T> p;
   p.name = std::move(name);
   p.help = std::move(help);
@@ -127,8 +124,7 @@ Param<T> switch_param(std::string name, std::string help, bool T::*member) {
 
 // `words` pairs each accepted word with its value; the first word of a value is canonical.
 template <class T, class E>
-Param<T> choice_param(std::string name, std::string help, E T::*member,
-                      std::vector<std::pair<std::string, E>> words) {
+Param<T> choice_param(std::string name, std::string help, E T::*member, std::vector<std::pair<std::string, E>> words) {
   Param<T> p;
   p.name = std::move(name);
   p.help = std::move(help);

@@ -106,8 +106,7 @@ bool progress_enabled() {
 void set_progress_stream(std::FILE* stream) { g_stream = stream; }
 
 Progress::Progress(std::string label, std::uint64_t total)
-    : label_(std::move(label)), total_(total), start_(std::chrono::steady_clock::now()),
-      enabled_(progress_enabled()) {
+    : label_(std::move(label)), total_(total), start_(std::chrono::steady_clock::now()), enabled_(progress_enabled()) {
   if (enabled_) push(this, false, label_);
 }
 
@@ -118,8 +117,8 @@ Progress::~Progress() {
 void Progress::advance(std::uint64_t n) {
   const std::uint64_t done = done_.fetch_add(n, std::memory_order_relaxed) + n;
   if (!enabled_) return;
-  const std::int64_t now = std::chrono::duration_cast<std::chrono::nanoseconds>(
-                               std::chrono::steady_clock::now() - start_).count();
+  const std::int64_t now =
+      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - start_).count();
   std::int64_t next = next_draw_ns_.load(std::memory_order_relaxed);
   // Only draw after 0.3 s (short steps stay silent) and then at most every 100 ms.
   if (now < 300'000'000 || now < next) return;

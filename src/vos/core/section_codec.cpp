@@ -80,8 +80,7 @@ template <class T> void from_planes(const std::byte* in, T* w, std::size_t n) {
   }
 }
 
-template <class T>
-void forward(const std::byte* in, std::byte* out, std::size_t n, ByteFilter f, unsigned stride) {
+template <class T> void forward(const std::byte* in, std::byte* out, std::size_t n, ByteFilter f, unsigned stride) {
   // Words in an aligned scratch (on the stack for a filter block, the usual case).
   alignas(64) T stack[kFilterBlockWords<T>];
   std::vector<T> heap;
@@ -99,8 +98,7 @@ void forward(const std::byte* in, std::byte* out, std::size_t n, ByteFilter f, u
   }
 }
 
-template <class T>
-void inverse(const std::byte* in, std::byte* out, std::size_t n, ByteFilter f, unsigned stride) {
+template <class T> void inverse(const std::byte* in, std::byte* out, std::size_t n, ByteFilter f, unsigned stride) {
   alignas(64) T stack[kFilterBlockWords<T>];
   std::vector<T> heap;
   T* w = stack;
@@ -118,8 +116,7 @@ void inverse(const std::byte* in, std::byte* out, std::size_t n, ByteFilter f, u
 }
 
 template <bool Forward>
-void run_filter(std::span<const std::byte> in, std::span<std::byte> out, ByteFilter f, unsigned word,
-                unsigned stride) {
+void run_filter(std::span<const std::byte> in, std::span<std::byte> out, ByteFilter f, unsigned word, unsigned stride) {
   if (in.size() != out.size()) throw Error("filter", "input and output sizes differ");
   if (f == ByteFilter::None || (word == 1 && f == ByteFilter::Shuffle)) {
     if (!in.empty()) std::memcpy(out.data(), in.data(), in.size());
@@ -185,8 +182,7 @@ struct CodecWorkspace::Impl {
 CodecWorkspace::CodecWorkspace() : impl_(std::make_unique<Impl>()) {}
 CodecWorkspace::~CodecWorkspace() = default;
 
-namespace {
-}  // namespace
+namespace {}  // namespace
 
 void apply_filter(std::span<const std::byte> in, std::span<std::byte> out, ByteFilter f, unsigned word,
                   unsigned stride) {

@@ -45,9 +45,9 @@ enum class ByteFilter : std::uint8_t { None = 0, Shuffle = 1, Delta = 2, Xor = 3
 struct SectionEncoding {
   bool compress = false;  // false: stored as is (no header, no chunks)
   ByteFilter filter = ByteFilter::None;
-  std::uint8_t word = 1;    // word size of the filter in bytes: 1, 2, 4 or 8
-  std::uint8_t stride = 1;  // Delta/Xor: distance in words (1 … 255)
-  int level = 1;            // zstd level (not stored; decoding does not need it)
+  std::uint8_t word = 1;                 // word size of the filter in bytes: 1, 2, 4 or 8
+  std::uint8_t stride = 1;               // Delta/Xor: distance in words (1 … 255)
+  int level = 1;                         // zstd level (not stored; decoding does not need it)
   std::uint32_t chunk_bytes = 1u << 20;  // raw bytes per chunk (rounded down to word·stride)
 
   static SectionEncoding raw() { return {}; }

@@ -64,9 +64,9 @@ TEST(SectionCodec, PayloadsRoundTripAndAreIdenticalSerialAndParallel) {
   const std::vector<std::vector<std::byte>> inputs = {
       {}, random_bytes(5, 1), random_bytes(3 << 20, 2, 4), small_u16(1 << 20, 3), random_bytes((1 << 20) + 17, 4)};
   for (const auto& in : inputs) {
-    for (const SectionEncoding& enc : {SectionEncoding::zstd(), SectionEncoding::zstd(ByteFilter::Shuffle, 2),
-                                       SectionEncoding::zstd(ByteFilter::Delta, 4, 3),
-                                       SectionEncoding::zstd(ByteFilter::Xor, 8, 1)}) {
+    for (const SectionEncoding& enc :
+         {SectionEncoding::zstd(), SectionEncoding::zstd(ByteFilter::Shuffle, 2),
+          SectionEncoding::zstd(ByteFilter::Delta, 4, 3), SectionEncoding::zstd(ByteFilter::Xor, 8, 1)}) {
       const std::vector<std::byte> par = encode_payload(in, enc, true);
       const std::vector<std::byte> ser = encode_payload(in, enc, false);
       ASSERT_EQ(par, ser);

@@ -117,9 +117,8 @@ void TreeHasher::append(const void* data, std::uint64_t n) {
   if (whole) {
     const std::size_t first = pieces_.size();
     pieces_.resize(first + whole);
-    tbb::parallel_for(std::size_t(0), std::size_t(whole), [&](std::size_t i) {
-      pieces_[first + i] = checksum64(p + i * kChecksumPiece, kChecksumPiece);
-    });
+    tbb::parallel_for(std::size_t(0), std::size_t(whole),
+                      [&](std::size_t i) { pieces_[first + i] = checksum64(p + i * kChecksumPiece, kChecksumPiece); });
     p += whole * kChecksumPiece;
     n -= whole * kChecksumPiece;
   }
@@ -276,7 +275,8 @@ const std::string& SectionStreamWriter::path() const { return impl_->file.path()
 
 void SectionStreamWriter::add(std::uint32_t tag, const void* data, std::uint64_t size, const SectionEncoding& enc) {
   if (enc.compress) {
-    const std::vector<std::byte> p = encode_payload(std::span(static_cast<const std::byte*>(data), std::size_t(size)), enc);
+    const std::vector<std::byte> p =
+        encode_payload(std::span(static_cast<const std::byte*>(data), std::size_t(size)), enc);
     begin(tag);
     append(p.data(), p.size());
     impl_->entries.back().encoding = 1;
@@ -336,8 +336,7 @@ void SectionStreamWriter::commit() {
 
 // ---- reading ---------------------------------------------------------------------------------
 
-SectionReader::SectionReader(const std::string& path, const FileKind& kind, std::uint32_t max_version)
-    : file_(path) {
+SectionReader::SectionReader(const std::string& path, const FileKind& kind, std::uint32_t max_version) : file_(path) {
   const std::uint64_t size = file_.size();
   const std::string not_kind = "not a " + std::string(kind.name) + " file";
   std::array<std::byte, kHeaderSize> h{};
@@ -367,8 +366,8 @@ SectionReader::SectionReader(const std::string& path, const FileKind& kind, std:
   for (std::size_t i = 49; i < kHeaderSize; ++i)
     if (h[i] != std::byte{0}) fail("corrupted header");
   if (file_size != size)
-    fail((size < file_size ? "truncated: header says " : "unexpected size: header says ") +
-         std::to_string(file_size) + " bytes, file has " + std::to_string(size));
+    fail((size < file_size ? "truncated: header says " : "unexpected size: header says ") + std::to_string(file_size) +
+         " bytes, file has " + std::to_string(size));
   if (table_offset != kHeaderSize || count > kMaxSections) fail("corrupted header");
   const std::uint64_t table_bytes = std::uint64_t(count) * kEntrySize;
   if (table_offset + table_bytes > size) fail("truncated section table");
@@ -380,8 +379,7 @@ SectionReader::SectionReader(const std::string& path, const FileKind& kind, std:
     const std::byte* e = table.data() + std::size_t(i) * kEntrySize;
     const SectionEntry en{get<std::uint32_t>(e), get<std::uint32_t>(e + 4), get<std::uint64_t>(e + 8),
                           get<std::uint64_t>(e + 16), get<std::uint64_t>(e + 24)};
-    if (en.encoding > (container2_ ? 1u : 0u) || en.offset != next || en.size > size ||
-        en.offset + en.size > size)
+    if (en.encoding > (container2_ ? 1u : 0u) || en.offset != next || en.size > size || en.offset + en.size > size)
       fail("corrupted section table (section " + section_tag_name(en.tag) + ")");
     if (find(en.tag)) fail("corrupted: duplicate section " + section_tag_name(en.tag));
     next = align8(en.offset + en.size);

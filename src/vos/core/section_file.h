@@ -60,8 +60,8 @@
 #include <string_view>
 #include <vector>
 
-#include "vos/core/huge_pages.h"
 #include "vos/core/file_reader.h"
+#include "vos/core/huge_pages.h"
 #include "vos/core/section_codec.h"
 
 namespace vos {
@@ -98,8 +98,8 @@ public:
   std::uint64_t size() const { return size_; }
 
 private:
-  std::vector<std::byte> partial_;      // the current, incomplete piece
-  std::vector<std::uint64_t> pieces_;   // checksums of the complete pieces
+  std::vector<std::byte> partial_;     // the current, incomplete piece
+  std::vector<std::uint64_t> pieces_;  // checksums of the complete pieces
   std::uint64_t size_ = 0;
 };
 
@@ -192,8 +192,7 @@ public:
   std::vector<std::byte> read_bytes(const SectionEntry& e) const;
   // A section that is an array of exactly `count` T (refused with a message otherwise),
   // read into `out` (huge-page advised when large).
-  template <class T>
-  void read_array(const SectionEntry& e, std::vector<T>& out, std::uint64_t count) const {
+  template <class T> void read_array(const SectionEntry& e, std::vector<T>& out, std::uint64_t count) const {
     const std::uint64_t n = raw_size(e);
     // count is compared by division first: count * sizeof(T) wraps for a count near 2^64, and a
     // wrapped product equal to the size would pass and then ask resize() for exabytes.

@@ -43,21 +43,18 @@ VoxelType parse_voxel_type(std::string_view name, std::string_view what) {
   if (n == "uint16" || n == "u16" || n == "ushort" || n == "unsigned short" || n == "uint16_t")
     return VoxelType::UInt16;
   if (n == "float32" || n == "float" || n == "f32" || n == "single") return VoxelType::Float32;
-  throw Error(what, "unsupported voxel type '" + std::string(name) +
-                        "' (supported: uint8, int16, uint16, float32)");
+  throw Error(what, "unsupported voxel type '" + std::string(name) + "' (supported: uint8, int16, uint16, float32)");
 }
 
-Volume::Volume(glm::ivec3 dims, VoxelType type, glm::dvec3 spacing, glm::dvec3 origin,
-               std::string_view what)
+Volume::Volume(glm::ivec3 dims, VoxelType type, glm::dvec3 spacing, glm::dvec3 origin, std::string_view what)
     : dims_(dims), type_(type), origin_(origin) {
   if (dims.x < 1 || dims.y < 1 || dims.z < 1)
-    throw Error(what, "invalid dimensions " + std::to_string(dims.x) + "x" + std::to_string(dims.y) +
-                          "x" + std::to_string(dims.z) + " (each must be >= 1)");
+    throw Error(what, "invalid dimensions " + std::to_string(dims.x) + "x" + std::to_string(dims.y) + "x" +
+                          std::to_string(dims.z) + " (each must be >= 1)");
   const std::uint64_t n = std::uint64_t(dims.x) * std::uint64_t(dims.y) * std::uint64_t(dims.z);
   if (n > kMaxVoxels)
     throw Error(what, "dimensions " + std::to_string(dims.x) + "x" + std::to_string(dims.y) + "x" +
-                          std::to_string(dims.z) + " exceed the limit of " +
-                          std::to_string(kMaxVoxels) + " voxels");
+                          std::to_string(dims.z) + " exceed the limit of " + std::to_string(kMaxVoxels) + " voxels");
   // Validated here (not via set_spacing) so that the message names `what`, e.g. the file.
   for (int i = 0; i < 3; ++i)
     if (!std::isfinite(spacing[i]) || spacing[i] <= 0.0)
@@ -123,33 +120,33 @@ ValueRange Volume::range() const {
   };
   const MinMax mm = tbb::this_task_arena::isolate([&] {
     return visit([&](const auto* p) {
-    return tbb::parallel_reduce(
-        tbb::blocked_range<std::size_t>(0, count_, 1 << 16), MinMax{},
-        [&](const tbb::blocked_range<std::size_t>& r, MinMax acc) {
-          using T = std::remove_cv_t<std::remove_pointer_t<decltype(p)>>;
-          // Branch-free body on local copies so the loop vectorises (std::min on references
-          // and the re-read r.end() kept it scalar).
-          const T* q = p;
-          const std::size_t b = r.begin(), e = r.end();
-          T lo = q[b], hi = q[b];
-          bool bad = false;
-          for (std::size_t i = b; i < e; ++i) {
-            const T x = q[i];
-            if constexpr (std::is_floating_point_v<T>) bad |= !(std::fabs(x) <= std::numeric_limits<T>::max());
-            lo = x < lo ? x : lo;
-            hi = x > hi ? x : hi;
-          }
-          acc.lo = std::min(acc.lo, double(lo));
-          acc.hi = std::max(acc.hi, double(hi));
-          acc.bad |= bad;
-          return acc;
-        },
-        [](MinMax a, const MinMax& b) {
-          a.lo = std::min(a.lo, b.lo);
-          a.hi = std::max(a.hi, b.hi);
-          a.bad |= b.bad;
-          return a;
-        });
+      return tbb::parallel_reduce(
+          tbb::blocked_range<std::size_t>(0, count_, 1 << 16), MinMax{},
+          [&](const tbb::blocked_range<std::size_t>& r, MinMax acc) {
+            using T = std::remove_cv_t<std::remove_pointer_t<decltype(p)>>;
+            // Branch-free body on local copies so the loop vectorises (std::min on references
+            // and the re-read r.end() kept it scalar).
+            const T* q = p;
+            const std::size_t b = r.begin(), e = r.end();
+            T lo = q[b], hi = q[b];
+            bool bad = false;
+            for (std::size_t i = b; i < e; ++i) {
+              const T x = q[i];
+              if constexpr (std::is_floating_point_v<T>) bad |= !(std::fabs(x) <= std::numeric_limits<T>::max());
+              lo = x < lo ? x : lo;
+              hi = x > hi ? x : hi;
+            }
+            acc.lo = std::min(acc.lo, double(lo));
+            acc.hi = std::max(acc.hi, double(hi));
+            acc.bad |= bad;
+            return acc;
+          },
+          [](MinMax a, const MinMax& b) {
+            a.lo = std::min(a.lo, b.lo);
+            a.hi = std::max(a.hi, b.hi);
+            a.bad |= b.bad;
+            return a;
+          });
     });
   });
   if (mm.bad) throw Error("volume", "contains NaN or infinite voxel values");
@@ -170,7 +167,11 @@ std::uint64_t content_hash(const Volume& v) {
   const glm::ivec3 d = v.dims();
   h = mix(h, std::uint64_t(d.x) | std::uint64_t(d.y) << 21 | std::uint64_t(d.z) << 42);
   h = mix(h, static_cast<std::uint64_t>(v.type()));
-  auto dbl = [](double x) { std::uint64_t u; std::memcpy(&u, &x, 8); return u; };
+  auto dbl = [](double x) {
+    std::uint64_t u;
+    std::memcpy(&u, &x, 8);
+    return u;
+  };
   for (int i = 0; i < 3; ++i) h = mix(h, dbl(v.spacing()[i]));
   h = mix(h, dbl(v.slope()));
   h = mix(h, dbl(v.intercept()));

@@ -62,8 +62,8 @@ public:
   Volume clone() const;
   // Allocates dims.x*dims.y*dims.z voxels, uninitialised (callers overwrite them all).
   // Throws vos::Error (naming `what`) if any dim is < 1 or the count exceeds kMaxVoxels.
-  Volume(glm::ivec3 dims, VoxelType type, glm::dvec3 spacing = glm::dvec3(1.0),
-         glm::dvec3 origin = glm::dvec3(0.0), std::string_view what = "volume");
+  Volume(glm::ivec3 dims, VoxelType type, glm::dvec3 spacing = glm::dvec3(1.0), glm::dvec3 origin = glm::dvec3(0.0),
+         std::string_view what = "volume");
 
   glm::ivec3 dims() const { return dims_; }
   VoxelType type() const { return type_; }
@@ -82,8 +82,7 @@ public:
 
   std::size_t index(int x, int y, int z) const {
     return static_cast<std::size_t>(x) +
-           static_cast<std::size_t>(dims_.x) * (static_cast<std::size_t>(y) +
-                                                static_cast<std::size_t>(dims_.y) * z);
+           static_cast<std::size_t>(dims_.x) * (static_cast<std::size_t>(y) + static_cast<std::size_t>(dims_.y) * z);
   }
 
   std::span<std::byte> bytes() { return {data_.get(), byte_size()}; }
@@ -112,8 +111,8 @@ public:
 
   // Text for `vos info` about what the reader did or dropped (orientation, units); may be empty.
   std::string orientation_note;
-  std::string modality;                          // "CT", "MR", ... or empty (unknown)
-  IntensityUnit unit = IntensityUnit::Unknown;   // Hounsfield only where the file says so
+  std::string modality;                         // "CT", "MR", ... or empty (unknown)
+  IntensityUnit unit = IntensityUnit::Unknown;  // Hounsfield only where the file says so
 
 private:
   glm::ivec3 dims_{0};

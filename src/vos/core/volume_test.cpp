@@ -62,10 +62,12 @@ TEST(Volume, ConstructionKeepsNativeTypeAndLayout) {
 }
 
 TEST(Volume, RejectsBadDimsAndSpacing) {
-  std::string msg = error_of([] { Volume(glm::ivec3(4, 0, 4), VoxelType::UInt8, glm::dvec3(1), glm::dvec3(0), "scan.raw"); });
+  std::string msg =
+      error_of([] { Volume(glm::ivec3(4, 0, 4), VoxelType::UInt8, glm::dvec3(1), glm::dvec3(0), "scan.raw"); });
   EXPECT_EQ(msg.rfind("scan.raw: ", 0), 0u) << msg;
   EXPECT_NE(msg.find("4x0x4"), std::string::npos) << msg;
-  msg = error_of([] { Volume(glm::ivec3(2048, 2048, 2048), VoxelType::UInt8, glm::dvec3(1), glm::dvec3(0), "big.raw"); });
+  msg =
+      error_of([] { Volume(glm::ivec3(2048, 2048, 2048), VoxelType::UInt8, glm::dvec3(1), glm::dvec3(0), "big.raw"); });
   EXPECT_EQ(msg.rfind("big.raw: ", 0), 0u) << msg;
   EXPECT_NE(msg.find("exceed the limit"), std::string::npos) << msg;
   msg = error_of([] { Volume(glm::ivec3(2), VoxelType::UInt8, glm::dvec3(1, -1, 1), glm::dvec3(0), "neg.raw"); });
@@ -81,7 +83,8 @@ TEST(Volume, RejectsBadDimsAndSpacing) {
 
 TEST(Volume, CloneIsDeepAndMovesLeaveNothingBehind) {
   Volume a(glm::ivec3(4, 3, 2), VoxelType::Int16, glm::dvec3(1, 2, 3), glm::dvec3(4, 5, 6));
-  for (std::size_t i = 0; i < a.voxel_count(); ++i) a.data<std::int16_t>()[i] = static_cast<std::int16_t>(i * 100 - 900);
+  for (std::size_t i = 0; i < a.voxel_count(); ++i)
+    a.data<std::int16_t>()[i] = static_cast<std::int16_t>(i * 100 - 900);
   a.set_rescale(2.0, 1.0);
   a.orientation_note = "LAS";
   Volume b = a.clone();
@@ -196,11 +199,12 @@ TEST(Volume, ConcurrentFirstRangeCallsAllSeeTheFullRange) {
     p[v.voxel_count() - 1] = 3000 + round;
     std::vector<ValueRange> got(64);
     arena.execute([&] {
-      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, got.size(), 1),
-                        [&](const tbb::blocked_range<std::size_t>& r) {
-                          for (std::size_t i = r.begin(); i != r.end(); ++i) got[i] = v.range();
-                        },
-                        tbb::simple_partitioner());
+      tbb::parallel_for(
+          tbb::blocked_range<std::size_t>(0, got.size(), 1),
+          [&](const tbb::blocked_range<std::size_t>& r) {
+            for (std::size_t i = r.begin(); i != r.end(); ++i) got[i] = v.range();
+          },
+          tbb::simple_partitioner());
     });
     for (const ValueRange& r : got) {
       ASSERT_EQ(r.min, -3000.0) << "round " << round;

@@ -85,7 +85,9 @@ void validate_structure(const tinygltf::Model& m, std::size_t vertices, std::siz
     const std::size_t elem = std::size_t(tinygltf::GetComponentSizeInBytes(std::uint32_t(a.componentType))) *
                              std::size_t(tinygltf::GetNumComponentsInType(std::uint32_t(a.type)));
     EXPECT_LE(a.byteOffset + a.count * elem, v.byteLength);
-    EXPECT_EQ((v.byteOffset + a.byteOffset) % std::size_t(tinygltf::GetComponentSizeInBytes(std::uint32_t(a.componentType))), 0u);
+    EXPECT_EQ(
+        (v.byteOffset + a.byteOffset) % std::size_t(tinygltf::GetComponentSizeInBytes(std::uint32_t(a.componentType))),
+        0u);
   }
   ASSERT_EQ(m.meshes.size(), 1u);
   ASSERT_EQ(m.meshes[0].primitives.size(), 1u);
@@ -226,7 +228,8 @@ TEST(Gltf, LargeMeshesUseThirtyTwoBitIndices) {
   Mesh big;
   const int n = 70000;
   for (int i = 0; i < n; ++i) big.positions.push_back({float(i), float(i % 7), 0.0f});
-  for (int i = 0; i + 2 < n; i += 3) big.triangles.push_back({std::uint32_t(i), std::uint32_t(i + 1), std::uint32_t(i + 2)});
+  for (int i = 0; i + 2 < n; i += 3)
+    big.triangles.push_back({std::uint32_t(i), std::uint32_t(i + 1), std::uint32_t(i + 2)});
   const std::string bytes = gltf_bytes(big);
   tinygltf::Model m;
   tinygltf::TinyGLTF loader;

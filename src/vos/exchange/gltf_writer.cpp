@@ -14,9 +14,7 @@
 
 namespace vos {
 
-float srgb_to_linear(float c) {
-  return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f);
-}
+float srgb_to_linear(float c) { return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f); }
 
 namespace {
 
@@ -35,8 +33,8 @@ int add_view(tinygltf::Model& m, const void* bytes, std::size_t n, int target) {
   return int(m.bufferViews.size()) - 1;
 }
 
-int add_accessor(tinygltf::Model& m, int view, int component, int type, std::size_t count,
-                 std::vector<double> min = {}, std::vector<double> max = {}) {
+int add_accessor(tinygltf::Model& m, int view, int component, int type, std::size_t count, std::vector<double> min = {},
+                 std::vector<double> max = {}) {
   tinygltf::Accessor a;
   a.bufferView = view;
   a.byteOffset = 0;

@@ -25,7 +25,8 @@ MeshFormat mesh_format_for(const std::string& path) {
   if (ext == ".gltf") return MeshFormat::Gltf;
   if (ext == ".ply") return MeshFormat::Ply;
   if (ext == ".obj") return MeshFormat::Obj;
-  throw Error(path, (ext.empty() ? std::string("has no extension") : "'" + printable(ext) + "' is not a mesh format vos writes") +
+  throw Error(path, (ext.empty() ? std::string("has no extension")
+                                 : "'" + printable(ext) + "' is not a mesh format vos writes") +
                         "; vos writes .glb, .gltf, .ply or .obj (chosen by the extension)");
 }
 

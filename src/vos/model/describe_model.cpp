@@ -26,7 +26,8 @@ std::string describe_model(const VosModel& m) {
     if (!m.source_type.empty()) o << "  (" << m.source_type << ")";
     const RawOptions& r = m.source_raw;
     std::string raw;
-    if (r.dims) raw += " --dims " + std::to_string(r.dims->x) + "," + std::to_string(r.dims->y) + "," + std::to_string(r.dims->z);
+    if (r.dims)
+      raw += " --dims " + std::to_string(r.dims->x) + "," + std::to_string(r.dims->y) + "," + std::to_string(r.dims->z);
     if (r.type) raw += " --type " + std::string(to_string(*r.type));
     if (r.spacing) raw += " --spacing " + fmt(r.spacing->x) + "," + fmt(r.spacing->y) + "," + fmt(r.spacing->z);
     if (r.big_endian) raw += " --big-endian";
@@ -64,13 +65,15 @@ std::string describe_model(const VosModel& m) {
   } else {
     o << (p.filter == FilterKind::GradientMagnitude ? "gradient magnitude" : "|LoG|");
     if (p.filter == FilterKind::LaplacianOfGaussian) o << " sigma " << fmt(p.log_sigma) << " voxels";
-    o << ", threshold " << fmt(p.threshold_lo) << ".." << (p.threshold_hi >= 1e300 ? std::string("inf") : fmt(p.threshold_hi));
-    if (p.percentile_lo >= 0) o << " (percentiles " << fmt(p.percentile_lo) << ":" << fmt(p.percentile_hi) << " of inside voxels)";
+    o << ", threshold " << fmt(p.threshold_lo) << ".."
+      << (p.threshold_hi >= 1e300 ? std::string("inf") : fmt(p.threshold_hi));
+    if (p.percentile_lo >= 0)
+      o << " (percentiles " << fmt(p.percentile_lo) << ":" << fmt(p.percentile_hi) << " of inside voxels)";
   }
   o << "\n";
   o << "rays        end at " << (p.ray_end == RayEnd::FirstExit ? "first exit" : "last exit") << " (tolerance "
-    << fmt(p.outside_tolerance) << " voxel diagonals), "
-    << s.ray_total() << " rays, " << s.sample_total() << (s.profile() ? " knots" : " samples");
+    << fmt(p.outside_tolerance) << " voxel diagonals), " << s.ray_total() << " rays, " << s.sample_total()
+    << (s.profile() ? " knots" : " samples");
   if (s.ray_total()) {
     std::snprintf(buf, sizeof buf, " (%.2f per ray)", double(s.sample_total()) / double(s.ray_total()));
     o << buf;
@@ -78,15 +81,17 @@ std::string describe_model(const VosModel& m) {
   o << "\n";
   const double mib = double(s.byte_size()) / (1024.0 * 1024.0);
   if (s.profile())
-    std::snprintf(buf, sizeof buf,
-                  "store       %.2f MiB, %.2f bytes/ray, %.2f bytes/knot overall (%d per knot + 2 per ray + 8 per vertex)",
-                  mib, s.ray_total() ? double(s.byte_size()) / double(s.ray_total()) : 0.0,
-                  s.sample_total() ? double(s.byte_size()) / double(s.sample_total()) : 0.0, s.shade.empty() ? 3 : 4);
+    std::snprintf(
+        buf, sizeof buf,
+        "store       %.2f MiB, %.2f bytes/ray, %.2f bytes/knot overall (%d per knot + 2 per ray + 8 per vertex)", mib,
+        s.ray_total() ? double(s.byte_size()) / double(s.ray_total()) : 0.0,
+        s.sample_total() ? double(s.byte_size()) / double(s.sample_total()) : 0.0, s.shade.empty() ? 3 : 4);
   else
-    std::snprintf(buf, sizeof buf,
-                  "store       %.2f MiB, %.2f bytes/ray, %.2f bytes/sample overall (3 per sample + 4 per ray + 8 per vertex)",
-                  mib, s.ray_total() ? double(s.byte_size()) / double(s.ray_total()) : 0.0,
-                  s.sample_total() ? double(s.byte_size()) / double(s.sample_total()) : 0.0);
+    std::snprintf(
+        buf, sizeof buf,
+        "store       %.2f MiB, %.2f bytes/ray, %.2f bytes/sample overall (3 per sample + 4 per ray + 8 per vertex)",
+        mib, s.ray_total() ? double(s.byte_size()) / double(s.ray_total()) : 0.0,
+        s.sample_total() ? double(s.byte_size()) / double(s.sample_total()) : 0.0);
   o << buf << "\n";
   std::snprintf(buf, sizeof buf, "intensity   real = %s + %s * q (uint16)", fmt(s.intensity_offset).c_str(),
                 fmt(s.intensity_scale).c_str());

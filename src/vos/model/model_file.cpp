@@ -4,10 +4,10 @@
 #include <algorithm>
 #include <atomic>
 #include <bit>
-#include <cmath>
-#include <cstring>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
+#include <cstring>
 
 #include <mutex>
 
@@ -121,11 +121,11 @@ void check_savable(const VosModel& m, const std::string& path, const LineColors*
     if (n != 0 && n != (a.per_sample ? s.sample_total() : s.ray_total()))
       throw Error(path, "cannot save: store array " + section_tag_name(a.tag) + " has the wrong size");
   }
-  if (colors && (colors->vertex_count != nv || colors->lines_per_vertex != k ||
-                 colors->rgba.size() != std::size_t(nv) * k))
+  if (colors &&
+      (colors->vertex_count != nv || colors->lines_per_vertex != k || colors->rgba.size() != std::size_t(nv) * k))
     throw Error(path, "cannot save: line colours (" + std::to_string(colors->vertex_count) + " x " +
-                          std::to_string(colors->lines_per_vertex) + ") do not match the model (" +
-                          std::to_string(nv) + " x " + std::to_string(k) + ")");
+                          std::to_string(colors->lines_per_vertex) + ") do not match the model (" + std::to_string(nv) +
+                          " x " + std::to_string(k) + ")");
   validate_model(m, path + ": cannot save");
 }
 
@@ -173,10 +173,11 @@ void validate_model(const VosModel& m, const std::string& what) {
   if (const std::size_t i = first_bad(nv, [&](std::size_t v) { return !finite3(mesh.normals[v]); }); i < nv)
     throw Error(what, "vertex " + std::to_string(i) + " has a NaN or infinite normal");
   const std::size_t nt = mesh.triangles.size();
-  if (const std::size_t i = first_bad(nt, [&](std::size_t t) {
-        const glm::uvec3& x = mesh.triangles[t];
-        return x.x >= nv || x.y >= nv || x.z >= nv;
-      });
+  if (const std::size_t i = first_bad(nt,
+                                      [&](std::size_t t) {
+                                        const glm::uvec3& x = mesh.triangles[t];
+                                        return x.x >= nv || x.y >= nv || x.z >= nv;
+                                      });
       i < nt)
     throw Error(what, "triangle " + std::to_string(i) + " has a vertex index out of range");
   const SampleStore& s = m.samples;
@@ -363,8 +364,7 @@ void ModelStreamWriter::add_coarse(const VosModel& coarse) {
     m.out.append(records[b].data(), records[b].size());
     index.push_back(e);
   }
-  finish_level(m.out, kCoarse, coarse.samples, coarse.samples.sample_total(), index, m.options.block_vertices,
-               arrays);
+  finish_level(m.out, kCoarse, coarse.samples, coarse.samples.sample_total(), index, m.options.block_vertices, arrays);
   m.coarse_done = true;
 }
 
@@ -448,7 +448,7 @@ struct Level {
 
 struct ModelReader::Impl {
   SectionReader r;
-  VosModel meta;  // PARM fields (source, params) and lines
+  VosModel meta;                               // PARM fields (source, params) and lines
   std::vector<std::unique_ptr<Level>> levels;  // coarse to fine
 
   explicit Impl(const std::string& path) : r(path, kModelKind, kModelFormatVersion) {
@@ -596,25 +596,25 @@ struct ModelReader::Impl {
 
   // The whole flat store into `s`, checked.
   void read_flat(const Level& L, SampleStore& s) const {
-      s = L.head;
-      const std::uint64_t nv = L.vertices, rays = nv * s.lines_per_vertex;
-      r.read_array(r.need(kVoff), s.vertex_offset, nv + 1);
-      r.read_array(r.need(kRcnt), s.ray_count, rays);
-      r.read_array(r.need(kRlen), s.ray_length, rays);
-      r.read_array(r.need(kSint), s.intensity, L.samples);
-      r.read_array(r.need(kSpos), s.position, L.samples);
-      const std::uint32_t k = s.lines_per_vertex;
-      if (s.vertex_offset[0] != 0 || s.vertex_offset[nv] != L.samples) fail("corrupted: sample offsets");
-      std::atomic<bool> bad{false};
-      tbb::parallel_for(tbb::blocked_range<std::uint64_t>(0, nv, 1 << 14), [&](const auto& range) {
-        for (std::uint64_t v = range.begin(); v < range.end(); ++v) {
-          std::uint64_t sum = 0;
-          for (std::uint32_t l = 0; l < k; ++l) sum += s.ray_count[v * k + l];
-          if (s.vertex_offset[v + 1] < s.vertex_offset[v] || s.vertex_offset[v + 1] - s.vertex_offset[v] != sum)
-            bad = true;
-        }
-      });
-      if (bad) fail("corrupted: sample offsets do not match the ray counts");
+    s = L.head;
+    const std::uint64_t nv = L.vertices, rays = nv * s.lines_per_vertex;
+    r.read_array(r.need(kVoff), s.vertex_offset, nv + 1);
+    r.read_array(r.need(kRcnt), s.ray_count, rays);
+    r.read_array(r.need(kRlen), s.ray_length, rays);
+    r.read_array(r.need(kSint), s.intensity, L.samples);
+    r.read_array(r.need(kSpos), s.position, L.samples);
+    const std::uint32_t k = s.lines_per_vertex;
+    if (s.vertex_offset[0] != 0 || s.vertex_offset[nv] != L.samples) fail("corrupted: sample offsets");
+    std::atomic<bool> bad{false};
+    tbb::parallel_for(tbb::blocked_range<std::uint64_t>(0, nv, 1 << 14), [&](const auto& range) {
+      for (std::uint64_t v = range.begin(); v < range.end(); ++v) {
+        std::uint64_t sum = 0;
+        for (std::uint32_t l = 0; l < k; ++l) sum += s.ray_count[v * k + l];
+        if (s.vertex_offset[v + 1] < s.vertex_offset[v] || s.vertex_offset[v + 1] - s.vertex_offset[v] != sum)
+          bad = true;
+      }
+    });
+    if (bad) fail("corrupted: sample offsets do not match the ray counts");
   }
 
   // The whole flat store, read once (block access to a legacy file).
@@ -678,8 +678,8 @@ struct ModelReader::Impl {
       r.file().read(L.stream_offset + e.offset, e.size, ws.record);
       if (payload_checksum(ws.record.data(), ws.record.size(), true) != e.checksum)
         fail("corrupted: checksum mismatch in " + section_tag_name(L.tags.samp) + " block " + std::to_string(b));
-      decode_block(ws.record.span(), L.arrays, out, ray0, rays, sample0, samples, r.path() + ": block " + std::to_string(b),
-                   &ws.codec, skip);
+      decode_block(ws.record.span(), L.arrays, out, ray0, rays, sample0, samples,
+                   r.path() + ": block " + std::to_string(b), &ws.codec, skip);
     } else {
       const SampleStore& f = flat_store(L);
       const std::uint64_t s0 = L.sample_base[b], r0 = std::uint64_t(v0) * k;
@@ -700,8 +700,8 @@ struct ModelReader::Impl {
     if (lengths)
       for (std::uint64_t i = 0; i < rays; ++i)
         if (half_not_finite(out.ray_length[ray0 + i]))
-          fail("ray " + std::to_string(std::uint64_t(v0) * k + i) + " (vertex " +
-               std::to_string(v0 + i / k) + ") has a NaN or infinite length");
+          fail("ray " + std::to_string(std::uint64_t(v0) * k + i) + " (vertex " + std::to_string(v0 + i / k) +
+               ") has a NaN or infinite length");
   }
 
   void size_store(const Level& L, SampleStore& s, std::uint32_t vertices, std::uint64_t samples) const {

@@ -144,7 +144,7 @@ public:
 
   bool has_colors() const;
   bool has_transfer_function() const;
-  LineColors read_colors() const;        // throws if absent
+  LineColors read_colors() const;  // throws if absent
   std::string read_transfer_function() const;
 
   const SectionReader& sections() const;
@@ -191,8 +191,7 @@ public:
   // store). The flags announce what will follow: a coarse level (add_coarse()), colours and
   // a transfer function (commit()). options.coarse is ignored (use add_coarse()).
   ModelStreamWriter(const std::string& path, const VosModel& head, std::vector<const StoreArray*> arrays,
-                    const ModelWriteOptions& options, bool has_coarse, bool has_colors = false,
-                    bool has_tf = false);
+                    const ModelWriteOptions& options, bool has_coarse, bool has_colors = false, bool has_tf = false);
   ~ModelStreamWriter();
   ModelStreamWriter(const ModelStreamWriter&) = delete;
   ModelStreamWriter& operator=(const ModelStreamWriter&) = delete;

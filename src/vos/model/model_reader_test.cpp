@@ -109,9 +109,12 @@ TEST(ModelReader, BlocksOfAnySizeRoundTripAndEachBlockIsASliceOfTheStore) {
       ASSERT_EQ(block.vertex_count, v1 - v0);
       const std::uint64_t s0 = m.samples.vertex_offset[v0], s1 = m.samples.vertex_offset[v1];
       EXPECT_EQ(r.block_samples(0, b), s1 - s0);
-      for (std::uint32_t v = 0; v <= v1 - v0; ++v) ASSERT_EQ(block.vertex_offset[v], m.samples.vertex_offset[v0 + v] - s0);
-      EXPECT_TRUE(std::equal(block.intensity.begin(), block.intensity.end(), m.samples.intensity.begin() + std::ptrdiff_t(s0)));
-      EXPECT_TRUE(std::equal(block.position.begin(), block.position.end(), m.samples.position.begin() + std::ptrdiff_t(s0)));
+      for (std::uint32_t v = 0; v <= v1 - v0; ++v)
+        ASSERT_EQ(block.vertex_offset[v], m.samples.vertex_offset[v0 + v] - s0);
+      EXPECT_TRUE(
+          std::equal(block.intensity.begin(), block.intensity.end(), m.samples.intensity.begin() + std::ptrdiff_t(s0)));
+      EXPECT_TRUE(
+          std::equal(block.position.begin(), block.position.end(), m.samples.position.begin() + std::ptrdiff_t(s0)));
       EXPECT_TRUE(std::equal(block.ray_length.begin(), block.ray_length.end(),
                              m.samples.ray_length.begin() + std::ptrdiff_t(v0) * 6));
     }
@@ -148,7 +151,8 @@ TEST(ModelReader, StreamedModelEqualsSavedModelAndRankPartsJoinToTheSameBytes) {
   const std::vector<const StoreArray*> arrays = present_arrays(m.samples);
   auto record = [&](std::uint32_t b) {
     const std::uint32_t v0 = b * 256, v1 = std::min(3000u, v0 + 256);
-    return std::pair(encode_block(m.samples, arrays, v0, v1), m.samples.vertex_offset[v1] - m.samples.vertex_offset[v0]);
+    return std::pair(encode_block(m.samples, arrays, v0, v1),
+                     m.samples.vertex_offset[v1] - m.samples.vertex_offset[v0]);
   };
   {  // block by block
     const std::string p = (dir / "streamed.vos").string();
@@ -237,8 +241,7 @@ void replace_section(const std::string& from, const std::string& to, const char 
   const FileKind kind{{'V', 'O', 'S', 'M', 'O', 'D', 'E', 'L'}, ".vos model"};
   SectionReader r(from, kind, kModelFormatVersion);
   SectionWriter w;
-  for (const SectionEntry& e : r.sections())
-    w.add_owned(e.tag, e.tag == section_tag(tag) ? bytes : r.read_bytes(e));
+  for (const SectionEntry& e : r.sections()) w.add_owned(e.tag, e.tag == section_tag(tag) ? bytes : r.read_bytes(e));
   w.write(to, kind, r.version());
 }
 
@@ -296,8 +299,7 @@ TEST(ModelValidation, EmptyAndNonFiniteContentsAreRefusedWithOneLine) {
       std::vector<std::byte> b = r.read_bytes(e);
       const std::uint32_t t = e.tag;
       if (t == section_tag("MPOS") || t == section_tag("MNRM") || t == section_tag("MTRI") ||
-          t == section_tag("RCNT") || t == section_tag("RLEN") || t == section_tag("SINT") ||
-          t == section_tag("SPOS"))
+          t == section_tag("RCNT") || t == section_tag("RLEN") || t == section_tag("SINT") || t == section_tag("SPOS"))
         b.clear();
       if (t == section_tag("VOFF")) b.assign(8, std::byte{0});
       if (t == section_tag("STOR")) std::memset(b.data(), 0, 4), std::memset(b.data() + 24, 0, 8);

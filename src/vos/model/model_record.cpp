@@ -2,8 +2,8 @@
 
 #include <charconv>
 #include <cmath>
-#include <limits>
 #include <cstdio>
+#include <limits>
 #include <map>
 
 #include "vos/core/error.h"
@@ -87,7 +87,8 @@ void read_source_read_keys(const Keys& r, VosModel& m) {
   if (r.has("source_raw_dims")) {
     const auto d = r.nums("source_raw_dims", 3);
     for (double x : d)
-      if (!(x >= 1 && x <= 2147483647.0 && x == double(static_cast<long long>(x)))) r.bad("source_raw_dims", r.str("source_raw_dims"));
+      if (!(x >= 1 && x <= 2147483647.0 && x == double(static_cast<long long>(x))))
+        r.bad("source_raw_dims", r.str("source_raw_dims"));
     raw.dims = glm::ivec3(int(d[0]), int(d[1]), int(d[2]));
   }
   if (r.has("source_raw_type")) {

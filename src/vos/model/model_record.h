@@ -25,7 +25,6 @@ std::string model_record(const VosModel& model);
 // Fills the source fields and params of `model` from a record written by `format_version`
 // (1: threshold/percentile stored as _lo/_hi pairs). Throws vos::Error "<what>: parameter
 // '<key>' ..." for a missing key or a value that does not parse.
-void read_model_record(std::string_view text, std::uint32_t format_version, const std::string& what,
-                       VosModel& model);
+void read_model_record(std::string_view text, std::uint32_t format_version, const std::string& what, VosModel& model);
 
 }  // namespace vos

@@ -89,13 +89,12 @@ TEST(ModelRecord, RecordsWithoutTheSourceKeysStillRead) {
 
 TEST(ModelRecord, BadSourceValuesNameTheKey) {
   const std::string good = model_record(with_source());
-  for (const auto& [key, bad] : std::vector<std::pair<std::string, std::string>>{
-           {"source_raw_dims", "20 0 40"},
-           {"source_raw_dims", "20 30"},
-           {"source_raw_type", "complex128"},
-           {"source_raw_spacing", "0.5 -1 1"},
-           {"source_raw_big_endian", "maybe"},
-           {"source_raw_header_bytes", "-3"}}) {
+  for (const auto& [key, bad] : std::vector<std::pair<std::string, std::string>>{{"source_raw_dims", "20 0 40"},
+                                                                                 {"source_raw_dims", "20 30"},
+                                                                                 {"source_raw_type", "complex128"},
+                                                                                 {"source_raw_spacing", "0.5 -1 1"},
+                                                                                 {"source_raw_big_endian", "maybe"},
+                                                                                 {"source_raw_header_bytes", "-3"}}) {
     std::string text = good;
     const std::size_t a = text.find(key + "=");
     ASSERT_NE(a, std::string::npos) << key;

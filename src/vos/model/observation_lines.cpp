@@ -22,11 +22,10 @@ float cone_angle(int cones, int j) {
 
 ObservationLines make_observation_lines(int cones, int lines_per_cone, bool staggered) {
   if (cones < 1) throw ParamError("cones", "must be >= 1, got " + std::to_string(cones));
-  if (lines_per_cone < 1)
-    throw ParamError("lines_per_cone", "must be >= 1, got " + std::to_string(lines_per_cone));
+  if (lines_per_cone < 1) throw ParamError("lines_per_cone", "must be >= 1, got " + std::to_string(lines_per_cone));
   if (static_cast<long long>(cones) * lines_per_cone > 256)
     throw ParamError("lines_per_cone", "at most 256 observation lines per vertex, got " +
-                                         std::to_string(static_cast<long long>(cones) * lines_per_cone));
+                                           std::to_string(static_cast<long long>(cones) * lines_per_cone));
   ObservationLines ol;
   ol.cones = cones;
   ol.lines_per_cone = lines_per_cone;
@@ -39,8 +38,8 @@ ObservationLines make_observation_lines(int cones, int lines_per_cone, bool stag
     const double st = std::sin(theta), ct = std::cos(theta);
     for (int i = 0; i < lines_per_cone; ++i) {
       const double phi = 2.0 * std::numbers::pi * (i + shift) / lines_per_cone;
-      ol.local.emplace_back(static_cast<float>(st * std::cos(phi)),
-                            static_cast<float>(st * std::sin(phi)), static_cast<float>(ct));
+      ol.local.emplace_back(static_cast<float>(st * std::cos(phi)), static_cast<float>(st * std::sin(phi)),
+                            static_cast<float>(ct));
     }
   }
   return ol;

@@ -86,10 +86,10 @@ void expect_orthonormal_frame(const glm::mat3& f, glm::vec3 expected_n) {
 }
 
 TEST(TangentFrame, AxisAlignedAndDegenerateNormalsGiveNoNaN) {
-  for (glm::vec3 n : {glm::vec3(1, 0, 0), glm::vec3(-1, 0, 0), glm::vec3(0, 1, 0), glm::vec3(0, -1, 0),
-                      glm::vec3(0, 0, 1), glm::vec3(0, 0, -1), glm::vec3(0, 0, -0.0f), glm::vec3(-0.0f, -0.0f, -1),
-                      glm::vec3(1e-30f, 0, 0), glm::vec3(0, 0, 1e30f), glm::vec3(3e38f, 3e38f, 0),
-                      glm::vec3(0, 1e-38f, -1e-38f), glm::vec3(1e-45f, 0, 0)}) {
+  for (glm::vec3 n :
+       {glm::vec3(1, 0, 0), glm::vec3(-1, 0, 0), glm::vec3(0, 1, 0), glm::vec3(0, -1, 0), glm::vec3(0, 0, 1),
+        glm::vec3(0, 0, -1), glm::vec3(0, 0, -0.0f), glm::vec3(-0.0f, -0.0f, -1), glm::vec3(1e-30f, 0, 0),
+        glm::vec3(0, 0, 1e30f), glm::vec3(3e38f, 3e38f, 0), glm::vec3(0, 1e-38f, -1e-38f), glm::vec3(1e-45f, 0, 0)}) {
     SCOPED_TRACE(::testing::Message() << n.x << " " << n.y << " " << n.z);
     if (n == glm::vec3(0, 0, -0.0f)) {
       // −0 along z is still a zero vector: identity frame.

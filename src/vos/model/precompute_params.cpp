@@ -21,8 +21,9 @@ ParamTable<P> make_table() {
       "How rays are sampled: profile (trilinear at a fixed step, as vos dvr, kept as adaptive profiles) or paper "
       "(voxel DDA + high-pass threshold)",
       &P::sampling, {{"profile", SamplingMode::Profile}, {"paper", SamplingMode::Paper}}));
-  Param<P> iso = number_param<P>("iso", "Iso value of the surface, in the volume's real units (prefer x.5 on integer data)",
-                                 &P::iso, -1e300, 1e300, "V");
+  Param<P> iso =
+      number_param<P>("iso", "Iso value of the surface, in the volume's real units (prefer x.5 on integer data)",
+                      &P::iso, -1e300, 1e300, "V");
   iso.required = true;
   v.push_back(iso);
 
@@ -38,8 +39,8 @@ ParamTable<P> make_table() {
   };
   v.push_back(inside);
 
-  Param<P> largest = switch_param<P>("largest_component", "Keep only the largest connected surface component",
-                                     &P::largest_component);
+  Param<P> largest =
+      switch_param<P>("largest_component", "Keep only the largest connected surface component", &P::largest_component);
   largest.excludes = {"component"};
   v.push_back(largest);
   Param<P> comp = integer_param<P>("component",
@@ -61,7 +62,8 @@ ParamTable<P> make_table() {
   v.push_back(number_param<P>("log_sigma", "Gaussian sigma of the log filter, in voxels, (0, 32]", &P::log_sigma, 0.0,
                               32.0, "S"));
 
-  Param<P> all = switch_param<P>("all_voxels", "Every voxel inside the surface is a sample (no filter)", &P::all_voxels);
+  Param<P> all =
+      switch_param<P>("all_voxels", "Every voxel inside the surface is a sample (no filter)", &P::all_voxels);
   all.excludes = {"threshold", "percentile"};
   v.push_back(all);
 
@@ -107,9 +109,9 @@ ParamTable<P> make_table() {
   v.push_back(choice_param<P, RayEnd>("ray_end",
                                       "first: a ray ends where it leaves the surface; last: at its last exit",
                                       &P::ray_end, {{"first", RayEnd::FirstExit}, {"last", RayEnd::LastExit}}));
-  v.push_back(number_param<P>(
-      "outside_tolerance", "Outside runs up to this long (voxel diagonals) neither delay the start nor end a ray",
-      &P::outside_tolerance, 0.0, 16.0, "D"));
+  v.push_back(number_param<P>("outside_tolerance",
+                              "Outside runs up to this long (voxel diagonals) neither delay the start nor end a ray",
+                              &P::outside_tolerance, 0.0, 16.0, "D"));
   v.push_back(number_param<P>("step", "Profile sampling: lattice step in voxels of the smallest spacing, (0, 16]",
                               &P::step, 0.0, 16.0, "S"));
   v.push_back(number_param<P>("profile_tolerance",
@@ -119,8 +121,9 @@ ParamTable<P> make_table() {
   v.push_back(switch_param<P>("record_shading",
                               "Profile sampling: store each knot's head-light cosine (shading at composition time)",
                               &P::record_shading));
-  Param<P> target = integer_param<P>("target_vertices", "Simplify the surface to about N vertices (0: no simplification)",
-                                     &P::target_vertices, 0, 0xFFFFFFFFll);
+  Param<P> target =
+      integer_param<P>("target_vertices", "Simplify the surface to about N vertices (0: no simplification)",
+                       &P::target_vertices, 0, 0xFFFFFFFFll);
   target.excludes = {"decimate"};
   v.push_back(target);
   Param<P> dec = number_param<P>("decimate", "Simplify the surface to this fraction of its vertices, (0, 1]",
@@ -137,15 +140,16 @@ ParamTable<P> make_table() {
 
 void validate_precompute_params(const PrecomputeParams& p) {
   if (!std::isfinite(p.iso)) throw ParamError("iso", "must be a finite number");
-  if (p.component < -1 || p.component > 0xFFFFFFFFll) throw ParamError("component", "must be -1 (all) or a component number");
+  if (p.component < -1 || p.component > 0xFFFFFFFFll)
+    throw ParamError("component", "must be -1 (all) or a component number");
   if (p.component >= 0 && p.largest_component)
     throw ParamError("component", "cannot be combined with largest_component: choose one");
   if (p.cones < 1 || p.cones > 256) throw ParamError("cones", "must be in 1..256, got " + std::to_string(p.cones));
   if (p.lines_per_cone < 1 || p.lines_per_cone > 256)
     throw ParamError("lines_per_cone", "must be in 1..256, got " + std::to_string(p.lines_per_cone));
   if (p.cones * p.lines_per_cone > 256)
-    throw ParamError("lines_per_cone", "at most 256 lines per vertex (cones x lines), got " +
-                                           std::to_string(p.cones * p.lines_per_cone));
+    throw ParamError("lines_per_cone",
+                     "at most 256 lines per vertex (cones x lines), got " + std::to_string(p.cones * p.lines_per_cone));
   if (p.filter == FilterKind::LaplacianOfGaussian && !(p.log_sigma > 0.0 && p.log_sigma <= 32.0))
     throw ParamError("log_sigma", "must be in (0, 32] voxels");
   if (!p.all_voxels) {

@@ -30,17 +30,17 @@ struct PrecomputeParams {
   double iso = 0.0;
   bool inside_above = true;
   bool largest_component = false;
-  std::int64_t component = -1;     // keep only this surface component (vos surface's numbering); -1: all
-  bool close_boundary = false;     // outside the volume counts as outside: surfaces cut by the border are closed
+  std::int64_t component = -1;  // keep only this surface component (vos surface's numbering); -1: all
+  bool close_boundary = false;  // outside the volume counts as outside: surfaces cut by the border are closed
   int cones = 3;
   int lines_per_cone = 8;
   bool staggered = false;
   FilterKind filter = FilterKind::GradientMagnitude;
-  double log_sigma = 1.0;          // voxels, for LaplacianOfGaussian
-  bool all_voxels = false;         // keep every voxel (no threshold)
-  double threshold_lo = 0.0;       // in filter units (after percentiles were resolved)
+  double log_sigma = 1.0;     // voxels, for LaplacianOfGaussian
+  bool all_voxels = false;    // keep every voxel (no threshold)
+  double threshold_lo = 0.0;  // in filter units (after percentiles were resolved)
   double threshold_hi = 1e300;
-  double percentile_lo = -1.0;     // as given by the user (-1: not used)
+  double percentile_lo = -1.0;  // as given by the user (-1: not used)
   double percentile_hi = -1.0;
   RayEnd ray_end = RayEnd::FirstExit;
   // Voxelised surfaces are staircases: a ray leaving the vertex at a grazing angle, or

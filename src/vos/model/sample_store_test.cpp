@@ -6,8 +6,8 @@
 #include <limits>
 #include <random>
 
-#include <glm/gtc/packing.hpp>
 #include <gtest/gtest.h>
+#include <glm/gtc/packing.hpp>
 
 namespace vos {
 namespace {
@@ -36,7 +36,7 @@ TEST(SampleStore, HalfConversionRoundsToNearestEven) {
     ASSERT_EQ(half_from_float(f), glm::packHalf1x16(f)) << f;
   }
   const float tie = bits_to_float(0x3F801000u);  // 1 + 2^-11: halfway between 1 and 1 + 2^-10
-  EXPECT_EQ(half_from_float(tie), 0x3C00u);     // to even (1.0)
+  EXPECT_EQ(half_from_float(tie), 0x3C00u);      // to even (1.0)
   const float tie_odd = bits_to_float(0x3F803000u);
   EXPECT_EQ(half_from_float(tie_odd), 0x3C02u);
   EXPECT_EQ(half_from_float(0.0f), 0u);

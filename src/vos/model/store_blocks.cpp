@@ -74,8 +74,7 @@ std::vector<const StoreArray*> present_arrays(const SampleStore& s) {
   for (const StoreArray& a : table()) {
     const std::size_t n = a.size(s);
     const bool present = a.tag == section_tag("RCNT") ||
-                         (a.per_sample ? (samples > 0 ? n == samples : a.in_default_layout)
-                                       : (rays > 0 && n == rays));
+                         (a.per_sample ? (samples > 0 ? n == samples : a.in_default_layout) : (rays > 0 && n == rays));
     if (present) out.push_back(&a);
   }
   return out;

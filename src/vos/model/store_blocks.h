@@ -38,9 +38,9 @@ inline constexpr std::uint32_t kDefaultBlockVertices = 16384;
 
 // One array of the SampleStore.
 struct StoreArray {
-  std::uint32_t tag;       // four characters, as the flat (version-1) section of this array
-  bool per_sample;         // else per ray
-  std::uint32_t elem;      // bytes per element
+  std::uint32_t tag;   // four characters, as the flat (version-1) section of this array
+  bool per_sample;     // else per ray
+  std::uint32_t elem;  // bytes per element
   SectionEncoding encoding;
   // Part of the store's layout even when the store has no samples at all (present_arrays()).
   bool in_default_layout;
@@ -73,9 +73,9 @@ std::vector<std::byte> encode_block(const SampleStore& s, const std::vector<cons
 // whose rays [ray0, ray0 + rays) and samples [sample0, sample0 + samples) it fills; `out`'s
 // arrays must be sized. `what` names the block in errors. Never reads or writes out of
 // bounds on a malformed record.
-void decode_block(std::span<const std::byte> record, const std::vector<const StoreArray*>& arrays,
-                  SampleStore& out, std::uint64_t ray0, std::uint64_t rays, std::uint64_t sample0,
-                  std::uint64_t samples, const std::string& what, CodecWorkspace* workspace = nullptr,
+void decode_block(std::span<const std::byte> record, const std::vector<const StoreArray*>& arrays, SampleStore& out,
+                  std::uint64_t ray0, std::uint64_t rays, std::uint64_t sample0, std::uint64_t samples,
+                  const std::string& what, CodecWorkspace* workspace = nullptr,
                   std::span<const std::uint32_t> skip = {});  // arrays (tags) left undecoded
 
 // vertex_offset[v0 … v1] of `s` from its ray counts, starting at `base`; returns the end

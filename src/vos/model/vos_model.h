@@ -19,7 +19,7 @@ struct VosModel {
   SampleStore samples;
   PrecomputeParams params;
   std::uint64_t source_hash = 0;
-  std::string source_name;          // file name of the volume (or phantom name)
+  std::string source_name;  // file name of the volume (or phantom name)
   glm::ivec3 source_dims{0};
   glm::dvec3 source_spacing{1.0};
   double source_min = 0.0, source_max = 0.0;  // real value range of the volume

@@ -65,7 +65,7 @@ Volume make_body_phantom(const BodyPhantom& s) {
         const float body_d = (1.0f - e) * std::min(a, b);
         float hu = -1000.0f;
         if (body_d > -2.0f * voxel) {
-          float t = 40.0f;                                                    // soft tissue
+          float t = 40.0f;                                                              // soft tissue
           t += (-100.0f - t) * inside(std::min(body_d - 4.0f, 19.0f - body_d), voxel);  // fat layer 4–19 mm deep
           // Lungs: two ellipsoids either side of the mediastinum.
           if (lung_z) {

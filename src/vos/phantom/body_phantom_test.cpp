@@ -17,12 +17,12 @@ TEST(BodyPhantom, HoundsfieldUnitsOfTheTissuesAtKnownPlaces) {
     const int x = int((mx + 200.0) / v.spacing().x), y = int((my + 200.0) / v.spacing().y), z = int(mz / v.spacing().z);
     return double(v.data<std::int16_t>()[v.index(x, y, z)]);
   };
-  EXPECT_EQ(at(-195, -195, 150), -1000.0);                // air
-  EXPECT_NEAR(at(75, -5, 180), -850.0, 25.0);             // right lung
-  EXPECT_NEAR(at(0, 80 + 14, 50), 800.0, 25.0);            // spine shell
-  EXPECT_NEAR(at(10, 40, 50), 300.0, 25.0);                // aorta
-  EXPECT_NEAR(at(0, -70, 50), 40.0, 25.0);                 // soft tissue
-  EXPECT_NEAR(at(0, -115 + 10, 20), -100.0, 25.0);         // fat under the skin
+  EXPECT_EQ(at(-195, -195, 150), -1000.0);          // air
+  EXPECT_NEAR(at(75, -5, 180), -850.0, 25.0);       // right lung
+  EXPECT_NEAR(at(0, 80 + 14, 50), 800.0, 25.0);     // spine shell
+  EXPECT_NEAR(at(10, 40, 50), 300.0, 25.0);         // aorta
+  EXPECT_NEAR(at(0, -70, 50), 40.0, 25.0);          // soft tissue
+  EXPECT_NEAR(at(0, -115 + 10, 20), -100.0, 25.0);  // fat under the skin
   const ValueRange r = v.range();
   EXPECT_GE(r.min, -1024.0);
   EXPECT_LE(r.max, 900.0);

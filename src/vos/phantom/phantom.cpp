@@ -102,8 +102,7 @@ Volume make_fruit(const Fruit& s) {
   const float seed_r = std::max(1.5f, 0.04f * n);
   std::vector<glm::vec3> seeds;
   for (int i = 0; i < s.seeds; ++i) {
-    const float a = 2.0f * 3.14159265f * float(i) / float(std::max(s.seeds, 1)) +
-                    0.3f * hash_noise(i, 1, 2, s.seed);
+    const float a = 2.0f * 3.14159265f * float(i) / float(std::max(s.seeds, 1)) + 0.3f * hash_noise(i, 1, 2, s.seed);
     const float dz = 0.35f * axes.z * hash_noise(i, 3, 4, s.seed);
     seeds.push_back(c + glm::vec3(ring_r * std::cos(a), ring_r * std::sin(a), dz));
   }

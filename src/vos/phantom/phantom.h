@@ -13,7 +13,7 @@ namespace vos {
 // Voxel value = value of the innermost shell containing the voxel centre, `background`
 // outside all. Radii in voxels, strictly decreasing; values as uint8.
 struct NestedSpheres {
-  int size = 64;                                  // cube edge in voxels
+  int size = 64;  // cube edge in voxels
   std::vector<float> radii = {26.0f, 14.0f, 6.0f};
   std::vector<std::uint8_t> values = {100, 200, 60};
   std::uint8_t background = 0;

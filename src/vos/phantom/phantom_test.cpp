@@ -12,11 +12,11 @@ TEST(Phantom, NestedSpheresHaveTheirShellValues) {
   NestedSpheres s;
   const Volume v = make_nested_spheres(s);
   ASSERT_EQ(v.dims(), glm::ivec3(64));
-  const int c = 32;  // centre is at 31.5; voxel 32 is 0.87 voxel from it
-  EXPECT_EQ(v.value(c, c, c), 60.0);                 // innermost
-  EXPECT_EQ(v.value(c + 10, c, c), 200.0);           // r ≈ 10.5 in (6, 14]
-  EXPECT_EQ(v.value(c + 20, c, c), 100.0);           // r ≈ 20.5 in (14, 26]
-  EXPECT_EQ(v.value(0, 0, 0), 0.0);                  // corner: background
+  const int c = 32;                         // centre is at 31.5; voxel 32 is 0.87 voxel from it
+  EXPECT_EQ(v.value(c, c, c), 60.0);        // innermost
+  EXPECT_EQ(v.value(c + 10, c, c), 200.0);  // r ≈ 10.5 in (6, 14]
+  EXPECT_EQ(v.value(c + 20, c, c), 100.0);  // r ≈ 20.5 in (14, 26]
+  EXPECT_EQ(v.value(0, 0, 0), 0.0);         // corner: background
   EXPECT_EQ(v.range().min, 0.0);
   EXPECT_EQ(v.range().max, 200.0);
 }
@@ -31,8 +31,8 @@ TEST(Phantom, RadialFieldFallsLinearly) {
 TEST(Phantom, FruitHasSkinPulpCoreAndSeeds) {
   const Volume v = make_fruit();
   const int n = 96, c = n / 2;
-  EXPECT_EQ(v.value(0, 0, 0), 0.0);                      // air
-  EXPECT_LT(v.value(c, c, c), 40.0);                     // hollow core
+  EXPECT_EQ(v.value(0, 0, 0), 0.0);   // air
+  EXPECT_LT(v.value(c, c, c), 40.0);  // hollow core
   // Walking out along +x from the centre we meet seeds or pulp, then the skin, then air.
   bool saw_skin = false;
   for (int x = c; x < n; ++x)

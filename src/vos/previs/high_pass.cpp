@@ -29,8 +29,7 @@ AxisStencil stencil(int c, int n, std::ptrdiff_t stride, float central, float on
   return {-stride, stride, central};
 }
 
-template <class T>
-void gradient_rows(const T* p, glm::ivec3 d, glm::dvec3 spacing, double slope, float* out) {
+template <class T> void gradient_rows(const T* p, glm::ivec3 d, glm::dvec3 spacing, double slope, float* out) {
   const std::ptrdiff_t sy = d.x, sz = std::ptrdiff_t(d.x) * d.y;
   // slope folded into the factors: |∇(slope·raw + intercept)| = |slope|·|∇raw|.
   const float cx = float(slope / (2.0 * spacing.x)), ox = float(slope / spacing.x);
@@ -202,21 +201,20 @@ double percentile(std::span<const float> values, double q) {
   return percentile_in_place(x, q);
 }
 
-PrecomputeParams resolve_threshold(const Volume& v, std::span<const float> filtered,
-                                   const PrecomputeParams& params) {
+PrecomputeParams resolve_threshold(const Volume& v, std::span<const float> filtered, const PrecomputeParams& params) {
   PrecomputeParams p = params;
   if (p.all_voxels) return p;
   const bool use_pct = p.percentile_lo >= 0.0 || p.percentile_hi >= 0.0;
   if (!use_pct) {
     if (std::isnan(p.threshold_lo) || std::isnan(p.threshold_hi) || p.threshold_lo > p.threshold_hi)
-      throw ParamError("threshold", "needs lo <= hi, got " + std::to_string(p.threshold_lo) + ":" +
-                                     std::to_string(p.threshold_hi));
+      throw ParamError("threshold",
+                       "needs lo <= hi, got " + std::to_string(p.threshold_lo) + ":" + std::to_string(p.threshold_hi));
     return p;
   }
-  if (!(p.percentile_lo >= 0.0 && p.percentile_lo <= 100.0 && p.percentile_hi >= 0.0 &&
-        p.percentile_hi <= 100.0 && p.percentile_lo <= p.percentile_hi))
-    throw ParamError("percentile", "needs 0 <= p <= q <= 100, got " + std::to_string(p.percentile_lo) +
-                                    ":" + std::to_string(p.percentile_hi));
+  if (!(p.percentile_lo >= 0.0 && p.percentile_lo <= 100.0 && p.percentile_hi >= 0.0 && p.percentile_hi <= 100.0 &&
+        p.percentile_lo <= p.percentile_hi))
+    throw ParamError("percentile", "needs 0 <= p <= q <= 100, got " + std::to_string(p.percentile_lo) + ":" +
+                                       std::to_string(p.percentile_hi));
   check_filtered(v, filtered, "percentile");
   // Gather the filter values of the voxels inside the surface, slice by slice in order.
   const glm::ivec3 d = v.dims();
@@ -238,7 +236,7 @@ PrecomputeParams resolve_threshold(const Volume& v, std::span<const float> filte
   for (int z = 0; z < d.z; ++z) count[std::size_t(z) + 1] += count[std::size_t(z)];
   if (count.back() == 0)
     throw ParamError("percentile", "no voxel lies inside the surface at iso " + std::to_string(iso) +
-                                    " (nothing to take percentiles of)");
+                                       " (nothing to take percentiles of)");
   std::vector<float> vals;
   detail::resize_huge(vals, count.back());
   v.visit([&](const auto* vox) {

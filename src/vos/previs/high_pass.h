@@ -49,8 +49,7 @@ std::vector<float> high_pass(const Volume& v, const PrecomputeParams& params);
 // set (≥ 0); otherwise checks the explicit threshold. `filtered` must be the high_pass()
 // output of `v` (size voxel_count). Throws vos::Error naming --percentile / --threshold for
 // out-of-range or reversed bounds, and when no voxel lies inside the surface.
-PrecomputeParams resolve_threshold(const Volume& v, std::span<const float> filtered,
-                                   const PrecomputeParams& params);
+PrecomputeParams resolve_threshold(const Volume& v, std::span<const float> filtered, const PrecomputeParams& params);
 
 // The q-th percentile (0..100, linear interpolation) of `values` (copied, not modified).
 double percentile(std::span<const float> values, double q);

@@ -28,9 +28,8 @@ TEST(HighPass, GradientOfALinearFieldIsExactEverywhereWithSpacing) {
   // f = 2·X + 3·Y − Z in world mm with anisotropic spacing: |∇f| = √14 at every voxel,
   // border voxels included (one-sided differences are exact for linear fields).
   const glm::dvec3 sp(0.5, 2.0, 1.25);
-  const Volume v = make_field({9, 7, 6}, sp, [&](int x, int y, int z) {
-    return 2.0 * x * sp.x + 3.0 * y * sp.y - 1.0 * z * sp.z + 10.0;
-  });
+  const Volume v = make_field(
+      {9, 7, 6}, sp, [&](int x, int y, int z) { return 2.0 * x * sp.x + 3.0 * y * sp.y - 1.0 * z * sp.z + 10.0; });
   const std::vector<float> g = gradient_magnitude(v);
   ASSERT_EQ(g.size(), v.voxel_count());
   for (float x : g) EXPECT_NEAR(x, std::sqrt(14.0f), 2e-5f);

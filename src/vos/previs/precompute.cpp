@@ -2,8 +2,8 @@
 #include "vos/previs/precompute.h"
 
 #include <chrono>
-#include <cstdio>
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 #include "vos/core/check.h"
@@ -19,9 +19,7 @@ namespace vos {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-double ms_since(Clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
+double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
 
 // Optional simplification and smoothing of the extracted surface (surface/simplify.h).
 // Simplification keeps the surviving vertices' positions and gradient normals; Taubin
@@ -167,8 +165,8 @@ VosModel precompute_impl(const Volume& v, const CastVolume* cv, const Precompute
 
 }  // namespace
 
-VosModel precompute(const Volume& v, const CastVolume& cv, const PrecomputeParams& params,
-                    PrecomputeTiming* timing, CastWorkspace* workspace, const PrecomputeControl* control) {
+VosModel precompute(const Volume& v, const CastVolume& cv, const PrecomputeParams& params, PrecomputeTiming* timing,
+                    CastWorkspace* workspace, const PrecomputeControl* control) {
   return precompute_impl(v, &cv, params, timing, workspace, control);
 }
 

@@ -20,8 +20,8 @@
 #include <string_view>
 
 #include "vos/core/volume.h"
-#include "vos/previs/ray_cast.h"
 #include "vos/model/vos_model.h"
+#include "vos/previs/ray_cast.h"
 
 namespace vos {
 

@@ -59,9 +59,8 @@ struct Token {
 
 // Casts blocks [b0, b1) of `head` and hands each record, in block order, to
 // sink(block, record, samples, arrays of the block store).
-template <class Sink>
-void cast_blocks(const CastVolume& cv, const VosModel& head, std::uint32_t block_vertices, std::uint32_t b0,
-                 std::uint32_t b1, CastStats& stats, Sink&& sink) {
+template <class Sink> void cast_blocks(const CastVolume& cv, const VosModel& head, std::uint32_t block_vertices,
+                                       std::uint32_t b0, std::uint32_t b1, CastStats& stats, Sink&& sink) {
   const std::uint32_t nv = std::uint32_t(head.mesh.vertex_count());
   const std::size_t tokens = std::size_t(std::max(1, active_threads())) + 1;
   std::vector<std::unique_ptr<Token>> pool;
@@ -72,25 +71,20 @@ void cast_blocks(const CastVolume& cv, const VosModel& head, std::uint32_t block
   }
   CodecWorkspace codec;
   std::uint32_t next = b0;
-  const std::uint32_t total_vertices =
-      std::min<std::uint64_t>(nv, std::uint64_t(b1) * block_vertices) - std::min<std::uint64_t>(nv, std::uint64_t(b0) * block_vertices);
+  const std::uint32_t total_vertices = std::min<std::uint64_t>(nv, std::uint64_t(b1) * block_vertices) -
+                                       std::min<std::uint64_t>(nv, std::uint64_t(b0) * block_vertices);
   Progress progress("precompute", total_vertices);
   tbb::parallel_pipeline(
-      tokens,
-      tbb::make_filter<void, Token*>(tbb::filter_mode::serial_in_order,
-                                     [&](tbb::flow_control& fc) -> Token* {
-                                       if (next >= b1) {
-                                         fc.stop();
-                                         return nullptr;
-                                       }
-                                       Token* t = nullptr;
-                                       if (!free.try_pop(t)) throw Error("precompute", "internal: no free block buffer");
-                                       t->block = next++;
-                                       return t;
-                                     }) &
-          tbb::make_filter<Token*, Token*>(
-              tbb::filter_mode::parallel,
-              [&](Token* t) {
+      tokens, tbb::make_filter<void, Token*>(tbb::filter_mode::serial_in_order, [&](tbb::flow_control& fc) -> Token* {
+                if (next >= b1) {
+                  fc.stop();
+                  return nullptr;
+                }
+                Token* t = nullptr;
+                if (!free.try_pop(t)) throw Error("precompute", "internal: no free block buffer");
+                t->block = next++;
+                return t;
+              }) & tbb::make_filter<Token*, Token*>(tbb::filter_mode::parallel, [&](Token* t) {
                 const std::uint32_t v0 = t->block * block_vertices, v1 = std::min(nv, v0 + block_vertices);
                 t->mesh.positions.assign(head.mesh.positions.begin() + v0, head.mesh.positions.begin() + v1);
                 t->mesh.normals.assign(head.mesh.normals.begin() + v0, head.mesh.normals.begin() + v1);
@@ -98,13 +92,12 @@ void cast_blocks(const CastVolume& cv, const VosModel& head, std::uint32_t block
                 t->samples = t->store.sample_total();
                 t->record = encode_block(t->store, present_arrays(t->store), 0, v1 - v0, &codec);
                 return t;
-              }) &
-          tbb::make_filter<Token*, void>(tbb::filter_mode::serial_in_order, [&](Token* t) {
-            sink(t->block, std::span<const std::byte>(t->record), t->samples, present_arrays(t->store));
-            add_stats(stats, t->stats);
-            progress.advance(t->store.vertex_count);
-            free.push(t);
-          }));
+              }) & tbb::make_filter<Token*, void>(tbb::filter_mode::serial_in_order, [&](Token* t) {
+                sink(t->block, std::span<const std::byte>(t->record), t->samples, present_arrays(t->store));
+                add_stats(stats, t->stats);
+                progress.advance(t->store.vertex_count);
+                free.push(t);
+              }));
 }
 
 bool same_arrays(const std::vector<const StoreArray*>& a, const std::vector<const StoreArray*>& b) { return a == b; }
@@ -208,33 +201,34 @@ void cast_part(const CastVolume& cv, const VosModel& head, std::uint32_t b0, std
                const std::string& part_path, const StreamOptions& options, CastStats* stats) {
   VOS_CHECK(head.params.sampling == SamplingMode::Paper, "the streamed writer casts paper samples only");
   const std::uint32_t nb = model_block_count(head, options);
-  if (b0 > b1 || b1 > nb) throw Error(part_path, "blocks " + std::to_string(b0) + ".." + std::to_string(b1) +
-                                                     " outside the model's " + std::to_string(nb));
+  if (b0 > b1 || b1 > nb)
+    throw Error(part_path, "blocks " + std::to_string(b0) + ".." + std::to_string(b1) + " outside the model's " +
+                               std::to_string(nb));
   SectionStreamWriter w(part_path, kPartKind, 1, 3);
   std::vector<const StoreArray*> arrays;
   std::vector<BlockIndexEntry> index;
   bool begun = false;
   CastStats s;
-  cast_blocks(cv, head, options.block_vertices, b0, b1, s,
-              [&](std::uint32_t, std::span<const std::byte> record, std::uint64_t n,
-                  const std::vector<const StoreArray*>& a) {
-                if (!begun) {
-                  arrays = a;
-                  const std::vector<std::byte> h = part_header(head, b0, b1, options.block_vertices, arrays);
-                  w.add(kPhdr, h.data(), h.size());
-                  w.begin(kPrec);
-                  begun = true;
-                } else if (!same_arrays(arrays, a)) {
-                  throw Error(part_path, "internal: blocks of the store hold different arrays");
-                }
-                BlockIndexEntry e;
-                e.offset = w.section_size();
-                e.size = record.size();
-                e.samples = n;
-                e.checksum = payload_checksum(record.data(), record.size(), true);
-                w.append(record.data(), record.size());
-                index.push_back(e);
-              });
+  cast_blocks(
+      cv, head, options.block_vertices, b0, b1, s,
+      [&](std::uint32_t, std::span<const std::byte> record, std::uint64_t n, const std::vector<const StoreArray*>& a) {
+        if (!begun) {
+          arrays = a;
+          const std::vector<std::byte> h = part_header(head, b0, b1, options.block_vertices, arrays);
+          w.add(kPhdr, h.data(), h.size());
+          w.begin(kPrec);
+          begun = true;
+        } else if (!same_arrays(arrays, a)) {
+          throw Error(part_path, "internal: blocks of the store hold different arrays");
+        }
+        BlockIndexEntry e;
+        e.offset = w.section_size();
+        e.size = record.size();
+        e.samples = n;
+        e.checksum = payload_checksum(record.data(), record.size(), true);
+        w.append(record.data(), record.size());
+        index.push_back(e);
+      });
   if (!begun) {  // an empty range: the arrays of an empty store
     arrays = present_arrays(SampleStore{});
     const std::vector<std::byte> h = part_header(head, b0, b1, options.block_vertices, arrays);
@@ -299,7 +293,8 @@ void join_parts(const VosModel& head, const std::vector<std::string>& part_paths
       if (off != at || size > rec.size - at) r.fail("corrupted part index");
       record.resize_for_overwrite(std::size_t(size));
       r.read_unverified(rec.offset + off, size, record.data());
-      if (payload_checksum(record.data(), size, true) != sum) r.fail("corrupted: checksum mismatch in block " + std::to_string(b));
+      if (payload_checksum(record.data(), size, true) != sum)
+        r.fail("corrupted: checksum mismatch in block " + std::to_string(b));
       writer->add_block(record.span(), n);
       at += size;
     }

@@ -91,7 +91,8 @@ TEST(PrecomputeStream, PartsOfAnySplitJoinToTheSameFile) {
   for (std::uint32_t ranks : {1u, 2u, 3u, nb + 2}) {  // more ranks than blocks: empty parts
     std::vector<std::string> parts;
     for (std::uint32_t r = 0; r < ranks; ++r) {
-      const std::uint32_t b0 = std::uint32_t(std::uint64_t(nb) * r / ranks), b1 = std::uint32_t(std::uint64_t(nb) * (r + 1) / ranks);
+      const std::uint32_t b0 = std::uint32_t(std::uint64_t(nb) * r / ranks),
+                          b1 = std::uint32_t(std::uint64_t(nb) * (r + 1) / ranks);
       parts.push_back((dir / ("part" + std::to_string(r))).string());
       cast_part(cv, head, b0, b1, parts.back(), so);
     }

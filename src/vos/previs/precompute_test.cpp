@@ -5,16 +5,16 @@
 #include <filesystem>
 #include <fstream>
 
-#include <glm/gtc/packing.hpp>
 #include <gtest/gtest.h>
+#include <glm/gtc/packing.hpp>
 
 #include "test_data.h"
 #include "vos/core/error.h"
 #include "vos/core/parallel.h"
 #include "vos/io/read_volume.h"
+#include "vos/model/model_file.h"
 #include "vos/phantom/phantom.h"
 #include "vos/surface/iso_surface.h"
-#include "vos/model/model_file.h"
 
 namespace vos {
 namespace {
@@ -194,7 +194,8 @@ TEST(Precompute, ModelRecordsItsSourceAndResolvedThreshold) {
   all.all_voxels = true;
   const VosModel ma = precompute(v, all);
   EXPECT_GT(ma.samples.sample_total(), m.samples.sample_total());
-  for (std::size_t r = 0; r < m.samples.ray_count.size(); ++r) ASSERT_GE(ma.samples.ray_count[r], m.samples.ray_count[r]);
+  for (std::size_t r = 0; r < m.samples.ray_count.size(); ++r)
+    ASSERT_GE(ma.samples.ray_count[r], m.samples.ray_count[r]);
 }
 
 TEST(Precompute, SimplifiedAndSmoothedSurfacesStillCastCorrectChords) {

@@ -76,9 +76,9 @@ double ms_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
-template <class T>
-void cast_chunk(const MarchVolume& mv, const TrilinearSampler<T>& sampler, const ProfileEncoder& enc, const Mesh& mesh, const ObservationLines& lines, std::uint32_t v0, std::uint32_t v1,
-                ProfileChunk& c, SampleStore& out) {
+template <class T> void cast_chunk(const MarchVolume& mv, const TrilinearSampler<T>& sampler, const ProfileEncoder& enc,
+                                   const Mesh& mesh, const ObservationLines& lines, std::uint32_t v0, std::uint32_t v1,
+                                   ProfileChunk& c, SampleStore& out) {
   c.vertex_items.clear();
   c.marched = c.lattice = c.empty = 0;
   const std::size_t max_ray = mv.max_samples;
@@ -103,10 +103,9 @@ void cast_chunk(const MarchVolume& mv, const TrilinearSampler<T>& sampler, const
       }
       const glm::vec3 r = frame * local[l];
       const MarchResult m = march_ray(mv, sampler, origin, -r, c.values.data());
-      const std::uint32_t kn =
-          encode_profile_ray(enc, mv, sampler, m, c.values.data(), r, c.knots.data(), c.intensity.data() + n,
-                             c.steps.data() + n, enc.shade ? c.shade.data() + n : nullptr,
-                             enc.shade ? c.shade_mid.data() + n : nullptr);
+      const std::uint32_t kn = encode_profile_ray(
+          enc, mv, sampler, m, c.values.data(), r, c.knots.data(), c.intensity.data() + n, c.steps.data() + n,
+          enc.shade ? c.shade.data() + n : nullptr, enc.shade ? c.shade_mid.data() + n : nullptr);
       out.ray_count[std::uint64_t(v) * std::uint64_t(k) + std::uint64_t(l)] = static_cast<std::uint16_t>(kn);
       n += kn;
       vertex_items += kn;

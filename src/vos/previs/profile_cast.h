@@ -57,12 +57,11 @@ ProfileEncoder prepare_profile_store(const Volume& v, const MarchVolume& mv, con
 // looking along `light` (= −march direction). Writes up to m.samples entries to q/steps/shade/
 // shade_mid, using `scratch` (≥ m.samples knots). Returns the knot count. The one encoding of
 // cast_profiles() and of the exact profile reference.
-template <class T>
-inline std::uint32_t encode_profile_ray(const ProfileEncoder& enc, const MarchVolume& mv,
-                                        const TrilinearSampler<T>& sampler, const MarchResult& m,
-                                        const float* values, glm::vec3 light, ProfileKnot* scratch,
-                                        std::uint16_t* q, std::uint8_t* steps, std::uint8_t* shade,
-                                        std::uint8_t* shade_mid) {
+template <class T> inline std::uint32_t encode_profile_ray(const ProfileEncoder& enc, const MarchVolume& mv,
+                                                           const TrilinearSampler<T>& sampler, const MarchResult& m,
+                                                           const float* values, glm::vec3 light, ProfileKnot* scratch,
+                                                           std::uint16_t* q, std::uint8_t* steps, std::uint8_t* shade,
+                                                           std::uint8_t* shade_mid) {
   const std::uint32_t kn = fit_profile(values, m.samples, enc.eps_raw, 255, scratch);
   for (std::uint32_t i = 0; i < kn; ++i) {
     q[i] = enc.code(scratch[i].value);
@@ -71,10 +70,10 @@ inline std::uint32_t encode_profile_ray(const ProfileEncoder& enc, const MarchVo
   if (enc.shade)
     for (std::uint32_t i = 0; i < kn; ++i) {
       shade[i] = shade_code(sampler.shading_cosine(sample_position(m, mv, scratch[i].index), mv.inv_spacing, light));
-      shade_mid[i] = steps[i] < 2 ? kShadeNone
-                                  : shade_code(sampler.shading_cosine(
-                                        sample_position(m, mv, scratch[i].index + steps[i] / 2u), mv.inv_spacing,
-                                        light));
+      shade_mid[i] = steps[i] < 2
+                         ? kShadeNone
+                         : shade_code(sampler.shading_cosine(sample_position(m, mv, scratch[i].index + steps[i] / 2u),
+                                                             mv.inv_spacing, light));
     }
   return kn;
 }
@@ -82,8 +81,8 @@ inline std::uint32_t encode_profile_ray(const ProfileEncoder& enc, const MarchVo
 struct ProfileChunk {
   std::vector<std::uint16_t> intensity;
   std::vector<std::uint8_t> steps, shade, shade_mid;
-  std::vector<float> values;        // scratch: one ray's samples
-  std::vector<ProfileKnot> knots;   // scratch: one ray's knots
+  std::vector<float> values;       // scratch: one ray's samples
+  std::vector<ProfileKnot> knots;  // scratch: one ray's knots
   std::vector<std::uint64_t> vertex_items;
   std::uint64_t items = 0, marched = 0, lattice = 0, empty = 0;
 };

@@ -10,9 +10,9 @@
 #include <tbb/partitioner.h>
 
 #include "vos/core/error.h"
+#include "vos/core/huge_pages.h"
 #include "vos/core/progress.h"
 #include "vos/previs/high_pass.h"
-#include "vos/core/huge_pages.h"
 
 namespace vos {
 namespace {
@@ -118,8 +118,7 @@ CastVolume prepare_cast(const Volume& v, const PrecomputeParams& params) {
   return prepare_cast(v, filtered, params);
 }
 
-RayResult cast_ray_samples(const CastVolume& cv, glm::vec3 origin, glm::vec3 dir_inward,
-                           std::vector<RaySample>& out) {
+RayResult cast_ray_samples(const CastVolume& cv, glm::vec3 origin, glm::vec3 dir_inward, std::vector<RaySample>& out) {
   out.clear();
   const RayResult r = cast_ray(cv, origin, dir_inward, [&](std::size_t voxel, float s) {
     out.push_back({cv.real_value(voxel), s});
@@ -133,9 +132,8 @@ namespace {
 
 // Casts the rays of vertices [v0, v1) into one chunk; ray_count / ray_length go straight
 // into the store (disjoint ranges per chunk).
-template <class T>
-void cast_chunk(const CastVolume& cv, const T* vox, const Mesh& mesh, const ObservationLines& lines,
-                std::uint32_t v0, std::uint32_t v1, CastChunk& c, SampleStore& out) {
+template <class T> void cast_chunk(const CastVolume& cv, const T* vox, const Mesh& mesh, const ObservationLines& lines,
+                                   std::uint32_t v0, std::uint32_t v1, CastChunk& c, SampleStore& out) {
   c.vertex_samples.clear();
   c.steps = c.empty = c.clamped = 0;
   // A ray crosses at most dims.x + dims.y + dims.z voxels: room for one whole ray is
@@ -195,8 +193,8 @@ void cast_chunk(const CastVolume& cv, const T* vox, const Mesh& mesh, const Obse
 
 }  // namespace
 
-void cast_rays(const CastVolume& cv, const Mesh& mesh, const ObservationLines& lines,
-               SampleStore& out, CastStats* stats, CastWorkspace* workspace, const CastControl* control) {
+void cast_rays(const CastVolume& cv, const Mesh& mesh, const ObservationLines& lines, SampleStore& out,
+               CastStats* stats, CastWorkspace* workspace, const CastControl* control) {
   const auto t0 = std::chrono::steady_clock::now();
   if (!cv.volume) throw Error("cast", "CastVolume was not prepared");
   if (mesh.normals.size() != mesh.positions.size())

@@ -65,8 +65,8 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
-#include <utility>
 #include <span>
+#include <utility>
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -93,8 +93,8 @@ struct CastVolume {
   glm::dvec3 origin{0.0};
   glm::dvec3 inv_spacing{1.0};
   std::int64_t stride_y = 0, stride_z = 0;
-  std::vector<std::uint8_t> flags;  // kVoxelInside | kVoxelKeep, per voxel
-  PrecomputeParams params;          // with the threshold resolved to filter units
+  std::vector<std::uint8_t> flags;    // kVoxelInside | kVoxelKeep, per voxel
+  PrecomputeParams params;            // with the threshold resolved to filter units
   double outside_tolerance_mm = 0.0;  // params.outside_tolerance · |spacing|
   std::uint64_t inside_voxels = 0, kept_voxels = 0;
 
@@ -105,8 +105,8 @@ struct CastVolume {
   bool integer_quantization = true;
   double raw_min = 0.0;
 
-  double real_value(std::size_t voxel) const;          // slope·raw + intercept
-  std::uint16_t quantize(std::size_t voxel) const;     // as stored in the SampleStore
+  double real_value(std::size_t voxel) const;       // slope·raw + intercept
+  std::uint16_t quantize(std::size_t voxel) const;  // as stored in the SampleStore
   glm::ivec3 voxel_coords(std::size_t voxel) const;
 };
 
@@ -117,8 +117,8 @@ CastVolume prepare_cast(const Volume& v, std::span<const float> filtered, const 
 CastVolume prepare_cast(const Volume& v, const PrecomputeParams& params);
 
 struct RayResult {
-  float length = 0.0f;       // mm from the vertex to the ray's end; 0 for an empty ray
-  std::uint32_t steps = 0;   // voxels visited
+  float length = 0.0f;      // mm from the vertex to the ray's end; 0 for an empty ray
+  std::uint32_t steps = 0;  // voxels visited
   std::uint32_t samples = 0;
 };
 
@@ -152,8 +152,8 @@ inline RayOrigin ray_origin(const CastVolume& cv, glm::vec3 world) {
   o.valid = std::fabs(o.g.x) + std::fabs(o.g.y) + std::fabs(o.g.z) < 1e9;  // also false for NaN
   if (!o.valid) return o;
   o.cell = glm::ivec3(floor_int(o.g.x), floor_int(o.g.y), floor_int(o.g.z));
-  o.in_box = o.g.x >= 0.0 && o.g.y >= 0.0 && o.g.z >= 0.0 && o.g.x < cv.dims.x && o.g.y < cv.dims.y &&
-             o.g.z < cv.dims.z;
+  o.in_box =
+      o.g.x >= 0.0 && o.g.y >= 0.0 && o.g.z >= 0.0 && o.g.x < cv.dims.x && o.g.y < cv.dims.y && o.g.z < cv.dims.z;
   return o;
 }
 
@@ -161,8 +161,7 @@ template <class Visit>
 inline std::uint32_t traverse(const CastVolume& cv, const RayOrigin& ro, glm::vec3 dir, Visit&& visit) {
   const glm::dvec3& g0 = ro.g;
   const glm::dvec3 gd = glm::dvec3(dir) * cv.inv_spacing;  // grid units per mm
-  if (!ro.valid || !(std::fabs(gd.x) + std::fabs(gd.y) + std::fabs(gd.z) > 0.0) ||
-      !std::isfinite(gd.x + gd.y + gd.z))
+  if (!ro.valid || !(std::fabs(gd.x) + std::fabs(gd.y) + std::fabs(gd.z) > 0.0) || !std::isfinite(gd.x + gd.y + gd.z))
     return 0;
   // The start voxel. A ray going −x from exactly x = 3 is in voxel 2 (it never enters 3).
   double s_in = 0.0;
@@ -266,15 +265,13 @@ inline std::uint32_t traverse(const CastVolume& cv, glm::vec3 origin, glm::vec3 
 // length, clamped to [0, 1], once the result is known). Use cv.real_value(voxel) or
 // cv.quantize(voxel) for the intensity.
 template <class Sink>
-inline RayResult cast_ray(const CastVolume& cv, const detail::RayOrigin& origin, glm::vec3 dir_inward,
-                          Sink&& sink) {
+inline RayResult cast_ray(const CastVolume& cv, const detail::RayOrigin& origin, glm::vec3 dir_inward, Sink&& sink) {
   RayResult r;
   const double tol = cv.outside_tolerance_mm;
   const bool first_exit = cv.params.ray_end == RayEnd::FirstExit;
   bool entered = false;
   double end = 0.0, run_start = -1.0;  // run_start ≥ 0: s where the current outside run began
-  r.steps = detail::traverse(cv, origin, dir_inward,
-                             [&](std::size_t voxel, std::uint8_t f, double s0, double s1) {
+  r.steps = detail::traverse(cv, origin, dir_inward, [&](std::size_t voxel, std::uint8_t f, double s0, double s1) {
     if (f & kVoxelInside) {
       entered = true;
       end = s1;
@@ -288,7 +285,7 @@ inline RayResult cast_ray(const CastVolume& cv, const detail::RayOrigin& origin,
     if (!entered) return s1 <= tol;  // still seeking S
     if (!first_exit) return true;    // last exit: on to the border
     if (run_start < 0.0) run_start = s0;
-    return s1 - run_start <= tol;    // a longer outside run is the exit
+    return s1 - run_start <= tol;  // a longer outside run is the exit
   });
   r.length = static_cast<float>(end);
   return r;
@@ -305,8 +302,7 @@ struct RaySample {
   float t;
 };
 // cast_ray() collecting into `out` (cleared first; reuse it across rays to avoid allocation).
-RayResult cast_ray_samples(const CastVolume& cv, glm::vec3 origin, glm::vec3 dir_inward,
-                           std::vector<RaySample>& out);
+RayResult cast_ray_samples(const CastVolume& cv, glm::vec3 origin, glm::vec3 dir_inward, std::vector<RaySample>& out);
 
 struct CastStats {
   std::uint64_t rays = 0;
@@ -325,7 +321,7 @@ struct CastChunk {
   // size is capacity with slack for one more ray, so the cast writes without checks).
   std::vector<std::uint16_t> intensity;
   std::vector<std::uint8_t> position;
-  std::vector<float> distance;              // scratch for the current ray
+  std::vector<float> distance;                // scratch for the current ray
   std::vector<std::uint64_t> vertex_samples;  // samples per vertex of the chunk
   std::uint64_t samples = 0, steps = 0, empty = 0, clamped = 0;
 };
@@ -336,16 +332,15 @@ struct CastWorkspace {
 // Optional progress and cancellation of a cast running in the background (vos view). Both are
 // looked at once per chunk of kCastChunkVertices vertices, from the worker threads.
 struct CastControl {
-  const std::atomic<bool>* cancel = nullptr;             // true: skip the remaining chunks
-  std::atomic<std::uint64_t>* vertices_done = nullptr;   // advanced by each finished chunk
+  const std::atomic<bool>* cancel = nullptr;            // true: skip the remaining chunks
+  std::atomic<std::uint64_t>* vertices_done = nullptr;  // advanced by each finished chunk
 };
 
 // Casts every (vertex, line) ray of `mesh` into `out` (its vectors are reused). Line
 // directions are tangent_frame(normal)·local, rays go along their negation. Shows a
 // vos::Progress on a terminal. With a control whose cancel flag is set, it stops after the
 // chunks already running and throws vos::Cancelled("cast"); `out` is then unspecified.
-void cast_rays(const CastVolume& cv, const Mesh& mesh, const ObservationLines& lines,
-               SampleStore& out, CastStats* stats = nullptr, CastWorkspace* workspace = nullptr,
-               const CastControl* control = nullptr);
+void cast_rays(const CastVolume& cv, const Mesh& mesh, const ObservationLines& lines, SampleStore& out,
+               CastStats* stats = nullptr, CastWorkspace* workspace = nullptr, const CastControl* control = nullptr);
 
 }  // namespace vos

@@ -7,8 +7,8 @@
 #include <random>
 #include <set>
 
-#include <glm/gtc/packing.hpp>
 #include <gtest/gtest.h>
+#include <glm/gtc/packing.hpp>
 
 #include "vos/core/error.h"
 #include "vos/core/parallel.h"
@@ -89,7 +89,10 @@ TEST(Dda, VisitsEveryPiercedVoxelOnceInOrderOnRandomRays) {
       if (r == 1) dir = glm::vec3(0, 0, g(rng) > 0 ? 1 : -1);
       if (r == 2) dir.y = 0.0f;
       if (r == 3) gpos = glm::round(gpos);  // on a grid corner (voxel boundaries in all axes)
-      if (r == 4) { gpos = glm::round(gpos) + 0.25; dir = glm::vec3(glm::normalize(spacing)); }  // corner ties
+      if (r == 4) {
+        gpos = glm::round(gpos) + 0.25;
+        dir = glm::vec3(glm::normalize(spacing));
+      }  // corner ties
       dir = glm::normalize(dir);
       const glm::vec3 o = glm::vec3(origin + (gpos - 0.5) * spacing);
       const std::vector<Visit> vis = walk(cv, o, dir);
@@ -101,7 +104,8 @@ TEST(Dda, VisitsEveryPiercedVoxelOnceInOrderOnRandomRays) {
         for (int y = 0; y < d.y; ++y)
           for (int x = 0; x < d.x; ++x) {
             double a, b;
-            if (voxel_interval(cv, g0, gd, {x, y, z}, a, b)) ref.push_back({std::size_t(x + d.x * (y + d.y * z)), a, b});
+            if (voxel_interval(cv, g0, gd, {x, y, z}, a, b))
+              ref.push_back({std::size_t(x + d.x * (y + d.y * z)), a, b});
           }
       std::set<std::size_t> seen;
       for (std::size_t i = 0; i < vis.size(); ++i) {
@@ -186,7 +190,8 @@ PrecomputeParams all_voxels(RayEnd end = RayEnd::FirstExit) {
 
 TEST(CastRay, StartEndLengthAndPositionsOnABlockWithAnisotropicSpacing) {
   const glm::dvec3 sp(1.0, 1.0, 2.5);
-  const Volume v = block_volume({20, 10, 10}, sp, [](int x, int, int z) { return x >= 5 && x <= 14 && z >= 2 && z <= 5; });
+  const Volume v =
+      block_volume({20, 10, 10}, sp, [](int x, int, int z) { return x >= 5 && x <= 14 && z >= 2 && z <= 5; });
   const CastVolume cv = prepare_cast(v, all_voxels());
   std::vector<RaySample> s;
   // From the iso crossing between grid points 4 and 5 along +x: 10 inside voxels.
@@ -312,7 +317,7 @@ TEST(CastRay, ChordThroughTheCentreIsTwiceTheRadiusAndSamplesSitOnTheInnerSphere
     SCOPED_TRACE(smooth ? "smooth" : "sharp");
     const Volume v = smooth ? make_smooth_nested_spheres(spheres_spec()) : make_nested_spheres(spheres_spec());
     PrecomputeParams p;
-    p.iso = 20.5;          // between background (0) and the outer shell (40)
+    p.iso = 20.5;           // between background (0) and the outer shell (40)
     p.threshold_lo = 45.0;  // the outer step gives |∇| ≤ √3·20 ≈ 34.6, the inner one up to 80
     const CastVolume cv = prepare_cast(v, p);
     const glm::vec3 c(23.5f);

@@ -52,14 +52,14 @@ namespace vos {
 struct MarchVolume {
   const Volume* volume = nullptr;
   glm::ivec3 dims{0};
-  glm::vec3 origin{0.0f};       // world position of grid point 0
-  glm::vec3 inv_spacing{1.0f};  // 1/mm per axis
-  glm::vec3 box_hi{0.0f};       // dims − 1 − kTrilinearInset
-  float step_mm = 0.5f;         // Δ
-  float unit_mm = 1.0f;         // min spacing: the distance a TF opacity refers to
-  float tolerance_mm = 0.0f;    // outside_tolerance · |spacing|
-  float iso_raw = 0.0f;         // the iso value in raw voxel units
-  bool inside_above_raw = true; // inside ⇔ raw ≥ iso_raw (false: raw ≤ iso_raw); slope sign folded in
+  glm::vec3 origin{0.0f};        // world position of grid point 0
+  glm::vec3 inv_spacing{1.0f};   // 1/mm per axis
+  glm::vec3 box_hi{0.0f};        // dims − 1 − kTrilinearInset
+  float step_mm = 0.5f;          // Δ
+  float unit_mm = 1.0f;          // min spacing: the distance a TF opacity refers to
+  float tolerance_mm = 0.0f;     // outside_tolerance · |spacing|
+  float iso_raw = 0.0f;          // the iso value in raw voxel units
+  bool inside_above_raw = true;  // inside ⇔ raw ≥ iso_raw (false: raw ≤ iso_raw); slope sign folded in
   bool first_exit = true;
   std::uint32_t max_samples = 0;  // bound on K_box for any ray (buffer size)
 };
@@ -79,9 +79,8 @@ struct MarchResult {
 // Marches o + t·dir (world, |dir| = 1) from `origin`; writes raw trilinear values into
 // values[0 … max_samples) (the caller's buffer) and returns K. Position of sample k in index
 // space: r.o + (r.t0 + (k + ½)·step)·r.d (sample_position()).
-template <class T>
-inline MarchResult march_ray(const MarchVolume& mv, const TrilinearSampler<T>& sampler, glm::vec3 origin,
-                             glm::vec3 dir, float* values) {
+template <class T> inline MarchResult march_ray(const MarchVolume& mv, const TrilinearSampler<T>& sampler,
+                                                glm::vec3 origin, glm::vec3 dir, float* values) {
   MarchResult r;
   r.o = (origin - mv.origin) * mv.inv_spacing;
   r.d = dir * mv.inv_spacing;

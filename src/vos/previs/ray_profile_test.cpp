@@ -25,7 +25,8 @@ std::vector<float> noisy_ramp(std::uint32_t count, std::uint32_t seed) {
   for (std::uint32_t i = 0; i < count; ++i) {
     x = x * 1664525u + 1013904223u;
     const float noise = float(x >> 8) / float(1 << 24) - 0.5f;
-    v[i] = 40.0f + 60.0f * std::tanh((float(i) - 50.0f) / 6.0f) + 4.0f * noise + (i > 120 ? 0.3f * float(i - 120) : 0.0f);
+    v[i] =
+        40.0f + 60.0f * std::tanh((float(i) - 50.0f) / 6.0f) + 4.0f * noise + (i > 120 ? 0.3f * float(i - 120) : 0.0f);
   }
   return v;
 }

@@ -89,7 +89,9 @@ template <class T> struct TrilinearSampler {
     } else {
       for (int c = 0; c < 8; ++c) {
         const int i = ix + (c & 1), j = iy + ((c >> 1) & 1), k = iz + ((c >> 2) & 1);
-        auto at = [&](int a, int bb, int cc) { return float(v[std::size_t(a) + sy * std::size_t(bb) + sz * std::size_t(cc)]); };
+        auto at = [&](int a, int bb, int cc) {
+          return float(v[std::size_t(a) + sy * std::size_t(bb) + sz * std::size_t(cc)]);
+        };
         dx[c] = at(std::min(i + 1, nx - 1), j, k) - at(std::max(i - 1, 0), j, k);
         dy[c] = at(i, std::min(j + 1, ny - 1), k) - at(i, std::max(j - 1, 0), k);
         dz[c] = at(i, j, std::min(k + 1, nz - 1)) - at(i, j, std::max(k - 1, 0));

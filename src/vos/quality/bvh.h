@@ -60,7 +60,7 @@ private:
     glm::vec3 v0, e1, e2;
   };
   std::vector<Node> nodes_;
-  std::vector<Tri> tris_;               // leaf order
+  std::vector<Tri> tris_;                 // leaf order
   std::vector<std::uint32_t> tri_index_;  // leaf order → mesh triangle
   int depth_ = 0;
 };

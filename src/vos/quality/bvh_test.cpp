@@ -38,7 +38,7 @@ BvhHit brute_force(const Mesh& m, glm::vec3 o, glm::vec3 d) {
   for (std::uint32_t i = 0; i < m.triangles.size(); ++i) {
     const glm::uvec3 t = m.triangles[i];
     const glm::dvec3 v0(m.positions[t.x]), e1 = glm::dvec3(m.positions[t.y]) - v0,
-        e2 = glm::dvec3(m.positions[t.z]) - v0, dd(d);
+                                           e2 = glm::dvec3(m.positions[t.z]) - v0, dd(d);
     const glm::dvec3 p = glm::cross(dd, e2);
     const double det = glm::dot(e1, p);
     if (!(det > 0.0)) continue;

@@ -77,7 +77,6 @@ template <class T> struct March {
     }
     return false;
   }
-
 };
 
 void check_options(const DvrOptions& o) {
@@ -117,8 +116,7 @@ Ray PixelRays::at(float px, float py) const {
 DvrRenderer::DvrRenderer(const Volume& volume, const DvrOptions& options) : vol_(&volume), opt_(options) {
   check_options(opt_);
   const glm::ivec3 d = volume.dims();
-  if (d.x < 2 || d.y < 2 || d.z < 2)
-    throw Error("dvr", "volume needs at least 2 voxels along each axis");
+  if (d.x < 2 || d.y < 2 || d.z < 2) throw Error("dvr", "volume needs at least 2 voxels along each axis");
   build_cells();
 }
 
@@ -226,92 +224,100 @@ void DvrRenderer::render_tiles(const T* voxels, const Camera& cam, Image& out, D
   const bool skip = opt_.empty_space_skipping;
   const glm::vec4 bg = opt_.background;
   const March<T> march{TrilinearSampler<T>(voxels, d.x, d.y, d.z),
-                       lut_.data(), lut_a_, lut_b_, int(lut_.size()) - 1, stop_transmittance(termination_),
-                       opt_.shading, SampleLight{opt_.ambient, opt_.diffuse, opt_.specular, opt_.shininess}, inv_spacing};
+                       lut_.data(),
+                       lut_a_,
+                       lut_b_,
+                       int(lut_.size()) - 1,
+                       stop_transmittance(termination_),
+                       opt_.shading,
+                       SampleLight{opt_.ambient, opt_.diffuse, opt_.specular, opt_.shininess},
+                       inv_spacing};
   const glm::ivec3 cells = cells_;
   const std::uint8_t* cell_empty = cell_empty_.data();
   const int tiles_x = (out.width + kTile - 1) / kTile, tiles_y = (out.height + kTile - 1) / kTile;
   const PixelRays rays_of(cam);
   std::atomic<std::uint64_t> n_rays{0}, n_samples{0}, n_comp{0}, n_skipped{0}, n_term{0};
 
-  tbb::parallel_for(tbb::blocked_range<int>(0, tiles_x * tiles_y, 1), [&](const tbb::blocked_range<int>& r) {
-    std::uint64_t rays = 0, samples = 0, comp = 0, skipped = 0, term = 0;
-    for (int tile = r.begin(); tile < r.end(); ++tile) {
-      const int tx = tile % tiles_x, ty = tile / tiles_x;
-      const int x_end = std::min((tx + 1) * kTile, out.width), y_end = std::min((ty + 1) * kTile, out.height);
-      for (int py = ty * kTile; py < y_end; ++py)
-        for (int px = tx * kTile; px < x_end; ++px) {
-          const Ray ray = rays_of.at(float(px) + 0.5f, float(py) + 0.5f);
-          const glm::vec3 o = (ray.origin - origin) * inv_spacing;
-          const glm::vec3 dir = ray.direction * inv_spacing;  // index units per mm
-          const glm::vec3 light = -ray.direction;
-          RayAccumulator acc;
-          RayBox box;
-          if (clip_ray(o, dir, lo, hi, box)) {
-            ++rays;
-            // Samples k = 0..K−1 at t_k = t0 + (k + ½)·dt.
-            const int K = int(std::ceil((box.t1 - box.t0) / dt - 0.5f));
-            if (!skip) {
-              if (march.run(o, dir, box.t0, dt, 0, K, light, acc, samples, comp)) ++term;
-            } else {
-              // 3-D DDA over macro cells in index space; t stays in world mm.
-              const glm::vec3 pe = o + box.t0 * dir;
-              glm::ivec3 c, step;
-              glm::vec3 t_max, t_delta;
-              for (int a = 0; a < 3; ++a) {
-                c[a] = std::clamp(int(std::floor(pe[a] / fB)), 0, cells[a] - 1);
-                if (dir[a] > 0.0f) {
-                  step[a] = 1;
-                  t_delta[a] = fB / dir[a];
-                  t_max[a] = (float(c[a] + 1) * fB - o[a]) / dir[a];
-                } else if (dir[a] < 0.0f) {
-                  step[a] = -1;
-                  t_delta[a] = -fB / dir[a];
-                  t_max[a] = (float(c[a]) * fB - o[a]) / dir[a];
+  tbb::parallel_for(
+      tbb::blocked_range<int>(0, tiles_x * tiles_y, 1),
+      [&](const tbb::blocked_range<int>& r) {
+        std::uint64_t rays = 0, samples = 0, comp = 0, skipped = 0, term = 0;
+        for (int tile = r.begin(); tile < r.end(); ++tile) {
+          const int tx = tile % tiles_x, ty = tile / tiles_x;
+          const int x_end = std::min((tx + 1) * kTile, out.width), y_end = std::min((ty + 1) * kTile, out.height);
+          for (int py = ty * kTile; py < y_end; ++py)
+            for (int px = tx * kTile; px < x_end; ++px) {
+              const Ray ray = rays_of.at(float(px) + 0.5f, float(py) + 0.5f);
+              const glm::vec3 o = (ray.origin - origin) * inv_spacing;
+              const glm::vec3 dir = ray.direction * inv_spacing;  // index units per mm
+              const glm::vec3 light = -ray.direction;
+              RayAccumulator acc;
+              RayBox box;
+              if (clip_ray(o, dir, lo, hi, box)) {
+                ++rays;
+                // Samples k = 0..K−1 at t_k = t0 + (k + ½)·dt.
+                const int K = int(std::ceil((box.t1 - box.t0) / dt - 0.5f));
+                if (!skip) {
+                  if (march.run(o, dir, box.t0, dt, 0, K, light, acc, samples, comp)) ++term;
                 } else {
-                  step[a] = 0;
-                  t_delta[a] = std::numeric_limits<float>::infinity();
-                  t_max[a] = std::numeric_limits<float>::infinity();
+                  // 3-D DDA over macro cells in index space; t stays in world mm.
+                  const glm::vec3 pe = o + box.t0 * dir;
+                  glm::ivec3 c, step;
+                  glm::vec3 t_max, t_delta;
+                  for (int a = 0; a < 3; ++a) {
+                    c[a] = std::clamp(int(std::floor(pe[a] / fB)), 0, cells[a] - 1);
+                    if (dir[a] > 0.0f) {
+                      step[a] = 1;
+                      t_delta[a] = fB / dir[a];
+                      t_max[a] = (float(c[a] + 1) * fB - o[a]) / dir[a];
+                    } else if (dir[a] < 0.0f) {
+                      step[a] = -1;
+                      t_delta[a] = -fB / dir[a];
+                      t_max[a] = (float(c[a]) * fB - o[a]) / dir[a];
+                    } else {
+                      step[a] = 0;
+                      t_delta[a] = std::numeric_limits<float>::infinity();
+                      t_max[a] = std::numeric_limits<float>::infinity();
+                    }
+                  }
+                  int k = 0;
+                  while (k < K) {
+                    const float t_exit = std::min({t_max.x, t_max.y, t_max.z, box.t1});
+                    const int k_end = std::max(k, std::min(K, int(std::ceil((t_exit - box.t0) / dt - 0.5f))));
+                    const std::size_t ci = std::size_t(c.x) + std::size_t(cells.x) * (c.y + std::size_t(cells.y) * c.z);
+                    if (cell_empty[ci]) {
+                      ++skipped;
+                    } else if (march.run(o, dir, box.t0, dt, k, k_end, light, acc, samples, comp)) {
+                      ++term;
+                      break;
+                    }
+                    k = k_end;
+                    const int a = t_max.x < t_max.y ? (t_max.x < t_max.z ? 0 : 2) : (t_max.y < t_max.z ? 1 : 2);
+                    c[a] += step[a];
+                    t_max[a] += t_delta[a];
+                    if (c[a] < 0 || c[a] >= cells[a]) {
+                      // Left the grid: whatever rounding left of the ray is sampled unclassified.
+                      if (k < K && march.run(o, dir, box.t0, dt, k, K, light, acc, samples, comp)) ++term;
+                      break;
+                    }
+                  }
                 }
               }
-              int k = 0;
-              while (k < K) {
-                const float t_exit = std::min({t_max.x, t_max.y, t_max.z, box.t1});
-                const int k_end = std::max(k, std::min(K, int(std::ceil((t_exit - box.t0) / dt - 0.5f))));
-                const std::size_t ci = std::size_t(c.x) + std::size_t(cells.x) * (c.y + std::size_t(cells.y) * c.z);
-                if (cell_empty[ci]) {
-                  ++skipped;
-                } else if (march.run(o, dir, box.t0, dt, k, k_end, light, acc, samples, comp)) {
-                  ++term;
-                  break;
-                }
-                k = k_end;
-                const int a = t_max.x < t_max.y ? (t_max.x < t_max.z ? 0 : 2) : (t_max.y < t_max.z ? 1 : 2);
-                c[a] += step[a];
-                t_max[a] += t_delta[a];
-                if (c[a] < 0 || c[a] >= cells[a]) {
-                  // Left the grid: whatever rounding left of the ray is sampled unclassified.
-                  if (k < K && march.run(o, dir, box.t0, dt, k, K, light, acc, samples, comp)) ++term;
-                  break;
-                }
-              }
+              // Straight C/A over the background.
+              const float A = acc.opacity();
+              const float a_out = A + (1.0f - A) * bg.w;
+              glm::vec4 px_out(0.0f);
+              if (a_out > 0.0f) px_out = glm::vec4((acc.color + (1.0f - A) * bg.w * glm::vec3(bg)) / a_out, a_out);
+              out.at(px, py) = to_rgba8(px_out);
             }
-          }
-          // Straight C/A over the background.
-          const float A = acc.opacity();
-          const float a_out = A + (1.0f - A) * bg.w;
-          glm::vec4 px_out(0.0f);
-          if (a_out > 0.0f)
-            px_out = glm::vec4((acc.color + (1.0f - A) * bg.w * glm::vec3(bg)) / a_out, a_out);
-          out.at(px, py) = to_rgba8(px_out);
         }
-    }
-    n_rays += rays;
-    n_samples += samples;
-    n_comp += comp;
-    n_skipped += skipped;
-    n_term += term;
-  }, tbb::simple_partitioner());
+        n_rays += rays;
+        n_samples += samples;
+        n_comp += comp;
+        n_skipped += skipped;
+        n_term += term;
+      },
+      tbb::simple_partitioner());
   if (stats) {
     stats->rays = n_rays;
     stats->samples = n_samples;
@@ -325,7 +331,8 @@ void DvrRenderer::render_into(const Camera& camera, Image& out, DvrStats* stats)
   if (!has_tf_) throw Error("dvr", "no transfer function set");
   if (camera.width <= 0 || camera.height <= 0) throw ParamError("size", "image size must be positive");
   const auto t0 = std::chrono::steady_clock::now();
-  if (out.width != camera.width || out.height != camera.height || out.rgba.size() != std::size_t(camera.width) * camera.height)
+  if (out.width != camera.width || out.height != camera.height ||
+      out.rgba.size() != std::size_t(camera.width) * camera.height)
     out = Image(camera.width, camera.height);
   vol_->visit([&](const auto* v) { render_tiles(v, camera, out, stats); });
   if (stats) stats->ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
@@ -337,18 +344,16 @@ Image DvrRenderer::render(const Camera& camera, DvrStats* stats) const {
   return out;
 }
 
-Image render_dvr(const Volume& volume, const TransferFunction& tf, const Camera& camera,
-                 const DvrOptions& options, DvrStats* stats) {
+Image render_dvr(const Volume& volume, const TransferFunction& tf, const Camera& camera, const DvrOptions& options,
+                 DvrStats* stats) {
   DvrRenderer r(volume, options);
   r.set_transfer_function(tf);
   return r.render(camera, stats);
 }
 
-Camera volume_camera(const Volume& volume, float azimuth_deg, float elevation_deg, float zoom, int width,
-                     int height) {
+Camera volume_camera(const Volume& volume, float azimuth_deg, float elevation_deg, float zoom, int width, int height) {
   const glm::vec3 lo(volume.origin()), hi(volume.origin() + volume.extent());
-  return orbit_camera(0.5f * (lo + hi), 0.5f * glm::length(hi - lo), azimuth_deg, elevation_deg, zoom,
-                      width, height);
+  return orbit_camera(0.5f * (lo + hi), 0.5f * glm::length(hi - lo), azimuth_deg, elevation_deg, zoom, width, height);
 }
 
 }  // namespace vos

@@ -50,22 +50,22 @@
 namespace vos {
 
 struct DvrOptions {
-  float step = 0.5f;               // sample spacing in voxels (of the smallest spacing), > 0
+  float step = 0.5f;  // sample spacing in voxels (of the smallest spacing), > 0
   bool shading = false;
   float ambient = 0.3f, diffuse = 0.7f, specular = 0.25f, shininess = 32.0f;
   bool empty_space_skipping = true;
-  int macro_cell = 4;              // voxels per macro-cell edge, 2..64 (4 measured fastest)
-  int lut_size = 4096;             // TF table entries, 2..65536
-  glm::vec4 background{0.0f};      // straight RGBA in [0,1], composited under the volume
+  int macro_cell = 4;          // voxels per macro-cell edge, 2..64 (4 measured fastest)
+  int lut_size = 4096;         // TF table entries, 2..65536
+  glm::vec4 background{0.0f};  // straight RGBA in [0,1], composited under the volume
 };
 
 struct DvrStats {
   double ms = 0.0;
-  std::uint64_t rays = 0;            // rays that hit the volume box
-  std::uint64_t samples = 0;         // trilinear samples taken
-  std::uint64_t composited = 0;      // samples with α > 0
-  std::uint64_t cells_skipped = 0;   // empty macro cells stepped over
-  std::uint64_t terminated = 0;      // rays stopped early (A ≥ termination)
+  std::uint64_t rays = 0;           // rays that hit the volume box
+  std::uint64_t samples = 0;        // trilinear samples taken
+  std::uint64_t composited = 0;     // samples with α > 0
+  std::uint64_t cells_skipped = 0;  // empty macro cells stepped over
+  std::uint64_t terminated = 0;     // rays stopped early (A ≥ termination)
 };
 
 // Prepared renderer: the macro-cell min/max grid is built once per volume, the TF table and
@@ -91,8 +91,7 @@ public:
 private:
   void build_cells();
   void classify_cells();
-  template <class T> void render_tiles(const T* voxels, const Camera& camera, Image& out,
-                                       DvrStats* stats) const;
+  template <class T> void render_tiles(const T* voxels, const Camera& camera, Image& out, DvrStats* stats) const;
 
   const Volume* vol_;
   DvrOptions opt_;
@@ -100,7 +99,7 @@ private:
   bool has_tf_ = false;
   float termination_ = 0.99f;
   // LUT over real values [lut_lo, lut_lo + (n−1)/lut_scale]; index = raw·lut_a + lut_b.
-  std::vector<glm::vec4> lut_;     // straight rgb, corrected α
+  std::vector<glm::vec4> lut_;  // straight rgb, corrected α
   float lut_a_ = 0.0f, lut_b_ = 0.0f;
   double lut_lo_ = 0.0, lut_hi_ = 1.0;
   glm::ivec3 cells_{0};
@@ -124,12 +123,11 @@ private:
 };
 
 // One-shot convenience.
-Image render_dvr(const Volume& volume, const TransferFunction& tf, const Camera& camera,
-                 const DvrOptions& options = {}, DvrStats* stats = nullptr);
+Image render_dvr(const Volume& volume, const TransferFunction& tf, const Camera& camera, const DvrOptions& options = {},
+                 DvrStats* stats = nullptr);
 
 // A camera framing the volume's grid box (centre, half diagonal) — for `vos dvr` on a bare
 // volume. To line up with `vos render`, frame the model's mesh instead (same Camera).
-Camera volume_camera(const Volume& volume, float azimuth_deg, float elevation_deg, float zoom,
-                     int width, int height);
+Camera volume_camera(const Volume& volume, float azimuth_deg, float elevation_deg, float zoom, int width, int height);
 
 }  // namespace vos

@@ -12,8 +12,8 @@ ParamTable<D> make_table() {
   t.concept_name = "volume rendering";
   t.defaults.background = glm::vec4(0.0f, 0.0f, 0.0f, 1.0f);  // as vos render and vos reference
   auto& v = t.params;
-  Param<D> step = number_param<D>("step", "Sample spacing in voxels (of the smallest spacing), (0, 16]", &D::step,
-                                  0.0, 16.0, "S");
+  Param<D> step =
+      number_param<D>("step", "Sample spacing in voxels (of the smallest spacing), (0, 16]", &D::step, 0.0, 16.0, "S");
   const auto set = step.set;
   step.set = [set](D& d, std::string_view s) {
     set(d, s);

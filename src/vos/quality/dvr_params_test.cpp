@@ -13,7 +13,8 @@ TEST(DvrParams, DefaultsMatchTheOtherPictureCommands) {
   EXPECT_EQ(t.find("skip")->get(t.defaults), "true");
   // shading and background are the render table's parameters: same default text.
   for (const char* name : {"shading", "background"})
-    EXPECT_EQ(t.find(name)->get(t.defaults), render_param_table().find(name)->get(render_param_table().defaults)) << name;
+    EXPECT_EQ(t.find(name)->get(t.defaults), render_param_table().find(name)->get(render_param_table().defaults))
+        << name;
 }
 
 TEST(DvrParams, StepMustBePositive) {

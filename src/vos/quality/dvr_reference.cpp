@@ -62,9 +62,8 @@ void DvrReference::set_transfer_function(const TransferFunction& tf, const DvrRe
   has_tf_ = true;
 }
 
-template <class T>
-RayAccumulator DvrReference::ray_t(const T* voxels, glm::vec3 origin, glm::vec3 dir, std::uint32_t* k_out,
-                                   std::vector<float>& values) const {
+template <class T> RayAccumulator DvrReference::ray_t(const T* voxels, glm::vec3 origin, glm::vec3 dir,
+                                                      std::uint32_t* k_out, std::vector<float>& values) const {
   const glm::ivec3 d = mv_.dims;
   const TrilinearSampler<T> sampler(voxels, d.x, d.y, d.z);
   if (values.size() < mv_.max_samples) values.resize(mv_.max_samples);
@@ -80,7 +79,8 @@ RayAccumulator DvrReference::ray_t(const T* voxels, glm::vec3 origin, glm::vec3 
       if (e.w <= 0.0f) continue;
       glm::vec3 c(e);
       if (opt_.shading)
-        c = shade_with_cosine(c, sampler.shading_cosine(sample_position(m, mv_, k), mv_.inv_spacing, light), opt_.light);
+        c = shade_with_cosine(c, sampler.shading_cosine(sample_position(m, mv_, k), mv_.inv_spacing, light),
+                              opt_.light);
       composite_sample(acc, shade_sample(c, e.w, 1.0f));
       if (ray_done(acc, stop_t_)) break;
     }
@@ -105,9 +105,8 @@ RayAccumulator DvrReference::ray_t(const T* voxels, glm::vec3 origin, glm::vec3 
   enc.inv_scale = 1.0 / quant_.intensity_scale;
   enc.eps_raw = eps_raw_;
   enc.shade = params_.record_shading;
-  const std::uint32_t kn =
-      encode_profile_ray(enc, mv_, sampler, m, values.data(), light, knots.data(), q.data(), steps.data(), shade.data(),
-                         shade_mid.data());
+  const std::uint32_t kn = encode_profile_ray(enc, mv_, sampler, m, values.data(), light, knots.data(), q.data(),
+                                              steps.data(), shade.data(), shade_mid.data());
   compose_profile_ray(profile_tables_, q.data(), steps.data(), shade.data(), shade_mid.data(), int(kn), acc);
   return acc;
 }
@@ -136,54 +135,58 @@ Image DvrReference::render(const Camera& cam, DvrReferenceStats* stats) const {
   bool eye_inside = false;
   if (!cam.orthographic) {
     const glm::vec3 g = (eye - mv_.origin) * mv_.inv_spacing;
-    if (g.x >= 0.0f && g.y >= 0.0f && g.z >= 0.0f && g.x <= mv_.box_hi.x && g.y <= mv_.box_hi.y && g.z <= mv_.box_hi.z) {
+    if (g.x >= 0.0f && g.y >= 0.0f && g.z >= 0.0f && g.x <= mv_.box_hi.x && g.y <= mv_.box_hi.y &&
+        g.z <= mv_.box_hi.z) {
       const float v = vol_->visit([&](const auto* p) {
         return TrilinearSampler<std::remove_cv_t<std::remove_pointer_t<decltype(p)>>>(p, mv_.dims.x, mv_.dims.y,
-                                                                                       mv_.dims.z)(g);
+                                                                                      mv_.dims.z)(g);
       });
       eye_inside = mv_.inside_above_raw ? v >= mv_.iso_raw : v <= mv_.iso_raw;
     }
   }
-  tbb::parallel_for(tbb::blocked_range<int>(0, tiles_x * tiles_y, 1), [&](const tbb::blocked_range<int>& range) {
-    std::uint64_t hit = 0, samples = 0, eye_n = 0;
-    for (int tile = range.begin(); tile < range.end(); ++tile) {
-      const int tx = tile % tiles_x, ty = tile / tiles_x;
-      const int x_end = std::min((tx + 1) * kTile, cam.width), y_end = std::min((ty + 1) * kTile, cam.height);
-      for (int py = ty * kTile; py < y_end; ++py)
-        for (int px = tx * kTile; px < x_end; ++px) {
-          const Ray ray_px = rays_of.at(float(px) + 0.5f, float(py) + 0.5f);
-          glm::vec3 start;
-          bool started = true;
-          if (eye_inside) {
-            start = ray_px.origin;
-            ++eye_n;
-          } else {
-            const BvhHit h = bvh_.intersect(ray_px.origin, ray_px.direction);
-            started = h.hit();
-            start = ray_px.origin + h.t * ray_px.direction;
-          }
-          RayAccumulator acc;
-          if (started) {
-            ++hit;
-            std::uint32_t k = 0;
-            acc = ray(start, ray_px.direction, &k);
-            samples += k;
-          }
-          glm::vec4 px_out(0.0f);
-          if (blend_ && started) {
-            px_out = glm::vec4(acc.color + acc.transmittance * surface_, 1.0f);
-          } else {
-            const float A = acc.opacity();
-            const float a_out = A + (1.0f - A) * bg.w;
-            if (a_out > 0.0f) px_out = glm::vec4((acc.color + (1.0f - A) * bg.w * glm::vec3(bg)) / a_out, a_out);
-          }
-          out.at(px, py) = to_rgba8(px_out);
+  tbb::parallel_for(
+      tbb::blocked_range<int>(0, tiles_x * tiles_y, 1),
+      [&](const tbb::blocked_range<int>& range) {
+        std::uint64_t hit = 0, samples = 0, eye_n = 0;
+        for (int tile = range.begin(); tile < range.end(); ++tile) {
+          const int tx = tile % tiles_x, ty = tile / tiles_x;
+          const int x_end = std::min((tx + 1) * kTile, cam.width), y_end = std::min((ty + 1) * kTile, cam.height);
+          for (int py = ty * kTile; py < y_end; ++py)
+            for (int px = tx * kTile; px < x_end; ++px) {
+              const Ray ray_px = rays_of.at(float(px) + 0.5f, float(py) + 0.5f);
+              glm::vec3 start;
+              bool started = true;
+              if (eye_inside) {
+                start = ray_px.origin;
+                ++eye_n;
+              } else {
+                const BvhHit h = bvh_.intersect(ray_px.origin, ray_px.direction);
+                started = h.hit();
+                start = ray_px.origin + h.t * ray_px.direction;
+              }
+              RayAccumulator acc;
+              if (started) {
+                ++hit;
+                std::uint32_t k = 0;
+                acc = ray(start, ray_px.direction, &k);
+                samples += k;
+              }
+              glm::vec4 px_out(0.0f);
+              if (blend_ && started) {
+                px_out = glm::vec4(acc.color + acc.transmittance * surface_, 1.0f);
+              } else {
+                const float A = acc.opacity();
+                const float a_out = A + (1.0f - A) * bg.w;
+                if (a_out > 0.0f) px_out = glm::vec4((acc.color + (1.0f - A) * bg.w * glm::vec3(bg)) / a_out, a_out);
+              }
+              out.at(px, py) = to_rgba8(px_out);
+            }
         }
-    }
-    n_hit += hit;
-    n_samples += samples;
-    n_eye += eye_n;
-  }, tbb::simple_partitioner());
+        n_hit += hit;
+        n_samples += samples;
+        n_eye += eye_n;
+      },
+      tbb::simple_partitioner());
   if (stats) {
     stats->ms = ms_since(t0);
     stats->pixels_hit = n_hit;

@@ -53,14 +53,14 @@ struct DvrReferenceOptions {
   bool shading = false;  // per-sample head-light shading (vos dvr --shading)
   SampleLight light;
   glm::vec4 background{0.0f, 0.0f, 0.0f, 1.0f};  // straight RGBA 0..1
-  bool profile = false;  // composite the model's profile fit instead of every sample (kind vos)
+  bool profile = false;                          // composite the model's profile fit instead of every sample (kind vos)
 };
 
 struct DvrReferenceStats {
   double ms = 0.0;
-  std::uint64_t pixels_hit = 0;    // pixels whose ray started (surface hit or eye inside)
-  std::uint64_t samples = 0;       // lattice samples on the rays
-  std::uint64_t eye_inside = 0;    // pixels whose ray started at the eye
+  std::uint64_t pixels_hit = 0;  // pixels whose ray started (surface hit or eye inside)
+  std::uint64_t samples = 0;     // lattice samples on the rays
+  std::uint64_t eye_inside = 0;  // pixels whose ray started at the eye
 };
 
 class DvrReference {

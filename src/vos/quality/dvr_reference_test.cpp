@@ -91,8 +91,8 @@ TEST(DvrReference, EqualsVosDvrPixelForPixelWhereTheRayNeverLeavesTheSurface) {
         ++equal;
       }
     EXPECT_GT(equal, 800);
-    EXPECT_GT(leaving, 50);  // rays towards the corners do leave S ...
-    EXPECT_GT(differ_elsewhere, 0);  // ... and there the reference stops where the DVR goes on
+    EXPECT_GT(leaving, 50);            // rays towards the corners do leave S ...
+    EXPECT_GT(differ_elsewhere, 0);    // ... and there the reference stops where the DVR goes on
     EXPECT_GT(dvr.at(20, 20).w, 100);  // the rays really integrate something
   }
 }
@@ -181,7 +181,8 @@ TEST(DvrReference, AVoSLineAlongTheViewRayReproducesTheReference) {
         // Sample shading is off by default (kDefaultSampleShading); unshaded is within 1/255.
         const int tol = shading ? 16 : 1;
         for (int ch = 0; ch < 4; ++ch) {
-          EXPECT_NEAR(int(a[ch]), int(stored[ch]), tol) << "v " << vtx << " l " << l << " ch " << ch << " shading " << shading;
+          EXPECT_NEAR(int(a[ch]), int(stored[ch]), tol)
+              << "v " << vtx << " l " << l << " ch " << ch << " shading " << shading;
           EXPECT_NEAR(int(c[ch]), int(stored[ch]), 1) << "v " << vtx << " l " << l << " ch " << ch;
         }
         ++tested;
@@ -302,7 +303,8 @@ Banding banding_ratio(const Volume& v, double iso, const TransferFunction& tf, f
   std::vector<std::uint8_t> mask(std::size_t(160) * 160, 0);
   const float r_px = 80.0f * cam.zoom * inner_fraction;
   for (int y = 0; y < 160; ++y)
-    for (int x = 0; x < 160; ++x) mask[std::size_t(y) * 160 + x] = std::hypot(x + 0.5f - 80.0f, y + 0.5f - 80.0f) < r_px;
+    for (int x = 0; x < 160; ++x)
+      mask[std::size_t(y) * 160 + x] = std::hypot(x + 0.5f - 80.0f, y + 0.5f - 80.0f) < r_px;
   (void)b;
   RenderOptions ro;  // vos render's defaults
   ro.background = glm::vec4(0.0f);

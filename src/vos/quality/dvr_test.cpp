@@ -63,7 +63,10 @@ TEST(Dvr, CentrePixelMatchesAnalyticCompositing) {
   // Along the central ray the voxelised shells switch halfway between voxel rows, which for
   // these radii falls at exactly 26, 14 and 6 voxels from the centre: the ray crosses shell 1
   // for 12 voxels, shell 2 for 8, shell 3 for 12, shell 2 for 8, shell 1 for 12.
-  struct Seg { int shell; double length; };
+  struct Seg {
+    int shell;
+    double length;
+  };
   const Seg segs[] = {{0, 12}, {1, 8}, {2, 12}, {1, 8}, {0, 12}};
   const glm::dvec3 colors[3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
   // Emission–absorption with opacity a per voxel: a segment of length L transmits (1 − a)^L

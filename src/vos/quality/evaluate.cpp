@@ -141,12 +141,10 @@ void summarize(OrbitScore& s) {
   s.mean_ref_ms /= n;
 }
 
-OrbitScore score_orbit(GlContext& ctx, const VosModel& model, const LineColors& colors,
-                       const RenderOptions& options, const std::vector<Camera>& cameras,
-                       const ReferenceOrbit& reference, const MetricsOptions& metrics,
-                       std::vector<Image>* vos_images) {
-  if (reference.images.size() != cameras.size())
-    throw Error("evaluate", "reference images do not match the cameras");
+OrbitScore score_orbit(GlContext& ctx, const VosModel& model, const LineColors& colors, const RenderOptions& options,
+                       const std::vector<Camera>& cameras, const ReferenceOrbit& reference,
+                       const MetricsOptions& metrics, std::vector<Image>* vos_images) {
+  if (reference.images.size() != cameras.size()) throw Error("evaluate", "reference images do not match the cameras");
   ctx.make_current();
   SurfaceRenderer renderer;
   renderer.set_mesh(model.mesh, model.lines);
@@ -172,15 +170,16 @@ LineColors exact_vertex_colors(const ExactReference& ref, const ReferenceTables&
   c.lines_per_vertex = 1;
   c.rgba.resize(mesh.vertex_count());
   constexpr std::size_t kChunk = 1024;
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, mesh.vertex_count(), kChunk),
-                    [&](const tbb::blocked_range<std::size_t>& r) {
-                      ReferenceScratch scratch;
-                      for (std::size_t v = r.begin(); v < r.end(); ++v) {
-                        const glm::vec3 p = mesh.positions[v];
-                        c.rgba[v] = ref.ray_color(tables, p, -direction_to_viewer(camera, p), scratch);
-                      }
-                    },
-                    tbb::simple_partitioner());
+  tbb::parallel_for(
+      tbb::blocked_range<std::size_t>(0, mesh.vertex_count(), kChunk),
+      [&](const tbb::blocked_range<std::size_t>& r) {
+        ReferenceScratch scratch;
+        for (std::size_t v = r.begin(); v < r.end(); ++v) {
+          const glm::vec3 p = mesh.positions[v];
+          c.rgba[v] = ref.ray_color(tables, p, -direction_to_viewer(camera, p), scratch);
+        }
+      },
+      tbb::simple_partitioner());
   return c;
 }
 
@@ -190,14 +189,15 @@ LineColors exact_vertex_colors(const DvrReference& ref, const Mesh& mesh, const 
   c.lines_per_vertex = 1;
   c.rgba.resize(mesh.vertex_count());
   constexpr std::size_t kChunk = 1024;
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, mesh.vertex_count(), kChunk),
-                    [&](const tbb::blocked_range<std::size_t>& r) {
-                      for (std::size_t v = r.begin(); v < r.end(); ++v) {
-                        const glm::vec3 p = mesh.positions[v];
-                        c.rgba[v] = ref.ray_color(p, -direction_to_viewer(camera, p));
-                      }
-                    },
-                    tbb::simple_partitioner());
+  tbb::parallel_for(
+      tbb::blocked_range<std::size_t>(0, mesh.vertex_count(), kChunk),
+      [&](const tbb::blocked_range<std::size_t>& r) {
+        for (std::size_t v = r.begin(); v < r.end(); ++v) {
+          const glm::vec3 p = mesh.positions[v];
+          c.rgba[v] = ref.ray_color(p, -direction_to_viewer(camera, p));
+        }
+      },
+      tbb::simple_partitioner());
   return c;
 }
 
@@ -209,11 +209,10 @@ OrbitScore score_oracle(GlContext& ctx, const ExactReference& ref, const Referen
       reference, metrics, images);
 }
 
-OrbitScore score_oracle(GlContext& ctx, const std::function<LineColors(const Camera&)>& vertex_colors,
-                        const Mesh& mesh, const RenderOptions& options, const std::vector<Camera>& cameras,
+OrbitScore score_oracle(GlContext& ctx, const std::function<LineColors(const Camera&)>& vertex_colors, const Mesh& mesh,
+                        const RenderOptions& options, const std::vector<Camera>& cameras,
                         const ReferenceOrbit& reference, const MetricsOptions& metrics, std::vector<Image>* images) {
-  if (reference.images.size() != cameras.size())
-    throw Error("evaluate", "reference images do not match the cameras");
+  if (reference.images.size() != cameras.size()) throw Error("evaluate", "reference images do not match the cameras");
   ctx.make_current();
   SurfaceRenderer renderer;
   renderer.set_mesh(mesh, make_observation_lines(1, 1));

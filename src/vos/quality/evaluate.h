@@ -29,8 +29,8 @@
 
 #include "vos/model/line_colors.h"
 #include "vos/model/vos_model.h"
-#include "vos/quality/metrics.h"
 #include "vos/quality/dvr_reference.h"
+#include "vos/quality/metrics.h"
 #include "vos/quality/reference.h"
 #include "vos/render/camera.h"
 #include "vos/render/gl_context.h"
@@ -75,10 +75,9 @@ struct OrbitScore {
 
 // Renders VoS for every camera with `ctx` (must be current) and scores it against `reference`
 // (same cameras, same order). If `vos_images` is given it receives the VoS pictures.
-OrbitScore score_orbit(GlContext& ctx, const VosModel& model, const LineColors& colors,
-                       const RenderOptions& options, const std::vector<Camera>& cameras,
-                       const ReferenceOrbit& reference, const MetricsOptions& metrics = {},
-                       std::vector<Image>* vos_images = nullptr);
+OrbitScore score_orbit(GlContext& ctx, const VosModel& model, const LineColors& colors, const RenderOptions& options,
+                       const std::vector<Camera>& cameras, const ReferenceOrbit& reference,
+                       const MetricsOptions& metrics = {}, std::vector<Image>* vos_images = nullptr);
 
 // "Oracle" VoS: per-vertex colours along the exact direction from each vertex to the viewer
 // of `camera` (ray_color of the reference), i.e. VoS with infinitely many observation lines
@@ -91,13 +90,13 @@ LineColors exact_vertex_colors(const ExactReference& ref, const ReferenceTables&
 LineColors exact_vertex_colors(const DvrReference& ref, const Mesh& mesh, const Camera& camera);
 // Renders the oracle for every camera (a one-line model, so the renderer's selection is the
 // identity) and scores it against `reference`.
-OrbitScore score_oracle(GlContext& ctx, const ExactReference& ref, const ReferenceTables& tables,
-                        const Mesh& mesh, const RenderOptions& options, const std::vector<Camera>& cameras,
+OrbitScore score_oracle(GlContext& ctx, const ExactReference& ref, const ReferenceTables& tables, const Mesh& mesh,
+                        const RenderOptions& options, const std::vector<Camera>& cameras,
                         const ReferenceOrbit& reference, const MetricsOptions& metrics = {},
                         std::vector<Image>* images = nullptr);
 // Any per-vertex colour source (one colour per vertex for the given camera).
-OrbitScore score_oracle(GlContext& ctx, const std::function<LineColors(const Camera&)>& vertex_colors,
-                        const Mesh& mesh, const RenderOptions& options, const std::vector<Camera>& cameras,
+OrbitScore score_oracle(GlContext& ctx, const std::function<LineColors(const Camera&)>& vertex_colors, const Mesh& mesh,
+                        const RenderOptions& options, const std::vector<Camera>& cameras,
                         const ReferenceOrbit& reference, const MetricsOptions& metrics = {},
                         std::vector<Image>* images = nullptr);
 

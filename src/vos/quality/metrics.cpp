@@ -33,19 +33,19 @@ std::array<double, 2 * kRadius + 1> gaussian_weights() {
 
 void check_same_size(const ImageView& a, const ImageView& b) {
   if (a.width != b.width || a.height != b.height)
-    throw Error("compare", "images differ in size: " + std::to_string(a.width) + "x" +
-                               std::to_string(a.height) + " vs " + std::to_string(b.width) + "x" +
-                               std::to_string(b.height));
+    throw Error("compare", "images differ in size: " + std::to_string(a.width) + "x" + std::to_string(a.height) +
+                               " vs " + std::to_string(b.width) + "x" + std::to_string(b.height));
   if (a.width <= 0 || a.height <= 0) throw Error("compare", "empty image");
 }
 
 // Parallel over fixed row chunks; f(y) for each row.
 template <class F> void for_rows(int height, F&& f) {
-  tbb::parallel_for(tbb::blocked_range<int>(0, height, kRowChunk),
-                    [&](const tbb::blocked_range<int>& r) {
-                      for (int y = r.begin(); y < r.end(); ++y) f(y);
-                    },
-                    tbb::simple_partitioner());
+  tbb::parallel_for(
+      tbb::blocked_range<int>(0, height, kRowChunk),
+      [&](const tbb::blocked_range<int>& r) {
+        for (int y = r.begin(); y < r.end(); ++y) f(y);
+      },
+      tbb::simple_partitioner());
 }
 
 }  // namespace
@@ -87,8 +87,7 @@ std::vector<std::uint8_t> mask_from_image(const ImageView& img) {
   return m;
 }
 
-std::vector<double> ssim_map(const std::vector<double>& x, const std::vector<double>& y, int width,
-                             int height) {
+std::vector<double> ssim_map(const std::vector<double>& x, const std::vector<double>& y, int width, int height) {
   const std::size_t n = std::size_t(width) * height;
   const auto w = gaussian_weights();
   // Five moment planes, filtered separably: horizontal into tmp, vertical into mom. Each
@@ -144,8 +143,7 @@ std::vector<double> ssim_map(const std::vector<double>& x, const std::vector<dou
       const double* m = &mom[i * kPlanes];
       const double mx = m[0], my = m[1];
       const double sx = m[2] - mx * mx, sy = m[3] - my * my, sxy = m[4] - mx * my;
-      s[i] = ((2.0 * mx * my + kC1) * (2.0 * sxy + kC2)) /
-             ((mx * mx + my * my + kC1) * (sx + sy + kC2));
+      s[i] = ((2.0 * mx * my + kC1) * (2.0 * sxy + kC2)) / ((mx * mx + my * my + kC1) * (sx + sy + kC2));
     }
   });
   return s;
@@ -157,8 +155,7 @@ ImageMetrics compare_images(const ImageView& a, const ImageView& b, const Metric
   std::vector<std::uint8_t> own_mask;
   const std::vector<std::uint8_t>* mask = opt.mask;
   if (mask) {
-    if (mask->size() != n)
-      throw Error("compare", "mask size does not match the images");
+    if (mask->size() != n) throw Error("compare", "mask size does not match the images");
   } else {
     own_mask = foreground_union(a, b, opt.background);
     mask = &own_mask;

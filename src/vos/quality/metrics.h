@@ -50,21 +50,20 @@ enum class SsimMode { Luminance, PerChannel };
 
 struct MetricsOptions {
   SsimMode ssim_mode = SsimMode::Luminance;
-  std::optional<glm::u8vec3> background;  // for opaque images; default: each image's top-left pixel
+  std::optional<glm::u8vec3> background;            // for opaque images; default: each image's top-left pixel
   const std::vector<std::uint8_t>* mask = nullptr;  // explicit mask (1 = foreground), overrides
 };
 
 struct ImageMetrics {
-  double psnr = 0.0;   // dB; +infinity when the masked pixels are identical
-  double ssim = 0.0;   // mean SSIM over the masked pixels, in [-1, 1]
-  double mse = 0.0;    // per channel, 0..255² units
-  double max_abs = 0;  // largest per-channel difference over the mask
+  double psnr = 0.0;       // dB; +infinity when the masked pixels are identical
+  double ssim = 0.0;       // mean SSIM over the masked pixels, in [-1, 1]
+  double mse = 0.0;        // per channel, 0..255² units
+  double max_abs = 0;      // largest per-channel difference over the mask
   std::size_t pixels = 0;  // masked (foreground) pixels
 };
 
 // Foreground of one image per the rules above (1 = foreground).
-std::vector<std::uint8_t> foreground(const ImageView& img,
-                                     std::optional<glm::u8vec3> background = std::nullopt);
+std::vector<std::uint8_t> foreground(const ImageView& img, std::optional<glm::u8vec3> background = std::nullopt);
 // Union of both images' foregrounds. Throws vos::Error if the sizes differ.
 std::vector<std::uint8_t> foreground_union(const ImageView& a, const ImageView& b,
                                            std::optional<glm::u8vec3> background = std::nullopt);
@@ -79,7 +78,6 @@ ImageMetrics compare_images(const ImageView& a, const ImageView& b, const Metric
 // Lower-level pieces, exposed for tests.
 double psnr_from_mse(double mse);  // +inf for 0
 // SSIM map of two single-channel planes (values 0..255), width×height, as described above.
-std::vector<double> ssim_map(const std::vector<double>& x, const std::vector<double>& y, int width,
-                             int height);
+std::vector<double> ssim_map(const std::vector<double>& x, const std::vector<double>& y, int width, int height);
 
 }  // namespace vos

@@ -49,8 +49,7 @@ ReferenceTables make_reference_tables(const TransferFunction& tf, const CastVolu
 
 ExactReference::ExactReference(const Mesh& mesh, const CastVolume& cv) : mesh_(&mesh), cv_(&cv) {
   if (!cv.volume) throw Error("reference", "the cast volume was not prepared");
-  if (mesh.normals.size() != mesh.positions.size())
-    throw Error("mesh", "normals do not match positions");
+  if (mesh.normals.size() != mesh.positions.size()) throw Error("mesh", "normals do not match positions");
   const auto t0 = std::chrono::steady_clock::now();
   bvh_ = TriangleBvh(mesh);
   bvh_ms_ = ms_since(t0);
@@ -91,47 +90,51 @@ Image ExactReference::render(const Camera& cam, const ReferenceTables& tables, c
   const int tiles_x = (cam.width + kTile - 1) / kTile, tiles_y = (cam.height + kTile - 1) / kTile;
   std::atomic<std::uint64_t> n_hit{0}, n_samples{0}, n_steps{0};
   const Mesh& mesh = *mesh_;
-  tbb::parallel_for(tbb::blocked_range<int>(0, tiles_x * tiles_y, 1), [&](const tbb::blocked_range<int>& range) {
-    ReferenceScratch scratch;
-    std::uint64_t hit = 0, samples = 0, steps = 0;
-    for (int tile = range.begin(); tile < range.end(); ++tile) {
-      const int tx = tile % tiles_x, ty = tile / tiles_x;
-      const int x_end = std::min((tx + 1) * kTile, cam.width), y_end = std::min((ty + 1) * kTile, cam.height);
-      for (int py = ty * kTile; py < y_end; ++py)
-        for (int px = tx * kTile; px < x_end; ++px) {
-          const Ray ray = pixel_ray(cam, float(px) + 0.5f, float(py) + 0.5f);
-          const BvhHit h = bvh_.intersect(ray.origin, ray.direction);
-          if (!h.hit()) {
-            out.at(px, py) = bg;
-            continue;
-          }
-          ++hit;
-          const glm::vec3 p = ray.origin + h.t * ray.direction;
-          RayResult rr;
-          const glm::u8vec4 c = ray_color(tables, p, ray.direction, scratch, &rr);
-          samples += rr.samples;
-          steps += rr.steps;
-          glm::vec3 base = glm::vec3(c) * (1.0f / 255.0f);
-          if (opt.shading) {
-            const glm::uvec3 tri = mesh.triangles[h.triangle];
-            const glm::vec3 n = (1.0f - h.u - h.v) * mesh.normals[tri.x] + h.u * mesh.normals[tri.y] +
-                                h.v * mesh.normals[tri.z];
-            const float len = glm::length(n);
-            base = shade(base, len > 0.0f ? n / len : n, -ray.direction, opt.light);
-          }
-          // The renderer draws the line colour with its alpha over the background (render_options.h).
-          const float a = float(c.w) * (1.0f / 255.0f);
-          const float a_out = a + (1.0f - a) * opt.background.w;
-          out.at(px, py) = a_out > 0.0f ? to_rgba8(glm::vec4((a * base + (1.0f - a) * opt.background.w *
-                                                                             glm::vec3(opt.background)) / a_out,
-                                                             a_out))
-                                        : glm::u8vec4(0);
+  tbb::parallel_for(
+      tbb::blocked_range<int>(0, tiles_x * tiles_y, 1),
+      [&](const tbb::blocked_range<int>& range) {
+        ReferenceScratch scratch;
+        std::uint64_t hit = 0, samples = 0, steps = 0;
+        for (int tile = range.begin(); tile < range.end(); ++tile) {
+          const int tx = tile % tiles_x, ty = tile / tiles_x;
+          const int x_end = std::min((tx + 1) * kTile, cam.width), y_end = std::min((ty + 1) * kTile, cam.height);
+          for (int py = ty * kTile; py < y_end; ++py)
+            for (int px = tx * kTile; px < x_end; ++px) {
+              const Ray ray = pixel_ray(cam, float(px) + 0.5f, float(py) + 0.5f);
+              const BvhHit h = bvh_.intersect(ray.origin, ray.direction);
+              if (!h.hit()) {
+                out.at(px, py) = bg;
+                continue;
+              }
+              ++hit;
+              const glm::vec3 p = ray.origin + h.t * ray.direction;
+              RayResult rr;
+              const glm::u8vec4 c = ray_color(tables, p, ray.direction, scratch, &rr);
+              samples += rr.samples;
+              steps += rr.steps;
+              glm::vec3 base = glm::vec3(c) * (1.0f / 255.0f);
+              if (opt.shading) {
+                const glm::uvec3 tri = mesh.triangles[h.triangle];
+                const glm::vec3 n =
+                    (1.0f - h.u - h.v) * mesh.normals[tri.x] + h.u * mesh.normals[tri.y] + h.v * mesh.normals[tri.z];
+                const float len = glm::length(n);
+                base = shade(base, len > 0.0f ? n / len : n, -ray.direction, opt.light);
+              }
+              // The renderer draws the line colour with its alpha over the background (render_options.h).
+              const float a = float(c.w) * (1.0f / 255.0f);
+              const float a_out = a + (1.0f - a) * opt.background.w;
+              out.at(px, py) =
+                  a_out > 0.0f
+                      ? to_rgba8(glm::vec4(
+                            (a * base + (1.0f - a) * opt.background.w * glm::vec3(opt.background)) / a_out, a_out))
+                      : glm::u8vec4(0);
+            }
         }
-    }
-    n_hit += hit;
-    n_samples += samples;
-    n_steps += steps;
-  }, tbb::simple_partitioner());
+        n_hit += hit;
+        n_samples += samples;
+        n_steps += steps;
+      },
+      tbb::simple_partitioner());
   if (stats) {
     stats->ms = ms_since(t0);
     stats->pixels_hit = n_hit;

@@ -52,7 +52,7 @@ struct ReferenceOptions {
 struct ReferenceStats {
   double ms = 0.0;
   std::uint64_t pixels_hit = 0;
-  std::uint64_t samples = 0;      // samples met along the exact rays
+  std::uint64_t samples = 0;  // samples met along the exact rays
   std::uint64_t voxel_steps = 0;
 };
 
@@ -60,7 +60,7 @@ struct ReferenceStats {
 // and intensity opacity factor, per position code the position factor — the values
 // compose_reference() evaluates, computed once.
 struct ReferenceTables {
-  std::vector<glm::vec3> color;       // by intensity code (65536)
+  std::vector<glm::vec3> color;        // by intensity code (65536)
   std::vector<float> intensity_alpha;  // by intensity code
   std::vector<float> position_alpha;   // by position code (256)
   float termination = 0.99f;

@@ -64,14 +64,14 @@ glm::vec2 half_extent(const Camera& c) {
   float h;
   if (c.orthographic) h = c.radius / std::max(c.zoom, 1e-3f);
   else h = std::tan(glm::radians(c.fov_y_deg) * 0.5f);  // per unit distance
-  if (aspect < 1.0f) h /= aspect;  // frame the sphere in the shorter side
+  if (aspect < 1.0f) h /= aspect;                       // frame the sphere in the shorter side
   return {h * aspect, h};
 }
 
 }  // namespace
 
-Camera orbit_camera(glm::vec3 center, float radius, float azimuth_deg, float elevation_deg,
-                    float zoom, int width, int height) {
+Camera orbit_camera(glm::vec3 center, float radius, float azimuth_deg, float elevation_deg, float zoom, int width,
+                    int height) {
   Camera c;
   c.target = center;
   c.radius = std::max(radius, 1e-6f);
@@ -96,8 +96,7 @@ glm::mat4 projection_matrix(const Camera& c) {
   const float far_plane = d + 1.5f * c.radius;
   const glm::vec2 h = half_extent(c);
   if (c.orthographic) return glm::ortho(-h.x, h.x, -h.y, h.y, near_plane, far_plane);
-  return glm::frustum(-h.x * near_plane, h.x * near_plane, -h.y * near_plane, h.y * near_plane,
-                      near_plane, far_plane);
+  return glm::frustum(-h.x * near_plane, h.x * near_plane, -h.y * near_plane, h.y * near_plane, near_plane, far_plane);
 }
 
 Ray pixel_ray(const Camera& c, float px, float py) {

@@ -26,8 +26,8 @@ struct Camera {
 };
 
 // The camera looking at a bounding sphere (center, radius) with the given view angles.
-Camera orbit_camera(glm::vec3 center, float radius, float azimuth_deg, float elevation_deg,
-                    float zoom, int width, int height);
+Camera orbit_camera(glm::vec3 center, float radius, float azimuth_deg, float elevation_deg, float zoom, int width,
+                    int height);
 
 glm::vec3 eye_position(const Camera& c);  // perspective eye (for ortho: far along the view axis)
 glm::mat4 view_matrix(const Camera& c);

@@ -15,8 +15,8 @@ std::string_view trim(std::string_view s) {
 }
 
 // A float parameter of the Camera inside CameraParams, checked by `ok` (message `need`).
-Param<P> camera_number(std::string name, std::string help, float Camera::*member, bool (*ok)(double),
-                       std::string need, std::string syntax = "DEG") {
+Param<P> camera_number(std::string name, std::string help, float Camera::*member, bool (*ok)(double), std::string need,
+                       std::string syntax = "DEG") {
   Param<P> p;
   p.name = std::move(name);
   p.help = std::move(help);
@@ -134,7 +134,8 @@ glm::vec3 parse_up_axis(std::string_view text, std::string_view param) {
     if (i < 2) rest.remove_prefix(comma + 1);
   }
   const float len = glm::length(v);
-  if (!(len > 1e-6f) || !std::isfinite(len)) throw ParamError(param, "the up vector must not be zero, got '" + printable(text) + "'");
+  if (!(len > 1e-6f) || !std::isfinite(len))
+    throw ParamError(param, "the up vector must not be zero, got '" + printable(text) + "'");
   return v / len;
 }
 
@@ -152,14 +153,16 @@ void validate_camera_params(const CameraParams& p) {
   const Camera& c = p.camera;
   if (!finite_angle(c.azimuth_deg)) throw ParamError("azimuth", "must be a finite angle (|a| <= 1e6 degrees)");
   if (!finite_angle(c.elevation_deg)) throw ParamError("elevation", "must be a finite angle (|a| <= 1e6 degrees)");
-  if (!positive_zoom(c.zoom)) throw ParamError("zoom", "must be a positive number up to 1e6, got " + format_number(c.zoom));
+  if (!positive_zoom(c.zoom))
+    throw ParamError("zoom", "must be a positive number up to 1e6, got " + format_number(c.zoom));
   if (!valid_fov(c.fov_y_deg))
     throw ParamError("fov", "must be between 0 and 170 degrees (exclusive), got " + format_number(c.fov_y_deg));
   if (c.width < 1 || c.height < 1 || c.width > 16384 || c.height > 16384)
     throw ParamError("size", "image sides must be 1..16384 pixels, got " + format_image_size(c.width, c.height));
   const float len = glm::length(c.up);
   if (!(len > 1e-6f) || !std::isfinite(len)) throw ParamError("up", "the up vector must not be zero");
-  if (p.views < 1 || p.views > 3600) throw ParamError("views", "must be between 1 and 3600, got " + std::to_string(p.views));
+  if (p.views < 1 || p.views > 3600)
+    throw ParamError("views", "must be between 1 and 3600, got " + std::to_string(p.views));
 }
 
 const ParamTable<CameraParams>& camera_param_table() {

@@ -49,7 +49,8 @@ TEST(CameraParams, UpAxisWordsAndVectorsRoundTrip) {
   EXPECT_NEAR(v.z, 0.8f, 1e-6f);
   EXPECT_EQ(parse_up_axis(format_up_axis(v)), v);
   EXPECT_EQ(format_up_axis({-1, 0, 0}), "-x");
-  for (const char* bad : {"w", "0,0,0", "1,2", "1,2,3,4", "a,b,c"}) EXPECT_EQ(error_param([&] { parse_up_axis(bad); }), "up") << bad;
+  for (const char* bad : {"w", "0,0,0", "1,2", "1,2,3,4", "a,b,c"})
+    EXPECT_EQ(error_param([&] { parse_up_axis(bad); }), "up") << bad;
 }
 
 TEST(CameraParams, EveryParameterChecksItsValueAndRoundTrips) {

@@ -52,8 +52,7 @@ struct DeviceList {
 
 DeviceList enumerate_devices(const char* client_ext) {
   DeviceList out;
-  if (!(has_extension(client_ext, "EGL_EXT_device_enumeration") ||
-        has_extension(client_ext, "EGL_EXT_device_base")) ||
+  if (!(has_extension(client_ext, "EGL_EXT_device_enumeration") || has_extension(client_ext, "EGL_EXT_device_base")) ||
       !has_extension(client_ext, "EGL_EXT_platform_device")) {
     out.note = "EGL has no device enumeration (EGL_EXT_device_enumeration/EGL_EXT_platform_device)";
     return out;
@@ -99,23 +98,29 @@ struct GlContext::Impl {
     EGLint major = 0, minor = 0;
     if (!eglInitialize(dpy, &major, &minor)) return "eglInitialize failed (" + egl_error() + ")";
     const char* ext = eglQueryString(dpy, EGL_EXTENSIONS);
-    if (!has_extension(ext, "EGL_KHR_surfaceless_context"))
-      return "no EGL_KHR_surfaceless_context";
+    if (!has_extension(ext, "EGL_KHR_surfaceless_context")) return "no EGL_KHR_surfaceless_context";
     if (!eglBindAPI(EGL_OPENGL_API)) return "OpenGL API not supported (" + egl_error() + ")";
-    const EGLint config_attribs[] = {EGL_SURFACE_TYPE, EGL_PBUFFER_BIT, EGL_RENDERABLE_TYPE,
-                                     EGL_OPENGL_BIT, EGL_RED_SIZE, 8, EGL_GREEN_SIZE, 8,
-                                     EGL_BLUE_SIZE, 8, EGL_NONE};
+    const EGLint config_attribs[] = {EGL_SURFACE_TYPE,
+                                     EGL_PBUFFER_BIT,
+                                     EGL_RENDERABLE_TYPE,
+                                     EGL_OPENGL_BIT,
+                                     EGL_RED_SIZE,
+                                     8,
+                                     EGL_GREEN_SIZE,
+                                     8,
+                                     EGL_BLUE_SIZE,
+                                     8,
+                                     EGL_NONE};
     EGLConfig config = EGL_NO_CONFIG_KHR;
     EGLint n = 0;
     if (!eglChooseConfig(dpy, config_attribs, &config, 1, &n) || n < 1) {
-      if (!has_extension(ext, "EGL_KHR_no_config_context") &&
-          !has_extension(ext, "EGL_MESA_configless_context"))
+      if (!has_extension(ext, "EGL_KHR_no_config_context") && !has_extension(ext, "EGL_MESA_configless_context"))
         return "no OpenGL-capable EGL config";
       config = EGL_NO_CONFIG_KHR;
     }
-    std::vector<EGLint> attribs = {EGL_CONTEXT_MAJOR_VERSION, 4, EGL_CONTEXT_MINOR_VERSION, 5,
-                                   EGL_CONTEXT_OPENGL_PROFILE_MASK,
-                                   EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT};
+    std::vector<EGLint> attribs = {EGL_CONTEXT_MAJOR_VERSION,       4,
+                                   EGL_CONTEXT_MINOR_VERSION,       5,
+                                   EGL_CONTEXT_OPENGL_PROFILE_MASK, EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT};
     if (debug && (major > 1 || minor >= 5)) attribs.insert(attribs.end(), {EGL_CONTEXT_OPENGL_DEBUG, EGL_TRUE});
     attribs.push_back(EGL_NONE);
     EGLContext ctx = eglCreateContext(dpy, config, EGL_NO_CONTEXT, attribs.data());
@@ -126,8 +131,8 @@ struct GlContext::Impl {
       return why;
     }
     if (epoxy_gl_version() < 45) {
-      const std::string why = "context reports OpenGL " + std::to_string(epoxy_gl_version() / 10) +
-                              "." + std::to_string(epoxy_gl_version() % 10) + ", need 4.5";
+      const std::string why = "context reports OpenGL " + std::to_string(epoxy_gl_version() / 10) + "." +
+                              std::to_string(epoxy_gl_version() % 10) + ", need 4.5";
       eglMakeCurrent(dpy, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
       eglDestroyContext(dpy, ctx);
       return why;
@@ -158,8 +163,7 @@ GlContext::GlContext(const Options& options) : impl_(std::make_unique<Impl>()) {
 
   const DeviceList devices = enumerate_devices(client_ext);
   const bool surfaceless_ok = has_extension(client_ext, "EGL_MESA_platform_surfaceless");
-  const Candidate surfaceless{"EGL surfaceless Mesa", EGL_PLATFORM_SURFACELESS_MESA,
-                              EGL_DEFAULT_DISPLAY, true};
+  const Candidate surfaceless{"EGL surfaceless Mesa", EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, true};
 
   std::vector<Candidate> order;
   if (request == "auto") {
@@ -169,8 +173,7 @@ GlContext::GlContext(const Options& options) : impl_(std::make_unique<Impl>()) {
     for (const auto& d : devices.devices)
       if (d.software) order.push_back(d);
   } else if (request == "surfaceless") {
-    if (!surfaceless_ok)
-      throw Error(what, "surfaceless requested but EGL lacks EGL_MESA_platform_surfaceless");
+    if (!surfaceless_ok) throw Error(what, "surfaceless requested but EGL lacks EGL_MESA_platform_surfaceless");
     order.push_back(surfaceless);
   } else {
     char* end = nullptr;
@@ -184,9 +187,9 @@ GlContext::GlContext(const Options& options) : impl_(std::make_unique<Impl>()) {
     order.push_back(devices.devices[std::size_t(index)]);
   }
   if (order.empty())
-    throw Error("OpenGL", "no headless EGL display: " +
-                              (devices.note.empty() ? std::string("no EGL devices") : devices.note) +
-                              ", and no EGL_MESA_platform_surfaceless");
+    throw Error("OpenGL",
+                "no headless EGL display: " + (devices.note.empty() ? std::string("no EGL devices") : devices.note) +
+                    ", and no EGL_MESA_platform_surfaceless");
 
   std::string tried;
   for (const auto& c : order) {
@@ -198,8 +201,7 @@ GlContext::GlContext(const Options& options) : impl_(std::make_unique<Impl>()) {
     }
     tried += (tried.empty() ? "" : "; ") + c.name + ": " + why;
   }
-  if (impl_->context == EGL_NO_CONTEXT)
-    throw Error("OpenGL", "no usable OpenGL 4.5 core context (" + tried + ")");
+  if (impl_->context == EGL_NO_CONTEXT) throw Error("OpenGL", "no usable OpenGL 4.5 core context (" + tried + ")");
 
   auto str = [](GLenum e) {
     const auto* s = reinterpret_cast<const char*>(glGetString(e));
@@ -249,9 +251,7 @@ bool GlContext::is_current() const {
   return eglGetCurrentContext() == impl_->context;
 }
 
-std::string GlContext::description() const {
-  return renderer_ + " | OpenGL " + version_ + " | " + platform_;
-}
+std::string GlContext::description() const { return renderer_ + " | OpenGL " + version_ + " | " + platform_; }
 
 bool gl_context_current() {
   eglBindAPI(EGL_OPENGL_API);

@@ -41,15 +41,15 @@ public:
   GlContext(const GlContext&) = delete;
   GlContext& operator=(const GlContext&) = delete;
 
-  void make_current();       // on the calling thread
-  void release_current();    // detach from the calling thread (so another thread may take it)
+  void make_current();     // on the calling thread
+  void release_current();  // detach from the calling thread (so another thread may take it)
   bool is_current() const;
 
   const std::string& renderer() const { return renderer_; }  // GL_RENDERER, e.g. "llvmpipe (LLVM 15.0.6, 256 bits)"
   const std::string& vendor() const { return vendor_; }
   const std::string& version() const { return version_; }    // GL_VERSION
   const std::string& platform() const { return platform_; }  // "EGL device 0 (software)", "EGL surfaceless Mesa"
-  bool software() const { return software_; }                 // llvmpipe/softpipe/swrast
+  bool software() const { return software_; }                // llvmpipe/softpipe/swrast
 
   // One-line summary for logs and benchmark output.
   std::string description() const;

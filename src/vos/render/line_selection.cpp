@@ -41,12 +41,12 @@ int select_nearest_line(const ObservationLines& lines, glm::vec3 normal, glm::ve
   return best;
 }
 
-void soft_line_weights(const ObservationLines& lines, glm::vec3 normal, glm::vec3 to_viewer,
-                        float sharpness, std::span<float> weights) {
+void soft_line_weights(const ObservationLines& lines, glm::vec3 normal, glm::vec3 to_viewer, float sharpness,
+                       std::span<float> weights) {
   const int k = lines.count();
   if (weights.size() != std::size_t(k))
-    throw Error("soft_line_weights", "weights span holds " + std::to_string(weights.size()) +
-                                          " entries for " + std::to_string(k) + " lines");
+    throw Error("soft_line_weights", "weights span holds " + std::to_string(weights.size()) + " entries for " +
+                                         std::to_string(k) + " lines");
   if (!(sharpness > 0.0f)) sharpness = default_soft_sharpness(lines);
   const glm::vec3 o = local_view_direction(normal, to_viewer);
   float d_max = -2.0f;
@@ -129,8 +129,8 @@ glm::u8vec4 pack(glm::vec4 c) {  // packUnorm4x8: round(clamp(c, 0, 1) * 255)
 }
 }  // namespace
 
-glm::u8vec4 vertex_color(const LineColors& colors, std::uint32_t v, const ObservationLines& lines,
-                         glm::vec3 normal, glm::vec3 to_viewer, LineSelection selection, float sharpness) {
+glm::u8vec4 vertex_color(const LineColors& colors, std::uint32_t v, const ObservationLines& lines, glm::vec3 normal,
+                         glm::vec3 to_viewer, LineSelection selection, float sharpness) {
   if (selection == LineSelection::Nearest)
     return colors.at(v, std::uint32_t(select_nearest_line(lines, normal, to_viewer)));
   float w[256];

@@ -57,8 +57,8 @@ glm::vec3 local_view_direction(glm::vec3 normal, glm::vec3 to_viewer);
 int select_nearest_line(const ObservationLines& lines, glm::vec3 normal, glm::vec3 to_viewer);
 
 // Soft weights for all k lines (weights.size() must be lines.count()); they sum to 1.
-void soft_line_weights(const ObservationLines& lines, glm::vec3 normal, glm::vec3 to_viewer,
-                        float sharpness, std::span<float> weights);
+void soft_line_weights(const ObservationLines& lines, glm::vec3 normal, glm::vec3 to_viewer, float sharpness,
+                       std::span<float> weights);
 
 // The line table's cone structure, as the Blend selection needs it.
 struct ConeGrid {
@@ -77,9 +77,8 @@ void interpolate_line_weights(const ObservationLines& lines, const ConeGrid& gri
 
 // The RGBA8 the renderer computes for vertex v (any selection; `sharpness` is Soft's κ, 0 =
 // default). `normal` is the mesh normal of v.
-glm::u8vec4 vertex_color(const LineColors& colors, std::uint32_t v, const ObservationLines& lines,
-                         glm::vec3 normal, glm::vec3 to_viewer, LineSelection selection,
-                         float sharpness = 0.0f);
+glm::u8vec4 vertex_color(const LineColors& colors, std::uint32_t v, const ObservationLines& lines, glm::vec3 normal,
+                         glm::vec3 to_viewer, LineSelection selection, float sharpness = 0.0f);
 
 // Head-light shading of a base colour (render_options.h formula); to_viewer = r_o.
 glm::vec3 shade(glm::vec3 base, glm::vec3 normal, glm::vec3 to_viewer, const ShadingParams& p);

@@ -22,8 +22,8 @@ float deg(float d) { return d * std::numbers::pi_v<float> / 180.0f; }
 
 TEST(LineSelection, HeadOnPicksTheInnermostCone) {
   const ObservationLines lines = make_observation_lines(3, 8);
-  for (glm::vec3 n : {glm::vec3(0, 0, 1), glm::vec3(0, 0, -1), glm::vec3(1, 0, 0),
-                      glm::normalize(glm::vec3(0.3f, -0.5f, 0.8f))}) {
+  for (glm::vec3 n :
+       {glm::vec3(0, 0, 1), glm::vec3(0, 0, -1), glm::vec3(1, 0, 0), glm::normalize(glm::vec3(0.3f, -0.5f, 0.8f))}) {
     const int i = select_nearest_line(lines, n, n);
     EXPECT_LT(i, 8) << "head-on must select a 15° line, got line " << i;  // cone 0 = lines 0..7
   }
@@ -195,8 +195,7 @@ TEST(LineSelection, VertexColourMirrorsSelection) {
     EXPECT_LT(b.x, 220);
   }
   // Grid blend along a line is that line's colour exactly.
-  EXPECT_EQ(vertex_color(colors, 1, lines, n, f * lines.local[6], LineSelection::Blend),
-            glm::u8vec4(120, 100, 7, 255));
+  EXPECT_EQ(vertex_color(colors, 1, lines, n, f * lines.local[6], LineSelection::Blend), glm::u8vec4(120, 100, 7, 255));
 }
 
 TEST(LineSelection, DirectionToViewer) {

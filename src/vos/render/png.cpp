@@ -17,13 +17,11 @@ namespace {
 
 void check_image(const Image& image, const std::string& what) {
   if (image.width <= 0 || image.height <= 0)
-    throw Error(what, "image has no pixels (" + std::to_string(image.width) + "x" +
-                          std::to_string(image.height) + ")");
+    throw Error(what, "image has no pixels (" + std::to_string(image.width) + "x" + std::to_string(image.height) + ")");
   const std::uint64_t n = std::uint64_t(image.width) * std::uint64_t(image.height);
   if (n > kMaxImagePixels) throw Error(what, "image too large to write (" + std::to_string(n) + " pixels)");
   if (image.rgba.size() != n)
-    throw Error(what, "image holds " + std::to_string(image.rgba.size()) + " pixels, expected " +
-                          std::to_string(n));
+    throw Error(what, "image holds " + std::to_string(image.rgba.size()) + " pixels, expected " + std::to_string(n));
 }
 
 // Frees a png_image's decoder state on every exit path.
@@ -51,9 +49,7 @@ Image finish_read(png_image& img, const std::string& what) {
   return out;
 }
 
-bool has_png_signature(const std::uint8_t* data, std::size_t size) {
-  return size >= 8 && png_sig_cmp(data, 0, 8) == 0;
-}
+bool has_png_signature(const std::uint8_t* data, std::size_t size) { return size >= 8 && png_sig_cmp(data, 0, 8) == 0; }
 
 }  // namespace
 

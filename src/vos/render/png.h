@@ -28,9 +28,7 @@ struct Image {
 
   bool empty() const { return rgba.empty(); }
   glm::u8vec4& at(int x, int y) { return rgba[std::size_t(y) * std::size_t(width) + x]; }
-  const glm::u8vec4& at(int x, int y) const {
-    return rgba[std::size_t(y) * std::size_t(width) + x];
-  }
+  const glm::u8vec4& at(int x, int y) const { return rgba[std::size_t(y) * std::size_t(width) + x]; }
 };
 
 // Largest image we agree to read or write (pixels): 32768² would be 4 GiB of RGBA8.

@@ -17,11 +17,11 @@
 
 namespace vos {
 
-Image render_image(GlContext& context, const VosModel& model, const LineColors& colors,
-                   const RenderOptions& options, const Camera& camera);
+Image render_image(GlContext& context, const VosModel& model, const LineColors& colors, const RenderOptions& options,
+                   const Camera& camera);
 
 // A camera framing the model's surface (bounding sphere of its mesh).
-Camera model_camera(const VosModel& model, float azimuth_deg, float elevation_deg, float zoom,
-                    int width, int height, bool orthographic = false);
+Camera model_camera(const VosModel& model, float azimuth_deg, float elevation_deg, float zoom, int width, int height,
+                    bool orthographic = false);
 
 }  // namespace vos

@@ -26,9 +26,9 @@ ParamTable<R> make_table() {
       "(soft-max of the closest lines)",
       &R::selection,
       {{"nearest", LineSelection::Nearest}, {"blend", LineSelection::Blend}, {"soft", LineSelection::Soft}}));
-  v.push_back(choice_param<R, FaceColoring>("face",
-                                            "Face colour: average of its vertices (paper) or smooth (interpolated)",
-                                            &R::face, {{"average", FaceColoring::Average}, {"smooth", FaceColoring::Smooth}}));
+  v.push_back(
+      choice_param<R, FaceColoring>("face", "Face colour: average of its vertices (paper) or smooth (interpolated)",
+                                    &R::face, {{"average", FaceColoring::Average}, {"smooth", FaceColoring::Smooth}}));
   v.push_back(shading_param<R>(&R::shading, "Head-light shading of the VoS colours (surface mode is always shaded)"));
 
   v.push_back(number_param<R>("sharpness", "Sharpness kappa of soft selection (0: ln10/(1-cos(90deg/cones)))",
@@ -73,7 +73,8 @@ bool parse_shading(std::string_view text, std::string_view param) {
 }
 
 void validate_render_options(const RenderOptions& o) {
-  if (o.samples < 1 || o.samples > 16) throw ParamError("samples", "must be between 1 and 16, got " + std::to_string(o.samples));
+  if (o.samples < 1 || o.samples > 16)
+    throw ParamError("samples", "must be between 1 and 16, got " + std::to_string(o.samples));
   if (!(o.blend_sharpness >= 0.0f && o.blend_sharpness <= 1e6f))
     throw ParamError("sharpness", "must be a number in 0..1e6 (0: default)");
   for (int i = 0; i < 4; ++i)

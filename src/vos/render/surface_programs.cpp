@@ -35,16 +35,13 @@ GlProgram build_surface_program(const SurfaceProgramKey& key) {
                                          key.program == SurfaceProgram::SelectNearestGrid ? "NEAREST_GRID" : nullptr});
       return build_program(h, {{GL_COMPUTE_SHADER, {"tangent_frame.glsl", "select.comp.glsl"}}});
     }
-    case SurfaceProgram::Face:
-      return build_program(glsl_header({}), {{GL_COMPUTE_SHADER, {"face.comp.glsl"}}});
-    case SurfaceProgram::Draw:
-      break;
+    case SurfaceProgram::Face: return build_program(glsl_header({}), {{GL_COMPUTE_SHADER, {"face.comp.glsl"}}});
+    case SurfaceProgram::Draw: break;
   }
   const bool surface = key.surface_mode;
-  const std::string h = glsl_header({surface ? "SURFACE_MODE" : nullptr,
-                                     !surface && key.smooth_color ? "SMOOTH_COLOR" : nullptr,
-                                     !surface && !key.smooth_color ? "FACE_AVERAGE" : nullptr,
-                                     key.shading || surface ? "SHADING" : nullptr});
+  const std::string h = glsl_header(
+      {surface ? "SURFACE_MODE" : nullptr, !surface && key.smooth_color ? "SMOOTH_COLOR" : nullptr,
+       !surface && !key.smooth_color ? "FACE_AVERAGE" : nullptr, key.shading || surface ? "SHADING" : nullptr});
   return build_program(h, {{GL_VERTEX_SHADER, {"surface.vert.glsl"}}, {GL_FRAGMENT_SHADER, {"surface.frag.glsl"}}});
 }
 

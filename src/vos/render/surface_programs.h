@@ -24,9 +24,8 @@ struct SurfaceProgramKey {
   bool shading = false;       // always on in surface mode
 
   int id() const {
-    return int(program) * 8 + (program == SurfaceProgram::Draw ? (surface_mode ? 1 : 0) + (smooth_color ? 2 : 0) +
-                                                                     (shading ? 4 : 0)
-                                                               : 0);
+    return int(program) * 8 +
+           (program == SurfaceProgram::Draw ? (surface_mode ? 1 : 0) + (smooth_color ? 2 : 0) + (shading ? 4 : 0) : 0);
   }
 };
 

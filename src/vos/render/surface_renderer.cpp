@@ -76,10 +76,10 @@ struct SurfaceRenderer::Impl {
     const bool gridded = o.selection == LineSelection::Blend && grid.valid;
     const bool soft = o.selection == LineSelection::Soft || (o.selection == LineSelection::Blend && !gridded);
     const float sharpness = o.blend_sharpness > 0.0f ? o.blend_sharpness : default_sharpness;
-    const GlProgram& prog = program({gridded ? SurfaceProgram::SelectGrid
-                                     : soft  ? SurfaceProgram::SelectSoft
-                                             : (two_phase ? SurfaceProgram::SelectNearestGrid
-                                                          : SurfaceProgram::SelectNearest)});
+    const GlProgram& prog =
+        program({gridded ? SurfaceProgram::SelectGrid
+                 : soft  ? SurfaceProgram::SelectSoft
+                         : (two_phase ? SurfaceProgram::SelectNearestGrid : SurfaceProgram::SelectNearest)});
     const GLuint p = prog.get();
     auto loc = [&prog](const char* name) { return uniform_location(prog, name); };
     glUseProgram(p);
@@ -110,8 +110,7 @@ struct SurfaceRenderer::Impl {
       glProgramUniform1ui(p, loc("u_count"), GLuint(count));
       glDispatchCompute(GLuint((count + 63) / 64), 1, 1);
     }
-    glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT | GL_VERTEX_ATTRIB_ARRAY_BARRIER_BIT |
-                    GL_BUFFER_UPDATE_BARRIER_BIT);
+    glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT | GL_VERTEX_ATTRIB_ARRAY_BARRIER_BIT | GL_BUFFER_UPDATE_BARRIER_BIT);
     if (!faces) return;
     const GlProgram& face = program({SurfaceProgram::Face});
     glUseProgram(face.get());
@@ -163,8 +162,7 @@ struct SurfaceRenderer::Impl {
     glProgramUniform1i(p, loc("u_ortho"), view.ortho);
     glProgramUniform3fv(p, loc("u_surface_color"), 1, glm::value_ptr(o.surface_color));
     glProgramUniform4fv(p, loc("u_background"), 1, glm::value_ptr(o.background));
-    glProgramUniform4f(p, loc("u_light"), o.light.ambient, o.light.diffuse, o.light.specular,
-                       o.light.shininess);
+    glProgramUniform4f(p, loc("u_light"), o.light.ambient, o.light.diffuse, o.light.specular, o.light.shininess);
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 5, face_color_buf.get());
     glBindVertexArray(vao.get());
     if (o.mode == RenderMode::VoS && o.face == FaceColoring::Smooth) glEnableVertexArrayAttrib(vao.get(), 2);
@@ -197,8 +195,8 @@ SurfaceRenderer::SurfaceRenderer() {
     throw Error("OpenGL", "no current OpenGL context (create a vos::GlContext, or make a window's context current)");
   const int version = epoxy_gl_version();
   if (version < 45)
-    throw Error("OpenGL", "OpenGL 4.5 required, the current context has " + std::to_string(version / 10) +
-                              "." + std::to_string(version % 10));
+    throw Error("OpenGL", "OpenGL 4.5 required, the current context has " + std::to_string(version / 10) + "." +
+                              std::to_string(version % 10));
   impl_ = std::make_unique<Impl>();
   glGetInteger64v(GL_MAX_SHADER_STORAGE_BLOCK_SIZE, &impl_->max_ssbo_block);
   glGetIntegerv(GL_SHADER_STORAGE_BUFFER_OFFSET_ALIGNMENT, &impl_->ssbo_alignment);
@@ -223,12 +221,11 @@ void SurfaceRenderer::set_mesh(const Mesh& mesh, const ObservationLines& lines) 
     throw Error("render", "mesh too large for the renderer (2^31 vertices or triangles)");
   const int k = lines.count();
   if (k < 1 || k > 256 || lines.local.size() != std::size_t(k))
-    throw Error("render", "observation lines: " + std::to_string(lines.local.size()) +
-                              " directions for " + std::to_string(k) + " lines (1..256 expected)");
+    throw Error("render", "observation lines: " + std::to_string(lines.local.size()) + " directions for " +
+                              std::to_string(k) + " lines (1..256 expected)");
   const auto nv = std::uint32_t(mesh.positions.size());
   for (const auto& t : mesh.triangles)
-    if (t.x >= nv || t.y >= nv || t.z >= nv)
-      throw Error("render", "mesh triangle index out of range");
+    if (t.x >= nv || t.y >= nv || t.z >= nv) throw Error("render", "mesh triangle index out of range");
 
   s.colors_set = false;
   s.line_color_bytes = 0;
@@ -285,8 +282,7 @@ void SurfaceRenderer::set_colors(const LineColors& colors) {
     throw Error("line colours", "colours for " + std::to_string(colors.vertex_count) + " vertices x " +
                                     std::to_string(colors.lines_per_vertex) + " lines (" +
                                     std::to_string(colors.rgba.size()) + " rays) do not match the mesh's " +
-                                    std::to_string(s.vertex_count) + " vertices x " + std::to_string(s.k) +
-                                    " lines");
+                                    std::to_string(s.vertex_count) + " vertices x " + std::to_string(s.k) + " lines");
   const std::size_t bytes = colors.rgba.size() * sizeof(glm::u8vec4);
   if (s.line_color_buf && bytes == s.line_color_bytes) {
     glNamedBufferSubData(s.line_color_buf.get(), 0, GLsizeiptr(bytes), colors.rgba.data());

@@ -26,13 +26,12 @@ namespace {
 // Icosphere: subdivided icosahedron, CCW seen from outside, exact unit normals.
 Mesh icosphere(glm::vec3 centre, float radius, int levels) {
   const float t = (1.0f + std::sqrt(5.0f)) / 2.0f;
-  std::vector<glm::vec3> p = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0}, {0, -1, t}, {0, 1, t},
-                              {0, -1, -t}, {0, 1, -t}, {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
+  std::vector<glm::vec3> p = {{-1, t, 0},  {1, t, 0},  {-1, -t, 0}, {1, -t, 0}, {0, -1, t},  {0, 1, t},
+                              {0, -1, -t}, {0, 1, -t}, {t, 0, -1},  {t, 0, 1},  {-t, 0, -1}, {-t, 0, 1}};
   for (auto& v : p) v = glm::normalize(v);
-  std::vector<glm::uvec3> f = {{0, 11, 5}, {0, 5, 1}, {0, 1, 7}, {0, 7, 10}, {0, 10, 11},
-                               {1, 5, 9}, {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
-                               {3, 9, 4}, {3, 4, 2}, {3, 2, 6}, {3, 6, 8}, {3, 8, 9},
-                               {4, 9, 5}, {2, 4, 11}, {6, 2, 10}, {8, 6, 7}, {9, 8, 1}};
+  std::vector<glm::uvec3> f = {{0, 11, 5},  {0, 5, 1},  {0, 1, 7},  {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
+                               {11, 10, 2}, {10, 7, 6}, {7, 1, 8},  {3, 9, 4},  {3, 4, 2},   {3, 2, 6}, {3, 6, 8},
+                               {3, 8, 9},   {4, 9, 5},  {2, 4, 11}, {6, 2, 10}, {8, 6, 7},   {9, 8, 1}};
   for (int l = 0; l < levels; ++l) {
     std::map<std::pair<unsigned, unsigned>, unsigned> mid;
     auto midpoint = [&](unsigned a, unsigned b) {
@@ -73,8 +72,7 @@ LineColors index_colors(std::size_t vertices, const ObservationLines& lines) {
   c.vertex_count = std::uint32_t(vertices);
   c.lines_per_vertex = std::uint32_t(lines.count());
   for (std::size_t v = 0; v < vertices; ++v)
-    for (int i = 0; i < lines.count(); ++i)
-      c.rgba.push_back(glm::u8vec4(i, v & 255u, (v >> 8) & 255u, 255));
+    for (int i = 0; i < lines.count(); ++i) c.rgba.push_back(glm::u8vec4(i, v & 255u, (v >> 8) & 255u, 255));
   return c;
 }
 
@@ -101,8 +99,8 @@ glm::ivec2 pixel_of(const Camera& c, glm::vec3 p) {
 }
 
 std::string str(glm::u8vec4 c) {
-  return "(" + std::to_string(c.x) + "," + std::to_string(c.y) + "," + std::to_string(c.z) + "," +
-         std::to_string(c.w) + ")";
+  return "(" + std::to_string(c.x) + "," + std::to_string(c.y) + "," + std::to_string(c.z) + "," + std::to_string(c.w) +
+         ")";
 }
 
 class Render : public ::testing::Test {
@@ -154,14 +152,15 @@ TEST_F(Render, NoCurrentContextGivesClearError) {
     } catch (const Error& e) {
       msg = e.what();
     }
-  }).join();
+  })
+      .join();
   EXPECT_NE(msg.find("no current OpenGL context"), std::string::npos) << msg;
 }
 
 TEST_F(Render, GpuSelectionMatchesCpuMirror) {
   const Mesh mesh = icosphere({1, 2, 3}, 10.0f, 3);
-  for (auto [cones, m, stagger] :
-       {std::tuple{3, 8, false}, std::tuple{6, 8, true}, std::tuple{8, 8, false}, std::tuple{4, 3, true}, std::tuple{2, 1, false}}) {
+  for (auto [cones, m, stagger] : {std::tuple{3, 8, false}, std::tuple{6, 8, true}, std::tuple{8, 8, false},
+                                   std::tuple{4, 3, true}, std::tuple{2, 1, false}}) {
     const ObservationLines lines = make_observation_lines(cones, m, stagger);
     SurfaceRenderer r;
     r.set_mesh(mesh, lines);
@@ -187,7 +186,7 @@ TEST_F(Render, GpuSelectionMatchesCpuMirror) {
         // Mismatches are exact ties only (checked above); the symmetric icosphere has some
         // (vertices on its mirror planes see two staggered lines at equal angles).
         EXPECT_GE(exact, int(mesh.vertex_count()) * 95 / 100) << cones << "x" << m << (stagger ? " staggered" : "")
-                                                      << (ortho ? " ortho" : " perspective") << " az " << az;
+                                                              << (ortho ? " ortho" : " perspective") << " az " << az;
       }
   }
 }
@@ -238,8 +237,10 @@ TEST_F(Render, GpuBlendMatchesCpuMirror) {
     SurfaceRenderer r;
     r.set_mesh(mesh, lines);
     r.set_colors(colors);
-    for (auto [selection, sharpness] : {std::pair{LineSelection::Blend, 0.0f}, {LineSelection::Soft, 0.0f},
-                                         {LineSelection::Soft, 4.0f}, {LineSelection::Soft, 60.0f}}) {
+    for (auto [selection, sharpness] : {std::pair{LineSelection::Blend, 0.0f},
+                                        {LineSelection::Soft, 0.0f},
+                                        {LineSelection::Soft, 4.0f},
+                                        {LineSelection::Soft, 60.0f}}) {
       RenderOptions o;
       o.selection = selection;
       o.blend_sharpness = sharpness;
@@ -251,8 +252,8 @@ TEST_F(Render, GpuBlendMatchesCpuMirror) {
                                               direction_to_viewer(cam, mesh.positions[v]), selection, sharpness);
         for (int c = 0; c < 4; ++c) max_diff = std::max(max_diff, std::abs(int(got[v][c]) - int(want[c])));
       }
-      EXPECT_LE(max_diff, 1) << lines.cones << "x" << lines.lines_per_cone << " selection "
-                             << int(selection) << " kappa " << sharpness;
+      EXPECT_LE(max_diff, 1) << lines.cones << "x" << lines.lines_per_cone << " selection " << int(selection)
+                             << " kappa " << sharpness;
       // Grid blend and a broad kernel really mix: most vertex colours differ from all of
       // their line colours.
       if (selection == LineSelection::Soft && sharpness != 4.0f) continue;
@@ -401,7 +402,7 @@ TEST_F(Render, DepthTestAndBackFaceCulling) {
     r.set_colors(c);
     const Camera cam = ortho_camera({0, 0, 0}, 6.0f, 0.0f, 0.0f, 96);
     const Image img = r.render(cam, {});
-    EXPECT_EQ(img.at(48, 48), glm::u8vec4(0, 0, 255, 255));   // near sphere in front
+    EXPECT_EQ(img.at(48, 48), glm::u8vec4(0, 0, 255, 255));       // near sphere in front
     EXPECT_EQ(img.at(48 + 25, 48), glm::u8vec4(255, 0, 0, 255));  // far sphere beside it
   }
   // From inside a sphere every face is a back face: nothing is drawn.
@@ -470,8 +471,11 @@ NestedSpheres phantom_spec() {
 TransferFunction inner_tf() {
   TransferFunction tf;
   tf.name = "inner";
-  tf.color = {{0.0, {0.2f, 0.2f, 0.9f}}, {55.0, {0.2f, 0.2f, 0.9f}}, {60.0, {1.0f, 0.1f, 0.0f}},
-              {65.0, {0.2f, 0.2f, 0.9f}}, {255.0, {0.2f, 0.2f, 0.9f}}};
+  tf.color = {{0.0, {0.2f, 0.2f, 0.9f}},
+              {55.0, {0.2f, 0.2f, 0.9f}},
+              {60.0, {1.0f, 0.1f, 0.0f}},
+              {65.0, {0.2f, 0.2f, 0.9f}},
+              {255.0, {0.2f, 0.2f, 0.9f}}};
   tf.opacity = {{0.0, 0.0f}, {50.0, 0.0f}, {60.0, 1.0f}, {70.0, 0.0f}, {255.0, 0.0f}};
   tf.surface_color = {0.5f, 0.5f, 0.5f};
   return tf;

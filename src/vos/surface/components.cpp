@@ -100,8 +100,7 @@ std::uint32_t keep_largest_component(Mesh& m) {
   if (c.count == 0) return 0;
   const std::uint32_t best = c.largest();
   std::vector<std::uint8_t> keep(m.triangles.size());
-  for (std::size_t t = 0; t < m.triangles.size(); ++t)
-    keep[t] = c.vertex_component[m.triangles[t].x] == best;
+  for (std::size_t t = 0; t < m.triangles.size(); ++t) keep[t] = c.vertex_component[m.triangles[t].x] == best;
   filter_triangles(m, keep);
   return c.count;
 }
@@ -109,9 +108,9 @@ std::uint32_t keep_largest_component(Mesh& m) {
 void keep_component(Mesh& m, std::uint32_t id) {
   const MeshComponents c = label_components(m);
   if (id >= c.count)
-    throw ParamError("component", "the surface has " + std::to_string(c.count) + " component" + (c.count == 1 ? "" : "s") +
-                                      " (0.." + std::to_string(c.count ? c.count - 1 : 0) + "), not " + std::to_string(id) +
-                                      "; vos surface lists them");
+    throw ParamError("component", "the surface has " + std::to_string(c.count) + " component" +
+                                      (c.count == 1 ? "" : "s") + " (0.." + std::to_string(c.count ? c.count - 1 : 0) +
+                                      "), not " + std::to_string(id) + "; vos surface lists them");
   std::vector<std::uint8_t> keep(m.triangles.size());
   for (std::size_t t = 0; t < m.triangles.size(); ++t) keep[t] = c.vertex_component[m.triangles[t].x] == id;
   filter_triangles(m, keep);

@@ -11,10 +11,10 @@ namespace vos {
 
 struct MeshComponents {
   std::uint32_t count = 0;
-  std::vector<std::uint32_t> vertex_component;    // per vertex (unused vertices get their own)
-  std::vector<std::uint32_t> triangle_count;      // per component
-  std::vector<std::uint32_t> vertex_count;        // per component
-  std::uint32_t largest() const;                  // most triangles; ties: lowest id
+  std::vector<std::uint32_t> vertex_component;  // per vertex (unused vertices get their own)
+  std::vector<std::uint32_t> triangle_count;    // per component
+  std::vector<std::uint32_t> vertex_count;      // per component
+  std::uint32_t largest() const;                // most triangles; ties: lowest id
 };
 
 MeshComponents label_components(const Mesh& m);

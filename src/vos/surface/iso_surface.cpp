@@ -49,17 +49,15 @@
 #include <tbb/parallel_for.h>
 
 #include "vos/core/error.h"
-#include "vos/surface/components.h"
 #include "vos/core/huge_pages.h"
+#include "vos/surface/components.h"
 #include "vos/surface/mc_cases.h"
 
 namespace vos {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-double ms_since(Clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
+double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
 
 constexpr float kMinT = 1.0f / 128.0f;
 constexpr float kMaxT = 1.0f - kMinT;
@@ -78,9 +76,9 @@ struct Grid {
   glm::ivec3 dims{0};  // the volume's
   glm::ivec3 ext{0};   // dims + 2·pad
   int pad = 0;
-  int words = 0;       // 64-bit words per row
-  int stride = 0;      // words + 1 (a zero word after each row: reads of w+1 need no test)
-  int rows = 0;        // ext.y · ext.z
+  int words = 0;                // 64-bit words per row
+  int stride = 0;               // words + 1 (a zero word after each row: reads of w+1 need no test)
+  int rows = 0;                 // ext.y · ext.z
   std::uint64_t last_mask = 0;  // valid x-edge / cell bits of the last word (index < ext.x-1)
 };
 
@@ -286,9 +284,8 @@ template <class T> struct VertexMaker {
   }
 };
 
-template <class T>
-void extract(const Volume& vol, const T* vox, const IsoSurfaceOptions& opt, IsoSurfaceWorkspace& ws, Mesh& out,
-             IsoSurfaceTiming& tm) {
+template <class T> void extract(const Volume& vol, const T* vox, const IsoSurfaceOptions& opt, IsoSurfaceWorkspace& ws,
+                                Mesh& out, IsoSurfaceTiming& tm) {
   const mc::CaseTable& table = mc::case_table();
   Grid g;
   g.dims = vol.dims();
@@ -320,9 +317,8 @@ void extract(const Volume& vol, const T* vox, const IsoSurfaceOptions& opt, IsoS
   detail::resize_for_overwrite(ws.bits, std::size_t(g.rows + 1) * g.stride);
   std::uint64_t* bits = ws.bits.data();
   std::fill(bits + std::size_t(g.rows) * g.stride, bits + std::size_t(g.rows + 1) * g.stride, 0ull);
-  tbb::parallel_for(tbb::blocked_range<int>(0, g.rows, 64), [&](const tbb::blocked_range<int>& r) {
-    classify_rows(vox, g, cl, bits, r.begin(), r.end());
-  });
+  tbb::parallel_for(tbb::blocked_range<int>(0, g.rows, 64),
+                    [&](const tbb::blocked_range<int>& r) { classify_rows(vox, g, cl, bits, r.begin(), r.end()); });
   tm.classify_ms = ms_since(t0);
 
   // ---- pass 2: per-row counts ---------------------------------------------------------------
@@ -414,8 +410,7 @@ void extract(const Volume& vol, const T* vox, const IsoSurfaceOptions& opt, IsoS
           const int i = 64 * w + std::countr_zero(m), x = i - g.pad;
           if (row_in && x >= 1 && x <= x_hi)
             vm.make_interior(base + std::size_t(x), st, axis, glm::vec3(float(x), float(y), float(z)), pos[v], nrm[v]);
-          else
-            vm.make(i, j, k, axis, pos[v], nrm[v]);
+          else vm.make(i, j, k, axis, pos[v], nrm[v]);
         }
       };
       for (int w = 0; w < g.words; ++w) emit(xdiff(A, w, g), w, 0, yz_in, d.x - 3, 1);
@@ -458,9 +453,12 @@ void extract(const Volume& vol, const T* vox, const IsoSurfaceOptions& opt, IsoS
           act &= act - 1;
           const std::uint32_t c = cell_case(A, B, C, D, w, b);
           const std::uint32_t em = table.edge_mask[c];
-          const std::uint32_t id[12] = {cx0, cx1, cx2, cx3,
-                                        cy0, cy0 + ((em >> 4) & 1u), cy1, cy1 + ((em >> 6) & 1u),
-                                        cz0, cz0 + ((em >> 8) & 1u), cz1, cz1 + ((em >> 10) & 1u)};
+          const std::uint32_t id[12] = {cx0, cx1,
+                                        cx2, cx3,
+                                        cy0, cy0 + ((em >> 4) & 1u),
+                                        cy1, cy1 + ((em >> 6) & 1u),
+                                        cz0, cz0 + ((em >> 8) & 1u),
+                                        cz1, cz1 + ((em >> 10) & 1u)};
           const std::uint8_t* e = table.triangles[c].data();
           const int n = table.triangle_count[c];
           if (n <= 4 && t + 4 <= t_end) {
@@ -487,7 +485,6 @@ void extract(const Volume& vol, const T* vox, const IsoSurfaceOptions& opt, IsoS
     }
   });
   tm.triangles_ms = ms_since(t0);
-
 }
 
 }  // namespace

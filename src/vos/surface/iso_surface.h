@@ -30,8 +30,8 @@
 namespace vos {
 
 struct IsoSurfaceOptions {
-  double iso = 0.0;            // in real units (slope·raw + intercept)
-  bool inside_above = true;    // interior = voxels with value >= iso (CT: tissue inside air)
+  double iso = 0.0;          // in real units (slope·raw + intercept)
+  bool inside_above = true;  // interior = voxels with value >= iso (CT: tissue inside air)
   bool largest_component = false;
   bool close_boundary = false;  // treat outside-the-volume as outside: all surfaces closed
   // Keep only this connected component (label_components() numbering of the whole surface,

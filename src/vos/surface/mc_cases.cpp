@@ -37,7 +37,9 @@ bool share_face(int e1, int e2) {
 int triangulate(const int* loop, int n, int* out) {
   constexpr int kInf = 1 << 20;
   int cost[12][12], split[12][12];
-  auto diag_cost = [&](int i, int j) { return (j - i == 1 || (i == 0 && j == n - 1)) ? 0 : share_face(loop[i], loop[j]) ? 1 : 0; };
+  auto diag_cost = [&](int i, int j) {
+    return (j - i == 1 || (i == 0 && j == n - 1)) ? 0 : share_face(loop[i], loop[j]) ? 1 : 0;
+  };
   for (int len = 1; len < n; ++len)
     for (int i = 0; i + len < n; ++i) {
       const int j = i + len;
@@ -56,7 +58,9 @@ int triangulate(const int* loop, int n, int* out) {
       }
     }
   int count = 0;
-  struct Range { int i, j; };
+  struct Range {
+    int i, j;
+  };
   Range stack[12];
   int top = 0;
   stack[top++] = {0, n - 1};
@@ -93,8 +97,8 @@ CaseTable build() {
       // inside to outside along e1 and m is the cube's outward face normal (see header).
       const glm::vec3 a = corner_pos(kEdgeCorners[e1][0]), b = corner_pos(kEdgeCorners[e1][1]);
       const glm::vec3 u = 0.5f * (a + b);
-      const glm::vec3 w = 0.5f * (glm::vec3(corner_pos(kEdgeCorners[e2][0])) +
-                                  glm::vec3(corner_pos(kEdgeCorners[e2][1])));
+      const glm::vec3 w =
+          0.5f * (glm::vec3(corner_pos(kEdgeCorners[e2][0])) + glm::vec3(corner_pos(kEdgeCorners[e2][1])));
       const glm::vec3 o = inside(kEdgeCorners[e1][0]) ? b - a : a - b;
       glm::vec3 m(0.0f);
       m[f.axis] = f.side ? 1.0f : -1.0f;

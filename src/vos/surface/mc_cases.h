@@ -28,10 +28,9 @@
 
 namespace vos::mc {
 
-inline constexpr std::uint8_t kEdgeCorners[12][2] = {
-    {0, 1}, {2, 3}, {4, 5}, {6, 7},   // x
-    {0, 2}, {1, 3}, {4, 6}, {5, 7},   // y
-    {0, 4}, {1, 5}, {2, 6}, {3, 7}};  // z
+inline constexpr std::uint8_t kEdgeCorners[12][2] = {{0, 1}, {2, 3}, {4, 5}, {6, 7},   // x
+                                                     {0, 2}, {1, 3}, {4, 6}, {5, 7},   // y
+                                                     {0, 4}, {1, 5}, {2, 6}, {3, 7}};  // z
 
 inline constexpr int kMaxCaseTriangles = 10;  // 12 edges in at least one polygon: <= 12 - 2
 

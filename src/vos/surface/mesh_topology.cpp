@@ -9,8 +9,8 @@
 #include <tbb/parallel_reduce.h>
 
 #include "vos/core/error.h"
-#include "vos/core/parallel.h"
 #include "vos/core/huge_pages.h"
+#include "vos/core/parallel.h"
 
 namespace vos {
 namespace {
@@ -47,11 +47,11 @@ bool fast_edges(const Mesh& m, const MeshTopology& topo, std::uint32_t a, FastEd
     const std::uint32_t n2 = s == 0 ? tri.z : s == 1 ? tri.x : tri.y;
     f.b[no] = n1;
     f.t_out[no] = t;
-    f.s_out[no] = std::uint8_t(s);     // side s is a -> n1
+    f.s_out[no] = std::uint8_t(s);  // side s is a -> n1
     no += n1 > a;
     ib[ni] = n2;
     it[ni] = t;
-    is[ni] = std::uint8_t(sp);         // side sp is n2 -> a
+    is[ni] = std::uint8_t(sp);  // side sp is n2 -> a
     ni += n2 > a;
   }
   if (no != ni) return false;
@@ -329,8 +329,8 @@ std::size_t count_boundary_edges(const MeshTopology& t) {
 }
 
 std::size_t count_nonmanifold_edges(const MeshTopology& t) {
-  return std::size_t(std::count_if(t.edge_triangle_count.begin(), t.edge_triangle_count.end(),
-                                   [](std::uint32_t c) { return c > 2; }));
+  return std::size_t(
+      std::count_if(t.edge_triangle_count.begin(), t.edge_triangle_count.end(), [](std::uint32_t c) { return c > 2; }));
 }
 
 std::size_t count_degenerate_triangles(const Mesh& m) {

@@ -35,9 +35,9 @@ struct MeshTopology {
   std::vector<std::uint32_t> vertex_triangles;
   // Unique undirected edges, a < b. Edges whose smaller vertex is a: [edge_offsets[a], edge_offsets[a+1]).
   std::vector<glm::uvec2> edges;
-  std::vector<std::uint32_t> edge_offsets;    // vertex_count + 1
+  std::vector<std::uint32_t> edge_offsets;         // vertex_count + 1
   std::vector<std::uint32_t> edge_triangle_count;  // how many triangles use the edge (2: interior)
-  std::vector<glm::uvec2> edge_triangles;     // the first two (lowest index) triangles, kNone if absent
+  std::vector<glm::uvec2> edge_triangles;          // the first two (lowest index) triangles, kNone if absent
   // Edge ids of each triangle's sides (v0v1, v1v2, v2v0); kNone for a side of a triangle
   // with a repeated vertex.
   std::vector<glm::uvec3> triangle_edges;

@@ -54,9 +54,9 @@ TEST(Ply, BinaryLayoutWithNormalsAndColors) {
   EXPECT_NE(header.find("element face 2\nproperty list uchar int vertex_indices\n"), std::string::npos);
   const std::size_t body = end + 11, vsize = 6 * 4 + 4;
   ASSERT_EQ(s.size(), body + 4 * vsize + 2 * 13);
-  EXPECT_EQ(read_le<float>(s, body + 3 * vsize + 8), 0.5f);        // z of vertex 3
-  EXPECT_EQ(read_le<float>(s, body + 1 * vsize + 20), 1.0f);       // nz of vertex 1
-  EXPECT_EQ(std::uint8_t(s[body + 2 * vsize + 24 + 3]), 128);      // alpha of vertex 2
+  EXPECT_EQ(read_le<float>(s, body + 3 * vsize + 8), 0.5f);    // z of vertex 3
+  EXPECT_EQ(read_le<float>(s, body + 1 * vsize + 20), 1.0f);   // nz of vertex 1
+  EXPECT_EQ(std::uint8_t(s[body + 2 * vsize + 24 + 3]), 128);  // alpha of vertex 2
   const std::size_t f1 = body + 4 * vsize + 13;
   EXPECT_EQ(std::uint8_t(s[f1]), 3);
   EXPECT_EQ(read_le<std::int32_t>(s, f1 + 1), 0);

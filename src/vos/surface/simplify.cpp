@@ -86,12 +86,14 @@ SimplifyResult simplify(Mesh& m, const SimplifyOptions& opt) {
   // meshopt targets an index count; a closed surface has about twice as many triangles as
   // vertices, so scale the triangle count by the wanted vertex fraction.
   const double frac = double(target) / double(m.vertex_count());
-  const std::size_t target_indices = 3 * std::max<std::size_t>(1, std::size_t(std::llround(frac * double(m.triangle_count()))));
+  const std::size_t target_indices =
+      3 * std::max<std::size_t>(1, std::size_t(std::llround(frac * double(m.triangle_count()))));
   const std::size_t n_idx = 3 * m.triangle_count();
   std::vector<unsigned int> out(n_idx);
-  const std::size_t n_out = meshopt_simplify(out.data(), reinterpret_cast<const unsigned int*>(m.triangles.data()), n_idx,
-                                             reinterpret_cast<const float*>(m.positions.data()), m.vertex_count(),
-                                             sizeof(glm::vec3), target_indices, opt.max_error, 0, &r.error);
+  const std::size_t n_out =
+      meshopt_simplify(out.data(), reinterpret_cast<const unsigned int*>(m.triangles.data()), n_idx,
+                       reinterpret_cast<const float*>(m.positions.data()), m.vertex_count(), sizeof(glm::vec3),
+                       target_indices, opt.max_error, 0, &r.error);
   m.triangles.resize(n_out / 3);
   std::copy(out.begin(), out.begin() + std::ptrdiff_t(n_out), reinterpret_cast<unsigned int*>(m.triangles.data()));
   // Drop the fins the collapses leave and the vertices no triangle uses any more.
@@ -122,7 +124,8 @@ void compute_vertex_normals(Mesh& m) {
 
 void taubin_smooth(Mesh& m, const TaubinOptions& opt) {
   if (opt.iterations < 0) throw ParamError("smooth_iterations", "the iteration count must be >= 0");
-  if (!(opt.lambda > 0.0f && opt.mu < -opt.lambda)) throw ParamError("smooth_iterations", "Taubin needs 0 < lambda < -mu");
+  if (!(opt.lambda > 0.0f && opt.mu < -opt.lambda))
+    throw ParamError("smooth_iterations", "Taubin needs 0 < lambda < -mu");
   if (opt.iterations == 0 || m.empty()) return;
   const std::size_t nv = m.vertex_count();
   const MeshTopology t = build_topology(m);

@@ -43,7 +43,7 @@ struct SimplifyResult {
 SimplifyResult simplify(Mesh& m, const SimplifyOptions& opt);
 
 struct TaubinOptions {
-  int iterations = 10;   // λ and μ steps count as one iteration
+  int iterations = 10;  // λ and μ steps count as one iteration
   float lambda = 0.5f;
   float mu = -0.53f;
   bool recompute_normals = false;  // else the gradient normals are kept

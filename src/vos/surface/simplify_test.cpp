@@ -42,7 +42,7 @@ TEST(Simplify, SphereStaysClosedAndNearTheTarget) {
   ASSERT_EQ(m.normals.size(), m.vertex_count());
   for (std::size_t i = 0; i < m.vertex_count(); ++i) {
     const glm::vec3 d = m.positions[i] - centre();
-    EXPECT_NEAR(glm::length(d), 15.3f, 0.05f);          // kept vertices did not move
+    EXPECT_NEAR(glm::length(d), 15.3f, 0.05f);                    // kept vertices did not move
     EXPECT_GT(glm::dot(m.normals[i], glm::normalize(d)), 0.99f);  // carried normals
   }
   for (const glm::uvec3& tri : m.triangles) {  // winding still outward
