@@ -13,10 +13,11 @@ trap 'rm -rf "$dir"' EXIT
 # test must pass on a 1-core machine too.
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 run_mpi() { "$mpirun" --oversubscribe -np 2 "$@"; }
-common=(precompute phantom:fruit --iso 60.5 --cones 4 --lines 4 --coarse 2000)
+# MPI ranks cast paper samples (profile sampling, the default, is cast in one process).
+common=(precompute phantom:fruit --sampling paper --iso 60.5 --cones 4 --lines 4 --coarse 2000)
 
 "$vos" --quiet --threads 2 "${common[@]}" -o "$dir/single.vos" > "$dir/single.txt"
-run_mpi "$vos" --quiet --threads 1 "${common[@]}" -o "$dir/mpi.vos" > "$dir/mpi.txt"
+run_mpi "$vos" --verbose --threads 1 "${common[@]}" -o "$dir/mpi.vos" > "$dir/mpi.txt"  # --verbose: the timing table names the ranks
 cmp "$dir/single.vos" "$dir/mpi.vos"
 grep -q "rank 0 of 2 MPI ranks" "$dir/mpi.txt"
 if ls "$dir" | grep -q part; then echo "part files left behind"; ls "$dir"; exit 1; fi
@@ -26,10 +27,18 @@ cmp "$dir/single.vos" "$dir/mpi2.vos"
 
 # A failure on every rank: status 1, a vos: message, no output, no parts.
 set +e
-run_mpi "$vos" --quiet precompute phantom:fruit --iso 5000.5 -o "$dir/none.vos" > "$dir/fail.txt" 2>&1
+run_mpi "$vos" --quiet precompute phantom:fruit --sampling paper --iso 5000.5 -o "$dir/none.vos" > "$dir/fail.txt" 2>&1
 status=$?
 set -e
 if [[ $status -eq 0 ]]; then echo "a failing run exited 0"; cat "$dir/fail.txt"; exit 1; fi
 grep -q "^vos: " "$dir/fail.txt"
 if [[ -e "$dir/none.vos" ]] || ls "$dir" | grep -q part; then echo "output or parts left"; ls "$dir"; exit 1; fi
+# Profile sampling over ranks: refused by name on every rank, nothing written.
+set +e
+run_mpi "$vos" --quiet precompute phantom:fruit --iso 60.5 -o "$dir/profile.vos" > "$dir/profile.txt" 2>&1
+status=$?
+set -e
+if [[ $status -eq 0 ]]; then echo "profile sampling over MPI ranks exited 0"; exit 1; fi
+grep -q "^vos: --sampling: " "$dir/profile.txt"
+if [[ -e "$dir/profile.vos" ]]; then echo "output left"; exit 1; fi
 echo "mpi precompute: byte-identical to one process; failures end every rank"
