@@ -226,6 +226,7 @@ void model_seeds() {
   m.params.iso = 20.5;
   m.params.cones = 1;
   m.params.lines_per_cone = 3;
+  m.params.sampling = vos::SamplingMode::Paper;  // a hand-made voxel store (profile stores have their own layout)
   m.mesh.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
   m.mesh.normals = {{-0.577f, -0.577f, -0.577f}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
   m.mesh.triangles = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
