@@ -17,6 +17,9 @@ PrecomputeParams params(int cones, int lines) {
   p.iso = 40.5;
   p.cones = cones;
   p.lines_per_cone = lines;
+  // The job's logic (stages, cancellation, delivery) is the same for both samplings; paper
+  // sampling keeps the runs short in Debug + ASan builds, where profile casts take minutes.
+  p.sampling = SamplingMode::Paper;
   return p;
 }
 
