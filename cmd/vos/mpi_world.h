@@ -31,7 +31,7 @@ public:
 
 private:
   int rank_ = 0, size_ = 1;
-  bool initialized_ = false;
+  [[maybe_unused]] bool initialized_ = false;  // read only when built with MPI (VOS_WITH_MPI)
 };
 
 }  // namespace vos::cmd
