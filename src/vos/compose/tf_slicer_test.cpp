@@ -6,24 +6,14 @@
 
 #include <gtest/gtest.h>
 
+#include "expect_error.h"
 #include "vos/compose/tf_file.h"
 #include "vos/core/error.h"
 
 namespace vos {
 namespace {
 
-template <class F> std::string expect_error(F&& f, std::initializer_list<std::string> parts) {
-  try {
-    f();
-    ADD_FAILURE() << "no vos::Error thrown";
-  } catch (const Error& e) {
-    const std::string m = e.what();
-    for (const auto& p : parts) EXPECT_NE(m.find(p), std::string::npos) << "'" << p << "' missing in: " << m;
-    EXPECT_EQ(m.find('\n'), std::string::npos) << "message must be one line";
-    return m;
-  }
-  return {};
-}
+using testing::expect_error;
 
 std::string write_file(const std::string& name, const std::string& text) {
   const auto path = (std::filesystem::temp_directory_path() / ("vos_tf_slicer_" + name)).string();

@@ -7,11 +7,14 @@
 
 #include <gtest/gtest.h>
 
+#include "expect_error.h"
 #include "test_data.h"
 #include "vos/core/error.h"
 
 namespace vos {
 namespace {
+
+using testing::expect_error;
 
 TransferFunction simple_tf() {
   TransferFunction tf;
@@ -19,18 +22,6 @@ TransferFunction simple_tf() {
   tf.color = {{0.0, {0.0f, 0.0f, 0.0f}}, {100.0, {1.0f, 0.5f, 0.0f}}, {200.0, {0.0f, 0.0f, 1.0f}}};
   tf.opacity = {{50.0, 0.0f}, {150.0, 1.0f}};
   return tf;
-}
-
-// Expects `f` to throw a vos::Error whose message contains every one of `parts`.
-template <class F> void expect_error(F&& f, std::initializer_list<std::string> parts) {
-  try {
-    f();
-    ADD_FAILURE() << "no vos::Error thrown";
-  } catch (const Error& e) {
-    const std::string m = e.what();
-    for (const auto& p : parts) EXPECT_NE(m.find(p), std::string::npos) << "'" << p << "' missing in: " << m;
-    EXPECT_EQ(m.find('\n'), std::string::npos) << "message must be one line: " << m;
-  }
 }
 
 TEST(TransferFunction, ColourInterpolatesLinearlyAndClamps) {
