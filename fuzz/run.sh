@@ -48,7 +48,8 @@ one() {
   found=$(find "$artifacts" -type f | wc -l)
   echo "fuzz_$t: ${secs} s, ${execs} execs, cov ${cov}, ft ${ft}, corpus $(ls "$corpus" | wc -l) files, findings ${found}, exit ${rc}"
   if ((rc != 0 || found != 0)); then
-    grep -m1 -A25 -E 'ERROR: |runtime error|==ERROR|deadly signal|uncaught|Timeout|out-of-memory' "$log" || tail -30 "$log"
+    # -B: a property check (fuzz_tf_json, fuzz_params) prints its reason just before the abort.
+    grep -m1 -B20 -A25 -E 'ERROR: |runtime error|==ERROR|deadly signal|uncaught|Timeout|out-of-memory' "$log" || tail -30 "$log"
     return 1
   fi
 }

@@ -23,18 +23,12 @@ namespace {
 
 // ---- writing ----------------------------------------------------------------------------------
 
-// Shortest decimal that reads back as the same double ("0.1", "1e+300").
-std::string num(double v) {
-  char buf[40];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
-}
-// A float written as the shortest decimal that reads back as the same float (0.1f as "0.1").
-std::string num(float v) {
-  char buf[40];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
-}
+// Shortest decimal that reads back as the same number ("0.1", "1e+300"; a float 0.1f as "0.1").
+// Values here are finite (the reader refuses the rest). -0 is written as 0: jsoncpp reads "-0"
+// as the integer 0, so "-0" would not read back as what was written (found by fuzz_tf_json), and
+// the sign of a zero colour, opacity or position means nothing.
+std::string num(double v) { return format_number(v == 0 ? 0.0 : v); }
+std::string num(float v) { return format_float(v == 0 ? 0.0f : v); }
 
 std::string quoted(std::string_view s) {
   std::string o = "\"";

@@ -81,6 +81,22 @@ TEST(TransferFunctionJson, RoundTripsEveryField) {
   EXPECT_EQ(text.front(), '[');
 }
 
+// A negative zero (here from an underflowing "-.3e-640") is written as 0: jsoncpp reads "-0" as
+// the integer 0, so writing "-0" made to_json ∘ from_json unstable (found by fuzz_tf_json).
+TEST(TransferFunctionJson, NegativeZeroWritesAsZero) {
+  TransferFunction tf = simple_tf();
+  tf.surface_color = {0.9f, -0.0f, 0.2f};
+  tf.color[0].x = -0.0;
+  const std::string once = to_json(tf);
+  EXPECT_EQ(once.find("-0,"), std::string::npos) << once;
+  EXPECT_EQ(once.find("-0]"), std::string::npos) << once;
+  EXPECT_EQ(to_json(from_json(once, "once")), once);
+  const std::string underflow =
+      R"([{"Name": "u", "RGBPoints": [0, 0, 0.5, 0], "vosSurfaceColor": [0.9, 0.6, -.3e-640]}])";
+  const std::string written = to_json(from_json(underflow, "u.json"));
+  EXPECT_EQ(to_json(from_json(written, "written")), written);
+}
+
 // Verbatim shape of a ParaView "Export presets" file (two presets, ParaView-only fields).
 const char* kParaViewFile = R"([
   {

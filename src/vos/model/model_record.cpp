@@ -72,6 +72,16 @@ public:
     if (int(out.size()) != n) bad(key, s);
     return out;
   }
+  // n whole numbers in [lo, 2^31 - 1]; anything else (fractions, 1e300, NaN) is refused here, so
+  // the int conversion at the caller is always defined.
+  std::vector<int> ints(const char* key, int n, int lo) const {
+    std::vector<int> out;
+    for (double x : nums(key, n)) {
+      if (!(x >= lo && x <= 2147483647.0 && x == std::floor(x))) bad(key, str(key));
+      out.push_back(static_cast<int>(x));
+    }
+    return out;
+  }
   std::map<std::string, std::string>& map() { return kv_; }
 
 private:
@@ -85,11 +95,8 @@ void read_source_read_keys(const Keys& r, VosModel& m) {
   m.source_type = r.has("source_type") ? unescape(r.str("source_type")) : std::string();
   RawOptions raw;
   if (r.has("source_raw_dims")) {
-    const auto d = r.nums("source_raw_dims", 3);
-    for (double x : d)
-      if (!(x >= 1 && x <= 2147483647.0 && x == double(static_cast<long long>(x))))
-        r.bad("source_raw_dims", r.str("source_raw_dims"));
-    raw.dims = glm::ivec3(int(d[0]), int(d[1]), int(d[2]));
+    const auto d = r.ints("source_raw_dims", 3, 1);
+    raw.dims = glm::ivec3(d[0], d[1], d[2]);
   }
   if (r.has("source_raw_type")) {
     try {
@@ -175,8 +182,8 @@ void read_model_record(std::string_view text, std::uint32_t format_version, cons
     const auto res = std::from_chars(h.data(), h.data() + h.size(), m.source_hash, 16);
     if (res.ec != std::errc() || res.ptr != h.data() + h.size()) r.bad("source_hash", h);
   }
-  const auto d = r.nums("source_dims", 3);
-  m.source_dims = glm::ivec3(int(d[0]), int(d[1]), int(d[2]));
+  const auto d = r.ints("source_dims", 3, 0);
+  m.source_dims = glm::ivec3(d[0], d[1], d[2]);
   const auto s = r.nums("source_spacing", 3);
   m.source_spacing = glm::dvec3(s[0], s[1], s[2]);
   m.source_min = r.num("source_min");

@@ -94,7 +94,12 @@ TEST(ModelRecord, BadSourceValuesNameTheKey) {
                                                                                  {"source_raw_type", "complex128"},
                                                                                  {"source_raw_spacing", "0.5 -1 1"},
                                                                                  {"source_raw_big_endian", "maybe"},
-                                                                                 {"source_raw_header_bytes", "-3"}}) {
+                                                                                 {"source_raw_header_bytes", "-3"},
+                                                                                 // Out of int range (fuzz_params found
+                                                                                 // the int conversion undefined).
+                                                                                 {"source_dims", "4.1e113 2 2"},
+                                                                                 {"source_dims", "2 2.5 2"},
+                                                                                 {"source_raw_dims", "2 2 3e9"}}) {
     std::string text = good;
     const std::size_t a = text.find(key + "=");
     ASSERT_NE(a, std::string::npos) << key;
