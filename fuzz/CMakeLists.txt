@@ -17,9 +17,11 @@ foreach(src ${fuzz_srcs})
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/fuzz)
   add_dependencies(vos_fuzz ${name})
 endforeach()
+# fuzz_cli parses the real command line, so it links the program's library (every stage).
+target_link_libraries(fuzz_cli PRIVATE vos_cli)
 
 add_executable(make_seeds make_seeds.cpp)
-target_link_libraries(make_seeds PRIVATE ${fuzz_libs} ZLIB::ZLIB)
+target_link_libraries(make_seeds PRIVATE ${fuzz_libs} vos_cli ZLIB::ZLIB gdcmMSFF)
 target_include_directories(make_seeds PRIVATE ${NIFTI_INCLUDE_DIR})
 set_target_properties(make_seeds PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/fuzz)
 add_dependencies(vos_fuzz make_seeds)

@@ -2,26 +2,45 @@
 // the shared scans (a 6x5x4 crop of each, or the scan's own header with its dims patched to
 // the crop) and built by hand where a format has variants the scans do not show (gzip, detached
 // data, big-endian, NIfTI-2, CompressedData, a .vos model with colours and a TF, every built-in
-// TF preset). Seeds stay small (< 2 KiB) so the fuzzers mutate headers, not voxel payloads.
+// TF preset, DICOM slices in five transfer syntaxes and as series, Slicer presets, command
+// lines). Seeds stay small (about 2 KiB at most) so the fuzzers mutate headers, not voxel
+// payloads.
 //
 //   make_seeds <shared data folder> <output folder>     -> <output>/<target>/<seed files>
 // Without the shared scans (absent folder) the crops come from a synthetic gradient instead.
+#include <gdcmAnonymizer.h>
+#include <gdcmAttribute.h>
+#include <gdcmDataElement.h>
+#include <gdcmFile.h>
+#include <gdcmImage.h>
+#include <gdcmImageChangeTransferSyntax.h>
+#include <gdcmImageWriter.h>
+#include <gdcmReader.h>
+#include <gdcmTransferSyntax.h>
+#include <gdcmWriter.h>
 #include <nifti1.h>
 #include <nifti2.h>
 #include <zlib.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <set>
+#include <sstream>
 #include <string>
 #include <vector>
 
+#include "cli.h"
 #include "vos/compose/tf_json.h"
 #include "vos/compose/tf_presets.h"
+#include "vos/compose/tf_slicer.h"
 #include "vos/core/error.h"
+#include "vos/core/params.h"
 #include "vos/core/volume.h"
+#include "vos/io/dicom_scan.h"
 #include "vos/io/read_volume.h"
 #include "vos/model/model_file.h"
 #include "vos/model/model_record.h"
@@ -279,6 +298,183 @@ void tf_seeds() {
        R"("vosSurfaceColor":[0.9,0.9,0.9],"vosBlendSurface":false,"vosTermination":0.95})");
 }
 
+// fuzz_slicer: every built-in Slicer preset as a one-preset presets.xml (Slicer's attribute
+// strings: "N x a ..." and "N x r g b ..."); the hand-made .vp and .vp.json are in fuzz/seeds/.
+void slicer_seeds() {
+  auto numbers = [](const std::vector<double>& v) {
+    std::string o = std::to_string(v.size());
+    for (double x : v) o += " " + vos::format_number(x);
+    return o;
+  };
+  for (const std::string& name : vos::slicer_preset_names()) {
+    const vos::TransferFunction& tf = vos::slicer_preset(name).tf;
+    std::vector<double> a, c;
+    for (const auto& p : tf.opacity) a.insert(a.end(), {p.x, double(p.alpha)});
+    for (const auto& p : tf.color) c.insert(c.end(), {p.x, double(p.rgb.x), double(p.rgb.y), double(p.rgb.z)});
+    seed("slicer", name + ".xml",
+         "<MRML>\n  <VolumeProperty name=\"" + name + "\" scalarOpacity=\"" + numbers(a) +
+             "\" gradientOpacity=\"4 0 1 255 1\" colorTransfer=\"" + numbers(c) + "\"/>\n</MRML>\n");
+  }
+}
+
+// fuzz_dicom: one input holds up to four files joined by "\n@@FILE@@\n" (fuzz_dicom.cpp).
+const std::string kFileMarker = "\n@@FILE@@\n";
+
+// A kX x kY int16 CT slice written by GDCM, in `syntax`, at z (mm) with the given orientation.
+std::string dicom_slice(const std::string& i16_le, int k, double z, gdcm::TransferSyntax::TSType syntax,
+                        const double (&cosines)[6] = {1, 0, 0, 0, 1, 0}) {
+  gdcm::ImageWriter w;
+  gdcm::Image& im = w.GetImage();
+  im.SetNumberOfDimensions(2);
+  const unsigned dims[2] = {unsigned(kX), unsigned(kY)};
+  im.SetDimensions(dims);
+  im.SetPixelFormat(gdcm::PixelFormat(gdcm::PixelFormat::INT16));
+  im.SetPhotometricInterpretation(gdcm::PhotometricInterpretation::MONOCHROME2);
+  im.SetOrigin(0, -1.5);
+  im.SetOrigin(1, 2.0);
+  im.SetOrigin(2, z);
+  im.SetDirectionCosines(cosines);
+  im.SetSpacing(0, 0.5);
+  im.SetSpacing(1, 0.75);
+  im.SetSpacing(2, 1.0);
+  im.SetIntercept(-1024.0);
+  im.SetSlope(1.0);
+  const std::size_t slice = std::size_t(kX * kY * 2);
+  std::string px = i16_le.substr(std::size_t(k % kZ) * slice, slice);
+  gdcm::DataElement pd(gdcm::Tag(0x7fe0, 0x0010));
+  pd.SetByteValue(px.data(), std::uint32_t(px.size()));
+  im.SetDataElement(pd);
+  im.SetTransferSyntax(gdcm::TransferSyntax::ExplicitVRLittleEndian);
+  gdcm::DataSet& ds = w.GetFile().GetDataSet();
+  auto put = [&](std::uint16_t g, std::uint16_t e, std::string v, gdcm::VR vr) {
+    gdcm::DataElement de(gdcm::Tag(g, e));
+    de.SetVR(vr);
+    if (v.size() % 2) v += vr == gdcm::VR::UI ? '\0' : ' ';
+    de.SetByteValue(v.data(), std::uint32_t(v.size()));
+    ds.Replace(de);
+  };
+  put(0x0008, 0x0016, "1.2.840.10008.5.1.4.1.1.2", gdcm::VR::UI);
+  put(0x0008, 0x0060, "CT", gdcm::VR::CS);
+  put(0x0020, 0x000e, "1.2.826.0.1.3680043.9.9999.7", gdcm::VR::UI);
+  put(0x0020, 0x0011, "3", gdcm::VR::IS);
+  put(0x0020, 0x0013, std::to_string(k + 1), gdcm::VR::IS);
+  if (syntax != gdcm::TransferSyntax::ExplicitVRLittleEndian) {
+    gdcm::ImageChangeTransferSyntax c;
+    c.SetTransferSyntax(syntax);
+    c.SetInput(im);
+    if (!c.Change()) throw vos::Error("make_seeds", "GDCM cannot encode a seed slice");
+    im = c.GetOutput();
+  }
+  std::ostringstream os;
+  w.SetStream(os);
+  if (!w.Write()) throw vos::Error("make_seeds", "GDCM cannot write a seed slice");
+  return os.str();
+}
+
+// The first image file of a shared DICOM series with its pixels cut to kX x kY (Rows, Columns
+// and PixelData replaced; every other tag as the scanner wrote it), or "" without the data.
+std::string shared_dicom_slice(const fs::path& folder, const std::string& i16_le) {
+  if (!fs::is_directory(folder)) return {};
+  std::vector<fs::path> files;
+  for (const auto& e : fs::directory_iterator(folder))
+    if (e.is_regular_file() && e.path().filename() != "DIRFILE") files.push_back(e.path());
+  std::sort(files.begin(), files.end());
+  for (const fs::path& f : files) {
+    gdcm::Reader r;
+    r.SetFileName(f.string().c_str());
+    if (!r.Read()) continue;
+    gdcm::File& file = r.GetFile();
+    gdcm::DataSet& ds = file.GetDataSet();
+    if (!ds.FindDataElement(gdcm::Tag(0x7fe0, 0x0010))) continue;
+    if (file.GetHeader().GetDataSetTransferSyntax().IsEncapsulated()) continue;
+    gdcm::Anonymizer strip;  // private tags only: keeps the seed under run.sh's -max_len
+    strip.SetFile(file);
+    strip.RemovePrivateTags();
+    ds.Replace(gdcm::Attribute<0x0028, 0x0010>{std::uint16_t(kY)}.GetAsDataElement());
+    ds.Replace(gdcm::Attribute<0x0028, 0x0011>{std::uint16_t(kX)}.GetAsDataElement());
+    gdcm::DataElement pd(gdcm::Tag(0x7fe0, 0x0010));
+    pd.SetVR(gdcm::VR::OW);
+    const std::string px = i16_le.substr(0, std::size_t(kX * kY * 2));
+    pd.SetByteValue(px.data(), std::uint32_t(px.size()));
+    ds.Replace(pd);
+    std::ostringstream os;
+    gdcm::Writer w;
+    w.SetStream(os);
+    w.SetFile(file);
+    if (w.Write()) return os.str();
+  }
+  return {};
+}
+
+void dicom_seeds(const fs::path& data, const Crop& i16) {
+  using TS = gdcm::TransferSyntax;
+  seed("dicom", "explicit_le", dicom_slice(i16.le, 0, 0.0, TS::ExplicitVRLittleEndian));
+  seed("dicom", "implicit_le", dicom_slice(i16.le, 0, 0.0, TS::ImplicitVRLittleEndian));
+  seed("dicom", "explicit_be", dicom_slice(i16.le, 0, 0.0, TS::ExplicitVRBigEndian));
+  seed("dicom", "rle", dicom_slice(i16.le, 0, 0.0, TS::RLELossless));
+  seed("dicom", "jpeg_lossless", dicom_slice(i16.le, 0, 0.0, TS::JPEGLosslessProcess14_1));
+  // Series: even spacing, uneven spacing (resampled), and a tilted stack (resampled).
+  std::string even, uneven, tilted;
+  const double tilt[6] = {1, 0, 0, 0, 0.9659258, 0.2588190};
+  for (int k = 0; k < 3; ++k) {
+    const std::string sep = k ? kFileMarker : std::string();
+    even += sep + dicom_slice(i16.le, k, 2.5 * k, TS::ExplicitVRLittleEndian);
+    uneven += sep + dicom_slice(i16.le, k, k == 2 ? 7.0 : 2.5 * k, TS::ExplicitVRLittleEndian);
+    tilted += sep + dicom_slice(i16.le, k, 2.5 * k, TS::ExplicitVRLittleEndian, tilt);
+  }
+  seed("dicom", "series_even", even);
+  seed("dicom", "series_uneven", uneven);
+  seed("dicom", "series_tilted", tilted);
+  for (const char* s : {"ct_head_phantom_philips_5mm", "ct_head_phantom_philips_1mm"}) {
+    const std::string bytes = shared_dicom_slice(data / "dicom" / s, i16.le);
+    if (!bytes.empty()) seed("dicom", s, bytes);
+  }
+}
+
+// fuzz_cli: typical command lines (arguments NUL-separated) and a dictionary of every
+// sub-command and flag name, read from the real app so it never goes stale.
+void cli_seeds() {
+  const std::vector<std::vector<std::string>> lines = {
+      {"info", "scan.nrrd"},
+      {"surface", "ctchest_64x64x64_uint8.raw", "--iso", "54.5", "-o", "s.ply"},
+      {"precompute", "phantom:body", "--iso", "300", "--cones", "8", "--lines", "8", "--sampling", "paper", "-o",
+       "m.vos"},
+      {"precompute", "dicom/", "--series", "3", "--crop", "10:200,0:-1,5:60", "--threshold", "-200:3000", "-o",
+       "m.vos"},
+      {"precompute", "x.raw", "--dims", "64x64x64", "--type", "uint16", "--big-endian", "--spacing", "0.5,0.5,1"},
+      {"render", "m.vos", "--tf", "ct-bone", "--az", "30", "--el", "-10", "--size", "320x240", "-o", "r.png"},
+      {"render", "m.vos", "--views", "4", "--ortho", "--tf", "CT-AAA", "--range", "-1000:2000", "-o", "r.png"},
+      {"dvr", "scan.nii.gz", "--tf", "ct-bone", "--step", "0.5", "--shading", "on", "-o", "d.png"},
+      {"recolor", "m.vos", "--tf", "tf.json", "--threads", "2", "--quiet"},
+      {"evaluate", "m.vos", "--against", "dvr", "--configs", "4x8,8x8", "--json", "e.json"},
+      {"export", "m.vos", "-o", "m.glb", "--tf", "ct-bone"},
+      {"view", "m.vos", "--size", "800x600"},
+      {"demo", "--max-memory", "80%"},
+      {"--version"},
+      {"render", "--help"},
+  };
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    std::string bytes;
+    for (std::size_t j = 0; j < lines[i].size(); ++j) bytes += (j ? std::string(1, '\0') : std::string()) + lines[i][j];
+    seed("cli", "line" + std::to_string(i), bytes);
+  }
+  const auto cli = vos::cmd::make_cli();
+  std::set<std::string> words;
+  auto names = [&](const CLI::App& app) {
+    for (const CLI::Option* o : app.get_options()) {
+      for (const std::string& n : o->get_lnames()) words.insert("--" + n);
+      for (const std::string& n : o->get_snames()) words.insert("-" + n);
+    }
+  };
+  names(cli->app);
+  for (const CLI::App* sub : cli->app.get_subcommands([](const CLI::App*) { return true; })) {
+    words.insert(sub->get_name());
+    names(*sub);
+  }
+  std::ofstream dict(g_out / "cli.dict");
+  for (const std::string& w : words) dict << '"' << w << "\"\n";
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -298,6 +494,10 @@ int main(int argc, char** argv) {
     nifti_seeds(data, u8, i16);
     model_seeds();
     tf_seeds();
+    slicer_seeds();
+    vos::io::quiet_gdcm();
+    dicom_seeds(data, i16);
+    cli_seeds();
   } catch (const vos::Error& e) {
     std::fprintf(stderr, "make_seeds: %s\n", e.what());
     return 1;

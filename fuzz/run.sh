@@ -3,21 +3,27 @@
 # line per target; exits 1 if any target found something (its input is saved under
 # <build>/fuzz/artifacts/<target>/, its log in <build>/fuzz/<target>.log). See fuzz/README.md.
 #
-#   fuzz/run.sh [-t SECONDS] [-j PARALLEL] [-b BUILD_DIR] [target ...]   (default: 30 s, 1, build-fuzz, all)
+#   fuzz/run.sh [-t SECONDS] [-j PARALLEL] [-b BUILD_DIR] [-x TARGET]... [target ...]
+#   (default: 30 s, 1, build-fuzz, every target; -x leaves one out)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 secs=30 jobs=1 build=build-fuzz
-while getopts t:j:b: o; do
+skip=()
+while getopts t:j:b:x: o; do
   case $o in
     t) secs=$OPTARG ;;
     j) jobs=$OPTARG ;;
     b) build=$OPTARG ;;
+    x) skip+=("fuzz_${OPTARG#fuzz_}") ;;
     *) exit 2 ;;
   esac
 done
 shift $((OPTIND - 1))
 bin=$build/fuzz
 if (($#)); then targets=("$@"); else mapfile -t targets < <(cd "$bin" && ls fuzz_* | grep -v '\.log$'); fi
+for s in "${skip[@]}"; do
+  for i in "${!targets[@]}"; do [[ ${targets[i]} == "$s" ]] && unset 'targets[i]'; done
+done
 
 seeds=$bin/seeds
 rm -rf "$seeds"

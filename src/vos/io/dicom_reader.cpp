@@ -111,6 +111,11 @@ void check_series(const std::vector<const DicomHeader*>& files) {
                                "): only grey-scale images are volumes");
     if (h->photometric == "PALETTE COLOR")
       throw Error(h->path, "is a PALETTE COLOR image: only grey-scale images are volumes");
+    // Anything else that is not MONOCHROME1/2 (or absent: GDCM takes MONOCHROME2) is refused
+    // here, before decoding: GDCM aborts the process on some (a mangled "PALETTE COL", fuzz_dicom).
+    if (!h->photometric.empty() && h->photometric != "MONOCHROME1" && h->photometric != "MONOCHROME2")
+      throw Error(h->path, "PhotometricInterpretation (0028,0004) is '" + h->photometric +
+                               "': only grey-scale (MONOCHROME1, MONOCHROME2) images are volumes");
     if (h->rows != a.rows || h->columns != a.columns)
       throw Error(h->path, "mixed sizes in one series: " + std::to_string(h->columns) + "x" + std::to_string(h->rows) +
                                ", but " + a.path + " is " + std::to_string(a.columns) + "x" + std::to_string(a.rows));

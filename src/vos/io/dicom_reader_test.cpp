@@ -494,6 +494,47 @@ TEST(DicomReader, BadSeriesNameTheFileAndTheProblem) {
   }
 }
 
+// A length field that runs past the end of the file is refused before GDCM reads the header:
+// GDCM would allocate the stated length first (4 GiB for a 1 KB file; found by fuzz_dicom).
+TEST(DicomReader, ALengthPastTheFileEndIsRefusedBeforeAllocating) {
+  const auto root = temp_dir();
+  auto patched = [&](const char* name, const std::string& find, const std::string& replace) {
+    const auto dir = root / name;
+    write_series(dir, steps(2, 1.0));
+    const auto p = dir / "f1";
+    std::ifstream in(p, std::ios::binary);
+    std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    in.close();
+    const auto at = bytes.find(find);
+    EXPECT_NE(at, std::string::npos) << name;
+    if (at != std::string::npos) bytes.replace(at, replace.size(), replace);
+    std::ofstream(p, std::ios::binary) << bytes;
+    return p;
+  };
+  // A 4-byte length in the meta group (OB: FileMetaInformationVersion) and a 2-byte one in the
+  // data set (LO: SeriesDescription, "TEST SERIES " is 12 bytes).
+  const auto ob = patched("ob", std::string("\x02\x00\x01\x00OB\x00\x00\x02\x00\x00\x00", 12),
+                          std::string("\x02\x00\x01\x00OB\x00\x00\xf0\xff\xff\xff", 12));
+  VOS_EXPECT_ERROR(read_volume(ob.parent_path().string()), ob.string(),
+                   "not a readable DICOM file (element (0002,0001) at byte 144 claims 4294967280 bytes");
+  const auto lo = patched("lo", std::string("LO\x0c\x00TEST SERIES", 15), std::string("LO\xf0\xff", 4));
+  VOS_EXPECT_ERROR(read_volume(lo.parent_path().string()), lo.string(), "claims 65520 bytes, but the file has");
+  // A file cut right after an element's tag (a partial copy): Debian's GDCM aborts the process
+  // on it (an assertion), so the walk refuses it first.
+  {
+    const auto dir = root / "cut";
+    write_series(dir, steps(2, 1.0));
+    std::ifstream in(dir / "f1", std::ios::binary);
+    const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const auto at = bytes.find(std::string("\x08\x00\x60\x00CS", 6));  // Modality
+    ASSERT_NE(at, std::string::npos);
+    fs::resize_file(dir / "f1", at + 4);
+    VOS_EXPECT_ERROR(read_volume(dir.string()), (dir / "f1").string(), "ends inside an element header");
+  }
+  // The same files unpatched read (the walk accepts what GDCM writes: see every other test).
+  EXPECT_EQ(read_volume((root / "ob" / "f0").string()).dims(), glm::ivec3(8, 6, 1));
+}
+
 TEST(DicomReader, FifoInTheFolderIsSkippedWithoutBlocking) {
   const auto dir = temp_dir() / "fifo";
   write_series(dir, steps(3, 1.0));

@@ -30,6 +30,7 @@
 
 #include "vos/core/error.h"
 #include "vos/core/regular_file.h"
+#include "vos/io/dicom_lengths.h"
 #include "vos/io/fd_stream.h"
 #include "vos/io/text_util.h"
 
@@ -213,6 +214,11 @@ FileResult read_header(const std::string& path) {
   if (kind == Kind::NotDicom) return r;
   try {
     FdInputStream in(path);
+    // Before GDCM sees the file: no stated length may run past its end (dicom_lengths.h).
+    if (const std::string bad = check_dicom_lengths(in.fd(), in.size(), kind == Kind::Part10); !bad.empty()) {
+      r.error = path + ": not a readable DICOM file (" + bad + ")";
+      return r;
+    }
     gdcm::Reader reader;
     reader.SetStream(in);
     std::set<gdcm::Tag> skip;

@@ -18,6 +18,7 @@ public:
   FdStreamBuf(const FdStreamBuf&) = delete;
   FdStreamBuf& operator=(const FdStreamBuf&) = delete;
   std::uint64_t size() const { return size_; }
+  int fd() const { return fd_; }  // for pread()s beside the stream (dicom_lengths.h)
 
 protected:
   int_type underflow() override;
@@ -38,6 +39,7 @@ class FdInputStream final : public std::istream {
 public:
   explicit FdInputStream(const std::string& path) : std::istream(nullptr), buf_(path) { rdbuf(&buf_); }
   std::uint64_t size() const { return buf_.size(); }
+  int fd() const { return buf_.fd(); }
 
 private:
   FdStreamBuf buf_;
