@@ -22,9 +22,9 @@ std::unique_ptr<Cli> make_cli() {
                            ")",
                        "Print the vos version and the .vos model format it writes, then exit");
   cli->commands = {
-      add_info_command(app),      add_surface_command(app), add_precompute_command(app), add_demo_command(app),
-      add_recolor_command(app),   add_render_command(app),  add_reference_command(app),  add_dvr_command(app),
-      add_compare_command(app),   add_evaluate_command(app), add_view_command(app),      add_export_command(app),
+      add_info_command(app),    add_surface_command(app),  add_precompute_command(app), add_demo_command(app),
+      add_recolor_command(app), add_render_command(app),   add_reference_command(app),  add_dvr_command(app),
+      add_compare_command(app), add_evaluate_command(app), add_view_command(app),       add_export_command(app),
   };
   return cli;
 }

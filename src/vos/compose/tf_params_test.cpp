@@ -47,6 +47,8 @@ TEST(TfParams, TheOverrideTable) {
   EXPECT_TRUE(o.any());
   EXPECT_EQ(t.find("surface_color")->get(o), "0.1,0.2,0.3");
   EXPECT_THROW(t.find("termination")->set(o, "0"), ParamError);
+  EXPECT_THROW(t.find("termination")->set(o, "nan"), ParamError);  // issue #14 item 11: was ignored
+  EXPECT_THROW(t.find("termination")->set(o, "inf"), ParamError);
   EXPECT_THROW(t.find("surface_color")->set(o, "1,2"), ParamError);
   EXPECT_THROW(t.find("mode")->set(o, "depth"), ParamError);
   TransferFunction tf = builtin_preset("fruit");

@@ -68,10 +68,20 @@ constexpr std::uint32_t kUndefined = 0xFFFFFFFFu;
 std::string_view image_vr(std::uint32_t g, std::uint32_t e) {
   if (g == 0x0028) {
     switch (e) {
-      case 0x0002: case 0x0010: case 0x0011: case 0x0100: case 0x0101: case 0x0102: case 0x0103: return "US";
+      case 0x0002:
+      case 0x0010:
+      case 0x0011:
+      case 0x0100:
+      case 0x0101:
+      case 0x0102:
+      case 0x0103: return "US";
       case 0x0004: return "CS";
       case 0x0008: return "IS";
-      case 0x0030: case 0x1050: case 0x1051: case 0x1052: case 0x1053: return "DS";
+      case 0x0030:
+      case 0x1050:
+      case 0x1051:
+      case 0x1052:
+      case 0x1053: return "DS";
       case 0x1054: return "LO";
       default: return {};
     }
@@ -117,7 +127,8 @@ std::string check_dicom_lengths(int fd, std::uint64_t size, bool part10) {
   };
   while (true) {
     while (!open.empty() && open.back().end != kNoEnd && pos >= open.back().end) {
-      if (pos > open.back().end) return "an element runs past the end of its sequence or item at byte " + std::to_string(pos);
+      if (pos > open.back().end)
+        return "an element runs past the end of its sequence or item at byte " + std::to_string(pos);
       open.pop_back();
     }
     if (pos >= size) {

@@ -526,7 +526,10 @@ TEST(DicomReader, ALengthPastTheFileEndIsRefusedBeforeAllocating) {
     write_series(dir, steps(2, 1.0));
     std::ifstream in(dir / "f1", std::ios::binary);
     const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    const auto at = bytes.find(std::string("\x08\x00\x60\x00CS", 6));  // Modality
+    const auto at =
+        bytes.find(std::string("\x08\x00\x60\x00"
+                               "CS",
+                               6));  // Modality
     ASSERT_NE(at, std::string::npos);
     fs::resize_file(dir / "f1", at + 4);
     VOS_EXPECT_ERROR(read_volume(dir.string()), (dir / "f1").string(), "ends inside an element header");
