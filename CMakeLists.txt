@@ -37,6 +37,7 @@ if(VOS_SANITIZE)
 endif()
 if(VOS_FUZZ)
   add_compile_options(-fsanitize=fuzzer-no-link)  # libFuzzer's coverage feedback in every library
+  add_compile_definitions(VOS_FUZZ)  # io/gdcm_guard.h leaves SIGABRT to libFuzzer
 endif()
 
 find_package(PkgConfig REQUIRED)

@@ -5,7 +5,7 @@
 # its bone surface, plus the shared scans where present.
 #
 #   scripts/scale_table.sh [--vos build/vos] [--sizes "128x128x128 256x256x256 ..."] [--out DIR]
-#                          [--threads N] [--lines CxL] [--keep]
+#                          [--threads N] [--lines CxL] [--sampling paper|profile] [--no-scans] [--keep]
 #
 # Every number is one whole-process cold run (/usr/bin/time: wall seconds, peak RSS), so the
 # page faults of first-touched memory are included, as a user sees them. Prints the machine's
@@ -18,6 +18,8 @@ out=""
 threads=0
 config="8x8"
 keep=0
+sampling=""
+scans=1
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --vos) vos=$2; shift 2 ;;
@@ -26,6 +28,8 @@ while [[ $# -gt 0 ]]; do
     --threads) threads=$2; shift 2 ;;
     --lines) config=$2; shift 2 ;;
     --keep) keep=1; shift ;;
+    --sampling) sampling=$2; shift 2 ;;
+    --no-scans) scans=0; shift ;;
     *) echo "scale_table.sh: unknown argument $1" >&2; exit 1 ;;
   esac
 done
@@ -36,9 +40,11 @@ mkdir -p "$out"
 data=${VOS_SHARED_DATA:-$(dirname "$0")/../../shared/data}
 tflags=()
 [[ $threads -gt 0 ]] && tflags=(--threads "$threads")
+sflags=()
+[[ -n $sampling ]] && sflags=(--sampling "$sampling")
 
 echo "machine: $(nproc) cores, $(free -g | awk '/Mem:/ {print $2}') GiB; load before: $(cut -d' ' -f1-3 /proc/loadavg)"
-echo "vos: $("$vos" --version); ${config} lines; threads: ${threads:-all}"
+echo "vos: $("$vos" --version); ${config} lines; sampling: ${sampling:-the default}; threads: ${threads:-all}"
 echo
 echo "| volume | voxels | surface | vertices | samples | precompute s | precompute peak RSS | model MB | render s | render peak RSS |"
 echo "|---|---|---|---|---|---|---|---|---|---|"
@@ -48,7 +54,7 @@ run() {
   local name=$1 input=$2 iso=$3 tf=$4; shift 4
   local model="$out/$name.vos" log="$out/$name.log"
   /usr/bin/time -f "%e %M" -o "$out/$name.time" "$vos" --quiet "${tflags[@]}" precompute "$input" --iso "$iso" \
-    --cones "$cones" --lines "$lines" "$@" -o "$model" > "$log"
+    --cones "$cones" --lines "$lines" "${sflags[@]}" "$@" -o "$model" > "$log"
   read -r ptime prss < "$out/$name.time"
   /usr/bin/time -f "%e %M" -o "$out/$name.rtime" "$vos" --quiet "${tflags[@]}" render "$model" --tf "$tf" \
     --size 1024x1024 -o "$out/$name.png" > /dev/null
@@ -67,10 +73,10 @@ run() {
 for s in $sizes; do
   run "body-$s" "phantom:body:$s" 150.5 ct-bone
 done
-if [[ -f "$data/stent_128x128x256_uint8.raw.gz" ]]; then
+if [[ $scans -eq 1 && -f "$data/stent_128x128x256_uint8.raw.gz" ]]; then
   run stent "$data/stent_128x128x256_uint8.raw.gz" 16.5 ct-soft-tissue
 fi
-if [[ -d "$data/dicom/ct_head_phantom_philips_1mm" ]]; then
+if [[ $scans -eq 1 && -d "$data/dicom/ct_head_phantom_philips_1mm" ]]; then
   run head-1mm "$data/dicom/ct_head_phantom_philips_1mm" -500.5 ct-bone
 fi
 echo

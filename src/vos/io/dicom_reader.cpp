@@ -17,6 +17,7 @@
 #include "vos/io/dicom_geometry.h"
 #include "vos/io/dicom_scan.h"
 #include "vos/io/fd_stream.h"
+#include "vos/io/gdcm_guard.h"
 #include "vos/io/orientation.h"
 #include "vos/io/reader_impl.h"
 #include "vos/io/text_util.h"
@@ -185,6 +186,7 @@ bool is_hounsfield(const DicomHeader& h) {
 Volume read_multiframe(const std::string& path, const DicomHeader& h, const ReadOptions& opt, ReadInfo& info,
                        io::Geometry& geo) {
   io::FdInputStream in(h.path);
+  const io::GdcmGuard guard(h.path);
   gdcm::ImageReader r;
   r.SetStream(in);
   if (!r.Read()) throw Error(h.path, "cannot read its pixel data (GDCM could not parse the file)");

@@ -32,6 +32,7 @@
 #include "vos/core/regular_file.h"
 #include "vos/io/dicom_lengths.h"
 #include "vos/io/fd_stream.h"
+#include "vos/io/gdcm_guard.h"
 #include "vos/io/text_util.h"
 
 namespace vos::io {
@@ -219,6 +220,7 @@ FileResult read_header(const std::string& path) {
       r.error = path + ": not a readable DICOM file (" + bad + ")";
       return r;
     }
+    const GdcmGuard guard(path);  // an abort() inside GDCM becomes one line naming this file
     gdcm::Reader reader;
     reader.SetStream(in);
     std::set<gdcm::Tag> skip;
@@ -405,6 +407,7 @@ std::string stored_name(const DicomHeader& h) {
 std::string decode_with_gdcm(const DicomHeader& h, std::byte* dst, std::size_t bytes) {
   try {
     FdInputStream in(h.path);
+    const GdcmGuard guard(h.path);
     gdcm::ImageReader r;
     r.SetStream(in);
     if (!r.Read()) return h.path + ": cannot read its pixel data (GDCM could not parse the file)";
