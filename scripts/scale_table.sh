@@ -53,8 +53,8 @@ echo "|---|---|---|---|---|---|---|---|---|---|"
 run() {
   local name=$1 input=$2 iso=$3 tf=$4; shift 4
   local model="$out/$name.vos" log="$out/$name.log"
-  /usr/bin/time -f "%e %M" -o "$out/$name.time" "$vos" --quiet "${tflags[@]}" precompute "$input" --iso "$iso" \
-    --cones "$cones" --lines "$lines" "${sflags[@]}" "$@" -o "$model" > "$log"
+  /usr/bin/time -f "%e %M" -o "$out/$name.time" "$vos" "${tflags[@]}" precompute "$input" --iso "$iso" \
+    --cones "$cones" --lines "$lines" "${sflags[@]}" "$@" -o "$model" > "$log" 2> /dev/null
   read -r ptime prss < "$out/$name.time"
   /usr/bin/time -f "%e %M" -o "$out/$name.rtime" "$vos" --quiet "${tflags[@]}" render "$model" --tf "$tf" \
     --size 1024x1024 -o "$out/$name.png" > /dev/null
