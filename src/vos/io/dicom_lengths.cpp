@@ -185,7 +185,9 @@ std::string check_dicom_lengths(int fd, std::uint64_t size, bool part10) {
     if ((explicit_vr || in_meta) && is_vr(p + 4)) {
       vr = std::string_view(reinterpret_cast<const char*>(p + 4), 2);
       if (in_meta && !known_vr(vr)) return where("a file meta element with an unknown VR:", g, e, pos);
-      if (const std::string_view want = image_vr(g, e); open.empty() && !want.empty() && vr != want)
+      // (UN is allowed: an archive that did not know the tag may have stored it so; GDCM reads
+      // it through its dictionary.)
+      if (const std::string_view want = image_vr(g, e); open.empty() && !want.empty() && vr != want && vr != "UN")
         return where(("an image element with VR " + std::string(vr) + " instead of " + std::string(want) + ":").c_str(),
                      g, e, pos);
       if (!known_vr(vr)) {

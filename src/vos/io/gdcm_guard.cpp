@@ -42,8 +42,10 @@ void install() {
 }  // namespace
 
 GdcmGuard::GdcmGuard(const std::string& path)
-    : message_("vos: " + std::string(Error(path, "the DICOM library (GDCM) aborted while reading this file: it is malformed").what()) +
-               "\n"),
+    : message_(
+          "vos: " +
+          std::string(Error(path, "the DICOM library (GDCM) aborted while reading this file: it is malformed").what()) +
+          "\n"),
       previous_(t_message) {
   install();
   t_message = &message_;
