@@ -259,9 +259,18 @@ std::vector<std::byte> encode_payload(std::span<const std::byte> bytes, const Se
   return p;
 }
 
-std::uint64_t encoded_raw_size(std::span<const std::byte> p, const std::string& what) {
+std::uint64_t encoded_raw_size(std::span<const std::byte> p, const std::string& what, std::uint64_t stored) {
   if (p.size() < kHeader || p[0] != std::byte{1}) throw Error(what, "corrupted: bad compressed-data header");
-  return get<std::uint64_t>(p.data() + 8);
+  const std::uint64_t raw = get<std::uint64_t>(p.data() + 8);
+  // Callers allocate `raw` bytes next, so a corrupted header must not ask for more than the
+  // payload can hold: zstd expands at most ~32768× (an RLE block: 4 bytes for 128 KiB), a raw
+  // chunk not at all. A 4 KB model claiming a 5.7 GB section was allocated before (fuzz_model).
+  constexpr std::uint64_t kMaxRatio = 65536;  // twice the bound: frame headers only lower the real ratio
+  if (stored == 0) stored = p.size();
+  if (raw / kMaxRatio > stored)
+    throw Error(what, "corrupted compressed data: claims " + std::to_string(raw) + " bytes from " +
+                          std::to_string(stored) + " stored");
+  return raw;
 }
 
 void decode_payload(std::span<const std::byte> p, std::span<std::byte> dst, const std::string& what, bool parallel,

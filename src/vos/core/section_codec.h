@@ -84,8 +84,10 @@ std::vector<std::byte> encode_payload(std::span<const std::byte> bytes, const Se
                                       bool parallel = true, CodecWorkspace* workspace = nullptr);
 
 // The raw size recorded in an encoded payload (throws vos::Error(what, …) if the header is
-// malformed).
-std::uint64_t encoded_raw_size(std::span<const std::byte> payload, const std::string& what);
+// malformed, or if it claims more than a payload of `stored` bytes can expand to — 65536× —
+// so a corrupted size is refused before the caller allocates it). `payload` may be the header
+// alone; `stored` is the whole payload's size (0: payload.size()).
+std::uint64_t encoded_raw_size(std::span<const std::byte> payload, const std::string& what, std::uint64_t stored = 0);
 
 // Decodes an encoded payload into dst (exactly dst.size() bytes, which must equal the raw
 // size recorded). Parallel over chunks when `parallel`. `what` names the data in errors.

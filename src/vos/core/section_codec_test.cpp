@@ -107,6 +107,22 @@ TEST(SectionCodec, MalformedPayloadsAreRefusedNeverOverrun) {
     const std::vector<std::byte> t(good.begin(), good.begin() + std::ptrdiff_t(n));
     EXPECT_THROW(decode_payload(t, out, "t"), Error) << n;
   }
+  // A raw size the payload cannot hold is refused before anyone allocates it (fuzz_model: a
+  // 4 KB model claimed a 5.7 GB section); the most compressible data still passes.
+  {
+    std::vector<std::byte> b = good;
+    const std::uint64_t huge = std::uint64_t(good.size()) * 100000;
+    std::memcpy(b.data() + 8, &huge, 8);
+    try {
+      (void)encoded_raw_size(b, "t");
+      ADD_FAILURE() << "a raw size of " << huge << " was accepted";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("claims"), std::string::npos) << e.what();
+    }
+    const std::vector<std::byte> zeros(std::size_t(64) << 20);
+    const std::vector<std::byte> z = encode_payload(zeros, SectionEncoding::zstd(ByteFilter::None, 1));
+    EXPECT_EQ(encoded_raw_size(z, "zeros"), zeros.size());
+  }
   // Every header byte flipped, and a sample of the chunk bytes: refused or (where zstd cannot
   // tell) decoded into the destination without overrunning it — never a crash.
   std::mt19937 rng(1);

@@ -433,7 +433,8 @@ std::uint64_t SectionReader::raw_size(const SectionEntry& e) const {
   std::byte h[24] = {};
   if (e.size < sizeof h) fail("corrupted: section " + section_tag_name(e.tag) + " is too short");
   read_unverified(e.offset, sizeof h, h);
-  return encoded_raw_size(std::span<const std::byte>(h, sizeof h), path() + ": section " + section_tag_name(e.tag));
+  return encoded_raw_size(std::span<const std::byte>(h, sizeof h), path() + ": section " + section_tag_name(e.tag),
+                          e.size);
 }
 
 void SectionReader::read(const SectionEntry& e, void* dst) const {
