@@ -264,7 +264,7 @@ std::uint64_t encoded_raw_size(std::span<const std::byte> p, const std::string& 
   const std::uint64_t raw = get<std::uint64_t>(p.data() + 8);
   // Callers allocate `raw` bytes next, so a corrupted header must not ask for more than the
   // payload can hold: zstd expands at most ~32768× (an RLE block: 4 bytes for 128 KiB), a raw
-  // chunk not at all. A 4 KB model claiming a 5.7 GB section was allocated before (fuzz_model).
+  // chunk not at all. A 2 KB model claiming a 5.7 GB section was allocated before (fuzz_model).
   constexpr std::uint64_t kMaxRatio = 65536;  // twice the bound: frame headers only lower the real ratio
   if (stored == 0) stored = p.size();
   if (raw / kMaxRatio > stored)

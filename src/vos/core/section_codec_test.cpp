@@ -108,7 +108,7 @@ TEST(SectionCodec, MalformedPayloadsAreRefusedNeverOverrun) {
     EXPECT_THROW(decode_payload(t, out, "t"), Error) << n;
   }
   // A raw size the payload cannot hold is refused before anyone allocates it (fuzz_model: a
-  // 4 KB model claimed a 5.7 GB section); the most compressible data still passes.
+  // 2 KB model claimed a 5.7 GB section); the most compressible data still passes.
   {
     std::vector<std::byte> b = good;
     const std::uint64_t huge = std::uint64_t(good.size()) * 100000;
