@@ -18,7 +18,7 @@ namespace {
 class Window {
 public:
   Window(int fd, std::uint64_t size) : fd_(fd), size_(size), buf_(64 * 1024) {}
-  // The n (<= 16) bytes at pos, or nullptr past the end / on a read error.
+  // The n (<= 64 KiB) bytes at pos, or nullptr past the end / on a read error.
   const unsigned char* at(std::uint64_t pos, std::size_t n) {
     if (pos + n > size_) return nullptr;
     if (pos < start_ || pos + n > start_ + have_) {
@@ -101,8 +101,9 @@ std::string too_long(std::uint32_t g, std::uint32_t e, std::uint64_t pos, std::u
 
 }  // namespace
 
-std::string check_dicom_lengths(int fd, std::uint64_t size, bool part10) {
+std::string check_dicom_lengths(int fd, std::uint64_t size, bool part10, std::string* transfer_syntax) {
   Window w(fd, size);
+  if (transfer_syntax) transfer_syntax->clear();
   std::uint64_t pos = part10 ? 132 : 0;
   bool in_meta = part10;  // group 0002: always explicit VR little endian
   bool explicit_vr = true, big_endian = false;
@@ -245,6 +246,7 @@ std::string check_dicom_lengths(int fd, std::uint64_t size, bool part10) {
       if (q) {
         syntax.assign(reinterpret_cast<const char*>(q), len < 64 ? len : 64);
         while (!syntax.empty() && (syntax.back() == '\0' || syntax.back() == ' ')) syntax.pop_back();
+        if (transfer_syntax) *transfer_syntax = syntax;
       }
     }
     // Enter a defined-length sequence (explicit: VR SQ; implicit: the value starts with an item).

@@ -34,7 +34,8 @@ namespace vos::io {
 
 // "" if every length checked fits; otherwise a message without the path, e.g.
 // "element (0008,103e) at byte 812 claims 4294967280 bytes, but the file has 2920".
-// `part10`: the file has the 128-byte preamble and "DICM".
-std::string check_dicom_lengths(int fd, std::uint64_t file_size, bool part10);
+// `part10`: the file has the 128-byte preamble and "DICM". `transfer_syntax`, if given, gets
+// the meta group's Transfer Syntax UID (0002,0010) without its padding ("" when absent).
+std::string check_dicom_lengths(int fd, std::uint64_t file_size, bool part10, std::string* transfer_syntax = nullptr);
 
 }  // namespace vos::io

@@ -137,46 +137,6 @@ Kind sniff(const std::string& path) {
   return Kind::NotDicom;
 }
 
-// The Transfer Syntax UID of a part-10 file's meta group (explicit VR little endian by the
-// standard), read by hand: GDCM refuses to parse a file whose syntax it does not know, and
-// the message should say that rather than "cannot parse".
-std::string meta_transfer_syntax(const std::string& path) {
-  RegularFile f;
-  try {
-    f = open_regular_file(path);
-  } catch (const Error&) {
-    return {};
-  }
-  std::vector<unsigned char> b(64 * 1024);
-  const ssize_t got = ::pread(f.fd, b.data(), b.size(), 0);
-  ::close(f.fd);
-  if (got < 140 || std::memcmp(b.data() + 128, "DICM", 4) != 0) return {};
-  const std::size_t n = std::size_t(got);
-  std::size_t pos = 132;
-  while (pos + 8 <= n) {
-    const unsigned group = b[pos] | unsigned(b[pos + 1]) << 8, elem = b[pos + 2] | unsigned(b[pos + 3]) << 8;
-    if (group != 2) break;
-    const std::string vr(reinterpret_cast<const char*>(&b[pos + 4]), 2);
-    std::size_t len, head;
-    if (vr == "OB" || vr == "OW" || vr == "OF" || vr == "SQ" || vr == "UT" || vr == "UN") {
-      if (pos + 12 > n) break;
-      len = b[pos + 8] | std::size_t(b[pos + 9]) << 8 | std::size_t(b[pos + 10]) << 16 | std::size_t(b[pos + 11]) << 24;
-      head = 12;
-    } else {
-      len = b[pos + 6] | std::size_t(b[pos + 7]) << 8;
-      head = 8;
-    }
-    if (pos + head + len > n) break;
-    if (elem == 0x0010) {
-      std::string v(reinterpret_cast<const char*>(&b[pos + head]), len);
-      while (!v.empty() && (v.back() == '\0' || v.back() == ' ')) v.pop_back();
-      return v;
-    }
-    pos += head + len;
-  }
-  return {};
-}
-
 struct FileResult {
   enum { Skipped, Image, Directory } kind = Skipped;
   DicomHeader header;
@@ -215,8 +175,12 @@ FileResult read_header(const std::string& path) {
   if (kind == Kind::NotDicom) return r;
   try {
     FdInputStream in(path);
-    // Before GDCM sees the file: no stated length may run past its end (dicom_lengths.h).
-    if (const std::string bad = check_dicom_lengths(in.fd(), in.size(), kind == Kind::Part10); !bad.empty()) {
+    // Before GDCM sees the file: no stated length may run past its end (dicom_lengths.h). The
+    // walk also reads the meta group's transfer syntax: GDCM refuses to parse a file whose
+    // syntax it does not know, and the message should say that rather than "cannot parse".
+    std::string meta_syntax;
+    if (const std::string bad = check_dicom_lengths(in.fd(), in.size(), kind == Kind::Part10, &meta_syntax);
+        !bad.empty()) {
       r.error = path + ": not a readable DICOM file (" + bad + ")";
       return r;
     }
@@ -233,9 +197,9 @@ FileResult read_header(const std::string& path) {
     }
     if (!ok) {
       if (kind == Kind::Part10) {
-        const std::string ts = meta_transfer_syntax(path);
-        if (!ts.empty() && gdcm::TransferSyntax::GetTSType(ts.c_str()) == gdcm::TransferSyntax::TS_END)
-          r.error = path + ": unknown transfer syntax '" + ts + "' (GDCM cannot decode it)";
+        if (!meta_syntax.empty() &&
+            gdcm::TransferSyntax::GetTSType(meta_syntax.c_str()) == gdcm::TransferSyntax::TS_END)
+          r.error = path + ": unknown transfer syntax '" + meta_syntax + "' (GDCM cannot decode it)";
         else r.error = path + ": not a readable DICOM file (GDCM cannot parse its header)";
       }
       return r;
