@@ -7,17 +7,12 @@
 
 #include <sys/stat.h>
 
-#include <gdcmImage.h>
-#include <gdcmImageReader.h>
-#include <gdcmPixelFormat.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
 #include "vos/core/error.h"
 #include "vos/io/dicom_geometry.h"
 #include "vos/io/dicom_scan.h"
-#include "vos/io/fd_stream.h"
-#include "vos/io/gdcm_guard.h"
 #include "vos/io/orientation.h"
 #include "vos/io/reader_impl.h"
 #include "vos/io/text_util.h"
@@ -183,53 +178,6 @@ bool is_hounsfield(const DicomHeader& h) {
   return h.modality == "CT" && (t.empty() || t == "hu" || t == "us");
 }
 
-Volume read_multiframe(const std::string& path, const DicomHeader& h, const ReadOptions& opt, ReadInfo& info,
-                       io::Geometry& geo) {
-  io::FdInputStream in(h.path);
-  const io::GdcmGuard guard(h.path);
-  gdcm::ImageReader r;
-  r.SetStream(in);
-  if (!r.Read()) throw Error(h.path, "cannot read its pixel data (GDCM could not parse the file)");
-  const gdcm::Image& im = r.GetImage();
-  const glm::ivec3 dims(int(im.GetDimension(0)), int(im.GetDimension(1)),
-                        im.GetNumberOfDimensions() > 2 ? int(im.GetDimension(2)) : 1);
-  const VoxelType type = voxel_type_for(h);
-  const std::size_t es = std::size_t(h.bits_allocated / 8);
-  const std::size_t n = std::size_t(dims.x) * std::size_t(dims.y) * std::size_t(dims.z);
-  if (im.GetBufferLength() != n * es)
-    throw Error(h.path, "decoded pixel data has " + std::to_string(im.GetBufferLength()) + " bytes, expected " +
-                            std::to_string(n * es));
-  const double* sp = im.GetSpacing();
-  const double* o = im.GetOrigin();
-  const double* dc = im.GetDirectionCosines();
-  glm::dvec3 spacing(sp[0], sp[1], dims.z > 1 ? sp[2] : 1.0);
-  for (int i = 0; i < 3; ++i)
-    if (!(spacing[i] > 0) || !std::isfinite(spacing[i])) spacing[i] = 1.0;
-  io::check_volume_memory(path, opt, dims, type, "the voxels");
-  const double slope = im.GetSlope(), intercept = im.GetIntercept();
-  Volume v(dims, type, spacing, glm::dvec3(o[0], o[1], o[2]), path);
-  if (type == VoxelType::Float32 || (h.bits_allocated == 8 && h.pixel_representation)) {
-    std::vector<std::byte> raw(n * es);
-    if (!im.GetBuffer(reinterpret_cast<char*>(raw.data()))) throw Error(h.path, "cannot decode its pixel data");
-    v.visit([&](auto* p) { convert_slice(h, raw.data(), p, n, slope, intercept); });
-    if (type != VoxelType::Float32 && (slope != 1.0 || intercept != 0.0)) v.set_rescale(slope, intercept);
-  } else {
-    if (!im.GetBuffer(reinterpret_cast<char*>(v.bytes().data()))) throw Error(h.path, "cannot decode its pixel data");
-    if (slope != 1.0 || intercept != 0.0) v.set_rescale(slope, intercept);
-  }
-  v.invalidate_range();
-  const glm::dvec3 row(dc[0], dc[1], dc[2]), col(dc[3], dc[4], dc[5]);
-  if (glm::length(row) > 0.5 && glm::length(col) > 0.5) {
-    geo.oriented = true;
-    geo.axes = glm::dmat3(glm::normalize(row), glm::normalize(col), glm::normalize(glm::cross(row, col)));
-    geo.code = io::orientation_code(geo.axes, io::kLpsSpace);
-    geo.space = "LPS";
-    geo.source = "ImageOrientationPatient";
-  }
-  info.stored_type = stored_text(h) + ", " + std::to_string(dims.z) + " frames";
-  return v;
-}
-
 }  // namespace
 
 std::string describe_series(const DicomSeriesSummary& s) {
@@ -286,16 +234,39 @@ Volume read_dicom_grid(const std::string& path, const ReadOptions& opt, ReadInfo
   if (!scan.note.empty()) notes.push_back(scan.note);
 
   Volume v;
-  if (first.frames > 1) {
-    v = read_multiframe(path, first, opt, info, geo);
-  } else {
-    // Geometry from the headers alone.
+  {
+    // Geometry from the headers alone: one slice per file, or per frame of a multi-frame file.
+    const bool multi = first.frames > 1;
     std::vector<glm::dvec3> positions;
     std::vector<std::string> names;
-    for (const DicomHeader* h : files) {
-      positions.push_back(h->position);
-      names.push_back(h->path);
+    if (!multi) {
+      for (const DicomHeader* h : files) {
+        positions.push_back(h->position);
+        names.push_back(h->path);
+      }
+    } else if (int(first.frame_positions.size()) == first.frames) {
+      positions = first.frame_positions;
+      for (int k = 0; k < first.frames; ++k) names.push_back(first.path + " (frame " + std::to_string(k + 1) + ")");
+    } else {
+      // No per-frame positions (a legacy multi-frame file): the frames are taken as a stack
+      // along the slice normal from ImagePositionPatient, at SpacingBetweenSlices, else
+      // SliceThickness, else 1 mm.
+      const double step = first.slice_spacing > 0     ? first.slice_spacing
+                          : first.slice_thickness > 0 ? first.slice_thickness
+                                                      : 1.0;
+      const char* from = first.slice_spacing > 0     ? "SpacingBetweenSlices"
+                         : first.slice_thickness > 0 ? "SliceThickness"
+                                                     : "no spacing stated: 1 mm assumed";
+      const glm::dvec3 normal = glm::cross(first.row_dir, first.col_dir);
+      for (int k = 0; k < first.frames; ++k) {
+        positions.push_back(first.position + double(k) * step * normal);
+        names.push_back(first.path + " (frame " + std::to_string(k + 1) + ")");
+      }
+      char buf[200];
+      std::snprintf(buf, sizeof buf, "no per-frame positions: frames stacked %.4g mm apart (%s)", step, from);
+      notes.push_back(buf);
     }
+    if (multi) info.stored_type = stored_text(first) + ", " + std::to_string(first.frames) + " frames";
     if (!first.has_orientation) notes.push_back("no ImageOrientationPatient: axial slices assumed");
     if (!first.has_pixel_spacing) notes.push_back("no PixelSpacing: 1 mm used in the slice");
     std::vector<std::size_t> order;
@@ -312,15 +283,15 @@ Volume read_dicom_grid(const std::string& path, const ReadOptions& opt, ReadInfo
                       g.max_step);
       throw Error(path, buf);
     }
-    if (grid.slices > 8 * int(files.size()) + 8) {
+    if (grid.slices > 8 * int(positions.size()) + 8) {
       char buf[256];
       std::snprintf(buf, sizeof buf,
                     "slice spacing varies from %.4g to %.4g mm: a regular grid would need %d slices "
-                    "for %zu files",
-                    g.min_step, g.max_step, grid.slices, files.size());
+                    "for %d %s",
+                    g.min_step, g.max_step, grid.slices, int(positions.size()), multi ? "frames" : "files");
       throw Error(path, buf);
     }
-    const int nx = first.columns, ny = first.rows, nz = int(files.size());
+    const int nx = first.columns, ny = first.rows, nz = int(positions.size());
     const VoxelType stored = voxel_type_for(first);
     // One rescale for all slices keeps the stored type; differing ones need float32.
     bool same_rescale = true;
@@ -336,28 +307,47 @@ Volume read_dicom_grid(const std::string& path, const ReadOptions& opt, ReadInfo
     check_volume_memory(path, opt, out_dims, type, "the voxels");
     Volume stack(stack_dims, type, spacing, origin, path);
 
-    // Decode every slice into its place, in parallel (one GDCM reader per slice).
+    // Decode every slice into its place, in parallel (one file per task).
     const std::size_t slice_voxels = std::size_t(nx) * std::size_t(ny);
     const std::size_t raw_bytes = slice_voxels * std::size_t(first.bits_allocated / 8);
     std::vector<std::string> errors(files.size());
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, files.size(), 1),
-                      [&](const tbb::blocked_range<std::size_t>& r) {
-                        std::vector<std::byte> tmp;
-                        for (std::size_t k = r.begin(); k < r.end(); ++k) {
-                          const DicomHeader& h = *files[order[k]];
-                          std::byte* slot = stack.bytes().data() + k * slice_voxels * voxel_size(type);
-                          if (direct) {
-                            errors[k] = decode_pixels(h, slot, raw_bytes);
-                          } else {
-                            tmp.resize(raw_bytes);
-                            errors[k] = decode_pixels(h, tmp.data(), raw_bytes);
-                            if (errors[k].empty())
-                              stack.visit([&](auto* p) {
-                                convert_slice(h, tmp.data(), p + k * slice_voxels, slice_voxels, h.slope, h.intercept);
-                              });
+    const auto place = [&](const DicomHeader& h, const std::byte* raw, std::size_t k) {
+      stack.visit([&](auto* p) { convert_slice(h, raw, p + k * slice_voxels, slice_voxels, h.slope, h.intercept); });
+    };
+    if (multi) {
+      // One file: decoded whole (straight into the volume when nothing needs converting or
+      // reordering), then each frame put into its place.
+      bool in_order = true;
+      for (std::size_t k = 0; k < order.size(); ++k) in_order &= order[k] == k;
+      if (direct && in_order) {
+        errors[0] = decode_pixels(first, stack.bytes().data(), raw_bytes * std::size_t(nz));
+      } else {
+        std::vector<std::byte> all(raw_bytes * std::size_t(nz));
+        errors[0] = decode_pixels(first, all.data(), all.size());
+        if (errors[0].empty())
+          tbb::parallel_for(std::size_t(0), std::size_t(nz), [&](std::size_t k) {
+            const std::byte* raw = all.data() + order[k] * raw_bytes;
+            if (direct) std::memcpy(stack.bytes().data() + k * raw_bytes, raw, raw_bytes);
+            else place(first, raw, k);
+          });
+      }
+    } else {
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, files.size(), 1),
+                        [&](const tbb::blocked_range<std::size_t>& r) {
+                          std::vector<std::byte> tmp;
+                          for (std::size_t k = r.begin(); k < r.end(); ++k) {
+                            const DicomHeader& h = *files[order[k]];
+                            std::byte* slot = stack.bytes().data() + k * slice_voxels * voxel_size(type);
+                            if (direct) {
+                              errors[k] = decode_pixels(h, slot, raw_bytes);
+                            } else {
+                              tmp.resize(raw_bytes);
+                              errors[k] = decode_pixels(h, tmp.data(), raw_bytes);
+                              if (errors[k].empty()) place(h, tmp.data(), k);
+                            }
                           }
-                        }
-                      });
+                        });
+    }
     throw_first(errors);
     stack.invalidate_range();
     if (same_rescale && (first.slope != 1.0 || first.intercept != 0.0)) stack.set_rescale(first.slope, first.intercept);

@@ -8,7 +8,10 @@
 #include <fstream>
 
 #include <sys/stat.h>
+#include <zlib.h>
 
+#include <gdcmImage.h>
+#include <gdcmImageReader.h>
 #include <gdcmItem.h>
 #include <gdcmReader.h>
 #include <gdcmSequenceOfItems.h>
@@ -28,6 +31,18 @@ namespace {
 namespace fs = std::filesystem;
 using testing::DicomSlice;
 using testing::temp_dir;
+
+// The oracle: GDCM's own reader and decoder (vos reads headers itself and hands GDCM only
+// the fragments; these tests hold the two to the same pixels).
+std::vector<char> gdcm_pixels(const std::string& path) {
+  io::quiet_gdcm();
+  gdcm::ImageReader r;
+  r.SetFileName(path.c_str());
+  EXPECT_TRUE(r.Read()) << path;
+  std::vector<char> out(r.GetImage().GetBufferLength());
+  EXPECT_TRUE(r.GetImage().GetBuffer(out.data())) << path;
+  return out;
+}
 
 // "f3" (built by append: GCC 12's -Wrestrict misfires on "f" + std::to_string(i)).
 std::string numbered(const char* prefix, int i) {
@@ -180,6 +195,12 @@ TEST(DicomReader, CompressedAndBigEndianTransferSyntaxes) {
     const Volume v = read_volume(dir.string(), ReadOptions{}, &info);
     expect_slices(v, 4);
     EXPECT_NE(info.transfer_syntax.find(name), std::string::npos) << info.transfer_syntax;
+    // Every slice as GDCM's own reader decodes it (vos parsed the header and cut the fragments).
+    for (const io::DicomHeader& h : io::scan_dicom(dir.string()).images) {
+      std::vector<char> mine(std::size_t(h.rows * h.columns * 2));
+      EXPECT_EQ(io::decode_pixels(h, reinterpret_cast<std::byte*>(mine.data()), mine.size()), "") << h.path;
+      EXPECT_EQ(mine, gdcm_pixels(h.path)) << name << " " << h.path;
+    }
   }
   // Lossy JPEG baseline on 8-bit data: decodes, close to the original.
   DicomSlice b8;
@@ -362,6 +383,170 @@ TEST(DicomReader, SeriesNumbersThatAreNotWholeNumbersAreIgnored) {
   EXPECT_EQ(info.series_number, -1);
 }
 
+// A multi-frame file written by GDCM: 8×6×5 int16, f(x, y, k) as slice_pixels(), frames
+// 2.5 mm apart along +z from (10, 20, 30), in SOP class `sop` and transfer syntax `ts`.
+void write_multiframe(const fs::path& path, const char* sop, gdcm::TransferSyntax::TSType ts) {
+  gdcm::ImageWriter w;
+  gdcm::Image& im = w.GetImage();
+  im.SetNumberOfDimensions(3);
+  const unsigned int dims[3] = {8, 6, 5};
+  im.SetDimensions(dims);
+  im.SetPixelFormat(gdcm::PixelFormat(gdcm::PixelFormat::INT16));
+  im.SetPhotometricInterpretation(gdcm::PhotometricInterpretation::MONOCHROME2);
+  const double origin[3] = {10, 20, 30};
+  for (unsigned i = 0; i < 3; ++i) im.SetOrigin(i, origin[i]);
+  const double dc[6] = {1, 0, 0, 0, 1, 0};
+  im.SetDirectionCosines(dc);
+  im.SetSpacing(0, 0.25);
+  im.SetSpacing(1, 0.5);
+  im.SetSpacing(2, 2.5);
+  im.SetIntercept(-1024);
+  im.SetSlope(1);
+  std::vector<std::int16_t> px;
+  for (int k = 0; k < 5; ++k) {
+    const auto sl = testing::slice_pixels(6, 8, k);
+    px.insert(px.end(), sl.begin(), sl.end());
+  }
+  gdcm::DataElement pd(gdcm::Tag(0x7fe0, 0x0010));
+  pd.SetByteValue(reinterpret_cast<const char*>(px.data()), std::uint32_t(px.size() * 2));
+  im.SetDataElement(pd);
+  im.SetTransferSyntax(gdcm::TransferSyntax::ExplicitVRLittleEndian);
+  gdcm::DataSet& ds = w.GetFile().GetDataSet();
+  gdcm::DataElement de(gdcm::Tag(0x0008, 0x0016));
+  de.SetVR(gdcm::VR::UI);
+  std::string v = sop;
+  if (v.size() % 2) v += '\0';
+  de.SetByteValue(v.data(), std::uint32_t(v.size()));
+  ds.Replace(de);
+  gdcm::DataElement mod(gdcm::Tag(0x0008, 0x0060));
+  mod.SetVR(gdcm::VR::CS);
+  mod.SetByteValue("CT", 2);
+  ds.Replace(mod);
+  if (ts != gdcm::TransferSyntax::ExplicitVRLittleEndian) {
+    gdcm::ImageChangeTransferSyntax c;
+    c.SetTransferSyntax(ts);
+    c.SetInput(im);
+    ASSERT_TRUE(c.Change());
+    im = c.GetOutput();
+  }
+  w.SetFileName(path.string().c_str());
+  ASSERT_TRUE(w.Write()) << path;
+}
+
+// Rewrites an explicit VR little endian file as Deflated Explicit VR Little Endian
+// (PS3.5 A.5: the data set after the meta group as one raw deflate stream).
+void deflate_file(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::string b((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  in.close();
+  const std::string group("\x02\x00\x00\x00UL\x04\x00", 8), uid("\x02\x00\x10\x00UI\x14\x00"
+                                                                "1.2.840.10008.1.2.1\0",
+                                                                28);
+  const std::size_t g = b.find(group), u = b.find(uid);
+  ASSERT_TRUE(g != std::string::npos && u != std::string::npos);
+  std::uint32_t meta_len;
+  std::memcpy(&meta_len, b.data() + g + 8, 4);
+  const std::size_t data = g + 12 + meta_len;
+  std::string packed(compressBound(uLong(b.size() - data)) + 64, '\0');
+  z_stream zs{};
+  ASSERT_EQ(deflateInit2(&zs, 9, Z_DEFLATED, -15, 8, Z_DEFAULT_STRATEGY), Z_OK);
+  zs.next_in = reinterpret_cast<Bytef*>(b.data() + data);
+  zs.avail_in = uInt(b.size() - data);
+  zs.next_out = reinterpret_cast<Bytef*>(packed.data());
+  zs.avail_out = uInt(packed.size());
+  ASSERT_EQ(deflate(&zs, Z_FINISH), Z_STREAM_END);
+  packed.resize(zs.total_out);
+  deflateEnd(&zs);
+  std::string out = b.substr(0, data) + packed;
+  out.replace(u, uid.size(),
+              std::string("\x02\x00\x10\x00UI\x16\x00"
+                          "1.2.840.10008.1.2.1.99",
+                          30));
+  meta_len += 2;
+  std::memcpy(out.data() + g + 8, &meta_len, 4);
+  std::ofstream(p, std::ios::binary | std::ios::trunc) << out;
+}
+
+// A deflated series reads as the same series stored plainly.
+TEST(DicomReader, DeflatedTransferSyntax) {
+  const auto root = temp_dir();
+  write_series(root / "plain", steps(4, 1.5));
+  write_series(root / "deflated", steps(4, 1.5));
+  for (const auto& e : fs::directory_iterator(root / "deflated")) deflate_file(e.path());
+  ReadInfo info;
+  const Volume d = read_volume((root / "deflated").string(), ReadOptions{}, &info);
+  EXPECT_NE(info.transfer_syntax.find("Deflated"), std::string::npos) << info.transfer_syntax;
+  const Volume p = read_volume((root / "plain").string());
+  ASSERT_EQ(d.byte_size(), p.byte_size());
+  EXPECT_EQ(std::memcmp(d.bytes().data(), p.bytes().data(), d.byte_size()), 0);
+  expect_slices(d, 4);
+  // A cut-off deflate stream is one line naming the file.
+  const fs::path f = root / "deflated" / "f0";
+  fs::resize_file(f, fs::file_size(f) - 40);
+  VOS_EXPECT_ERROR(read_volume((root / "deflated").string()), f.string(), "deflated data set is");
+}
+
+// Multi-frame files are stacks of frames: enhanced CT (positions per frame in the functional
+// groups, spacing in the shared ones) and the legacy multi-frame secondary capture, native
+// and compressed; the geometry is GDCM's reading of the same file, the voxels its decode.
+TEST(DicomReader, MultiFrameFilesAreStacksOfFrames) {
+  io::quiet_gdcm();
+  const auto root = temp_dir();
+  fs::create_directories(root);
+  struct Case {
+    const char* name;
+    const char* sop;
+    gdcm::TransferSyntax::TSType ts;
+  };
+  const Case cases[] = {
+      {"enhanced", "1.2.840.10008.5.1.4.1.1.2.1", gdcm::TransferSyntax::ExplicitVRLittleEndian},
+      {"enhanced-jpegls", "1.2.840.10008.5.1.4.1.1.2.1", gdcm::TransferSyntax::JPEGLSLossless},
+      {"enhanced-rle", "1.2.840.10008.5.1.4.1.1.2.1", gdcm::TransferSyntax::RLELossless},
+      {"enhanced-j2k", "1.2.840.10008.5.1.4.1.1.2.1", gdcm::TransferSyntax::JPEG2000Lossless},
+      {"enhanced-implicit", "1.2.840.10008.5.1.4.1.1.2.1", gdcm::TransferSyntax::ImplicitVRLittleEndian},
+      {"enhanced-big-endian", "1.2.840.10008.5.1.4.1.1.2.1", gdcm::TransferSyntax::ExplicitVRBigEndian},
+  };
+  for (const Case& c : cases) {
+    const fs::path p = root / c.name;
+    write_multiframe(p, c.sop, c.ts);
+    gdcm::ImageReader r;
+    r.SetFileName(p.string().c_str());
+    ASSERT_TRUE(r.Read());
+    const double* go = r.GetImage().GetOrigin();
+    const double* gs = r.GetImage().GetSpacing();
+    ReadInfo info;
+    const Volume v = read_volume(p.string(), ReadOptions{}, &info);
+    ASSERT_EQ(v.dims(), glm::ivec3(8, 6, 5)) << c.name;
+    EXPECT_NEAR(v.spacing().x, gs[0], 1e-9) << c.name;
+    EXPECT_NEAR(v.spacing().y, gs[1], 1e-9) << c.name;
+    EXPECT_NEAR(v.spacing().z, gs[2], 1e-9) << c.name;
+    EXPECT_NEAR(gs[2], 2.5, 1e-9) << c.name;
+    EXPECT_EQ(io::scan_dicom(p.string()).images.at(0).frame_positions.size(), 5u) << c.name;
+    for (int i = 0; i < 3; ++i) EXPECT_NEAR(v.origin()[i], go[i], 1e-9) << c.name;
+    EXPECT_NE(info.stored_type.find("5 frames"), std::string::npos) << info.stored_type;
+    const std::vector<char> g = gdcm_pixels(p.string());
+    ASSERT_EQ(g.size(), v.byte_size()) << c.name;
+    EXPECT_EQ(std::memcmp(g.data(), v.bytes().data(), g.size()), 0) << c.name;
+    EXPECT_EQ(v.value(7, 5, 4), 40 * 4 + 3 * 7 + 5 * 5 - 600 - 1024) << c.name;
+  }
+  // Without per-frame positions (the Per-frame Functional Groups renamed to a private tag, as
+  // in a legacy multi-frame file) the frames are stacked at the shared spacing, with a note.
+  {
+    std::ifstream in(root / "enhanced", std::ios::binary);
+    std::string b((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const std::string per("\x00\x52\x30\x92SQ", 6);
+    ASSERT_NE(b.find(per), std::string::npos);
+    b.replace(b.find(per), 4, std::string("\x09\x00\x30\x92", 4));
+    std::ofstream(root / "legacy", std::ios::binary) << b;
+  }
+  const Volume legacy = read_volume((root / "legacy").string());
+  ASSERT_EQ(legacy.dims(), glm::ivec3(8, 6, 5));
+  EXPECT_NEAR(legacy.spacing().z, 2.5, 1e-9);
+  EXPECT_EQ(legacy.value(7, 5, 4), 40 * 4 + 3 * 7 + 5 * 5 - 600 - 1024);
+  EXPECT_NE(legacy.orientation_note.find("no per-frame positions: frames stacked 2.5 mm apart"), std::string::npos)
+      << legacy.orientation_note;
+}
+
 TEST(DicomReader, MrIsNotHounsfield) {
   const auto dir = temp_dir() / "mr";
   DicomSlice b;
@@ -374,17 +559,21 @@ TEST(DicomReader, MrIsNotHounsfield) {
 }
 
 // The direct (pread) decode of native little-endian data equals GDCM's, including the
-// clean-up of bits above BitsStored (12 of 16 here, garbage in the top nibble).
+// clean-up of bits above BitsStored (12 of 16 here, garbage in the top nibble), and with the
+// stored bits not at the bottom (HighBit 13: shifted down by 2, as GDCM does).
 TEST(DicomReader, DirectDecodeEqualsGdcmIncludingHighBitCleanup) {
   const auto dir = temp_dir() / "bits";
   fs::create_directories(dir);
-  for (int sign = 0; sign < 2; ++sign) {
+  for (int case_ = 0; case_ < 4; ++case_) {
+    const int sign = case_ % 2, high_bit = case_ < 2 ? 11 : 13;
     DicomSlice s;
     s.unsigned_pixels = sign == 0;
     s.pixels.resize(48);
     for (int i = 0; i < 48; ++i) s.pixels[std::size_t(i)] = std::int16_t(std::uint16_t(0xA000 | ((i * 389) & 0x0fff)));
-    s.position.z = sign;
-    const auto p = dir / (sign ? "signed" : "unsigned");
+    if (high_bit == 13)
+      for (auto& v : s.pixels) v = std::int16_t(std::uint16_t((std::uint16_t(v) & 0x0fff) << 2 | 0x8001));
+    s.position.z = case_;
+    const auto p = dir / ((sign ? "signed" : "unsigned") + std::to_string(high_bit));
     testing::write_dicom(p, s);
     // BitsStored 16 -> 12, HighBit 15 -> 11, patched in the explicit-VR-little-endian bytes.
     std::ifstream in(p, std::ios::binary);
@@ -394,17 +583,22 @@ TEST(DicomReader, DirectDecodeEqualsGdcmIncludingHighBitCleanup) {
     ASSERT_NE(b.find(stored), std::string::npos);
     ASSERT_NE(b.find(high), std::string::npos);
     b[b.find(stored) + 8] = '\x0c';
-    b[b.find(high) + 8] = '\x0b';
+    b[b.find(high) + 8] = char(high_bit);
     std::ofstream(p, std::ios::binary) << b;
   }
   const io::DicomScan scan = io::scan_dicom(dir.string());
-  ASSERT_EQ(scan.images.size(), 2u);
+  ASSERT_EQ(scan.images.size(), 4u);
   for (const io::DicomHeader& h : scan.images) {
     EXPECT_EQ(h.bits_stored, 12);
-    std::vector<std::uint16_t> a(48), g(48);
-    EXPECT_EQ(io::decode_pixels(h, reinterpret_cast<std::byte*>(a.data()), 96, true), "");
-    EXPECT_EQ(io::decode_pixels(h, reinterpret_cast<std::byte*>(g.data()), 96, false), "");
-    EXPECT_EQ(a, g) << h.path;
+    std::vector<std::uint16_t> a(48);
+    EXPECT_EQ(io::decode_pixels(h, reinterpret_cast<std::byte*>(a.data()), 96), "");
+    // GDCM 3.0 takes the low BitsStored bits whatever HighBit says; PS3.5 8.1.1 puts them
+    // below HighBit, as vos reads them, so GDCM is the oracle only where the two agree.
+    if (h.high_bit == 11) {
+      const std::vector<char> g = gdcm_pixels(h.path);
+      ASSERT_EQ(g.size(), 96u);
+      EXPECT_EQ(std::memcmp(a.data(), g.data(), 96), 0) << h.path;
+    }
     for (int i = 0; i < 48; ++i) {
       const int v12 = (i * 389) & 0x0fff;
       const int want = h.pixel_representation && (v12 & 0x800) ? v12 - 4096 : v12;
@@ -469,7 +663,7 @@ TEST(DicomReader, BadSeriesNameTheFileAndTheProblem) {
     ASSERT_NE(at, std::string::npos);
     bytes.replace(at, uid.size(), std::string("1.2.840.99999.7.7.7\0", 20));
     std::ofstream(p, std::ios::binary) << bytes;
-    VOS_EXPECT_ERROR(read_volume(dir.string()), p.string(), "unknown transfer syntax '1.2.840.99999.7.7.7'");
+    VOS_EXPECT_ERROR(read_volume(dir.string()), p.string(), "transfer syntax '1.2.840.99999.7.7.7' is not supported");
   }
   {  // a folder with no DICOM
     const auto dir = root / "nodicom";

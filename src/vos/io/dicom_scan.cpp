@@ -15,14 +15,12 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include <gdcmDataSet.h>
-#include <gdcmFile.h>
+#include <gdcmDataElement.h>
+#include <gdcmFragment.h>
 #include <gdcmImage.h>
-#include <gdcmImageReader.h>
+#include <gdcmPhotometricInterpretation.h>
 #include <gdcmPixelFormat.h>
-#include <gdcmReader.h>
-#include <gdcmSequenceOfItems.h>
-#include <gdcmTag.h>
+#include <gdcmSequenceOfFragments.h>
 #include <gdcmTrace.h>
 #include <gdcmTransferSyntax.h>
 #include <tbb/blocked_range.h>
@@ -30,8 +28,9 @@
 
 #include "vos/core/error.h"
 #include "vos/core/regular_file.h"
-#include "vos/io/dicom_lengths.h"
-#include "vos/io/fd_stream.h"
+#include "vos/io/dicom_codestream.h"
+#include "vos/io/dicom_dataset.h"
+#include "vos/io/dicom_rle.h"
 #include "vos/io/gdcm_guard.h"
 #include "vos/io/text_util.h"
 
@@ -54,35 +53,15 @@ constexpr const char* kDirectorySopClass = "1.2.840.10008.1.3.10";  // Media Sto
 
 // ---- element values ---------------------------------------------------------------------------
 
-const gdcm::ByteValue* bytes_of(const gdcm::DataSet& ds, std::uint16_t g, std::uint16_t e) {
-  const gdcm::Tag t(g, e);
-  if (!ds.FindDataElement(t)) return nullptr;
-  const gdcm::DataElement& de = ds.GetDataElement(t);
-  if (de.IsEmpty()) return nullptr;
-  return de.GetByteValue();
-}
-
-// A string value without DICOM's padding (trailing spaces / NULs, leading spaces).
-std::string text(const gdcm::DataSet& ds, std::uint16_t g, std::uint16_t e) {
-  const gdcm::ByteValue* bv = bytes_of(ds, g, e);
-  if (!bv || !bv->GetPointer()) return {};
-  std::string s(bv->GetPointer(), bv->GetLength());
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\0')) s.pop_back();
-  std::size_t i = 0;
-  while (i < s.size() && s[i] == ' ') ++i;
-  return s.substr(i);
-}
-
-std::string tag_name(std::uint16_t g, std::uint16_t e, const char* name) {
+std::string tag_name(std::uint32_t tag, const char* name) {
   char buf[96];
-  std::snprintf(buf, sizeof buf, "%s (%04x,%04x)", name, g, e);
+  std::snprintf(buf, sizeof buf, "%s (%04x,%04x)", name, unsigned(tag >> 16), unsigned(tag & 0xffff));
   return buf;
 }
 
 // Backslash-separated decimal strings (DS, IS); throws naming the file and the element.
-std::vector<double> numbers(const gdcm::DataSet& ds, std::uint16_t g, std::uint16_t e, const char* name,
-                            const std::string& path) {
-  const std::string s = text(ds, g, e);
+std::vector<double> numbers(const DicomItem& item, std::uint32_t tag, const char* name, const std::string& path) {
+  const std::string s = dicom_text(item.find(tag));
   std::vector<double> out;
   if (s.empty()) return out;
   std::size_t start = 0;
@@ -93,27 +72,33 @@ std::vector<double> numbers(const gdcm::DataSet& ds, std::uint16_t g, std::uint1
     double v = 0;
     const auto [end, ec] = std::from_chars(tok.data(), tok.data() + tok.size(), v);
     if (tok.empty() || ec != std::errc() || end != tok.data() + tok.size() || !std::isfinite(v))
-      throw Error(path, tag_name(g, e, name) + ": '" + s + "' is not a list of numbers");
+      throw Error(path, tag_name(tag, name) + ": '" + s + "' is not a list of numbers");
     out.push_back(v);
     start = i + 1;
   }
   return out;
 }
 
-std::optional<double> number(const gdcm::DataSet& ds, std::uint16_t g, std::uint16_t e, const char* name,
-                             const std::string& path) {
-  const auto v = numbers(ds, g, e, name, path);
+std::optional<double> number(const DicomItem& item, std::uint32_t tag, const char* name, const std::string& path) {
+  const auto v = numbers(item, tag, name, path);
   if (v.empty()) return std::nullopt;
   return v[0];
 }
 
-// US (unsigned short) in host order, as GDCM hands binary values over.
-std::optional<int> ushort(const gdcm::DataSet& ds, std::uint16_t g, std::uint16_t e) {
-  const gdcm::ByteValue* bv = bytes_of(ds, g, e);
-  if (!bv || !bv->GetPointer() || bv->GetLength() < 2) return std::nullopt;
-  std::uint16_t v;
-  std::memcpy(&v, bv->GetPointer(), 2);
-  return int(v);
+// The first item of sequence `seq` in `item`, or nullptr.
+const DicomItem* first_item(const DicomItem* item, std::uint32_t seq) {
+  if (!item) return nullptr;
+  const DicomElement* e = item->find(seq);
+  return e && e->sequence && !e->items.empty() ? &e->items.front() : nullptr;
+}
+
+// The item holding `tag` for a multi-frame file: the top level, else the Shared Functional
+// Groups' macro `macro`, else the first frame's (PS3.3 C.7.6.16).
+const DicomItem* functional(const DicomDataSet& ds, std::uint32_t macro, std::uint32_t tag) {
+  if (ds.root.find(tag)) return &ds.root;
+  for (std::uint32_t groups : {dicom_tag(0x5200, 0x9229), dicom_tag(0x5200, 0x9230)})
+    if (const DicomItem* m = first_item(first_item(&ds.root, groups), macro); m && m->find(tag)) return m;
+  return &ds.root;
 }
 
 // ---- one file ---------------------------------------------------------------------------------
@@ -132,7 +117,7 @@ Kind sniff(const std::string& path) {
   ::close(f.fd);
   if (got == 132 && std::memcmp(head + 128, "DICM", 4) == 0) return Kind::Part10;
   // No preamble: an ACR-NEMA style file starts with an element of group 0002 or 0008
-  // (little-endian), which GDCM may still read.
+  // (little-endian), which may still be read.
   if (got >= 8 && head[1] == 0 && (head[0] == 0x08 || head[0] == 0x02) && head[3] == 0) return Kind::MaybeDicom;
   return Kind::NotDicom;
 }
@@ -144,17 +129,14 @@ struct FileResult {
   std::string error;                    // a broken DICOM file: the one-line message
 };
 
-std::vector<std::string> directory_references(const gdcm::DataSet& ds, const std::string& dir_path) {
+std::vector<std::string> directory_references(const DicomItem& root, const std::string& dir_path) {
   std::vector<std::string> out;
-  const gdcm::Tag seq_tag(0x0004, 0x1220);
-  if (!ds.FindDataElement(seq_tag)) return out;
-  gdcm::SmartPointer<gdcm::SequenceOfItems> sq = ds.GetDataElement(seq_tag).GetValueAsSQ();
-  if (!sq) return out;
+  const DicomElement* seq = root.find(dicom_tag(0x0004, 0x1220));
+  if (!seq) return out;
   const fs::path base = fs::path(dir_path).parent_path();
-  for (gdcm::SequenceOfItems::SizeType i = 1; i <= sq->GetNumberOfItems(); ++i) {
-    const gdcm::DataSet& item = sq->GetItem(i).GetNestedDataSet();
-    if (lower(text(item, 0x0004, 0x1430)) != "image") continue;
-    const std::string id = text(item, 0x0004, 0x1500);
+  for (const DicomItem& item : seq->items) {
+    if (lower(dicom_text(item.find(dicom_tag(0x0004, 0x1430)))) != "image") continue;
+    const std::string id = dicom_text(item.find(dicom_tag(0x0004, 0x1500)));
     if (id.empty()) continue;
     fs::path p = base;
     std::size_t start = 0;
@@ -169,142 +151,152 @@ std::vector<std::string> directory_references(const gdcm::DataSet& ds, const std
   return out;
 }
 
+// Reads the file's data set (dicom_dataset.h); "" or the message naming the file.
+std::string parse_file(const std::string& path, bool part10, DicomDataSet& ds) {
+  const RegularFile f = open_regular_file(path);
+  std::string bad = parse_dicom(f.fd, f.size, part10, ds);
+  ::close(f.fd);
+  return bad.empty() ? bad : path + ": not a readable DICOM file (" + bad + ")";
+}
+
 FileResult read_header(const std::string& path) {
   FileResult r;
   const Kind kind = sniff(path);
   if (kind == Kind::NotDicom) return r;
   try {
-    FdInputStream in(path);
-    // Before GDCM sees the file: no stated length may run past its end (dicom_lengths.h). The
-    // walk also reads the meta group's transfer syntax: GDCM refuses to parse a file whose
-    // syntax it does not know, and the message should say that rather than "cannot parse".
-    std::string meta_syntax;
-    if (const std::string bad = check_dicom_lengths(in.fd(), in.size(), kind == Kind::Part10, &meta_syntax);
-        !bad.empty()) {
-      r.error = path + ": not a readable DICOM file (" + bad + ")";
+    DicomDataSet ds;
+    if (std::string bad = parse_file(path, kind == Kind::Part10, ds); !bad.empty()) {
+      if (kind == Kind::Part10) r.error = std::move(bad);  // a part-10-less file may be anything
       return r;
     }
-    const GdcmGuard guard(path);  // an abort() inside GDCM becomes one line naming this file
-    gdcm::Reader reader;
-    reader.SetStream(in);
-    std::set<gdcm::Tag> skip;
-    skip.insert(gdcm::Tag(0x7fe0, 0x0010));
-    bool ok = false;
-    try {
-      ok = reader.ReadUpToTag(gdcm::Tag(0x7fe0, 0x0010), skip);
-    } catch (...) {
-      ok = false;
-    }
-    if (!ok) {
-      if (kind == Kind::Part10) {
-        if (!meta_syntax.empty() &&
-            gdcm::TransferSyntax::GetTSType(meta_syntax.c_str()) == gdcm::TransferSyntax::TS_END)
-          r.error = path + ": unknown transfer syntax '" + meta_syntax + "' (GDCM cannot decode it)";
-        else r.error = path + ": not a readable DICOM file (GDCM cannot parse its header)";
-      }
-      return r;
-    }
-    const gdcm::File& file = reader.GetFile();
-    const gdcm::DataSet& ds = file.GetDataSet();
-    const gdcm::FileMetaInformation& meta = file.GetHeader();
+    const DicomItem& root = ds.root;
+    const auto tag = [](std::uint16_t g, std::uint16_t e) { return dicom_tag(g, e); };
+    const auto ushort = [&](std::uint32_t t) -> std::optional<int> {
+      int v = 0;
+      if (!dicom_ushort(root.find(t), ds.big_endian, v)) return std::nullopt;
+      return v;
+    };
     DicomHeader& h = r.header;
     h.path = path;
-    h.file_size = in.size();
-    h.sop_class = text(ds, 0x0008, 0x0016);
-    if (h.sop_class.empty()) h.sop_class = text(meta, 0x0002, 0x0002);
-    if (h.sop_class == kDirectorySopClass || ds.FindDataElement(gdcm::Tag(0x0004, 0x1220))) {
+    h.file_size = ds.file_size;
+    h.sop_class = dicom_text(root.find(tag(0x0008, 0x0016)));
+    if (h.sop_class.empty()) h.sop_class = dicom_text(ds.meta.find(tag(0x0002, 0x0002)));
+    if (h.sop_class == kDirectorySopClass || root.find(tag(0x0004, 0x1220))) {
       r.kind = FileResult::Directory;
-      r.referenced = directory_references(ds, path);
+      r.referenced = directory_references(root, path);
       return r;
     }
-    const auto rows = ushort(ds, 0x0028, 0x0010), cols = ushort(ds, 0x0028, 0x0011);
+    const auto rows = ushort(tag(0x0028, 0x0010)), cols = ushort(tag(0x0028, 0x0011));
     if (!rows || !cols) return r;  // not an image (report, presentation state, ...)
 
-    h.transfer_syntax = text(meta, 0x0002, 0x0010);
-    const gdcm::TransferSyntax ts = meta.GetDataSetTransferSyntax();
-    if (h.transfer_syntax.empty() && ts.IsValid()) h.transfer_syntax = ts.GetString();
-    if (!ts.IsValid() || gdcm::TransferSyntax::GetTSType(h.transfer_syntax.c_str()) == gdcm::TransferSyntax::TS_END) {
-      r.error = path + ": unknown transfer syntax '" + h.transfer_syntax + "' (GDCM cannot decode it)";
+    h.transfer_syntax = ds.transfer_syntax;
+    if (h.transfer_syntax.empty())  // no meta group: the encoding the parse found
+      h.transfer_syntax = ds.explicit_vr ? "1.2.840.10008.1.2.1" : "1.2.840.10008.1.2";
+    if (!transfer_syntax_is_supported(h.transfer_syntax)) {
+      r.error = path + ": transfer syntax '" + h.transfer_syntax + "' is not supported (vos decodes " +
+                "native, deflated, JPEG, JPEG-LS, JPEG 2000 and RLE data)";
       return r;
     }
-    h.series_uid = text(ds, 0x0020, 0x000e);
-    h.series_description = text(ds, 0x0008, 0x103e);
-    h.modality = text(ds, 0x0008, 0x0060);
-    h.photometric = text(ds, 0x0028, 0x0004);
-    h.rescale_type = text(ds, 0x0028, 0x1054);
+    h.big_endian = ds.big_endian;
+    h.deflated = ds.deflated;
+    h.series_uid = dicom_text(root.find(tag(0x0020, 0x000e)));
+    h.series_description = dicom_text(root.find(tag(0x0008, 0x103e)));
+    h.modality = dicom_text(root.find(tag(0x0008, 0x0060)));
+    h.photometric = dicom_text(root.find(tag(0x0028, 0x0004)));
     // Integer strings (IS) that are not whole numbers in range are treated as absent: they
     // only label the series, and a cast of 1e30 to an integer would be undefined.
-    const auto whole = [&](std::uint16_t g, std::uint16_t e, const char* name) -> std::int64_t {
-      const auto v = number(ds, g, e, name, path);
+    const auto whole = [&](std::uint32_t t, const char* name) -> std::int64_t {
+      const auto v = number(root, t, name, path);
       return v && *v == std::floor(*v) && std::fabs(*v) < 9.0e15 ? std::int64_t(*v) : -1;
     };
-    h.series_number = whole(0x0020, 0x0011, "SeriesNumber");
-    h.instance_number = whole(0x0020, 0x0013, "InstanceNumber");
-    h.acquisition_number = whole(0x0020, 0x0012, "AcquisitionNumber");
+    h.series_number = whole(tag(0x0020, 0x0011), "SeriesNumber");
+    h.instance_number = whole(tag(0x0020, 0x0013), "InstanceNumber");
+    h.acquisition_number = whole(tag(0x0020, 0x0012), "AcquisitionNumber");
     h.rows = *rows;
     h.columns = *cols;
-    if (const auto v = number(ds, 0x0028, 0x0008, "NumberOfFrames", path)) {
-      if (*v < 1 || *v > 1e6) throw Error(path, "NumberOfFrames (0028,0008): " + std::to_string(*v) + " is invalid");
+    if (const auto v = number(root, tag(0x0028, 0x0008), "NumberOfFrames", path)) {
+      if (*v < 1 || *v > 1e6 || *v != std::floor(*v))
+        throw Error(path, "NumberOfFrames (0028,0008): '" + dicom_text(root.find(tag(0x0028, 0x0008))) +
+                              "' is not a whole number from 1 to 1000000");
       h.frames = int(*v);
     }
-    h.samples_per_pixel = ushort(ds, 0x0028, 0x0002).value_or(1);
-    h.bits_allocated = ushort(ds, 0x0028, 0x0100).value_or(0);
-    h.bits_stored = ushort(ds, 0x0028, 0x0101).value_or(h.bits_allocated);
-    h.pixel_representation = ushort(ds, 0x0028, 0x0103).value_or(0);
-    h.high_bit = ushort(ds, 0x0028, 0x0102).value_or(h.bits_stored - 1);
+    h.samples_per_pixel = ushort(tag(0x0028, 0x0002)).value_or(1);
+    h.bits_allocated = ushort(tag(0x0028, 0x0100)).value_or(0);
+    h.bits_stored = ushort(tag(0x0028, 0x0101)).value_or(h.bits_allocated);
+    h.pixel_representation = ushort(tag(0x0028, 0x0103)).value_or(0);
+    h.high_bit = ushort(tag(0x0028, 0x0102)).value_or(h.bits_stored - 1);
 
-    const auto ipp = numbers(ds, 0x0020, 0x0032, "ImagePositionPatient", path);
+    // Enhanced multi-frame files keep these in functional group macros (PS3.3 C.7.6.16.2).
+    const std::uint32_t measures = tag(0x0028, 0x9110), plane_orientation = tag(0x0020, 0x9116),
+                        plane_position = tag(0x0020, 0x9113), value_transform = tag(0x0028, 0x9145);
+    const auto ipp_tag = tag(0x0020, 0x0032), iop_tag = tag(0x0020, 0x0037);
+    const auto ipp = numbers(*functional(ds, plane_position, ipp_tag), ipp_tag, "ImagePositionPatient", path);
     if (!ipp.empty()) {
       if (ipp.size() != 3)
         throw Error(path, "ImagePositionPatient (0020,0032): expected 3 numbers, got " + std::to_string(ipp.size()));
       h.has_position = true;
       h.position = glm::dvec3(ipp[0], ipp[1], ipp[2]);
     }
-    const auto iop = numbers(ds, 0x0020, 0x0037, "ImageOrientationPatient", path);
+    const DicomItem& iop_item = *functional(ds, plane_orientation, iop_tag);
+    const auto iop = numbers(iop_item, iop_tag, "ImageOrientationPatient", path);
     if (!iop.empty()) {
       if (iop.size() != 6)
         throw Error(path, "ImageOrientationPatient (0020,0037): expected 6 numbers, got " + std::to_string(iop.size()));
       const glm::dvec3 a(iop[0], iop[1], iop[2]), b(iop[3], iop[4], iop[5]);
       const double la = glm::length(a), lb = glm::length(b);
       if (!(la > 0.5 && la < 1.5 && lb > 0.5 && lb < 1.5) || std::fabs(glm::dot(a, b)) / (la * lb) > 0.01)
-        throw Error(path, "ImageOrientationPatient (0020,0037): '" + text(ds, 0x0020, 0x0037) +
+        throw Error(path, "ImageOrientationPatient (0020,0037): '" + dicom_text(iop_item.find(iop_tag)) +
                               "' is not two perpendicular unit vectors");
       h.has_orientation = true;
       h.row_dir = a / la;
       h.col_dir = b / lb;
     }
-    auto ps = numbers(ds, 0x0028, 0x0030, "PixelSpacing", path);
-    if (ps.empty()) ps = numbers(ds, 0x0018, 0x1164, "ImagerPixelSpacing", path);
+    const auto ps_tag = tag(0x0028, 0x0030);
+    const DicomItem& ps_item = *functional(ds, measures, ps_tag);
+    auto ps = numbers(ps_item, ps_tag, "PixelSpacing", path);
+    if (ps.empty()) ps = numbers(root, tag(0x0018, 0x1164), "ImagerPixelSpacing", path);
     if (!ps.empty()) {
       if (ps.size() != 2 || !(ps[0] > 0) || !(ps[1] > 0))
-        throw Error(path, "PixelSpacing (0028,0030): '" + text(ds, 0x0028, 0x0030) + "' must be two numbers > 0");
+        throw Error(path,
+                    "PixelSpacing (0028,0030): '" + dicom_text(ps_item.find(ps_tag)) + "' must be two numbers > 0");
       h.has_pixel_spacing = true;
       h.row_spacing = ps[0];
       h.column_spacing = ps[1];
     }
-    if (const auto v = number(ds, 0x0028, 0x1053, "RescaleSlope", path)) {
+    const auto slope_tag = tag(0x0028, 0x1053), intercept_tag = tag(0x0028, 0x1052), type_tag = tag(0x0028, 0x1054);
+    if (const auto v = number(*functional(ds, value_transform, slope_tag), slope_tag, "RescaleSlope", path)) {
       if (*v == 0) throw Error(path, "RescaleSlope (0028,1053) is 0");
       h.slope = *v;
     }
-    if (const auto v = number(ds, 0x0028, 0x1052, "RescaleIntercept", path)) h.intercept = *v;
-    if (const auto v = number(ds, 0x0018, 0x1120, "GantryDetectorTilt", path)) h.gantry_tilt = *v;
+    if (const auto v = number(*functional(ds, value_transform, intercept_tag), intercept_tag, "RescaleIntercept", path))
+      h.intercept = *v;
+    h.rescale_type = dicom_text(functional(ds, value_transform, type_tag)->find(type_tag));
+    if (const auto v = number(root, tag(0x0018, 0x1120), "GantryDetectorTilt", path)) h.gantry_tilt = *v;
+    const auto spacing_tag = tag(0x0018, 0x0088), thickness_tag = tag(0x0018, 0x0050);
+    if (const auto v = number(*functional(ds, measures, spacing_tag), spacing_tag, "SpacingBetweenSlices", path))
+      h.slice_spacing = std::fabs(*v);
+    if (const auto v = number(*functional(ds, measures, thickness_tag), thickness_tag, "SliceThickness", path))
+      h.slice_thickness = std::fabs(*v);
 
-    // The reader stopped at the pixel data value (its header read, its value skipped), or
-    // at the end of the file when there is none.
-    const std::streamoff pos = in.good() ? std::streamoff(in.tellg()) : std::streamoff(-1);
-    if (pos >= 8 && std::uint64_t(pos) <= h.file_size) {
-      unsigned char lenb[4];
-      in.seekg(pos - 4);
-      in.read(reinterpret_cast<char*>(lenb), 4);
-      if (in.good()) {
-        const bool be = ts == gdcm::TransferSyntax::ExplicitVRBigEndian;
-        std::uint32_t len =
-            be ? (std::uint32_t(lenb[0]) << 24 | std::uint32_t(lenb[1]) << 16 | std::uint32_t(lenb[2]) << 8 | lenb[3])
-               : (std::uint32_t(lenb[3]) << 24 | std::uint32_t(lenb[2]) << 16 | std::uint32_t(lenb[1]) << 8 | lenb[0]);
-        h.has_pixel_data = len != 0;
-        h.pixel_data_offset = std::uint64_t(pos);
-        h.pixel_data_length = len;
+    // Multi-frame: each frame's position, when every frame states one.
+    if (h.frames > 1) {
+      if (const DicomElement* per = root.find(tag(0x5200, 0x9230)); per && int(per->items.size()) == h.frames) {
+        for (const DicomItem& frame : per->items) {
+          const DicomItem* pp = first_item(&frame, plane_position);
+          const auto v = pp ? numbers(*pp, ipp_tag, "ImagePositionPatient", path) : std::vector<double>{};
+          if (v.size() != 3) {
+            h.frame_positions.clear();
+            break;
+          }
+          h.frame_positions.emplace_back(v[0], v[1], v[2]);
+        }
       }
+    }
+    if (ds.has_pixel_data) {
+      h.has_pixel_data = ds.encapsulated || ds.pixel_length != 0;
+      h.pixel_data_offset = ds.pixel_offset;
+      h.pixel_data_length = ds.encapsulated ? kDicomUndefined : ds.pixel_length;
+      for (const DicomFragment& fr : ds.fragments) h.fragments.emplace_back(fr.offset, fr.length);
     }
     r.kind = FileResult::Image;
   } catch (const Error& e) {
@@ -363,32 +355,105 @@ DicomScan collect(const std::string& input, const std::vector<std::string>& file
   return s;
 }
 
-std::string stored_name(const DicomHeader& h) {
-  return std::string(h.pixel_representation ? "int" : "uint") + std::to_string(h.bits_allocated);
+// Closes a descriptor on every path out.
+struct FdCloser {
+  int fd;
+  ~FdCloser() { ::close(fd); }
+};
+
+// Reads n bytes at off; false if the file ends first.
+bool pread_all(int fd, void* dst, std::size_t n, std::uint64_t off, std::size_t& done) {
+  done = 0;
+  auto* out = static_cast<unsigned char*>(dst);
+  while (done < n) {
+    const ssize_t got = ::pread(fd, out + done, n - done, static_cast<off_t>(off + done));
+    if (got < 0 && errno == EINTR) continue;
+    if (got <= 0) return false;
+    done += std::size_t(got);
+  }
+  return true;
 }
 
-// Decoding through gdcm::ImageReader (any transfer syntax GDCM knows).
-std::string decode_with_gdcm(const DicomHeader& h, std::byte* dst, std::size_t bytes) {
+gdcm::TransferSyntax::TSType gdcm_syntax(const std::string& uid) {
+  return gdcm::TransferSyntax::GetTSType(uid.c_str());
+}
+
+// Encapsulated pixel data through GDCM's codecs: the fragments are read here and handed over
+// as a gdcm::Image, so GDCM's file parser never runs (dicom_dataset.h says why).
+// RLE Lossless by vos itself (io/dicom_rle.h says why): one fragment per frame.
+std::string decode_rle(const DicomHeader& h, int fd, std::byte* dst, std::size_t bytes) {
+  const std::size_t frames = std::size_t(h.frames), pixels = std::size_t(h.rows) * std::size_t(h.columns);
+  const int bpp = h.bits_allocated / 8;
+  if (h.fragments.size() != frames)
+    return h.path + ": RLE pixel data in " + std::to_string(h.fragments.size()) + " fragments for " +
+           std::to_string(frames) + " frames (PS3.5 A.4.2: one per frame)";
+  if (bytes != frames * pixels * std::size_t(bpp))
+    return h.path + ": RLE pixel data: " + std::to_string(bytes) + " bytes expected for " + std::to_string(frames) +
+           " frames";
+  std::vector<std::uint8_t> buf;
+  for (std::size_t k = 0; k < frames; ++k) {
+    const auto [offset, length] = h.fragments[k];
+    buf.resize(length);
+    std::size_t got = 0;
+    if (!pread_all(fd, buf.data(), length, offset, got))
+      return h.path + ": truncated: a pixel data fragment needs " + std::to_string(length) + " bytes from byte " +
+             std::to_string(offset) + ", the file has " + std::to_string(offset + got);
+    if (std::string bad = decode_rle_frame(buf, pixels, bpp, dst + k * pixels * std::size_t(bpp)); !bad.empty())
+      return h.path + ": cannot decode its pixel data (frame " + std::to_string(k + 1) + ": " + bad + ")";
+  }
+  return {};
+}
+
+std::string decode_encapsulated(const DicomHeader& h, std::byte* dst, std::size_t bytes) {
+  const std::string what = transfer_syntax_name(h.transfer_syntax);
+  if (h.fragments.empty()) return h.path + ": its encapsulated pixel data (" + what + ") holds no fragment";
   try {
-    FdInputStream in(h.path);
+    const RegularFile f = open_regular_file(h.path);
+    const FdCloser closer{f.fd};
+    if (h.transfer_syntax == "1.2.840.10008.1.2.5") return decode_rle(h, f.fd, dst, bytes);
+    gdcm::SmartPointer<gdcm::SequenceOfFragments> seq = new gdcm::SequenceOfFragments;
+    std::vector<char> buf;
+    for (const auto& [offset, length] : h.fragments) {
+      buf.assign(std::size_t(length) + (length % 2), 0);  // an odd fragment padded, as PS3.5 A.4 requires
+      std::size_t got = 0;
+      if (!pread_all(f.fd, buf.data(), length, offset, got))
+        return h.path + ": truncated: a pixel data fragment needs " + std::to_string(length) + " bytes from byte " +
+               std::to_string(offset) + ", the file has " + std::to_string(offset + got);
+      // A frame's codestream header must agree with the DICOM header before GDCM sees it
+      // (io/dicom_codestream.h): the first fragment starts a frame, and so does every one when
+      // there is one fragment per frame.
+      const std::size_t k = seq->GetNumberOfFragments();
+      if (k == 0 || h.fragments.size() == std::size_t(h.frames)) {
+        const std::string bad = check_codestream(std::span(reinterpret_cast<const std::uint8_t*>(buf.data()), length),
+                                                 h.transfer_syntax, h.rows, h.columns, h.bits_allocated);
+        if (!bad.empty())
+          return h.path + ": cannot decode its pixel data (" + what + ", frame " + std::to_string(k + 1) + ": " + bad +
+                 ")";
+      }
+      gdcm::Fragment frag;
+      frag.SetByteValue(buf.data(), gdcm::VL(std::uint32_t(buf.size())));
+      seq->AddFragment(frag);
+    }
+    gdcm::DataElement pixels(gdcm::Tag(0x7fe0, 0x0010));
+    pixels.SetVR(gdcm::VR::OB);
+    pixels.SetValue(*seq);
     const GdcmGuard guard(h.path);
-    gdcm::ImageReader r;
-    r.SetStream(in);
-    if (!r.Read()) return h.path + ": cannot read its pixel data (GDCM could not parse the file)";
-    const gdcm::Image& im = r.GetImage();
-    const gdcm::PixelFormat& pf = im.GetPixelFormat();
-    if (int(im.GetDimension(0)) != h.columns || int(im.GetDimension(1)) != h.rows)
-      return h.path + ": the decoded image is " + std::to_string(im.GetDimension(0)) + "x" +
-             std::to_string(im.GetDimension(1)) + ", its header says " + std::to_string(h.columns) + "x" +
-             std::to_string(h.rows);
-    if (pf.GetSamplesPerPixel() != 1) return h.path + ": decoded to colour pixels, expected grey-scale";
+    gdcm::Image im;
+    im.SetNumberOfDimensions(h.frames > 1 ? 3 : 2);
+    im.SetDimension(0, unsigned(h.columns));
+    im.SetDimension(1, unsigned(h.rows));
+    if (h.frames > 1) im.SetDimension(2, unsigned(h.frames));
+    im.SetPixelFormat(gdcm::PixelFormat(1, std::uint16_t(h.bits_allocated), std::uint16_t(h.bits_stored),
+                                        std::uint16_t(h.high_bit), std::uint16_t(h.pixel_representation)));
+    im.SetPhotometricInterpretation(h.photometric == "MONOCHROME1" ? gdcm::PhotometricInterpretation::MONOCHROME1
+                                                                   : gdcm::PhotometricInterpretation::MONOCHROME2);
+    im.SetTransferSyntax(gdcm::TransferSyntax(gdcm_syntax(h.transfer_syntax)));
+    im.SetDataElement(pixels);
     if (im.GetBufferLength() != bytes)
-      return h.path + ": decoded pixel data has " + std::to_string(im.GetBufferLength()) + " bytes, expected " +
-             std::to_string(bytes) + " (" + std::to_string(h.columns) + "x" + std::to_string(h.rows) + " " +
-             stored_name(h) + ")";
+      return h.path + ": decoded pixel data would have " + std::to_string(im.GetBufferLength()) + " bytes, expected " +
+             std::to_string(bytes);
     if (!im.GetBuffer(reinterpret_cast<char*>(dst)))
-      return h.path + ": cannot decode its pixel data (" + transfer_syntax_name(h.transfer_syntax) +
-             "; truncated or corrupt)";
+      return h.path + ": cannot decode its pixel data (" + what + "; truncated or corrupt)";
   } catch (const Error& e) {
     return e.what();
   } catch (const std::exception& e) {
@@ -399,12 +464,24 @@ std::string decode_with_gdcm(const DicomHeader& h, std::byte* dst, std::size_t b
   return {};
 }
 
-// Clears (unsigned) or sign-extends (signed) the bits above BitsStored, in place.
-template <class U> void clean_high_bits(U* p, std::size_t n, int bits_stored, bool is_signed) {
-  const U mask = U((U(1) << bits_stored) - 1);
-  const U sign = U(U(1) << (bits_stored - 1));
+// Native pixels in place: byte order, then HighBit / BitsStored (the stored bits moved to the
+// bottom, the bits above them cleared or, for signed data, copies of the sign bit).
+template <class U> void native_to_host(U* p, std::size_t n, const DicomHeader& h) {
+  const int bits = int(sizeof(U) * 8);
+  const int stored = std::clamp(h.bits_stored, 1, bits);
+  const int shift = std::clamp(h.high_bit + 1 - stored, 0, bits - stored);
+  const bool swap = h.big_endian && sizeof(U) > 1;
+  if (!swap && shift == 0 && stored == bits) return;
+  const U mask = stored == bits ? U(~U(0)) : U((U(1) << stored) - 1);
+  const U sign = U(U(1) << (stored - 1));
+  const bool is_signed = h.pixel_representation != 0;
   for (std::size_t i = 0; i < n; ++i) {
-    U v = U(p[i] & mask);
+    U v = p[i];
+    if (swap) {
+      if constexpr (sizeof(U) == 2) v = U(v >> 8 | v << 8);
+      if constexpr (sizeof(U) == 4) v = __builtin_bswap32(v);
+    }
+    v = U(U(v >> shift) & mask);
     if (is_signed && (v & sign)) v = U(v | U(~mask));
     p[i] = v;
   }
@@ -412,32 +489,37 @@ template <class U> void clean_high_bits(U* p, std::size_t n, int bits_stored, bo
 
 }  // namespace
 
-std::string decode_pixels(const DicomHeader& h, std::byte* dst, std::size_t bytes, bool direct) {
-  const bool native = h.transfer_syntax == "1.2.840.10008.1.2" || h.transfer_syntax == "1.2.840.10008.1.2.1";
-  const bool simple = (h.bits_allocated == 8 || h.bits_allocated == 16) && h.bits_stored >= 1 &&
-                      h.bits_stored <= h.bits_allocated && h.high_bit == h.bits_stored - 1;
-  if (!(direct && native && simple && h.pixel_data_length != 0xffffffffu && h.pixel_data_length >= bytes))
-    return decode_with_gdcm(h, dst, bytes);
+std::string decode_pixels(const DicomHeader& h, std::byte* dst, std::size_t bytes) {
+  if (h.bits_allocated != 8 && h.bits_allocated != 16 && h.bits_allocated != 32)
+    return h.path + ": BitsAllocated " + std::to_string(h.bits_allocated) + " is not supported (8, 16 and 32 are)";
+  if (h.pixel_data_length == kDicomUndefined) return decode_encapsulated(h, dst, bytes);
+  if (h.pixel_data_length < bytes)
+    return h.path + ": truncated: the pixel data holds " + std::to_string(h.pixel_data_length) + " bytes, " +
+           std::to_string(bytes) + " are needed";
   try {
-    const RegularFile f = open_regular_file(h.path);
-    std::size_t done = 0;
-    while (done < bytes) {
-      const ssize_t got = ::pread(f.fd, dst + done, bytes - done, static_cast<off_t>(h.pixel_data_offset + done));
-      if (got < 0 && errno == EINTR) continue;
-      if (got <= 0) break;
-      done += std::size_t(got);
+    if (h.deflated) {  // the pixels are in the inflated data set: parse it again to get them
+      DicomDataSet ds;
+      if (std::string bad = parse_file(h.path, h.file_size >= 132 && sniff(h.path) == Kind::Part10, ds); !bad.empty())
+        return bad;
+      if (!ds.has_pixel_data || ds.encapsulated || ds.pixel_offset > ds.inflated.size() ||
+          ds.inflated.size() - ds.pixel_offset < bytes)
+        return h.path + ": truncated: the inflated pixel data is shorter than " + std::to_string(bytes) + " bytes";
+      std::memcpy(dst, ds.inflated.data() + ds.pixel_offset, bytes);
+    } else {
+      const RegularFile f = open_regular_file(h.path);
+      const FdCloser closer{f.fd};
+      std::size_t done = 0;
+      if (!pread_all(f.fd, dst, bytes, h.pixel_data_offset, done))
+        return h.path + ": truncated: the pixel data needs " + std::to_string(bytes) + " bytes from byte " +
+               std::to_string(h.pixel_data_offset) + ", the file has " + std::to_string(h.pixel_data_offset + done);
     }
-    ::close(f.fd);
-    if (done < bytes)
-      return h.path + ": truncated: the pixel data needs " + std::to_string(bytes) + " bytes from byte " +
-             std::to_string(h.pixel_data_offset) + ", the file has " + std::to_string(h.pixel_data_offset + done);
   } catch (const Error& e) {
     return e.what();
   }
-  if (h.bits_stored < h.bits_allocated) {
-    const bool s = h.pixel_representation != 0;
-    if (h.bits_allocated == 16) clean_high_bits(reinterpret_cast<std::uint16_t*>(dst), bytes / 2, h.bits_stored, s);
-    else clean_high_bits(reinterpret_cast<std::uint8_t*>(dst), bytes, h.bits_stored, s);
+  switch (h.bits_allocated) {
+    case 8: native_to_host(reinterpret_cast<std::uint8_t*>(dst), bytes, h); break;
+    case 16: native_to_host(reinterpret_cast<std::uint16_t*>(dst), bytes / 2, h); break;
+    default: native_to_host(reinterpret_cast<std::uint32_t*>(dst), bytes / 4, h); break;
   }
   return {};
 }
@@ -526,6 +608,11 @@ std::string transfer_syntax_name(const std::string& uid) {
   for (const Name& n : kNames)
     if (uid == n.uid) return std::string(n.name) + " (" + uid + ")";
   return uid;
+}
+
+bool transfer_syntax_is_supported(const std::string& uid) {
+  // Every name below: native (vos), deflated (vos + zlib), the rest GDCM's codecs.
+  return transfer_syntax_name(uid) != uid;
 }
 
 bool transfer_syntax_is_compressed(const std::string& uid) {

@@ -1,5 +1,7 @@
 #pragma once
-// DICOM, part 1: finding the files of a series and reading their headers (through GDCM).
+// DICOM, part 1: finding the files of a series and reading their headers (io/dicom_dataset.h,
+// vos's own parser), and decoding their pixels (native data by vos, compressed data by GDCM's
+// codecs on the fragments vos hands them: GDCM never parses a file).
 //
 // Inputs (io/dicom_reader.h decides what to do with the result):
 //   a folder     every regular file below it (sub-folders to depth 8, symbolic links to
@@ -15,18 +17,22 @@
 // Per file (in parallel, results in file-name order so the outcome never depends on the
 // thread count): the first 132 bytes decide whether it can be DICOM ("DICM" at 128, or a
 // part-10-less file starting with group 0008 or 0002); anything else is skipped as
-// "not DICOM". GDCM then reads the header up to the pixel data — never the pixel data
-// itself — through a stream on a descriptor from open_regular_file(). Files that parse but
-// are not images (a DICOMDIR, structured reports, presentation states: no Rows/Columns, or
-// a Media Storage Directory SOP class) are skipped as "not an image". A file with the "DICM"
-// magic that GDCM cannot parse, or whose transfer syntax is unknown, is an error naming the
-// file: it claims to be DICOM and is broken.
+// "not DICOM". The header is parsed up to the pixel data — never the pixel data itself —
+// through pread()s on a descriptor from open_regular_file(). Files that parse but are not
+// images (a DICOMDIR, structured reports, presentation states: no Rows/Columns, or a Media
+// Storage Directory SOP class) are skipped as "not an image". A file with the "DICM" magic
+// that does not parse, or whose transfer syntax vos cannot decode, is an error naming the
+// file: it claims to be DICOM and is broken (a part-10-less file that does not parse is
+// skipped: it may be anything).
 //
-// Values are parsed here from the raw element bytes (DS/IS/CS/UI/LO strings, US binary in
-// host order as GDCM hands them over) with whole-token checks, never through asserting
-// accessors, so a malformed header gives an error message rather than an abort.
+// Values are parsed from the raw element bytes (DS/IS/CS/UI/LO strings, US binary in the data
+// set's byte order) with whole-token checks. Multi-frame files: the per-frame positions
+// (Per-frame Functional Groups > Plane Position), and the pixel spacing, orientation and
+// rescale of the Shared Functional Groups (or of the first frame's) where the top level has
+// none, as enhanced CT/MR files store them.
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -48,21 +54,26 @@ struct DicomHeader {
   double row_spacing = 1.0;     // PixelSpacing[0]: between rows (along col_dir)
   double column_spacing = 1.0;  // PixelSpacing[1]: between columns (along row_dir)
   double slope = 1.0, intercept = 0.0;
-  double gantry_tilt = 0.0;             // (0018,1120), degrees, as stated
-  std::uint64_t pixel_data_offset = 0;  // where the pixel data value starts
-  std::uint64_t pixel_data_length = 0;  // its stated length (0xFFFFFFFF: encapsulated)
+  double gantry_tilt = 0.0;                 // (0018,1120), degrees, as stated
+  double slice_spacing = 0.0;               // SpacingBetweenSlices (0018,0088), 0 if absent
+  double slice_thickness = 0.0;             // SliceThickness (0018,0050), 0 if absent
+  std::vector<glm::dvec3> frame_positions;  // multi-frame: ImagePositionPatient of each frame
+  bool big_endian = false, deflated = false;
+  std::uint64_t pixel_data_offset = 0;                             // where the pixel data value starts
+  std::uint64_t pixel_data_length = 0;                             // its stated length (0xFFFFFFFF: encapsulated)
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> fragments;  // encapsulated: offset, length
 };
 
 // Decodes one file's pixels into `dst` (rows × columns × frames values of the stored
-// scalar type, `bytes` in all). Native little-endian data (implicit / explicit VR little
-// endian, 8 or 16 bits allocated, HighBit = BitsStored − 1) is read straight from the file
-// into `dst` with one pread() — GDCM would allocate, fill and copy a buffer per slice, which
-// on these machines costs more than the read (fresh pages fault at ~10 µs each) — and bits
-// above BitsStored are cleared (unsigned) or sign-extended (signed), as GDCM's overlay
-// cleanup does. Everything else (big endian, compressed, odd bit layouts) goes through
-// gdcm::ImageReader. `direct` false forces GDCM (tests compare both). Returns "" or a
-// one-line error naming the file.
-std::string decode_pixels(const DicomHeader& h, std::byte* dst, std::size_t bytes, bool direct = true);
+// scalar type, BitsAllocated 8, 16 or 32, `bytes` in all). Native data (implicit / explicit
+// VR little endian, explicit VR big endian, deflated) is read straight from the file into
+// `dst` with one pread() — a decoder that allocates, fills and copies a buffer per slice costs
+// more than the read on these machines (fresh pages fault at ~10 µs each) — then byte-swapped
+// (big endian), shifted down when HighBit > BitsStored − 1, and the bits above BitsStored are
+// cleared (unsigned) or sign-extended (signed), as GDCM and DCMTK do. Encapsulated data
+// (JPEG, JPEG-LS, JPEG 2000, RLE) is decoded by GDCM's codecs from the fragments read here.
+// Returns "" or a one-line error naming the file.
+std::string decode_pixels(const DicomHeader& h, std::byte* dst, std::size_t bytes);
 
 // Outcome of scanning an input.
 struct DicomScan {
@@ -83,6 +94,8 @@ bool has_dicom_magic(const std::string& path);
 // A transfer syntax UID's name, e.g. "JPEG Lossless (1.2.840.10008.1.2.4.70)".
 std::string transfer_syntax_name(const std::string& uid);
 bool transfer_syntax_is_compressed(const std::string& uid);
+// True for the syntaxes decode_pixels() decodes (the names transfer_syntax_name() knows).
+bool transfer_syntax_is_supported(const std::string& uid);
 
 // Silences GDCM's own warning/error printing (vos reports errors itself). Idempotent.
 void quiet_gdcm();

@@ -44,7 +44,8 @@ void install() {
 GdcmGuard::GdcmGuard(const std::string& path)
     : message_(
           "vos: " +
-          std::string(Error(path, "the DICOM library (GDCM) aborted while reading this file: it is malformed").what()) +
+          std::string(
+              Error(path, "the DICOM library (GDCM) aborted while decoding its pixel data: it is corrupt").what()) +
           "\n"),
       previous_(t_message) {
   install();

@@ -1,10 +1,12 @@
 #pragma once
 // Debian's GDCM (3.0.21) is built with assertions, and on some malformed files its readers call
-// abort() (`assert(0 && "Should not happen")`, found by fuzz/fuzz_dicom.cpp; io/dicom_lengths.h
-// refuses the structures known to do it, but not every one can be foreseen). vos cannot recover
+// abort() (`assert(0 && "Should not happen")`, found by fuzz/fuzz_dicom.cpp). vos therefore
+// parses DICOM files itself (io/dicom_dataset.h) and uses GDCM only for its codecs, on the
+// fragments vos hands them; a codec may still assert on a corrupt compressed stream that no
+// pre-check can foresee. vos cannot recover
 // from an abort() inside a library, but it can say what happened: while a GdcmGuard is alive on
 // a thread, a SIGABRT raised on that thread ends the process with exit status 1 and one line
-//   vos: <file>: the DICOM library (GDCM) aborted while reading this file: it is malformed
+//   vos: <file>: the DICOM library (GDCM) aborted while decoding its pixel data: it is corrupt
 // (after GDCM's own assertion message) instead of a core dump and exit 134. Outside a guard, or
 // on another thread, SIGABRT keeps its previous disposition. Reading comes before any output
 // is written, so no temporary file is left behind.

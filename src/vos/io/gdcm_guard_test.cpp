@@ -17,7 +17,7 @@ TEST(GdcmGuardDeathTest, AnAbortInsideTheGuardIsOneLineAndExitOne) {
         std::abort();
       },
       ::testing::ExitedWithCode(1),
-      "vos: /scans/I10: the DICOM library \\(GDCM\\) aborted while reading this file: it is malformed");
+      "vos: /scans/I10: the DICOM library \\(GDCM\\) aborted while decoding its pixel data: it is corrupt");
 }
 
 TEST(GdcmGuardDeathTest, OutsideTheGuardAnAbortStaysAnAbort) {
