@@ -52,6 +52,12 @@ double profile_tolerance_units(const Volume& v, const PrecomputeParams& p) {
   return p.profile_tolerance * (r.max - r.min);
 }
 
+double profile_code_granularity(double tolerance) {
+  double g = 1.0;
+  while (g < 256.0 && 2.0 * g <= 65535.0 * tolerance / 8.0) g *= 2.0;
+  return g;
+}
+
 ProfileEncoder prepare_profile_store(const Volume& v, const MarchVolume& mv, const PrecomputeParams& params,
                                      SampleStore& store) {
   const ValueRange range = v.range();
@@ -67,6 +73,7 @@ ProfileEncoder prepare_profile_store(const Volume& v, const MarchVolume& mv, con
   e.inv_scale = 1.0 / store.intensity_scale;
   e.eps_raw = static_cast<float>(profile_tolerance_units(v, params) / std::abs(v.slope()));
   e.shade = params.record_shading;
+  e.granularity = profile_code_granularity(params.profile_tolerance);
   return e;
 }
 

@@ -38,15 +38,30 @@ namespace vos {
 double profile_tolerance_units(const Volume& v, const PrecomputeParams& params);
 
 // The store's quantization of knot values and the fit tolerance, in raw units.
+//
+// Codes are multiples of `granularity`, a power of two (profile_code_granularity()): the
+// knot values are already fitted within the tolerance ε, so codes finer than a small fraction
+// of ε carry only fitting noise, and that noise is what made the knot values incompressible
+// (16 random-looking bits per knot; zstd kept 91 % of them on the stent). With codes on a
+// power-of-two grid the low byte takes 256/granularity values and the array compresses to
+// about half. The code scale stays (max − min)/65535, so every reader, table and old file is
+// unaffected; only the values written are coarser.
 struct ProfileEncoder {
   double slope = 1.0, intercept = 0.0, offset = 0.0, inv_scale = 1.0;
   float eps_raw = 0.0f;
   bool shade = true;
+  double granularity = 1.0;  // codes are multiples of this (a power of two, 1 … 256)
   std::uint16_t code(float raw) const {
-    const double q = std::round((slope * double(raw) + intercept - offset) * inv_scale);
+    const double q = std::round((slope * double(raw) + intercept - offset) * inv_scale / granularity) * granularity;
     return static_cast<std::uint16_t>(std::clamp(q, 0.0, 65535.0));
   }
 };
+// The granularity for a tolerance of `tolerance` (a fraction of the value range): the
+// largest power of two g ≤ 65535·tolerance/8, at most 256, so that rounding a code to a
+// multiple of g moves a knot by at most g/2 codes ≤ tolerance/16 of the range (at the default
+// 0.01: g = 64, i.e. 1024 levels over the range, an error of at most 1/20 of the tolerance);
+// 1 (every code) for tolerance 0.
+double profile_code_granularity(double tolerance);
 // Sets `store`'s Profile-layout header (layout, value quantization over the volume's range,
 // step, unit; arrays untouched) and returns the matching encoder.
 ProfileEncoder prepare_profile_store(const Volume& v, const MarchVolume& mv, const PrecomputeParams& params,

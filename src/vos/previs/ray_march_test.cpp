@@ -125,6 +125,36 @@ TEST(ProfileCast, StoreIsConsistentAndThreadCountInvariant) {
   EXPECT_LT(s.sample_total() * 3, lattice);
 }
 
+// Knot codes lie on the tolerance's power-of-two grid (profile_code_granularity): at most
+// tolerance/16 of the range from the fitted value, and every code at tolerance 0.
+TEST(ProfileCast, KnotCodesLieOnTheToleranceGrid) {
+  EXPECT_EQ(profile_code_granularity(0.0), 1.0);
+  EXPECT_EQ(profile_code_granularity(0.0001), 1.0);  // 65535·1e-4/8 = 0.8
+  EXPECT_EQ(profile_code_granularity(0.01), 64.0);   // 81.9
+  EXPECT_EQ(profile_code_granularity(0.02), 128.0);
+  EXPECT_EQ(profile_code_granularity(1.0), 256.0);  // capped
+  const Volume v = make_fruit({48, 2, 6});
+  PrecomputeParams p;
+  p.iso = 60.5;
+  p.cones = 2;
+  p.lines_per_cone = 4;
+  for (double tol : {0.0, 0.01, 0.05}) {
+    p.profile_tolerance = tol;
+    const SampleStore s = precompute(v, p).samples;
+    ASSERT_GT(s.sample_total(), 0u);
+    const unsigned g = unsigned(profile_code_granularity(tol));
+    std::size_t off_grid = 0, fine = 0;
+    for (std::uint16_t q : s.intensity) {
+      off_grid += q % g != 0 && q != 65535;
+      fine += q % 64 != 0;
+    }
+    EXPECT_EQ(off_grid, 0u) << tol;
+    if (tol == 0.0) {
+      EXPECT_GT(fine, s.intensity.size() / 2) << "tolerance 0 keeps the full code resolution";
+    }
+  }
+}
+
 TEST(ProfileCast, ToleranceZeroKeepsTheLatticeAndTheEncodingIsTheReferences) {
   const Volume v = make_fruit({48, 2, 6});
   PrecomputeParams p;

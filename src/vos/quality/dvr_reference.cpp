@@ -51,7 +51,7 @@ void DvrReference::set_transfer_function(const TransferFunction& tf, const DvrRe
   lut_a_ = float(vol_->slope() * s);
   lut_b_ = float((vol_->intercept() - lo) * s) + 0.5f;
   if (options.profile) {
-    eps_raw_ = prepare_profile_store(*vol_, mv_, params_, quant_).eps_raw;
+    encoder_ = prepare_profile_store(*vol_, mv_, params_, quant_);
     profile_table_ = profile_dvr_table(quant_, tf);
     if (params_.record_shading) {  // marks "has shade codes" for make_profile_tables, as the model's store
       quant_.shade.assign(1, 0);
@@ -98,13 +98,7 @@ template <class T> RayAccumulator DvrReference::ray_t(const T* voxels, glm::vec3
     shade.resize(n);
     shade_mid.resize(n);
   }
-  ProfileEncoder enc;
-  enc.slope = vol_->slope();
-  enc.intercept = vol_->intercept();
-  enc.offset = quant_.intensity_offset;
-  enc.inv_scale = 1.0 / quant_.intensity_scale;
-  enc.eps_raw = eps_raw_;
-  enc.shade = params_.record_shading;
+  const ProfileEncoder& enc = encoder_;  // the cast's own quantization and tolerance
   const std::uint32_t kn = encode_profile_ray(enc, mv_, sampler, m, values.data(), light, knots.data(), q.data(),
                                               steps.data(), shade.data(), shade_mid.data());
   compose_profile_ray(profile_tables_, q.data(), steps.data(), shade.data(), shade_mid.data(), int(kn), acc);

@@ -42,6 +42,7 @@
 #include "vos/compose/transfer_function.h"
 #include "vos/core/volume.h"
 #include "vos/model/vos_model.h"
+#include "vos/previs/profile_cast.h"
 #include "vos/previs/ray_march.h"
 #include "vos/quality/bvh.h"
 #include "vos/render/camera.h"
@@ -106,7 +107,7 @@ private:
   SampleStore quant_;
   DvrTable profile_table_;
   ProfileTables profile_tables_;
-  float eps_raw_ = 0.0f;
+  ProfileEncoder encoder_;  // prepare_profile_store()'s, as the cast uses it
   bool has_tf_ = false;
 };
 
