@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "vos/core/error.h"
+#include "vos/core/progress.h"
 #include "vos/phantom/body_phantom.h"
 #include "vos/phantom/phantom.h"
 
@@ -168,6 +169,7 @@ Volume load_volume_arg(const std::string& input, const RawFlags& raw, ReadInfo* 
     }
     return v;
   }
+  const Activity step("read " + input);  // every command's read shows on a terminal
   return read_volume(input, raw.read_options(), info);
 }
 

@@ -84,10 +84,7 @@ Command add_dvr_command(CLI::App& app) {
               const Activity step("read volume");
               v = load_model_volume(m, o->input, o->volume, *o->raw, &volume_path);
             } else {
-              {
-                const Activity step("read " + o->input);
-                v = load_volume_arg(o->input, *o->raw);
-              }
+              v = load_volume_arg(o->input, *o->raw);
               if (!o->frame.empty()) {
                 const VosModel m = load_model(o->frame, nullptr, &stored);
                 box = bounds(m.mesh);

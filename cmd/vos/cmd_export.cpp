@@ -23,6 +23,7 @@
 #include "tf_flags.h"
 #include "vos/compose/compose.h"
 #include "vos/core/error.h"
+#include "vos/core/progress.h"
 #include "vos/exchange/view_colors.h"
 #include "vos/exchange/write_mesh.h"
 #include "vos/model/model_file.h"
@@ -73,7 +74,10 @@ Command add_export_command(CLI::App& app) {
             const auto t0 = clock::now();
             LineColors colors;
             std::string tf_json;
-            const VosModel model = load_model(o->model, &colors, &tf_json);
+            const VosModel model = [&] {
+              const Activity step("load " + o->model);
+              return load_model(o->model, &colors, &tf_json);
+            }();
             const Camera camera = frame_camera(o->camera.params, bounds(model.mesh));
             const auto t1 = clock::now();
 
@@ -82,6 +86,7 @@ Command add_export_command(CLI::App& app) {
               colour_source = "the colours stored in the model (from vos recolor)";
             } else {
               const ResolvedTf r = resolve_tf(o->tf, tf_context(model, tf_json, o->model));
+              const Activity step("compose");
               compose_into(model.samples, r.tf, colors);
               colour_source = r.source + (r.placement.empty() ? "" : ", " + r.placement);
             }
@@ -99,7 +104,10 @@ Command add_export_command(CLI::App& app) {
                          "; colours of the view " + view + "; " + colour_source;
             for (char& c : wo.comment)
               if (c == '\n' || c == '\r') c = ' ';
-            write_mesh(o->output, model.mesh, wo);
+            {
+              const Activity step("write " + o->output);
+              write_mesh(o->output, model.mesh, wo);
+            }
             const auto t3 = clock::now();
             std::printf("model %s: %zu vertices, %zu triangles, %d x %d lines (load %.1f ms)\n", o->model.c_str(),
                         model.mesh.vertex_count(), model.mesh.triangle_count(), model.lines.cones,

@@ -83,10 +83,7 @@ std::unique_ptr<Prepared> prepare(const PrecomputeArgs& a) {
   const PrecomputeParams& params = a.params;
   auto p = std::make_unique<Prepared>();
   auto t = clock::now();
-  {
-    const Activity step("read " + a.input);
-    p->volume = load_volume_arg(a.input, *a.raw);
-  }
+  p->volume = load_volume_arg(a.input, *a.raw);
   p->load_ms = ms_since(t);
   try {
     check_iso(p->volume, params);
@@ -229,7 +226,10 @@ void run_local(const PrecomputeArgs& a) {
     }
     m.source_name = p->head.source_name;
     record_source(m, a.input, *a.raw);  // so reference/evaluate/dvr MODEL find the volume
-    save_model(m, a.output);
+    {
+      const Activity step("write " + a.output);
+      save_model(m, a.output);
+    }
     p->timing.cast_ms = ms_since(t) - p->timing.surface_ms - p->timing.simplify_ms - p->timing.lines_ms;  // + write
     const std::uint64_t samples = m.samples.sample_total();
     p->head = std::move(m);

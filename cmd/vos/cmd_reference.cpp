@@ -87,10 +87,7 @@ Command add_reference_command(CLI::App& app) {
             } else {
               if (!o->volume.empty()) throw Error("--volume", "only used with a .vos model input");
               PrecomputeParams p = previs_params(o->previs);
-              {
-                const Activity step("read " + o->input);
-                volume = load_volume_arg(o->input, *o->raw);
-              }
+              volume = load_volume_arg(o->input, *o->raw);
               volume_path = o->input;
               p.cones = 1;           // the surface (and its simplification) exactly as precompute makes it;
               p.lines_per_cone = 1;  // one line per vertex keeps the unused cast negligible

@@ -21,6 +21,7 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -89,6 +90,7 @@ Command add_render_command(CLI::App& app) {
         std::string tf_json;
         // The model's mesh now; its samples only block by block while composing (never the
         // whole store in memory: compose/compose_blocks.h).
+        std::optional<Activity> loading(std::in_place, "load " + o->model);
         const ModelReader reader(o->model);
         if (o->level == "coarse" && reader.level_count() < 2)
           throw Error(o->model, "has no coarse level (vos precompute --coarse)");
@@ -98,6 +100,7 @@ Command add_render_command(CLI::App& app) {
         if (reader.has_colors() && level == reader.finest()) colors = reader.read_colors();
         if (reader.has_transfer_function()) tf_json = reader.read_transfer_function();
         const Bounds box = bounds(model.mesh);
+        loading.reset();
         const auto t1 = clock::now();
         if (verbose())
           std::printf("model %s: %zu vertices, %zu triangles, %d x %d lines (load %.1f ms)\n", o->model.c_str(),

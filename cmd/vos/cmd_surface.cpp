@@ -20,6 +20,7 @@
 #include "commands.h"
 #include "vos/core/error.h"
 #include "vos/core/parallel.h"
+#include "vos/core/progress.h"
 #include "vos/exchange/write_mesh.h"
 #include "vos/surface/component_stats.h"
 #include "vos/surface/components.h"
@@ -63,7 +64,10 @@ void run_surface(const SurfaceArgs& a) {
   IsoSurfaceTiming tm;
   IsoSurfaceWorkspace ws;
   Mesh m;
-  iso_surface(v, opt, ws, m, &tm);
+  {
+    const Activity step("surface");
+    iso_surface(v, opt, ws, m, &tm);
+  }
   if (m.empty()) {
     const ValueRange r = v.range();
     char msg[200];
@@ -101,6 +105,7 @@ void run_surface(const SurfaceArgs& a) {
     wo.comment = "vos surface " + a.input + " iso " + iso_text;
     for (char& c : wo.comment)
       if (c == '\n' || c == '\r') c = ' ';
+    const Activity step("write " + a.output);
     write_mesh(a.output, m, wo);
     write_ms = ms_since(t);
   }

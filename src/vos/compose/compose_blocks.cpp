@@ -11,6 +11,7 @@
 
 #include "vos/core/error.h"
 #include "vos/core/parallel.h"
+#include "vos/core/progress.h"
 
 namespace vos {
 namespace {
@@ -47,6 +48,7 @@ void compose_model(const ModelReader& reader, int level, const TransferFunction&
   if (tf.mode == OpacityMode::Intensity) skip.push_back(section_tag("SPOS"));
   ComposeStats total;
   std::uint32_t next = 0;
+  Progress progress("compose", nb);  // a big model composes for seconds (a terminal shows it)
   tbb::parallel_pipeline(
       pool.size(),
       tbb::make_filter<void, Token*>(tbb::filter_mode::serial_in_order, [&](tbb::flow_control& fc) -> Token* {
@@ -77,6 +79,7 @@ void compose_model(const ModelReader& reader, int level, const TransferFunction&
         total.alpha_sum += t->stats.alpha_sum;
         total.bake_ms += t->stats.bake_ms;
         total.kernel = t->stats.kernel;
+        progress.advance();
         free.push(t);
       }));
   total.total_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();

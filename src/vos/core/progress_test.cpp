@@ -59,7 +59,11 @@ TEST_F(ProgressLine, InnerStepTakesTheLineOver) {
     inner.advance(50);
   }
   const std::string s = drawn();
-  EXPECT_EQ(s.find("precompute"), std::string::npos) << s;  // the Progress was alive all along
+  // The Progress was alive all along, so "precompute" may show only after its last drawing:
+  // in the instant between the Progress's destructor and the Activity's, the ticker may draw
+  // the Activity, which is alive and innermost then (a loaded machine makes that likely).
+  const std::size_t outer = s.find("precompute");
+  EXPECT_TRUE(outer == std::string::npos || outer > s.rfind("cast")) << s;
   EXPECT_NE(s.find("cast  50.0%"), std::string::npos) << s;
 }
 
