@@ -33,6 +33,8 @@ trap 'rm -rf "$scratch"' EXIT
 export VOS_FUZZ_SCRATCH=$scratch
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:allocator_may_return_null=0}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-halt_on_error=1:print_stacktrace=1}
+# Leaks inside GDCM's JPEG codecs on corrupt streams are third-party and suppressed (the file says why).
+export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$PWD/fuzz/lsan.supp:print_suppressions=0}
 
 one() {
   local t=${1#fuzz_}

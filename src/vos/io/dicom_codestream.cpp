@@ -23,31 +23,49 @@ std::string agree(const char* what, std::uint32_t precision, std::uint32_t lines
   return {};
 }
 
-// JPEG and JPEG-LS: markers from SOI to the first frame header.
+// JPEG and JPEG-LS: the marker segments from SOI to the first scan (SOS), which is what the
+// decoder reads as the header. They must follow each other exactly (fill bytes 0xFF allowed):
+// GDCM's JPEG codec asserts on *any* warning libjpeg gives while reading the header, and bytes
+// between two segments ("Corrupt JPEG data: 31 extraneous bytes before marker 0xda",
+// fuzz_dicom) are such a warning.
 std::string check_jpeg(std::span<const std::uint8_t> f, bool ls, int rows, int cols, int bits_allocated) {
   const char* what = ls ? "JPEG-LS frame" : "JPEG frame";
-  if (f.size() < 2 || f[0] != 0xFF || f[1] != 0xD8)
-    return std::string("its ") + (ls ? "JPEG-LS" : "JPEG") + " data do not start with an SOI marker";
+  const std::string its = std::string("its ") + (ls ? "JPEG-LS" : "JPEG") + " data ";
+  if (f.size() < 2 || f[0] != 0xFF || f[1] != 0xD8) return its + "do not start with an SOI marker";
   std::size_t i = 2;
+  bool have_frame = false;
+  std::string frame;  // the frame header's verdict
   while (i + 1 < f.size()) {
-    if (f[i] != 0xFF) return std::string("its ") + what + " markers are corrupt (no marker at byte " + std::to_string(i) + ")";
+    if (f[i] != 0xFF) return its + "are corrupt (bytes between marker segments at byte " + std::to_string(i) + ")";
     while (i + 1 < f.size() && f[i + 1] == 0xFF) ++i;  // fill bytes
     if (i + 1 >= f.size()) break;
     const std::uint8_t m = f[i + 1];
+    if (m == 0x00)
+      return its + "are corrupt (a stuffed byte where a marker should be, at byte " + std::to_string(i) + ")";
     i += 2;
     if (m == 0x01 || (m >= 0xD0 && m <= 0xD7)) continue;  // stand-alone markers
+    if (m == 0xD9) break;                                 // EOI before any scan
     if (i + 2 > f.size()) break;
     const std::uint32_t len = be16(&f[i]);
     if (len < 2 || i + len > f.size()) break;
-    const bool sof = ls ? m == 0xF7 : (m >= 0xC0 && m <= 0xCF && m != 0xC4 && m != 0xC8 && m != 0xCC);
-    if (sof) {
-      if (len < 8) return std::string("its ") + what + " header is too short";
-      return agree(what, f[i + 2], be16(&f[i + 3]), be16(&f[i + 5]), f[i + 7], rows, cols, bits_allocated);
+    if (m == 0xDA) {  // SOS: the header is complete
+      if (!have_frame) return its + "have no frame header before the scan";
+      return frame;
     }
-    if (m == 0xDA || m == 0xD9) return std::string("its ") + what + " data have no frame header before the scan";
+    // A JFIF APP0 of another major version than 1 is a libjpeg warning too.
+    if (m == 0xE0 && len >= 8 && f[i + 2] == 'J' && f[i + 3] == 'F' && f[i + 4] == 'I' && f[i + 5] == 'F' &&
+        f[i + 6] == 0 && f[i + 7] != 1)
+      return its + "have a JFIF segment of version " + std::to_string(f[i + 7]) + " (only 1.x exists)";
+    const bool sof = ls ? m == 0xF7 : (m >= 0xC0 && m <= 0xCF && m != 0xC4 && m != 0xC8 && m != 0xCC);
+    if (sof && !have_frame) {
+      if (len < 8) return std::string("its ") + what + " header is too short";
+      have_frame = true;
+      frame = agree(what, f[i + 2], be16(&f[i + 3]), be16(&f[i + 5]), f[i + 7], rows, cols, bits_allocated);
+      if (!frame.empty()) return frame;
+    }
     i += len;
   }
-  return std::string("its ") + what + " header is missing or cut off";
+  return have_frame ? its + "end before the first scan" : std::string("its ") + what + " header is missing or cut off";
 }
 
 // JPEG 2000: the SIZ segment (a raw codestream, or one inside a JP2 file).

@@ -22,17 +22,25 @@ std::vector<std::uint8_t> bytes(std::initializer_list<int> b) {
 
 // SOI, a DHT segment, then SOF `marker` with precision p, 5 lines, 6 columns, nf components.
 std::vector<std::uint8_t> jpeg(int marker, int p, int lines = 5, int nf = 1) {
-  auto v = bytes({0xFF, 0xD8, 0xFF, 0xC4, 0x00, 0x04, 0x00, 0x00, 0xFF, 0xFF, marker, 0x00, 8 + 3 * nf, p, 0, lines, 0, 6, nf});
+  auto v = bytes(
+      {0xFF, 0xD8, 0xFF, 0xC4, 0x00, 0x04, 0x00, 0x00, 0xFF, 0xFF, marker, 0x00, 8 + 3 * nf, p, 0, lines, 0, 6, nf});
   for (int c = 0; c < nf; ++c) {
     const auto comp = bytes({c + 1, 0x11, 0});
     v.insert(v.end(), comp.begin(), comp.end());
   }
+  const auto sos = bytes({0xFF, 0xDA, 0x00, 0x08, 0x01, 0x01, 0x00, 0x01, 0x00, 0x00, 0x12, 0x34});
+  v.insert(v.end(), sos.begin(), sos.end());
   return v;
 }
 
 std::vector<std::uint8_t> j2k(int depth, int components = 1, int x = 6) {
-  auto v = bytes({0xFF, 0x4F, 0xFF, 0x51, 0, 38 + 3 * components, 0, 0, 0, 0, 0, x, 0, 0, 0, 5, 0, 0, 0, 0, 0, 0,
-                  0, 0, 0, 0, 0, 6, 0, 0, 0, 5, 0, 0, 0, 0, 0, 0, 0, 0, 0, components});
+  auto v = bytes({0xFF, 0x4F, 0xFF, 0x51, 0, 38 + 3 * components,
+                  0,    0,    0,    0,    0, x,
+                  0,    0,    0,    5,    0, 0,
+                  0,    0,    0,    0,    0, 0,
+                  0,    0,    0,    6,    0, 0,
+                  0,    5,    0,    0,    0, 0,
+                  0,    0,    0,    0,    0, components});
   for (int c = 0; c < components; ++c) {
     const auto comp = bytes({depth - 1, 1, 1});
     v.insert(v.end(), comp.begin(), comp.end());
@@ -63,7 +71,23 @@ TEST(DicomCodestream, DisagreeingOrBrokenHeadersAreRefused) {
   auto cut = jpeg(0xC3, 16);
   cut.resize(12);
   EXPECT_TRUE(has(check_codestream(cut, kLossless, 5, 6, 16), "missing or cut off"));
-  EXPECT_TRUE(has(check_codestream(jpeg(0xC3, 16), kLs, 5, 6, 16), "missing or cut off"));  // no SOF55
+  cut = jpeg(0xC3, 16);
+  cut.resize(22);  // the frame header, then nothing: no scan
+  EXPECT_TRUE(has(check_codestream(cut, kLossless, 5, 6, 16), "end before the first scan"));
+  // The fuzz_dicom input on which GDCM's JPEG codec asserted: the FF of the DHT marker after
+  // the frame header mangled, so libjpeg warns of extraneous bytes while reading the header.
+  auto junk = jpeg(0xC3, 16);
+  junk.insert(junk.begin() + 22, {0xFF, 0x00, 0x00});  // right after the frame header
+  EXPECT_TRUE(has(check_codestream(junk, kLossless, 5, 6, 16), "stuffed byte where a marker should be, at byte 22"));
+  junk = jpeg(0xC3, 16);
+  junk.insert(junk.begin() + 22, {0x00, 0x1d});
+  EXPECT_TRUE(has(check_codestream(junk, kLossless, 5, 6, 16), "bytes between marker segments at byte 22"));
+  EXPECT_TRUE(has(check_codestream(jpeg(0xC3, 16), kLs, 5, 6, 16), "no frame header before the scan"));  // no SOF55
+  auto jfif = jpeg(0xC0, 8);
+  jfif.insert(jfif.begin() + 2, {0xFF, 0xE0, 0x00, 0x09, 'J', 'F', 'I', 'F', 0x00, 0x02, 0x00});
+  EXPECT_TRUE(has(check_codestream(jfif, "1.2.840.10008.1.2.4.50", 5, 6, 8), "JFIF segment of version 2"));
+  jfif[11] = 1;
+  EXPECT_EQ(check_codestream(jfif, "1.2.840.10008.1.2.4.50", 5, 6, 8), "");
   EXPECT_TRUE(has(check_codestream(j2k(20), kJ2k, 5, 6, 16), "20-bit samples"));
   EXPECT_TRUE(has(check_codestream(j2k(16, 3), kJ2k, 5, 6, 16), "3 components"));
   EXPECT_TRUE(has(check_codestream(j2k(16, 1, 9), kJ2k, 5, 6, 16), "9x5 pixels"));

@@ -227,7 +227,9 @@ std::string parse_dicom(int fd, std::uint64_t file_size, bool part10, DicomDataS
     const std::uint32_t g = u16(p, be), e = u16(p + 2, be);
     if (in_meta && g != 0x0002) {  // the data set starts: its transfer syntax decides the encoding
       in_meta = false;
-      explicit_vr = out.transfer_syntax != "1.2.840.10008.1.2";
+      // No Transfer Syntax UID in the meta group: the data set's first element says (as for a
+      // file without a preamble).
+      explicit_vr = out.transfer_syntax.empty() ? is_vr(p + 4) : out.transfer_syntax != "1.2.840.10008.1.2";
       big_endian = out.transfer_syntax == "1.2.840.10008.1.2.2";
       if (out.transfer_syntax == "1.2.840.10008.1.2.1.99") {
         if (const std::string bad = inflate_rest(fd, pos, file_size, out.inflated); !bad.empty()) return bad;
@@ -352,8 +354,7 @@ std::string parse_dicom(int fd, std::uint64_t file_size, bool part10, DicomDataS
       target->elements.push_back(std::move(el));
       return {};
     }
-    if (len > src.size() - std::min(src.size(), pos + head))
-      return too_long(g, e, pos, len, src.size(), inflated);
+    if (len > src.size() - std::min(src.size(), pos + head)) return too_long(g, e, pos, len, src.size(), inflated);
     // A defined-length sequence (explicit: VR SQ; implicit: the value starts with an item tag).
     bool seq = vr == "SQ";
     if (vr.empty() && len >= 8) {

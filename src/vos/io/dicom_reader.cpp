@@ -132,6 +132,14 @@ void check_series(const std::vector<const DicomHeader*>& files) {
                                " files: read the file on its own");
     if (!h->has_pixel_data) throw Error(h->path, "no pixel data (7fe0,0010) in this image file");
     (void)voxel_type_for(*h);
+    // PS3.3 C.7.6.3: BitsStored ≤ BitsAllocated, HighBit between BitsStored − 1 and
+    // BitsAllocated − 1, PixelRepresentation 0 or 1 (GDCM aborts on the first, fuzz_dicom).
+    if (h->bits_stored < 1 || h->bits_stored > h->bits_allocated || h->high_bit < h->bits_stored - 1 ||
+        h->high_bit >= h->bits_allocated || h->pixel_representation > 1)
+      throw Error(h->path, "inconsistent pixel format: BitsAllocated " + std::to_string(h->bits_allocated) +
+                               ", BitsStored " + std::to_string(h->bits_stored) + ", HighBit " +
+                               std::to_string(h->high_bit) + ", PixelRepresentation " +
+                               std::to_string(h->pixel_representation));
     if (!io::transfer_syntax_is_compressed(h->transfer_syntax) && h->pixel_data_length != 0xffffffffu) {
       const std::uint64_t need = std::uint64_t(h->rows) * std::uint64_t(h->columns) * std::uint64_t(h->frames) *
                                  std::uint64_t(h->bits_allocated / 8);

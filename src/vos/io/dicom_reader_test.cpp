@@ -560,7 +560,7 @@ TEST(DicomReader, MrIsNotHounsfield) {
 
 // The direct (pread) decode of native little-endian data equals GDCM's, including the
 // clean-up of bits above BitsStored (12 of 16 here, garbage in the top nibble), and with the
-// stored bits not at the bottom (HighBit 13: shifted down by 2, as GDCM does).
+// stored bits not at the bottom (HighBit 13: shifted down by 2, as PS3.5 8.1.1 says).
 TEST(DicomReader, DirectDecodeEqualsGdcmIncludingHighBitCleanup) {
   const auto dir = temp_dir() / "bits";
   fs::create_directories(dir);
@@ -680,6 +680,22 @@ TEST(DicomReader, BadSeriesNameTheFileAndTheProblem) {
     junk += std::string(64, '\xff');
     std::ofstream(dir / "junk.dcm", std::ios::binary) << junk;
     VOS_EXPECT_ERROR(read_volume(dir.string()), (dir / "junk.dcm").string(), "not a readable DICOM file");
+  }
+  {  // BitsStored above BitsAllocated (GDCM's codecs abort on it; fuzz_dicom), JPEG-LS compressed
+    const auto dir = root / "bits";
+    DicomSlice base;
+    base.syntax = gdcm::TransferSyntax::JPEGLSLossless;
+    write_series(dir, steps(2, 1.0), base);
+    const auto p = dir / "f1";
+    std::ifstream in(p, std::ios::binary);
+    std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    in.close();
+    const std::string stored("\x28\x00\x01\x01US\x02\x00\x10\x00", 10);
+    ASSERT_NE(bytes.find(stored), std::string::npos);
+    bytes[bytes.find(stored) + 8] = '\x11';
+    std::ofstream(p, std::ios::binary) << bytes;
+    VOS_EXPECT_ERROR(read_volume(dir.string()), p.string(),
+                     "inconsistent pixel format: BitsAllocated 16, BitsStored 17, HighBit 15");
   }
   {  // two slices at one position (two acquisitions in one series)
     const auto dir = root / "dup";

@@ -26,7 +26,7 @@ std::vector<std::uint8_t> frame16() {
   put32(b, 0, 2);
   put32(b, 4, 64);
   put32(b, 8, 66);
-  append(b, {-5 & 0xff, 0x12});                            // 0x12 six times
+  append(b, {-5 & 0xff, 0x12});                              // 0x12 six times
   append(b, {5, 0x01, 0x02, 0x03, 0x04, 0x05, 0x06, 0x00});  // literal + padding byte
   return b;
 }

@@ -407,6 +407,10 @@ std::string decode_rle(const DicomHeader& h, int fd, std::byte* dst, std::size_t
 std::string decode_encapsulated(const DicomHeader& h, std::byte* dst, std::size_t bytes) {
   const std::string what = transfer_syntax_name(h.transfer_syntax);
   if (h.fragments.empty()) return h.path + ": its encapsulated pixel data (" + what + ") holds no fragment";
+  // GDCM asserts on these (the series checks refuse them first; a library caller may not).
+  if (h.bits_stored < 1 || h.bits_stored > h.bits_allocated || h.high_bit >= h.bits_allocated ||
+      h.high_bit < h.bits_stored - 1 || h.pixel_representation > 1 || h.rows < 1 || h.columns < 1 || h.frames < 1)
+    return h.path + ": inconsistent pixel format for " + what;
   try {
     const RegularFile f = open_regular_file(h.path);
     const FdCloser closer{f.fd};
