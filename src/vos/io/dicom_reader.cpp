@@ -330,6 +330,8 @@ Volume read_dicom_grid(const std::string& path, const ReadOptions& opt, ReadInfo
       if (direct && in_order) {
         errors[0] = decode_pixels(first, stack.bytes().data(), raw_bytes * std::size_t(nz));
       } else {
+        // The decoded frames before they are reordered or converted: a second buffer.
+        check_volume_memory(path, opt, stack_dims, stored, "the decoded frames before reordering");
         std::vector<std::byte> all(raw_bytes * std::size_t(nz));
         errors[0] = decode_pixels(first, all.data(), all.size());
         if (errors[0].empty())
