@@ -12,9 +12,6 @@
 #include <gdcmAttribute.h>
 #include <gdcmDataElement.h>
 #include <gdcmFile.h>
-#include <gdcmImage.h>
-#include <gdcmImageChangeTransferSyntax.h>
-#include <gdcmImageWriter.h>
 #include <gdcmReader.h>
 #include <gdcmTransferSyntax.h>
 #include <gdcmWriter.h>
@@ -41,6 +38,7 @@
 #include "vos/core/params.h"
 #include "vos/core/volume.h"
 #include "vos/io/dicom_scan.h"
+#include "vos/io/dicom_test_writer.h"
 #include "vos/io/read_volume.h"
 #include "vos/model/model_file.h"
 #include "vos/model/model_record.h"
@@ -320,55 +318,30 @@ void slicer_seeds() {
 // fuzz_dicom: one input holds up to four files joined by "\n@@FILE@@\n" (fuzz_dicom.cpp).
 const std::string kFileMarker = "\n@@FILE@@\n";
 
-// A kX x kY int16 CT slice written by GDCM, in `syntax`, at z (mm) with the given orientation.
+// A kX x kY int16 CT slice written by GDCM (io/dicom_test_writer.h, as the tests write theirs),
+// in `syntax`, at z (mm) with the given orientation.
 std::string dicom_slice(const std::string& i16_le, int k, double z, gdcm::TransferSyntax::TSType syntax,
                         const double (&cosines)[6] = {1, 0, 0, 0, 1, 0}) {
-  gdcm::ImageWriter w;
-  gdcm::Image& im = w.GetImage();
-  im.SetNumberOfDimensions(2);
-  const unsigned dims[2] = {unsigned(kX), unsigned(kY)};
-  im.SetDimensions(dims);
-  im.SetPixelFormat(gdcm::PixelFormat(gdcm::PixelFormat::INT16));
-  im.SetPhotometricInterpretation(gdcm::PhotometricInterpretation::MONOCHROME2);
-  im.SetOrigin(0, -1.5);
-  im.SetOrigin(1, 2.0);
-  im.SetOrigin(2, z);
-  im.SetDirectionCosines(cosines);
-  im.SetSpacing(0, 0.5);
-  im.SetSpacing(1, 0.75);
-  im.SetSpacing(2, 1.0);
-  im.SetIntercept(-1024.0);
-  im.SetSlope(1.0);
+  vos::testing::DicomSlice s;
+  s.rows = kY;
+  s.columns = kX;
   const std::size_t slice = std::size_t(kX * kY * 2);
-  std::string px = i16_le.substr(std::size_t(k % kZ) * slice, slice);
-  gdcm::DataElement pd(gdcm::Tag(0x7fe0, 0x0010));
-  pd.SetByteValue(px.data(), std::uint32_t(px.size()));
-  im.SetDataElement(pd);
-  im.SetTransferSyntax(gdcm::TransferSyntax::ExplicitVRLittleEndian);
-  gdcm::DataSet& ds = w.GetFile().GetDataSet();
-  auto put = [&](std::uint16_t g, std::uint16_t e, std::string v, gdcm::VR vr) {
-    gdcm::DataElement de(gdcm::Tag(g, e));
-    de.SetVR(vr);
-    if (v.size() % 2) v += vr == gdcm::VR::UI ? '\0' : ' ';
-    de.SetByteValue(v.data(), std::uint32_t(v.size()));
-    ds.Replace(de);
-  };
-  put(0x0008, 0x0016, "1.2.840.10008.5.1.4.1.1.2", gdcm::VR::UI);
-  put(0x0008, 0x0060, "CT", gdcm::VR::CS);
-  put(0x0020, 0x000e, "1.2.826.0.1.3680043.9.9999.7", gdcm::VR::UI);
-  put(0x0020, 0x0011, "3", gdcm::VR::IS);
-  put(0x0020, 0x0013, std::to_string(k + 1), gdcm::VR::IS);
-  if (syntax != gdcm::TransferSyntax::ExplicitVRLittleEndian) {
-    gdcm::ImageChangeTransferSyntax c;
-    c.SetTransferSyntax(syntax);
-    c.SetInput(im);
-    if (!c.Change()) throw vos::Error("make_seeds", "GDCM cannot encode a seed slice");
-    im = c.GetOutput();
+  s.pixels.resize(std::size_t(kX * kY));
+  std::memcpy(s.pixels.data(), i16_le.data() + std::size_t(k % kZ) * slice, slice);
+  s.position = {-1.5, 2.0, z};
+  s.row_dir = {cosines[0], cosines[1], cosines[2]};
+  s.col_dir = {cosines[3], cosines[4], cosines[5]};
+  s.column_spacing = 0.5;
+  s.row_spacing = 0.75;
+  s.series_uid = "1.2.826.0.1.3680043.9.9999.7";
+  s.series_number = 3;
+  s.instance = k + 1;
+  s.syntax = syntax;
+  try {
+    return vos::testing::dicom_bytes(s);
+  } catch (const std::exception& e) {
+    throw vos::Error("make_seeds", std::string("a seed slice: ") + e.what());
   }
-  std::ostringstream os;
-  w.SetStream(os);
-  if (!w.Write()) throw vos::Error("make_seeds", "GDCM cannot write a seed slice");
-  return os.str();
 }
 
 // The first image file of a shared DICOM series with its pixels cut to kX x kY (Rows, Columns

@@ -36,7 +36,9 @@ struct Bytes {
     return tag(g, e).raw(vr).u16(unsigned(value.size())).raw(value);
   }
   // Explicit VR, long form (OB, SQ, UN, ...), `len` as stated.
-  Bytes& el_long(unsigned g, unsigned e, const char* vr, std::uint32_t len) { return tag(g, e).raw(vr).u16(0).u32(len); }
+  Bytes& el_long(unsigned g, unsigned e, const char* vr, std::uint32_t len) {
+    return tag(g, e).raw(vr).u16(0).u32(len);
+  }
   // Implicit VR.
   Bytes& el_implicit(unsigned g, unsigned e, const std::string& value) {
     return tag(g, e).u32(std::uint32_t(value.size())).raw(value);
@@ -53,7 +55,10 @@ Bytes part10(const std::string& ts) {
   Bytes meta;
   meta.el(0x0002, 0x0010, "UI", uid);
   Bytes f;
-  f.raw(std::string(128, '\0')).raw("DICM").el(0x0002, 0x0000, "UL", Bytes().u32(std::uint32_t(meta.b.size())).b).raw(meta.b);
+  f.raw(std::string(128, '\0'))
+      .raw("DICM")
+      .el(0x0002, 0x0000, "UL", Bytes().u32(std::uint32_t(meta.b.size())).b)
+      .raw(meta.b);
   return f;
 }
 
@@ -140,7 +145,8 @@ TEST(DicomDataSet, BrokenStructuresAreMessagesNamingTheByte) {
   auto refused = [](const Bytes& f, const char* what) {
     DicomDataSet ds;
     const std::string r = parse(f.b, ds);
-    return r.find(what) != std::string::npos ? ::testing::AssertionSuccess() : ::testing::AssertionFailure() << "'" << r << "'";
+    return r.find(what) != std::string::npos ? ::testing::AssertionSuccess()
+                                             : ::testing::AssertionFailure() << "'" << r << "'";
   };
   const Bytes head = part10("1.2.840.10008.1.2.1");
   EXPECT_TRUE(refused(Bytes(head).el(0x0008, 0x0060, "CS", "CT").raw("\x10\x00"), "ends inside an element header"));
