@@ -665,6 +665,19 @@ TEST(DicomReader, BadSeriesNameTheFileAndTheProblem) {
     std::ofstream(p, std::ios::binary) << bytes;
     VOS_EXPECT_ERROR(read_volume(dir.string()), p.string(), "transfer syntax '1.2.840.99999.7.7.7' is not supported");
   }
+  {  // native pixel data under a compressed syntax (the UID patched to RLE, same length)
+    const auto dir = root / "form";
+    write_series(dir, steps(2, 1.0));
+    const auto p = dir / "f1";
+    std::ifstream in(p, std::ios::binary);
+    std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    in.close();
+    const std::string uid("1.2.840.10008.1.2.1\0", 20);
+    ASSERT_NE(bytes.find(uid), std::string::npos);
+    bytes.replace(bytes.find(uid), uid.size(), std::string("1.2.840.10008.1.2.5\0", 20));
+    std::ofstream(p, std::ios::binary) << bytes;
+    VOS_EXPECT_ERROR(read_volume(dir.string()), p.string(), "its pixel data are native, but RLE Lossless");
+  }
   {  // a folder with no DICOM
     const auto dir = root / "nodicom";
     fs::create_directories(dir);

@@ -496,6 +496,13 @@ template <class U> void native_to_host(U* p, std::size_t n, const DicomHeader& h
 std::string decode_pixels(const DicomHeader& h, std::byte* dst, std::size_t bytes) {
   if (h.bits_allocated != 8 && h.bits_allocated != 16 && h.bits_allocated != 32)
     return h.path + ": BitsAllocated " + std::to_string(h.bits_allocated) + " is not supported (8, 16 and 32 are)";
+  // The pixel data's form must be the transfer syntax's (PS3.5 A.4): encapsulated for the
+  // compressed syntaxes, native for the others (deflate compresses the whole data set).
+  const bool encapsulated_syntax = transfer_syntax_is_compressed(h.transfer_syntax) && !h.deflated;
+  if ((h.pixel_data_length == kDicomUndefined) != encapsulated_syntax)
+    return h.path + ": its pixel data are " + (encapsulated_syntax ? "native" : "encapsulated") + ", but " +
+           transfer_syntax_name(h.transfer_syntax) + " stores them " +
+           (encapsulated_syntax ? "encapsulated" : "native");
   if (h.pixel_data_length == kDicomUndefined) return decode_encapsulated(h, dst, bytes);
   if (h.pixel_data_length < bytes)
     return h.path + ": truncated: the pixel data holds " + std::to_string(h.pixel_data_length) + " bytes, " +
