@@ -44,6 +44,17 @@ std::vector<char> gdcm_pixels(const std::string& path) {
   return out;
 }
 
+// Replaces the first `from` in the file with `to` (the test fails if `from` is not there).
+void patch_file(const fs::path& p, const std::string& from, const std::string& to) {
+  std::ifstream in(p, std::ios::binary);
+  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  in.close();
+  const auto at = bytes.find(from);
+  ASSERT_NE(at, std::string::npos) << p;
+  bytes.replace(at, from.size(), to);
+  std::ofstream(p, std::ios::binary | std::ios::trunc) << bytes;
+}
+
 // "f3" (built by append: GCC 12's -Wrestrict misfires on "f" + std::to_string(i)).
 std::string numbered(const char* prefix, int i) {
   std::string s(prefix);
@@ -655,27 +666,14 @@ TEST(DicomReader, BadSeriesNameTheFileAndTheProblem) {
     const auto dir = root / "syntax";
     write_series(dir, steps(2, 1.0));
     const auto p = dir / "f1";
-    std::ifstream in(p, std::ios::binary);
-    std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    in.close();
-    const std::string uid("1.2.840.10008.1.2.1\0", 20);
-    const auto at = bytes.find(uid);
-    ASSERT_NE(at, std::string::npos);
-    bytes.replace(at, uid.size(), std::string("1.2.840.99999.7.7.7\0", 20));
-    std::ofstream(p, std::ios::binary) << bytes;
+    patch_file(p, std::string("1.2.840.10008.1.2.1\0", 20), std::string("1.2.840.99999.7.7.7\0", 20));
     VOS_EXPECT_ERROR(read_volume(dir.string()), p.string(), "transfer syntax '1.2.840.99999.7.7.7' is not supported");
   }
   {  // native pixel data under a compressed syntax (the UID patched to RLE, same length)
     const auto dir = root / "form";
     write_series(dir, steps(2, 1.0));
     const auto p = dir / "f1";
-    std::ifstream in(p, std::ios::binary);
-    std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    in.close();
-    const std::string uid("1.2.840.10008.1.2.1\0", 20);
-    ASSERT_NE(bytes.find(uid), std::string::npos);
-    bytes.replace(bytes.find(uid), uid.size(), std::string("1.2.840.10008.1.2.5\0", 20));
-    std::ofstream(p, std::ios::binary) << bytes;
+    patch_file(p, std::string("1.2.840.10008.1.2.1\0", 20), std::string("1.2.840.10008.1.2.5\0", 20));
     VOS_EXPECT_ERROR(read_volume(dir.string()), p.string(), "its pixel data are native, but RLE Lossless");
   }
   {  // a folder with no DICOM
@@ -700,13 +698,8 @@ TEST(DicomReader, BadSeriesNameTheFileAndTheProblem) {
     base.syntax = gdcm::TransferSyntax::JPEGLSLossless;
     write_series(dir, steps(2, 1.0), base);
     const auto p = dir / "f1";
-    std::ifstream in(p, std::ios::binary);
-    std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    in.close();
-    const std::string stored("\x28\x00\x01\x01US\x02\x00\x10\x00", 10);
-    ASSERT_NE(bytes.find(stored), std::string::npos);
-    bytes[bytes.find(stored) + 8] = '\x11';
-    std::ofstream(p, std::ios::binary) << bytes;
+    patch_file(p, std::string("\x28\x00\x01\x01US\x02\x00\x10\x00", 10),
+               std::string("\x28\x00\x01\x01US\x02\x00\x11\x00", 10));  // BitsStored 16 -> 17
     VOS_EXPECT_ERROR(read_volume(dir.string()), p.string(),
                      "inconsistent pixel format: BitsAllocated 16, BitsStored 17, HighBit 15");
   }
