@@ -132,14 +132,7 @@ void check_series(const std::vector<const DicomHeader*>& files) {
                                " files: read the file on its own");
     if (!h->has_pixel_data) throw Error(h->path, "no pixel data (7fe0,0010) in this image file");
     (void)voxel_type_for(*h);
-    // PS3.3 C.7.6.3: BitsStored ≤ BitsAllocated, HighBit between BitsStored − 1 and
-    // BitsAllocated − 1, PixelRepresentation 0 or 1 (GDCM aborts on the first, fuzz_dicom).
-    if (h->bits_stored < 1 || h->bits_stored > h->bits_allocated || h->high_bit < h->bits_stored - 1 ||
-        h->high_bit >= h->bits_allocated || h->pixel_representation > 1)
-      throw Error(h->path, "inconsistent pixel format: BitsAllocated " + std::to_string(h->bits_allocated) +
-                               ", BitsStored " + std::to_string(h->bits_stored) + ", HighBit " +
-                               std::to_string(h->high_bit) + ", PixelRepresentation " +
-                               std::to_string(h->pixel_representation));
+    if (const std::string bad = io::pixel_format_problem(*h); !bad.empty()) throw Error(h->path, bad);
     if (!io::transfer_syntax_is_compressed(h->transfer_syntax) && h->pixel_data_length != 0xffffffffu) {
       const std::uint64_t need = std::uint64_t(h->rows) * std::uint64_t(h->columns) * std::uint64_t(h->frames) *
                                  std::uint64_t(h->bits_allocated / 8);
@@ -254,7 +247,6 @@ Volume read_dicom_grid(const std::string& path, const ReadOptions& opt, ReadInfo
       }
     } else if (int(first.frame_positions.size()) == first.frames) {
       positions = first.frame_positions;
-      for (int k = 0; k < first.frames; ++k) names.push_back(first.path + " (frame " + std::to_string(k + 1) + ")");
     } else {
       // No per-frame positions (a legacy multi-frame file): the frames are taken as a stack
       // along the slice normal from ImagePositionPatient, at SpacingBetweenSlices, else
@@ -266,15 +258,15 @@ Volume read_dicom_grid(const std::string& path, const ReadOptions& opt, ReadInfo
                          : first.slice_thickness > 0 ? "SliceThickness"
                                                      : "no spacing stated: 1 mm assumed";
       const glm::dvec3 normal = glm::cross(first.row_dir, first.col_dir);
-      for (int k = 0; k < first.frames; ++k) {
-        positions.push_back(first.position + double(k) * step * normal);
-        names.push_back(first.path + " (frame " + std::to_string(k + 1) + ")");
-      }
+      for (int k = 0; k < first.frames; ++k) positions.push_back(first.position + double(k) * step * normal);
       char buf[200];
       std::snprintf(buf, sizeof buf, "no per-frame positions: frames stacked %.4g mm apart (%s)", step, from);
       notes.push_back(buf);
     }
-    if (multi) info.stored_type = stored_text(first) + ", " + std::to_string(first.frames) + " frames";
+    if (multi) {
+      for (int k = 0; k < first.frames; ++k) names.push_back(first.path + " (frame " + std::to_string(k + 1) + ")");
+      info.stored_type = stored_text(first) + ", " + std::to_string(first.frames) + " frames";
+    }
     if (!first.has_orientation) notes.push_back("no ImageOrientationPatient: axial slices assumed");
     if (!first.has_pixel_spacing) notes.push_back("no PixelSpacing: 1 mm used in the slice");
     std::vector<std::size_t> order;

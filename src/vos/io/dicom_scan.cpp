@@ -197,6 +197,7 @@ FileResult read_header(const std::string& path) {
                 "native, deflated, JPEG, JPEG-LS, JPEG 2000 and RLE data)";
       return r;
     }
+    h.part10 = kind == Kind::Part10;
     h.big_endian = ds.big_endian;
     h.deflated = ds.deflated;
     h.series_uid = dicom_text(root.find(tag(0x0020, 0x000e)));
@@ -296,7 +297,7 @@ FileResult read_header(const std::string& path) {
       h.has_pixel_data = ds.encapsulated || ds.pixel_length != 0;
       h.pixel_data_offset = ds.pixel_offset;
       h.pixel_data_length = ds.encapsulated ? kDicomUndefined : ds.pixel_length;
-      for (const DicomFragment& fr : ds.fragments) h.fragments.emplace_back(fr.offset, fr.length);
+      h.fragments = ds.fragments;
     }
     r.kind = FileResult::Image;
   } catch (const Error& e) {
@@ -329,7 +330,6 @@ void list_files(const fs::path& dir, int depth, std::vector<std::string>& out) {
 }
 
 std::vector<FileResult> read_headers(const std::vector<std::string>& files) {
-  quiet_gdcm();
   std::vector<FileResult> results(files.size());
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, files.size(), 1), [&](const tbb::blocked_range<std::size_t>& r) {
     for (std::size_t i = r.begin(); i < r.end(); ++i) results[i] = read_header(files[i]);
@@ -378,8 +378,15 @@ gdcm::TransferSyntax::TSType gdcm_syntax(const std::string& uid) {
   return gdcm::TransferSyntax::GetTSType(uid.c_str());
 }
 
-// Encapsulated pixel data through GDCM's codecs: the fragments are read here and handed over
-// as a gdcm::Image, so GDCM's file parser never runs (dicom_dataset.h says why).
+// One fragment's bytes into `buf` (exactly its length); "" or the truncation message.
+std::string read_fragment(const DicomHeader& h, int fd, const DicomFragment& fr, std::vector<std::uint8_t>& buf) {
+  buf.resize(fr.length);
+  std::size_t got = 0;
+  if (pread_all(fd, buf.data(), fr.length, fr.offset, got)) return {};
+  return h.path + ": truncated: a pixel data fragment needs " + std::to_string(fr.length) + " bytes from byte " +
+         std::to_string(fr.offset) + ", the file has " + std::to_string(fr.offset + got);
+}
+
 // RLE Lossless by vos itself (io/dicom_rle.h says why): one fragment per frame.
 std::string decode_rle(const DicomHeader& h, int fd, std::byte* dst, std::size_t bytes) {
   const std::size_t frames = std::size_t(h.frames), pixels = std::size_t(h.rows) * std::size_t(h.columns);
@@ -392,50 +399,43 @@ std::string decode_rle(const DicomHeader& h, int fd, std::byte* dst, std::size_t
            " frames";
   std::vector<std::uint8_t> buf;
   for (std::size_t k = 0; k < frames; ++k) {
-    const auto [offset, length] = h.fragments[k];
-    buf.resize(length);
-    std::size_t got = 0;
-    if (!pread_all(fd, buf.data(), length, offset, got))
-      return h.path + ": truncated: a pixel data fragment needs " + std::to_string(length) + " bytes from byte " +
-             std::to_string(offset) + ", the file has " + std::to_string(offset + got);
+    if (std::string bad = read_fragment(h, fd, h.fragments[k], buf); !bad.empty()) return bad;
     if (std::string bad = decode_rle_frame(buf, pixels, bpp, dst + k * pixels * std::size_t(bpp)); !bad.empty())
       return h.path + ": cannot decode its pixel data (frame " + std::to_string(k + 1) + ": " + bad + ")";
   }
   return {};
 }
 
+// Encapsulated pixel data through GDCM's codecs: the fragments are read here and handed over
+// as a gdcm::Image, so GDCM's file parser never runs (dicom_dataset.h says why).
 std::string decode_encapsulated(const DicomHeader& h, std::byte* dst, std::size_t bytes) {
   const std::string what = transfer_syntax_name(h.transfer_syntax);
   if (h.fragments.empty()) return h.path + ": its encapsulated pixel data (" + what + ") holds no fragment";
   // GDCM asserts on these (the series checks refuse them first; a library caller may not).
-  if (h.bits_stored < 1 || h.bits_stored > h.bits_allocated || h.high_bit >= h.bits_allocated ||
-      h.high_bit < h.bits_stored - 1 || h.pixel_representation > 1 || h.rows < 1 || h.columns < 1 || h.frames < 1)
-    return h.path + ": inconsistent pixel format for " + what;
+  if (const std::string bad = pixel_format_problem(h); !bad.empty()) return h.path + ": " + bad;
+  if (h.rows < 1 || h.columns < 1 || h.frames < 1) return h.path + ": no pixels to decode (" + what + ")";
+  quiet_gdcm();  // GDCM's codecs print their own warnings; vos reports errors itself
   try {
     const RegularFile f = open_regular_file(h.path);
     const FdCloser closer{f.fd};
     if (h.transfer_syntax == "1.2.840.10008.1.2.5") return decode_rle(h, f.fd, dst, bytes);
     gdcm::SmartPointer<gdcm::SequenceOfFragments> seq = new gdcm::SequenceOfFragments;
-    std::vector<char> buf;
-    for (const auto& [offset, length] : h.fragments) {
-      buf.assign(std::size_t(length) + (length % 2), 0);  // an odd fragment padded, as PS3.5 A.4 requires
-      std::size_t got = 0;
-      if (!pread_all(f.fd, buf.data(), length, offset, got))
-        return h.path + ": truncated: a pixel data fragment needs " + std::to_string(length) + " bytes from byte " +
-               std::to_string(offset) + ", the file has " + std::to_string(offset + got);
+    std::vector<std::uint8_t> buf;
+    for (const DicomFragment& fr : h.fragments) {
+      if (std::string bad = read_fragment(h, f.fd, fr, buf); !bad.empty()) return bad;
       // A frame's codestream header must agree with the DICOM header before GDCM sees it
       // (io/dicom_codestream.h): the first fragment starts a frame, and so does every one when
       // there is one fragment per frame.
       const std::size_t k = seq->GetNumberOfFragments();
       if (k == 0 || h.fragments.size() == std::size_t(h.frames)) {
-        const std::string bad = check_codestream(std::span(reinterpret_cast<const std::uint8_t*>(buf.data()), length),
-                                                 h.transfer_syntax, h.rows, h.columns, h.bits_allocated);
+        const std::string bad = check_codestream(buf, h.transfer_syntax, h.rows, h.columns, h.bits_allocated);
         if (!bad.empty())
           return h.path + ": cannot decode its pixel data (" + what + ", frame " + std::to_string(k + 1) + ": " + bad +
                  ")";
       }
+      if (buf.size() % 2) buf.push_back(0);  // an odd fragment padded, as PS3.5 A.4 requires
       gdcm::Fragment frag;
-      frag.SetByteValue(buf.data(), gdcm::VL(std::uint32_t(buf.size())));
+      frag.SetByteValue(reinterpret_cast<const char*>(buf.data()), gdcm::VL(std::uint32_t(buf.size())));
       seq->AddFragment(frag);
     }
     gdcm::DataElement pixels(gdcm::Tag(0x7fe0, 0x0010));
@@ -510,8 +510,7 @@ std::string decode_pixels(const DicomHeader& h, std::byte* dst, std::size_t byte
   try {
     if (h.deflated) {  // the pixels are in the inflated data set: parse it again to get them
       DicomDataSet ds;
-      if (std::string bad = parse_file(h.path, h.file_size >= 132 && sniff(h.path) == Kind::Part10, ds); !bad.empty())
-        return bad;
+      if (std::string bad = parse_file(h.path, h.part10, ds); !bad.empty()) return bad;
       if (!ds.has_pixel_data || ds.encapsulated || ds.pixel_offset > ds.inflated.size() ||
           ds.inflated.size() - ds.pixel_offset < bytes)
         return h.path + ": truncated: the inflated pixel data is shorter than " + std::to_string(bytes) + " bytes";
@@ -535,6 +534,15 @@ std::string decode_pixels(const DicomHeader& h, std::byte* dst, std::size_t byte
   return {};
 }
 
+std::string pixel_format_problem(const DicomHeader& h) {
+  if (h.bits_stored >= 1 && h.bits_stored <= h.bits_allocated && h.high_bit >= h.bits_stored - 1 &&
+      h.high_bit < h.bits_allocated && h.pixel_representation <= 1)
+    return {};
+  return "inconsistent pixel format: BitsAllocated " + std::to_string(h.bits_allocated) + ", BitsStored " +
+         std::to_string(h.bits_stored) + ", HighBit " + std::to_string(h.high_bit) + ", PixelRepresentation " +
+         std::to_string(h.pixel_representation);
+}
+
 bool has_dicom_magic(const std::string& path) { return sniff(path) == Kind::Part10; }
 
 DicomScan scan_dicom(const std::string& path) {
@@ -548,7 +556,6 @@ DicomScan scan_dicom(const std::string& path) {
   }
   if (!S_ISREG(st.st_mode)) open_regular_file(path);  // throws "is a FIFO ..." etc.
 
-  quiet_gdcm();
   FileResult first = read_header(path);
   if (!first.error.empty()) throw Error(first.error);
   if (first.kind == FileResult::Skipped) throw Error(path, "not a DICOM image file");

@@ -32,10 +32,11 @@
 // none, as enhanced CT/MR files store them.
 #include <cstdint>
 #include <string>
-#include <utility>
 #include <vector>
 
 #include <glm/glm.hpp>
+
+#include "vos/io/dicom_dataset.h"
 
 namespace vos::io {
 
@@ -58,11 +59,19 @@ struct DicomHeader {
   double slice_spacing = 0.0;               // SpacingBetweenSlices (0018,0088), 0 if absent
   double slice_thickness = 0.0;             // SliceThickness (0018,0050), 0 if absent
   std::vector<glm::dvec3> frame_positions;  // multi-frame: ImagePositionPatient of each frame
+  bool part10 = false;                      // the file has the preamble and "DICM"
   bool big_endian = false, deflated = false;
-  std::uint64_t pixel_data_offset = 0;                             // where the pixel data value starts
-  std::uint64_t pixel_data_length = 0;                             // its stated length (0xFFFFFFFF: encapsulated)
-  std::vector<std::pair<std::uint64_t, std::uint32_t>> fragments;  // encapsulated: offset, length
+  std::uint64_t pixel_data_offset = 0;   // where the pixel data value starts
+  std::uint64_t pixel_data_length = 0;   // its stated length (0xFFFFFFFF: encapsulated)
+  std::vector<DicomFragment> fragments;  // encapsulated: every fragment after the offset table
 };
+
+// "" if BitsAllocated / BitsStored / HighBit / PixelRepresentation are consistent (PS3.3
+// C.7.6.3: BitsStored ≤ BitsAllocated, HighBit from BitsStored − 1 to BitsAllocated − 1,
+// PixelRepresentation 0 or 1), else the message, e.g. "inconsistent pixel format:
+// BitsAllocated 16, BitsStored 17, HighBit 15, PixelRepresentation 0". GDCM's codecs abort on
+// BitsStored > BitsAllocated (fuzz_dicom): the series checks and the decoder both ask.
+std::string pixel_format_problem(const DicomHeader& h);
 
 // Decodes one file's pixels into `dst` (rows × columns × frames values of the stored
 // scalar type, BitsAllocated 8, 16 or 32, `bytes` in all). Native data (implicit / explicit
