@@ -77,9 +77,16 @@ vos_add_stages(core io phantom surface model previs compose render quality excha
 target_compile_definitions(vos_core PUBLIC GLM_FORCE_XYZW_ONLY GLM_ENABLE_EXPERIMENTAL)
 target_include_directories(vos_core SYSTEM PUBLIC ${GLM_INCLUDE_DIR})
 target_include_directories(vos_io PRIVATE ${NIFTI_INCLUDE_DIR})
+if(VOS_WITH_VTK)
+  # One find for every VTK user (the tests below, bench/): Debian's VTK 9.1 config resolves the
+  # dependencies (X11, GLEW, MPI) of a module only when that module is requested, yet its
+  # targets file names them for every module, so a find with fewer components fails.
+  find_package(VTK REQUIRED COMPONENTS CommonCore CommonDataModel CommonExecutionModel FiltersCore
+               FiltersGeneral ImagingCore RenderingCore RenderingOpenGL2 RenderingVolume
+               RenderingVolumeOpenGL2 InteractionStyle)
+endif()
 if(VOS_WITH_VTK AND VOS_BUILD_TESTS)
   # Transfer functions compared with VTK's own vtkColorTransferFunction (skipped without VTK).
-  find_package(VTK REQUIRED COMPONENTS CommonCore CommonDataModel RenderingCore)
   target_link_libraries(vos_compose_tests PRIVATE ${VTK_LIBRARIES})
   target_compile_definitions(vos_compose_tests PRIVATE VOS_HAVE_VTK=1)
   vtk_module_autoinit(TARGETS vos_compose_tests MODULES ${VTK_LIBRARIES})

@@ -4,11 +4,7 @@ file(GLOB bench_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp)
 set(vos_all_stages vos_core vos_io vos_phantom vos_surface vos_model vos_previs vos_compose vos_render
                    vos_quality vos_view)
 
-if(VOS_WITH_VTK)
-  find_package(VTK REQUIRED COMPONENTS CommonCore CommonDataModel CommonExecutionModel
-               FiltersCore FiltersGeneral ImagingCore RenderingCore RenderingOpenGL2
-               RenderingVolume RenderingVolumeOpenGL2 InteractionStyle)
-endif()
+# VTK (VOS_WITH_VTK) is found once in the top-level CMakeLists.txt.
 
 foreach(src ${bench_srcs})
   get_filename_component(name ${src} NAME_WE)

@@ -1,7 +1,7 @@
 // bench_surface: iso-surface extraction speed, ours against VTK's vtkFlyingEdges3D.
 //
 //   bench_surface FILE --iso V [--threads N] [--runs 7] [--inside above|below] [--close-boundary]
-//                 [--default-malloc]
+//                 [--normals sobel|central] [--default-malloc]
 //
 // Steady state means no page faults for either side: by default the bench raises glibc's
 // mmap and trim thresholds (mallopt), so that VTK's per-run output arrays are recycled from
@@ -17,7 +17,10 @@
 // edge list) is timed separately and as a sum. When built with VOS_HAVE_VTK
 // (-DVOS_WITH_VTK=ON) it also runs vtkFlyingEdges3D (ComputeNormals on, ComputeScalars off —
 // we output no scalars — same iso, same thread count through vtkSMPTools' TBB backend) on the
-// same voxels in the same process, and prints the ratios ours/VTK. The last line is JSON.
+// same voxels in the same process, and prints the ratios ours/VTK. Our extractor also runs
+// with the other normal gradient (central differences when --normals is sobel, the default,
+// and the reverse) in the same rounds, so the cost of the normals is a ratio from one run.
+// The last line is JSON.
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -64,7 +67,7 @@ namespace {
 [[noreturn]] void usage() {
   std::fprintf(stderr,
                "usage: bench_surface FILE --iso V [--threads N] [--runs 7] [--inside above|below] "
-               "[--close-boundary] [--default-malloc]\n");
+               "[--close-boundary] [--normals sobel|central] [--default-malloc]\n");
   std::exit(2);
 }
 
@@ -112,7 +115,11 @@ int main(int argc, char** argv) {
     else if (a == "--runs") runs = std::max(5, std::atoi(next().c_str()));
     else if (a == "--inside") opt.inside_above = next() != "below";
     else if (a == "--close-boundary") opt.close_boundary = true;
-    else if (a == "--default-malloc") default_malloc = true;
+    else if (a == "--normals") {
+      const std::string n = next();
+      if (n != "sobel" && n != "central") usage();
+      opt.normals = n == "sobel" ? vos::NormalGradient::Sobel : vos::NormalGradient::Central;
+    } else if (a == "--default-malloc") default_malloc = true;
     else if (a == "-h" || a == "--help") usage();
     else if (!a.empty() && a[0] == '-') usage();
     else file = a;
@@ -140,6 +147,13 @@ int main(int argc, char** argv) {
     vos::IsoSurfaceTiming last;
     vos::MeshTopology topo;
     auto run_ours = [&] { vos::iso_surface(vol, opt, ws, mesh, &last); };
+    vos::IsoSurfaceOptions other_opt = opt;
+    other_opt.normals =
+        opt.normals == vos::NormalGradient::Sobel ? vos::NormalGradient::Central : vos::NormalGradient::Sobel;
+    vos::Mesh other_mesh;
+    vos::IsoSurfaceTiming other_last;
+    auto run_other = [&] { vos::iso_surface(vol, other_opt, ws, other_mesh, &other_last); };
+    auto normals_name = [](vos::NormalGradient n) { return n == vos::NormalGradient::Sobel ? "sobel" : "central"; };
     auto run_topo = [&] { vos::build_topology(mesh, topo); };
 #ifdef VOS_HAVE_VTK
     vtkSMPTools::Initialize(threads);
@@ -160,7 +174,7 @@ int main(int argc, char** argv) {
     // allocator pattern as in a loop of its own (interleaving single runs made VTK's output
     // allocations fault in fresh pages every time); two rounds spread a load change on a
     // shared machine over both sides.
-    std::vector<double> t_ours, t_topo, t_vtk;
+    std::vector<double> t_ours, t_other, t_topo, t_vtk;
     auto timed = [](const auto& f) {
       const double t0 = vos::bench::now_ms();
       f();
@@ -169,12 +183,14 @@ int main(int argc, char** argv) {
     const double cold_ours = timed(run_ours);
     if (mesh.empty()) throw vos::Error(file, "the iso value gives an empty surface");
     const double cold_topo = timed(run_topo);
+    const double cold_other = timed(run_other);
 #ifdef VOS_HAVE_VTK
     const double cold_vtk = timed(run_vtk);
 #endif
     for (int round = 0; round < 2; ++round) {
       for (int r = 0; r < runs; ++r) t_ours.push_back(timed(run_ours));
       for (int r = 0; r < runs; ++r) t_topo.push_back(timed(run_topo));
+      for (int r = 0; r < runs; ++r) t_other.push_back(timed(run_other));
 #ifdef VOS_HAVE_VTK
       for (int r = 0; r < runs; ++r) t_vtk.push_back(timed(run_vtk));
 #endif
@@ -188,13 +204,18 @@ int main(int argc, char** argv) {
       t.runs = int(v.size());
       return t;
     };
-    const vos::bench::Timing ours = stats(t_ours, cold_ours), adj = stats(t_topo, cold_topo);
+    const vos::bench::Timing ours = stats(t_ours, cold_ours), adj = stats(t_topo, cold_topo),
+                             other = stats(t_other, cold_other);
     std::printf("bench_surface  %s  %dx%dx%d %s  iso %g  threads %d\n", name.c_str(), vol.dims().x, vol.dims().y,
                 vol.dims().z, std::string(vos::to_string(vol.type())).c_str(), iso, threads);
     std::printf("load %.1f ms   malloc: %s\n", load_ms, default_malloc ? "glibc defaults" : "no unmap/trim (mallopt)");
     std::printf("%-28s %10s %10s %10s\n", "", "cold ms", "median ms", "min ms");
-    std::printf("%-28s %10.2f %10.2f %10.2f\n", "vos iso_surface (+normals)", ours.first_ms, ours.median_ms,
-                ours.min_ms);
+    const std::string ours_label = std::string("vos iso_surface (") + normals_name(opt.normals) + ")";
+    const std::string other_label = std::string("vos iso_surface (") + normals_name(other_opt.normals) + ")";
+    std::printf("%-28s %10.2f %10.2f %10.2f\n", ours_label.c_str(), ours.first_ms, ours.median_ms, ours.min_ms);
+    std::printf("%-28s %10.2f %10.2f %10.2f   (ratio %s/%s %.3f, vertices+normals pass %.2f ms)\n", other_label.c_str(),
+                other.first_ms, other.median_ms, other.min_ms, normals_name(opt.normals),
+                normals_name(other_opt.normals), ours.median_ms / other.median_ms, other_last.vertices_ms);
     std::printf("%-28s %10.2f %10.2f %10.2f\n", "vos build_topology", adj.first_ms, adj.median_ms, adj.min_ms);
     std::printf("  last run: classify %.2f  count %.2f  vertices+normals %.2f  triangles %.2f\n", last.classify_ms,
                 last.count_ms, last.vertices_ms, last.triangles_ms);
@@ -220,11 +241,12 @@ int main(int argc, char** argv) {
         "{\"bench\":\"surface\",\"file\":\"%s\",\"iso\":%g,\"threads\":%d,\"runs\":%d,\"vertices\":%zu,"
         "\"triangles\":%zu,\"ms\":%.3f,\"cold_ms\":%.3f,\"topology_ms\":%.3f,\"classify_ms\":%.3f,"
         "\"count_ms\":%.3f,\"vertices_ms\":%.3f,\"triangles_ms\":%.3f,\"vtk_ms\":%.3f,\"vtk_cold_ms\":%.3f,"
-        "\"vtk_triangles\":%lld,\"ratio\":%.4f,\"ratio_with_topology\":%.4f,\"default_malloc\":%s}\n",
+        "\"vtk_triangles\":%lld,\"ratio\":%.4f,\"ratio_with_topology\":%.4f,\"default_malloc\":%s,"
+        "\"normals\":\"%s\",\"other_normals_ms\":%.3f}\n",
         name.c_str(), iso, threads, runs, mesh.vertex_count(), mesh.triangle_count(), ours.median_ms, ours.first_ms,
         adj.median_ms, last.classify_ms, last.count_ms, last.vertices_ms, last.triangles_ms, vtk_ms, vtk_cold, vtk_tris,
         vtk_ms > 0 ? ours.median_ms / vtk_ms : 0.0, vtk_ms > 0 ? (ours.median_ms + adj.median_ms) / vtk_ms : 0.0,
-        default_malloc ? "true" : "false");
+        default_malloc ? "true" : "false", normals_name(opt.normals), other.median_ms);
   } catch (const vos::Error& e) {
     std::fprintf(stderr, "bench_surface: %s\n", e.what());
     return 1;

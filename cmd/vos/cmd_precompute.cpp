@@ -1,7 +1,7 @@
 // vos precompute INPUT --iso V [--cones N] [--lines M] [--filter gradient|log] [--log-sigma S]
 //                      [--threshold LO:HI | --percentile P:Q | --all-voxels]
 //                      [--ray-end first|last] [--outside-tolerance D] [--inside above|below]
-//                      [--largest-component | --component N] [--close-boundary]
+//                      [--largest-component | --component N] [--close-boundary] [--normals sobel|central]
 //                      [--target-vertices N | --decimate R] [--smooth N]
 //                      [--stagger | --no-stagger] -o model.vos
 // The VoS pre-visualization: high-pass filter, iso-surface (optionally simplified and

@@ -1,5 +1,6 @@
 // vos surface FILE --iso V [-o out.ply|.obj|.glb|.gltf] [--inside above|below]
 //                          [--largest-component | --component N] [--close-boundary]
+//                          [--normals sobel|central]
 // Lists the connected components of the whole surface (the ten largest: id, vertices,
 // triangles, closed or not, bounding box in voxels and in mm, the volume each encloses and
 // its share of the volume's box), numbered as --component N (here and in vos precompute)
@@ -39,6 +40,7 @@ struct SurfaceArgs {
   bool largest = false;
   std::int64_t component = -1;
   bool close_boundary = false;
+  std::string normals = "sobel";
 };
 
 double ms_since(std::chrono::steady_clock::time_point t0) {
@@ -59,6 +61,7 @@ void run_surface(const SurfaceArgs& a) {
   opt.iso = a.iso;
   opt.inside_above = a.inside != "below";
   opt.close_boundary = a.close_boundary;
+  opt.normals = a.normals == "central" ? NormalGradient::Central : NormalGradient::Sobel;
   if (a.largest && a.component >= 0)
     throw Error("--component", "cannot be combined with --largest-component: choose one");
   IsoSurfaceTiming tm;
@@ -196,6 +199,9 @@ Command add_surface_command(CLI::App& app) {
       ->excludes(largest);
   sub->add_flag("--close-boundary", args->close_boundary,
                 "Treat outside the volume as outside, so surfaces cut by the volume border are closed");
+  sub->add_option("--normals", args->normals,
+                  "Vertex normals from the sobel (default; 3x3x3, smooth) or the central difference gradient")
+      ->check(CLI::IsMember({"sobel", "central"}));
   return {sub, [args] { run_surface(*args); }};
 }
 

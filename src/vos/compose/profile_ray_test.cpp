@@ -58,7 +58,9 @@ TEST(ProfileRay, ShadeCodesAreAnglesFineNearTheHighlight) {
 TEST(ProfileRay, PreIntegrationMatchesPointSamplingTheInterpolatedProfile) {
   // compose_reference() point-samples every lattice sample of the reconstructed profile the
   // way vos dvr samples a ray; compose() integrates the dropped ones as segments. They agree
-  // to the accuracy of the midpoint rule on the fruit's linear pieces.
+  // to the accuracy of the midpoint rule on the fruit's linear pieces (mean at tolerance 0.05
+  // measured up to 0.65/255 with ct-bone; the fruit's 2-voxel boundary ramps give longer pieces
+  // than its former 1-voxel ones, which stayed below 0.6).
   for (double tol : {0.0, 0.02, 0.05}) {
     const VosModel m = fruit_model(tol);
     ASSERT_TRUE(m.samples.profile());
@@ -73,7 +75,7 @@ TEST(ProfileRay, PreIntegrationMatchesPointSamplingTheInterpolatedProfile) {
         for (std::size_t i = 0; i < fast.rgba.size(); ++i)
           for (int c = 0; c < 4; ++c) sum += std::abs(int(fast.rgba[i][c]) - int(ref.rgba[i][c]));
         const double mean = sum / (4.0 * double(fast.rgba.size()));
-        EXPECT_LE(mean, tol == 0.0 ? 0.05 : 0.6) << "tol " << tol << " " << preset << " shading " << shading;
+        EXPECT_LE(mean, tol == 0.0 ? 0.05 : 0.75) << "tol " << tol << " " << preset << " shading " << shading;
         EXPECT_LE(max_diff(fast, ref), tol == 0.0 ? 2 : 16) << "tol " << tol << " " << preset << " shading " << shading;
       }
     }

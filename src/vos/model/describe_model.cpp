@@ -42,8 +42,9 @@ std::string describe_model(const VosModel& m) {
   o << "surface     iso " << fmt(p.iso) << " (inside " << (p.inside_above ? "above" : "below") << ")"
     << (p.largest_component ? ", largest component" : "")
     << (p.component >= 0 ? ", component " + std::to_string(p.component) : std::string())
-    << (p.close_boundary ? ", closed at the volume border" : "") << "  " << m.mesh.vertex_count() << " vertices, "
-    << m.mesh.triangle_count() << " triangles";
+    << (p.close_boundary ? ", closed at the volume border" : "")
+    << (p.normals == NormalGradient::Sobel ? ", sobel normals" : ", central-difference normals") << "  "
+    << m.mesh.vertex_count() << " vertices, " << m.mesh.triangle_count() << " triangles";
   if (p.target_vertices) o << "  (simplified to target " << p.target_vertices << ")";
   else if (p.decimate < 1.0) o << "  (decimated " << fmt(p.decimate) << ")";
   if (p.smooth_iterations) o << "  smoothed " << p.smooth_iterations << "x";

@@ -18,6 +18,8 @@
 //      sampling=paper). A profile store is blocked only, with the arrays RCNT SINT SSTP
 //      [SSHD SSHM] (knot steps, head-light codes) instead of RLEN SPOS; its lattice step and
 //      opacity unit follow from PARM (unit = smallest source spacing, step = step·unit).
+//   4  the PARM record has normals (sobel or central: the gradient of the vertex normals,
+//      surface/iso_surface.h); absent before, and such models were made with central.
 //
 // Sections (tag: contents; "zstd F" = encoded with filter F, core/section_codec.h):
 //   PARM  source information and every PrecomputeParams field as UTF-8 "key=value" lines
@@ -72,7 +74,7 @@
 
 namespace vos {
 
-inline constexpr std::uint32_t kModelFormatVersion = 3;
+inline constexpr std::uint32_t kModelFormatVersion = 4;
 
 struct ModelWriteOptions {
   bool compress = true;  // false: the flat, uncompressed store sections (for tests and tools)

@@ -218,6 +218,8 @@ void read_model_record(std::string_view text, std::uint32_t format_version, cons
     kv.try_emplace("profile_tolerance", format_number(blank.profile_tolerance));
     kv.try_emplace("record_shading", blank.record_shading ? "true" : "false");
   }
+  // Before version 4 every model's normals were central differences (surface/iso_surface.h).
+  if (format_version <= 3) kv.try_emplace("normals", "central");
   // Every recorded parameter must be present: a model explains itself completely.
   for (const Param<PrecomputeParams>& p : table.params)
     if (p.recorded) (void)r.str(p.name.c_str());

@@ -87,6 +87,33 @@ TEST(ModelRecord, RecordsWithoutTheSourceKeysStillRead) {
   EXPECT_FALSE(back.source_raw.big_endian);
 }
 
+// Version ≤ 3 models had no normals key: their normals were central differences. From
+// version 4 the key is required like every other parameter, and round-trips.
+TEST(ModelRecord, NormalsKeyIsCentralBeforeVersion4) {
+  VosModel m = with_source();
+  m.params.normals = NormalGradient::Central;
+  std::string text = model_record(m);
+  {
+    VosModel back;
+    read_model_record(text, kModelFormatVersion, "m.vos", back);
+    EXPECT_EQ(back.params.normals, NormalGradient::Central);
+  }
+  m.params.normals = NormalGradient::Sobel;
+  text = model_record(m);
+  const std::size_t a = text.find("normals=sobel\n");
+  ASSERT_NE(a, std::string::npos) << text;
+  text.erase(a, std::string("normals=sobel\n").size());
+  VosModel back;
+  read_model_record(text, 3, "old.vos", back);
+  EXPECT_EQ(back.params.normals, NormalGradient::Central);
+  try {
+    read_model_record(text, 4, "new.vos", back);
+    ADD_FAILURE() << "a version-4 record without normals was accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("normals"), std::string::npos) << e.what();
+  }
+}
+
 TEST(ModelRecord, BadSourceValuesNameTheKey) {
   const std::string good = model_record(with_source());
   for (const auto& [key, bad] : std::vector<std::pair<std::string, std::string>>{{"source_raw_dims", "20 0 40"},

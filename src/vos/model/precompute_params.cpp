@@ -53,6 +53,11 @@ ParamTable<P> make_table() {
   v.push_back(switch_param<P>("close_boundary",
                               "Treat outside the volume as outside, so surfaces cut by the volume border are closed",
                               &P::close_boundary));
+  v.push_back(choice_param<P, NormalGradient>(
+      "normals",
+      "Vertex normals (and so the observation lines' frames) from the sobel (3x3x3, smooth) or the central "
+      "difference gradient",
+      &P::normals, {{"sobel", NormalGradient::Sobel}, {"central", NormalGradient::Central}}));
   v.push_back(integer_param<P>("cones", "Cones per vertex, opening angles (2j+1)*90/(2n) degrees", &P::cones, 1, 256));
   v.push_back(integer_param<P>("lines_per_cone", "Observation lines per cone", &P::lines_per_cone, 1, 256, "M"));
   v.push_back(switch_param<P>("staggered", "Turn odd cones by half an azimuth step", &P::staggered));

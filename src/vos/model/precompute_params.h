@@ -10,6 +10,7 @@
 #include <cstdint>
 
 #include "vos/core/params.h"
+#include "vos/surface/iso_surface.h"
 
 namespace vos {
 
@@ -32,6 +33,9 @@ struct PrecomputeParams {
   bool largest_component = false;
   std::int64_t component = -1;  // keep only this surface component (vos surface's numbering); -1: all
   bool close_boundary = false;  // outside the volume counts as outside: surfaces cut by the border are closed
+  // The vertex normals' gradient (surface/iso_surface.h), hence each vertex's line frame. Sobel
+  // since format version 4; version ≤ 3 models were made with central differences.
+  NormalGradient normals = NormalGradient::Sobel;
   int cones = 3;
   int lines_per_cone = 8;
   bool staggered = false;

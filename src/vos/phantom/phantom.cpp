@@ -106,10 +106,14 @@ Volume make_fruit(const Fruit& s) {
     const float dz = 0.35f * axes.z * hash_noise(i, 3, 4, s.seed);
     seeds.push_back(c + glm::vec3(ring_r * std::cos(a), ring_r * std::sin(a), dz));
   }
-  // Every material boundary is a 1-voxel linear ramp on an approximate signed distance, so
+  // Every material boundary is a 2-voxel linear ramp on an approximate signed distance, so
   // iso-surfaces of the phantom are smooth (a hard 0/190 step would give a terraced surface
-  // whose normals only take the 26 grid directions).
-  auto ramp = [](float inside_distance) { return std::clamp(inside_distance + 0.5f, 0.0f, 1.0f); };
+  // whose normals only take the 26 grid directions). Two voxels, not one: a 1-voxel ramp is
+  // not band-limited for the grid (one or two voxels fall on it, depending on where the
+  // boundary crosses the lattice), so trilinear reconstruction moved the skin's inner
+  // boundary with that offset, and `vos dvr` as well as VoS showed concentric rings where the
+  // boundary runs nearly parallel to a lattice plane.
+  auto ramp = [](float inside_distance) { return std::clamp(0.5f * inside_distance + 0.5f, 0.0f, 1.0f); };
   fill_u8(v, [&](int x, int y, int z) {
     const glm::vec3 p(x, y, z);
     const float e = glm::length((p - c) / axes);  // 1 on the outer surface

@@ -95,6 +95,7 @@ VosModel precompute_head(const Volume& v, const PrecomputeParams& params, Precom
   iso.largest_component = params.largest_component;
   iso.component = params.component;
   iso.close_boundary = params.close_boundary;
+  iso.normals = params.normals;
   Mesh mesh = [&] {
     const Activity step("surface");
     return iso_surface(v, iso);

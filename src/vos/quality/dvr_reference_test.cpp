@@ -1,6 +1,7 @@
 #include "vos/quality/dvr_reference.h"
 
 #include <cmath>
+#include <cstdio>
 
 #include <gtest/gtest.h>
 
@@ -141,57 +142,62 @@ TEST(DvrReference, AVoSLineAlongTheViewRayReproducesTheReference) {
   p.lines_per_cone = 8;
   p.profile_tolerance = 0.0;
   p.record_shading = true;
-  const VosModel model = precompute(v, p);
   TransferFunction tf = shells_tf();
   // Without early termination: VoS stops at a knot's granularity, DVR at a sample's, which may
   // leave up to 1 − termination (2.55/255) of difference; the integration itself is compared.
   tf.termination = 1.0f;
-  for (bool shading : {false, true}) {
-    ComposeOptions co;
-    co.shading = shading;
-    const LineColors colors = compose(model.samples, tf, co);
-    DvrReference ref(model.mesh, v, model.params);
-    DvrReferenceOptions dro;
-    dro.background = glm::vec4(0.0f);
-    dro.shading = shading;
-    ref.set_transfer_function(tf, dro);
-    const Bounds b = bounds(model.mesh);
-    RenderOptions ro;
-    ro.face = FaceColoring::Smooth;  // at a vertex the interpolated colour is the vertex's
-    ro.samples = 1;
-    ro.background = glm::vec4(0.0f);
-    GlContext context;
-    int tested = 0, distinct = 0;
-    for (std::uint32_t vtx : {17u, 400u, 1234u, 2900u}) {
-      ASSERT_LT(vtx, model.mesh.vertex_count());
-      for (int l : {0, 5, 9, 13}) {  // lines on the 15° and 45° cones
-        const glm::vec3 r = tangent_frame(model.mesh.normals[vtx]) * model.lines.local[std::size_t(l)];
-        // The centre pixel's ray passes through the vertex along −r.
-        Camera cam = orbit_camera(model.mesh.positions[vtx], b.radius(), 0, 0, 1.0f, 33, 33);
-        cam.orthographic = true;
-        aim(cam, r);
-        const Image ref_img = ref.render(cam);
-        const Image vos_img = render_image(context, model, colors, ro, cam);
-        const glm::u8vec4 a = ref_img.at(16, 16), c = vos_img.at(16, 16), stored = colors.at(vtx, std::uint32_t(l));
-        // Shading: the stored cosines are 8-bit angle codes, and the dropped samples are shaded
-        // with the one at their middle. Tolerance 0 still drops runs of exactly equal values
-        // (the constant shells), whose gradients turn near the shell boundaries where the
-        // 32-voxel central differences already see the next shell: measured up to 15/255 here
-        // (stored brighter than the reference; a known gap of the optional sample shading).
-        // Sample shading is off by default (kDefaultSampleShading); unshaded is within 1/255.
-        const int tol = shading ? 16 : 1;
-        for (int ch = 0; ch < 4; ++ch) {
-          EXPECT_NEAR(int(a[ch]), int(stored[ch]), tol)
-              << "v " << vtx << " l " << l << " ch " << ch << " shading " << shading;
-          EXPECT_NEAR(int(c[ch]), int(stored[ch]), 1) << "v " << vtx << " l " << l << " ch " << ch;
+  // Both vertex-normal gradients: they give different line frames, hence other rays.
+  for (NormalGradient normals : {NormalGradient::Sobel, NormalGradient::Central})
+    for (bool shading : {false, true}) {
+      p.normals = normals;
+      const VosModel model = precompute(v, p);
+      ComposeOptions co;
+      co.shading = shading;
+      const LineColors colors = compose(model.samples, tf, co);
+      DvrReference ref(model.mesh, v, model.params);
+      DvrReferenceOptions dro;
+      dro.background = glm::vec4(0.0f);
+      dro.shading = shading;
+      ref.set_transfer_function(tf, dro);
+      const Bounds b = bounds(model.mesh);
+      RenderOptions ro;
+      ro.face = FaceColoring::Smooth;  // at a vertex the interpolated colour is the vertex's
+      ro.samples = 1;
+      ro.background = glm::vec4(0.0f);
+      GlContext context;
+      int tested = 0, distinct = 0;
+      for (std::uint32_t vtx : {17u, 400u, 1234u, 2900u}) {
+        ASSERT_LT(vtx, model.mesh.vertex_count());
+        for (int l : {0, 5, 9, 13}) {  // lines on the 15° and 45° cones
+          const glm::vec3 r = tangent_frame(model.mesh.normals[vtx]) * model.lines.local[std::size_t(l)];
+          // The centre pixel's ray passes through the vertex along −r.
+          Camera cam = orbit_camera(model.mesh.positions[vtx], b.radius(), 0, 0, 1.0f, 33, 33);
+          cam.orthographic = true;
+          aim(cam, r);
+          const Image ref_img = ref.render(cam);
+          const Image vos_img = render_image(context, model, colors, ro, cam);
+          const glm::u8vec4 a = ref_img.at(16, 16), c = vos_img.at(16, 16), stored = colors.at(vtx, std::uint32_t(l));
+          // Shading: the stored cosines are 8-bit angle codes, and the dropped samples are shaded
+          // with the one at their middle. Tolerance 0 still drops runs of exactly equal values
+          // (the constant shells), whose gradients turn near the shell boundaries where the
+          // 32-voxel central differences already see the next shell: measured up to 15/255 here
+          // with central-difference vertex normals, 19/255 with Sobel ones (other lines, other
+          // rays; stored brighter than the reference; a known gap of the optional sample
+          // shading). Sample shading is off by default (kDefaultSampleShading); unshaded is
+          // within 1/255 for both.
+          const int tol = shading ? 20 : 1;
+          for (int ch = 0; ch < 4; ++ch) {
+            EXPECT_NEAR(int(a[ch]), int(stored[ch]), tol)
+                << "v " << vtx << " l " << l << " ch " << ch << " shading " << shading << " normals " << int(normals);
+            EXPECT_NEAR(int(c[ch]), int(stored[ch]), 1) << "v " << vtx << " l " << l << " ch " << ch;
+          }
+          ++tested;
+          distinct += stored != colors.at(vtx, std::uint32_t((l + 4) % 24));
         }
-        ++tested;
-        distinct += stored != colors.at(vtx, std::uint32_t((l + 4) % 24));
       }
+      EXPECT_EQ(tested, 16);
+      EXPECT_GE(distinct, 12);
     }
-    EXPECT_EQ(tested, 16);
-    EXPECT_GE(distinct, 12);
-  }
 }
 
 TEST(DvrReference, RayColorOfAVertexLineIsTheLosslessStoredColour) {
@@ -313,6 +319,9 @@ Banding banding_ratio(const Volume& v, double iso, const TransferFunction& tf, f
   const double e_prof = hf_energy(render_image(context, prof, compose(prof.samples, tf), ro, cam), mask);
   const double e_paper = hf_energy(render_image(context, paper, compose(paper.samples, tf), ro, cam), mask);
   EXPECT_GT(e_dvr, 0.0);
+  // Printed so the measured ratios behind the bounds below can be read off any run.
+  std::printf("[ banding  ] profile %.3fx, paper %.3fx the DVR's high-frequency energy\n", e_prof / e_dvr,
+              e_paper / e_dvr);
   return {e_prof / e_dvr, e_paper / e_dvr};
 }
 
@@ -320,7 +329,7 @@ TEST(Banding, SmoothSpheresLookAsSmoothAsTheDvr) {
   const Volume v = make_smooth_nested_spheres();
   // The inner region: the disc well inside the projection of the inner shell (radius 14 of 26).
   const Banding r = banding_ratio(v, 50.5, shells_tf(), 0.35f);
-  // Issue #10 asks for 1.5x; measured 2.04x here (paper 65.7x), 0.77x on the fruit below.
+  // Issue #10 asks for 1.5x; measured 2.00x here (paper 53.0x), 0.61x on the fruit below.
   // The bound holds the measured value with a margin and still fails the paper's rings by 30x.
   EXPECT_LE(r.profile, 2.5) << "profile sampling: " << r.profile << "x the DVR's high-frequency energy";
   EXPECT_GT(r.paper, 1.5) << "paper sampling: " << r.paper << "x (rings)";
@@ -329,7 +338,7 @@ TEST(Banding, SmoothSpheresLookAsSmoothAsTheDvr) {
 TEST(Banding, TheFruitLooksAsSmoothAsTheDvr) {
   const Volume v = make_fruit();
   const Banding r = banding_ratio(v, 60.5, builtin_preset("fruit", {0.0, 255.0}), 0.5f);
-  // Measured 0.77x (paper 5.55x): the issue's 1.5x holds.
+  // Measured 0.61x (paper 5.98x): the issue's 1.5x holds.
   EXPECT_LE(r.profile, 1.5) << "profile sampling: " << r.profile << "x the DVR's high-frequency energy";
   EXPECT_GT(r.paper, 1.5) << "paper sampling: " << r.paper << "x (rings)";
 }

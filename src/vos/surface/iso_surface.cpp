@@ -16,8 +16,10 @@
 //                triangle. A row owns the vertices on its x-edges, then its y-edges, then its
 //                z-edges (each in increasing x): the global vertex numbering is fixed.
 //   4. vertices  per row, each crossed edge becomes one vertex: position by linear
-//                interpolation, normal from central-difference gradients at both ends
-//                interpolated the same way, in world units, pointing outward.
+//                interpolation, normal from the gradients at both ends (Sobel by default,
+//                or central differences; iso_surface.h) interpolated the same way, in world
+//                units, pointing outward. Away from the border both ends' gradients come from
+//                one read of the 4×3×3 voxels around the edge.
 //   5. triangles per cell row, walking the active cells in increasing x, eight running
 //                counters (the x-edges of the four rows, the y-edges of rows (y,z) and
 //                (y,z+1), the z-edges of rows (y,z) and (y+1,z)) give the id of each crossed
@@ -199,6 +201,8 @@ template <class T> struct VertexMaker {
   glm::vec3 origin, spacing, inv_spacing;
   int pad;
 
+  bool sobel;  // NormalGradient::Sobel (else central differences)
+
   float at(std::size_t i) const { return float(vox[i]); }
 
   // Raw-unit gradient at grid point p (index idx) by central differences, one-sided at the border.
@@ -218,6 +222,70 @@ template <class T> struct VertexMaker {
       }
     }
     return g;
+  }
+
+  // Raw-unit Sobel gradient at grid point p: the difference along each axis (central, or
+  // one-sided at the border, as gradient()) of the values smoothed with (1, 2, 1)/4 along the
+  // two other axes, neighbours beyond the border replaced by the border value.
+  glm::vec3 sobel_gradient(glm::ivec3 p) const {
+    static constexpr float w[3] = {0.25f, 0.5f, 0.25f};
+    auto value = [&](glm::ivec3 q) {
+      q = glm::clamp(q, glm::ivec3(0), dims - 1);
+      return at(std::size_t(q.x) + sy * std::size_t(q.y) + sz * std::size_t(q.z));
+    };
+    glm::vec3 g(0.0f);
+    for (int a = 0; a < 3; ++a) {
+      if (dims[a] < 2) continue;
+      const int b = (a + 1) % 3, c = (a + 2) % 3;
+      glm::ivec3 lo = p, hi = p;
+      lo[a] = std::max(p[a] - 1, 0);
+      hi[a] = std::min(p[a] + 1, dims[a] - 1);
+      float sum = 0.0f;
+      for (int u = -1; u <= 1; ++u)
+        for (int v = -1; v <= 1; ++v) {
+          glm::ivec3 o(0);
+          o[b] = u;
+          o[c] = v;
+          sum += w[u + 1] * w[v + 1] * (value(hi + o) - value(lo + o));
+        }
+      g[a] = sum / float(hi[a] - lo[a]);
+    }
+    return g;
+  }
+
+  // Sobel gradients at both ends of an interior edge (i0, i0 + st along axis a), unnormalised
+  // (both carry the same factor 32 against sobel_gradient()): the 4 × 3 × 3 block of values
+  // around the edge is read once, 36 voxels for both ends instead of 2 × 26.
+  // The axis is a template parameter so that the block's loops unroll completely.
+  template <int a> void sobel_ends(std::size_t i0, glm::vec3& g0, glm::vec3& g1) const {
+    const std::size_t st = a == 0 ? 1 : a == 1 ? sy : sz;
+    const std::size_t sb = a == 0 ? sy : 1, sc = a == 2 ? sy : sz;  // strides of the other two axes
+    constexpr int b = a == 0 ? 1 : 0, c = a == 2 ? 1 : 2;           // their axis indices, b < c
+    // Integer voxels are summed exactly in 32 bits (|sum| ≤ 32 · 65535) and converted once.
+    using Acc = std::conditional_t<std::is_floating_point_v<T>, float, std::int32_t>;
+    Acc v[4][3][3];  // [along a: -1, 0, 1, 2][along b: -1..1][along c: -1..1]
+    const T* base = vox + (i0 - st - sb - sc);
+    for (int t = 0; t < 4; ++t)
+      for (int u = 0; u < 3; ++u)
+        for (int q = 0; q < 3; ++q)
+          v[t][u][q] = Acc(base[std::size_t(t) * st + std::size_t(u) * sb + std::size_t(q) * sc]);
+    // s[t][u] = v smoothed along c, r[t][q] = v smoothed along b.
+    Acc s[4][3], r[4][3];
+    for (int t = 0; t < 4; ++t)
+      for (int u = 0; u < 3; ++u) {
+        s[t][u] = v[t][u][0] + 2 * v[t][u][1] + v[t][u][2];
+        r[t][u] = v[t][0][u] + 2 * v[t][1][u] + v[t][2][u];
+      }
+    for (int e = 0; e < 2; ++e) {
+      const int t = e + 1;
+      glm::vec3 g;
+      // Along a: smoothed along b and c, central difference along a.
+      g[a] = float((s[t + 1][0] + 2 * s[t + 1][1] + s[t + 1][2]) - (s[t - 1][0] + 2 * s[t - 1][1] + s[t - 1][2]));
+      // Along b: smoothed along a and c. Along c: smoothed along a and b.
+      g[b] = float((s[t - 1][2] + 2 * s[t][2] + s[t + 1][2]) - (s[t - 1][0] + 2 * s[t][0] + s[t + 1][0]));
+      g[c] = float((r[t - 1][2] + 2 * r[t][2] + r[t + 1][2]) - (r[t - 1][0] + 2 * r[t][0] + r[t + 1][0]));
+      (e == 0 ? g0 : g1) = g;
+    }
   }
 
   bool valid(glm::ivec3 p) const {
@@ -246,9 +314,16 @@ template <class T> struct VertexMaker {
     const float t = std::clamp((iso - v0) / (v1 - v0), kMinT, kMaxT);
     q[a] += t;
     pos = origin + spacing * q;
-    // Central differences without the 1/2 (both ends share it; the normal is normalised).
-    const glm::vec3 g0(at(i0 + 1) - at(i0 - 1), at(i0 + sy) - at(i0 - sy), at(i0 + sz) - at(i0 - sz));
-    const glm::vec3 g1(at(i1 + 1) - at(i1 - 1), at(i1 + sy) - at(i1 - sy), at(i1 + sz) - at(i1 - sz));
+    glm::vec3 g0, g1;
+    if (sobel) {
+      if (a == 0) sobel_ends<0>(i0, g0, g1);
+      else if (a == 1) sobel_ends<1>(i0, g0, g1);
+      else sobel_ends<2>(i0, g0, g1);
+    } else {
+      // Central differences without the 1/2 (both ends share it; the normal is normalised).
+      g0 = glm::vec3(at(i0 + 1) - at(i0 - 1), at(i0 + sy) - at(i0 - sy), at(i0 + sz) - at(i0 - sz));
+      g1 = glm::vec3(at(i1 + 1) - at(i1 - 1), at(i1 + sy) - at(i1 - sy), at(i1 + sz) - at(i1 - sz));
+    }
     finish_normal(g0 + t * (g1 - g0), a, v1 - v0, nrm);
   }
 
@@ -279,7 +354,8 @@ template <class T> struct VertexMaker {
     glm::vec3 q(p0);
     q[a] += t;
     pos = origin + spacing * q;
-    const glm::vec3 g0 = gradient(p0, i0), g1 = gradient(p1, i1);
+    const glm::vec3 g0 = sobel ? sobel_gradient(p0) : gradient(p0, i0);
+    const glm::vec3 g1 = sobel ? sobel_gradient(p1) : gradient(p1, i1);
     finish_normal(g0 + t * (g1 - g0), a, v1 - v0, nrm);
   }
 };
@@ -393,6 +469,7 @@ template <class T> void extract(const Volume& vol, const T* vox, const IsoSurfac
   vm.spacing = glm::vec3(vol.spacing());
   vm.inv_spacing = 1.0f / vm.spacing;
   vm.pad = g.pad;
+  vm.sobel = opt.normals == NormalGradient::Sobel;
   glm::vec3* pos = out.positions.data();
   glm::vec3* nrm = out.normals.data();
   const glm::ivec3 d = g.dims;

@@ -10,10 +10,11 @@
 //    that no two vertices coincide and triangles do not collapse to zero area (even when
 //    voxels equal iso; the tests check both on every phantom and scan they extract).
 //  - Every vertex is shared by all triangles that use it (one vertex per crossed grid edge).
-//  - Normals: the gradient by central differences (one-sided at the volume border) in world
-//    units (honouring spacing), interpolated along the edge, pointing outward (towards lower
-//    values when inside_above). Where the gradient vanishes (a symmetric neighbourhood), the
-//    difference along the vertex's own edge is used, which never vanishes.
+//  - Normals: the gradient at both ends of the vertex's edge (NormalGradient below; one-sided
+//    differences at the volume border) in world units (honouring spacing), interpolated along
+//    the edge, pointing outward (towards lower values when inside_above). Where the gradient
+//    vanishes (a symmetric neighbourhood), the difference along the vertex's own edge is used,
+//    which never vanishes.
 //  - Triangles wind counter-clockwise seen from outside.
 //  - Watertight: a surface that does not touch the volume border is a closed 2-manifold
 //    (every edge in exactly two triangles). A surface that reaches the border is open there,
@@ -29,6 +30,16 @@
 
 namespace vos {
 
+// How vertex normals are computed from the voxels.
+//   Sobel    (the default) the 3×3×3 Sobel gradient: central difference along an axis of the
+//            values smoothed with (1, 2, 1) along the two others. On integer scans of smooth
+//            objects (8-bit MRI, phantoms) central differences are quantized to a few levels
+//            and the shaded surface shows concentric terraces ("wood-grain" rings, issue #10);
+//            the smoothing spreads each difference over 9 voxel pairs and removes them. It reads
+//            36 voxels per vertex instead of 12 (docs/results.md, "Surface extraction", gives the cost).
+//   Central  central differences (VTK's vtkFlyingEdges3D and version ≤ 3 models).
+enum class NormalGradient : std::uint8_t { Sobel, Central };
+
 struct IsoSurfaceOptions {
   double iso = 0.0;          // in real units (slope·raw + intercept)
   bool inside_above = true;  // interior = voxels with value >= iso (CT: tissue inside air)
@@ -37,6 +48,7 @@ struct IsoSurfaceOptions {
   // Keep only this connected component (label_components() numbering of the whole surface,
   // as `vos surface` lists it); -1: all. Not together with largest_component.
   std::int64_t component = -1;
+  NormalGradient normals = NormalGradient::Sobel;
 };
 
 struct IsoSurfaceTiming {

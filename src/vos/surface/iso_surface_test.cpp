@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <deque>
 #include <tuple>
@@ -197,6 +198,60 @@ TEST(IsoSurface, RadialFieldSphereIsAccurateAndClosed) {
   }
   EXPECT_LT(max_err, 0.05);  // voxels (spacing 1)
   EXPECT_GT(min_dot, 0.99);  // outward
+}
+
+// A linear field has the same Sobel and central gradient everywhere, the border included
+// (one-sided differences and border-replicated smoothing are exact on it): every normal is the
+// field's world gradient, with anisotropic spacing, on the fast interior path and the general
+// border path alike.
+TEST(IsoSurface, NormalsOfALinearFieldAreItsGradientOnEveryPath) {
+  Volume v(glm::ivec3(13, 11, 9), VoxelType::Float32);
+  for (int z = 0; z < 9; ++z)
+    for (int y = 0; y < 11; ++y)
+      for (int x = 0; x < 13; ++x) v.data<float>()[v.index(x, y, z)] = float(3 * x + 2 * y - z);
+  v.set_spacing({1.0, 2.0, 0.5});
+  const glm::vec3 want = -glm::normalize(glm::vec3(3.0f / 1.0f, 2.0f / 2.0f, -1.0f / 0.5f));  // outward: downhill
+  for (NormalGradient g : {NormalGradient::Sobel, NormalGradient::Central}) {
+    IsoSurfaceOptions opt;
+    opt.iso = 25.3;
+    opt.normals = g;
+    const Mesh m = iso_surface(v, opt);
+    ASSERT_GT(m.vertex_count(), 50u);
+    float worst = 1.0f;
+    for (const glm::vec3& n : m.normals) worst = std::min(worst, glm::dot(n, want));
+    EXPECT_GT(worst, 1.0f - 1e-6f) << "normals " << int(g);
+  }
+}
+
+// The rings of issue #10: an 8-bit scan of a smooth object holds a smooth field quantized to
+// integer steps, and its central differences take only a few values, so the normals turn in
+// terraces. The Sobel gradient spreads each difference over nine voxel pairs.
+TEST(IsoSurface, SobelNormalsFollowAQuantizedSmoothSurface) {
+  const int size = 64;
+  const glm::vec3 c(31.3f, 32.1f, 30.7f);
+  Volume v(glm::ivec3(size), VoxelType::UInt8);
+  for (int z = 0; z < size; ++z)
+    for (int y = 0; y < size; ++y)
+      for (int x = 0; x < size; ++x)  // 2 units per voxel: a gentle ramp, as MRI tissue
+        v.data<std::uint8_t>()[v.index(x, y, z)] = static_cast<std::uint8_t>(
+            std::lround(std::clamp(200.0 - 2.0 * double(glm::length(glm::vec3(x, y, z) - c)), 0.0, 255.0)));
+  auto rms_angle = [&](NormalGradient g) {
+    IsoSurfaceOptions opt;
+    opt.iso = 150.5;  // r ≈ 24.75
+    opt.normals = g;
+    const Mesh m = iso_surface(v, opt);
+    double sum = 0.0;
+    for (std::size_t i = 0; i < m.vertex_count(); ++i) {
+      const double d = std::clamp(double(glm::dot(m.normals[i], glm::normalize(m.positions[i] - c))), -1.0, 1.0);
+      sum += std::acos(d) * std::acos(d);
+    }
+    return std::sqrt(sum / double(m.vertex_count())) * 180.0 / 3.141592653589793;
+  };
+  const double central = rms_angle(NormalGradient::Central), sobel = rms_angle(NormalGradient::Sobel);
+  std::printf("[ normals  ] RMS angle to the true normal: central %.3f deg, sobel %.3f deg\n", central, sobel);
+  // Measured: central 5.93°, Sobel 2.46° (what remains is the quantization itself).
+  EXPECT_LT(sobel, 0.5 * central);
+  EXPECT_LT(sobel, 3.0);
 }
 
 TEST(IsoSurface, InsideBelowFlipsNormalsAndWinding) {
