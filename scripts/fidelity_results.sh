@@ -5,8 +5,9 @@
 # hit, integrated like `vos dvr` until it leaves the surface), and the pictures:
 #   docs/img/dvr_<scan>.png        `vos dvr` of the whole volume, the model's camera
 #   docs/img/dvrref_<scan>.png     the DVR reference inside the surface (what VoS converges to)
-#   docs/img/vos_<scan>.png        VoS 8×8, profile sampling (the default)
-#   docs/img/vospaper_<scan>.png   VoS 8×8, paper sampling
+#   docs/img/vos_<scan>.png        VoS 8×8, profile sampling (the default), vos render's defaults
+#                                  (blend selection, smooth faces)
+#   docs/img/vospaper_<scan>.png   VoS 8×8, paper sampling, the same rendering
 #   out/fidelity/<scan>.json       vos evaluate --json (every configuration and mode)
 #   out/fidelity/tables.md         the tables, formatted from the JSON (python3)
 # The prose of docs/results.md is written by hand from tables.md.
@@ -58,17 +59,17 @@ for row in "${SCANS[@]}"; do
   [[ -f "${m%.vos}_paper.vos" ]] || "$VOS" -q precompute "$src" $read --iso "$iso" --cones 8 --lines 8 $extra \
     --sampling paper -o "${m%.vos}_paper.vos"
   rm -rf "$OUT/save/$name"
-  "$VOS" -q evaluate "$m" --tf "$tf" --views "$VIEWS" --size "$SIZE" --select nearest --oracle \
+  "$VOS" -q evaluate "$m" --tf "$tf" --views "$VIEWS" --size "$SIZE" --select both --oracle \
     --configs "$CONFIGS" --sampling-modes profile,paper --json "$OUT/$name.json" --save "$OUT/save/$name"
   "$VOS" -q dvr "$m" --tf "$tf" --size "$FIG" -o "$IMG/dvr_$name.png"
-  "$VOS" -q evaluate "$m" --tf "$tf" --views 1 --size "$FIG" --select nearest --save "$OUT/save/${name}_fig" > /dev/null
-  "$VOS" -q evaluate "${m%.vos}_paper.vos" --tf "$tf" --views 1 --size "$FIG" --select nearest \
+  "$VOS" -q evaluate "$m" --tf "$tf" --views 1 --size "$FIG" --select blend --save "$OUT/save/${name}_fig" > /dev/null
+  "$VOS" -q evaluate "${m%.vos}_paper.vos" --tf "$tf" --views 1 --size "$FIG" --select blend \
     --save "$OUT/save/${name}_figpaper" > /dev/null
   # The saved pictures keep their alpha; the figures show them over black, as `vos dvr` does.
-  flat() { convert "$1" -background black -alpha remove -alpha off "$2"; }
+  flat() { convert "$1" -background black -alpha remove -alpha off -define png:exclude-chunk=date,time "$2"; }
   flat "$OUT/save/${name}_fig/reference.png" "$IMG/dvrref_$name.png"
-  flat "$OUT/save/${name}_fig/8x8_nearest.png" "$IMG/vos_$name.png"
-  flat "$OUT/save/${name}_figpaper/8x8_nearest.png" "$IMG/vospaper_$name.png"
+  flat "$OUT/save/${name}_fig/8x8_blend.png" "$IMG/vos_$name.png"
+  flat "$OUT/save/${name}_figpaper/8x8_blend.png" "$IMG/vospaper_$name.png"
   stat -c '%s' "$m" > "$OUT/models/${name}_8x8.bytes"
   stat -c '%s' "${m%.vos}_paper.vos" > "$OUT/models/${name}_8x8_paper.bytes"
 done
@@ -79,10 +80,10 @@ out = sys.argv[1]
 names = ["stent", "chest", "kiwi", "tooth", "headsq", "colin27"]
 print_ = []
 def p(s=""): print_.append(s)
-p("## VoS 8×8 against the DVR reference (nearest line, mean / worst view)")
+p("## VoS 8×8 against the DVR reference (mean / worst view; blend = the default selection)")
 p()
-p("| scan | vertices | profile PSNR dB | profile SSIM | paper PSNR dB | paper SSIM | profile − paper dB | oracle PSNR dB (profile) | file MiB profile / paper |")
-p("|---|---|---|---|---|---|---|---|---|")
+p("| scan | vertices | profile, blend: PSNR dB | SSIM | profile, nearest: PSNR dB | SSIM | paper sampling, blend: PSNR dB | SSIM | profile − paper dB | oracle PSNR dB | file MiB profile / paper |")
+p("|---|---|---|---|---|---|---|---|---|---|---|")
 sweep = []
 for n in names:
     f = os.path.join(out, n + ".json")
@@ -94,22 +95,20 @@ for n in names:
         b = os.path.join(out, "models", n + "_8x8" + suffix + ".bytes")
         return int(open(b).read()) / 2**20 if os.path.exists(b) else float("nan")
     orc = d.get("oracle", {}).get("mean_psnr", float("nan"))
-    p(f"| {n} | {d['vertices']} | {pr['nearest']['mean_psnr']:.2f} / {pr['nearest']['worst_psnr']:.2f} | "
-      f"{pr['nearest']['mean_ssim']:.3f} / {pr['nearest']['worst_ssim']:.3f} | "
-      f"{pa['nearest']['mean_psnr']:.2f} / {pa['nearest']['worst_psnr']:.2f} | "
-      f"{pa['nearest']['mean_ssim']:.3f} / {pa['nearest']['worst_ssim']:.3f} | "
-      f"{pr['nearest']['mean_psnr'] - pa['nearest']['mean_psnr']:+.2f} | {orc:.2f} | {mib(''):.1f} / {mib('_paper'):.1f} |")
+    def ps(c, sel): return f"{c[sel]['mean_psnr']:.2f} / {c[sel]['worst_psnr']:.2f} | {c[sel]['mean_ssim']:.3f} / {c[sel]['worst_ssim']:.3f}"
+    p(f"| {n} | {d['vertices']} | {ps(pr, 'blend')} | {ps(pr, 'nearest')} | {ps(pa, 'blend')} | "
+      f"{pr['blend']['mean_psnr'] - pa['blend']['mean_psnr']:+.2f} | {orc:.2f} | {mib(''):.1f} / {mib('_paper'):.1f} |")
     for c in d["configs"]:
         sweep.append((n, c))
 p()
-p("## Cones × lines and store size (nearest line, mean over the views)")
+p("## Cones × lines and store size (mean over the views)")
 p()
-p("| scan | sampling | cones×lines | PSNR dB | SSIM | store MiB | bytes/ray | bytes/sample | recompose ms |")
-p("|---|---|---|---|---|---|---|---|---|")
+p("| scan | sampling | cones×lines | blend PSNR dB | blend SSIM | nearest PSNR dB | nearest SSIM | store MiB | bytes/ray | bytes/sample | recompose ms |")
+p("|---|---|---|---|---|---|---|---|---|---|---|")
 for n, c in sweep:
-    p(f"| {n} | {c['sampling']} | {c['cones']}×{c['lines']} | {c['nearest']['mean_psnr']:.2f} | "
-      f"{c['nearest']['mean_ssim']:.3f} | {c['mib']:.1f} | {c['bytes_per_ray']:.2f} | {c['bytes_per_sample']:.2f} | "
-      f"{c.get('compose_ms', float('nan')):.0f} |")
+    p(f"| {n} | {c['sampling']} | {c['cones']}×{c['lines']} | {c['blend']['mean_psnr']:.2f} | {c['blend']['mean_ssim']:.3f} | "
+      f"{c['nearest']['mean_psnr']:.2f} | {c['nearest']['mean_ssim']:.3f} | {c['mib']:.1f} | {c['bytes_per_ray']:.2f} | "
+      f"{c['bytes_per_sample']:.2f} | {c.get('compose_ms', float('nan')):.0f} |")
 open(os.path.join(out, "tables.md"), "w").write("\n".join(print_) + "\n")
 print("\n".join(print_))
 EOF

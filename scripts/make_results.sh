@@ -82,7 +82,14 @@ for t in 150000 84000 40000 20000; do
   pre "$M/kiwi_8x8_$t.vos" "$KIWI" $KIWI_SP --iso 40.5 --cones 8 --lines 8 --target-vertices $t
 done
 
-ev() { "$VOS" -q evaluate "$@"; }
+# The paper-era protocol: the exact VoS reference and the paper's face average (both are no
+# longer the defaults: `--against dvr` since issue #10, `--face smooth` after it), unless a
+# call names its own --face.
+ev() {
+  local face=(--face average)
+  [[ " $* " == *" --face "* ]] && face=()
+  "$VOS" -q evaluate --against vos "${face[@]}" "$@"
+}
 STENT_EV=(--volume "$STENT" --tf ct-soft-tissue)
 KIWI_EV=(--volume "$KIWI" $KIWI_SP --tf mri)
 # --- Table 1 and the headline targets: 3x8, 6x8, 8x8, 36 views, the built-in presets -----------
@@ -128,7 +135,7 @@ done
 
 # --- figures ----------------------------------------------------------------------------------
 log "figures"
-R="$VOS -q render"
+R="$VOS -q render --face average"  # the paper's face colouring (the default is smooth)
 # Figure 4: conventional DVR vs shaded surface (stent, same camera).
 "$VOS" -q dvr "$STENT" --tf "$OUT/tf/stent.json" --frame "$M/stent_8x8.vos" --shading --size $FIG \
    --background 0,0,0,1 -o $IMG/fig4a_stent_dvr.png > /dev/null

@@ -3,7 +3,7 @@
 //
 //   vos export model.vos -o out.glb|out.gltf|out.ply|out.obj
 //              [--tf FILE|PRESET [--tf-name N] [--range LO,HI] [--no-rescale]]
-//              [--az A --el E --zoom Z --up AXIS --ortho --fov F] [--select nearest|blend|soft]
+//              [--az A --el E --zoom Z --up AXIS --ortho --fov F] [--select blend|nearest|soft]
 //              [--sharpness K]
 //
 // Colours: as `vos render` (with --tf the stored samples are recomposed; without it the model's
@@ -35,7 +35,7 @@ Command add_export_command(CLI::App& app) {
   auto* sub =
       app.add_subcommand("export", "Write a model's surface with the colours of one view as .glb, .gltf, .ply or .obj");
   struct Opts {
-    std::string model, output, select = "nearest";
+    std::string model, output, select = "blend";
     float sharpness = 0.0f;
     TfFlags tf;
     CameraFlags camera;
@@ -49,7 +49,7 @@ Command add_export_command(CLI::App& app) {
   for (const auto& p : camera_param_table().params)
     if (p.name != "views") camera_names.push_back(p.name);
   add_camera_flags(sub, o->camera, camera_names);
-  sub->add_option("--select", o->select, "Line selection: nearest (paper), blend or soft, as vos render")
+  sub->add_option("--select", o->select, "Line selection: blend, nearest (the paper) or soft, as vos render")
       ->check(CLI::IsMember({"nearest", "blend", "soft"}))
       ->capture_default_str();
   sub->add_option("--sharpness", o->sharpness, "Sharpness kappa of --select soft (default: ln10/(1-cos(90deg/cones)))");

@@ -24,7 +24,7 @@ namespace vos {
 // Throws vos::Error when the colours do not belong to the mesh (vertex or line counts differ)
 // or the mesh has no normals.
 std::vector<glm::u8vec4> view_vertex_colors(const Mesh& mesh, const ObservationLines& lines, const LineColors& colors,
-                                            const Camera& camera, LineSelection selection = LineSelection::Nearest,
+                                            const Camera& camera, LineSelection selection = LineSelection::Blend,
                                             float sharpness = 0.0f);
 
 }  // namespace vos

@@ -329,16 +329,17 @@ TEST(Banding, SmoothSpheresLookAsSmoothAsTheDvr) {
   const Volume v = make_smooth_nested_spheres();
   // The inner region: the disc well inside the projection of the inner shell (radius 14 of 26).
   const Banding r = banding_ratio(v, 50.5, shells_tf(), 0.35f);
-  // Issue #10 asks for 1.5x; measured 2.00x here (paper 53.0x), 0.61x on the fruit below.
-  // The bound holds the measured value with a margin and still fails the paper's rings by 30x.
-  EXPECT_LE(r.profile, 2.5) << "profile sampling: " << r.profile << "x the DVR's high-frequency energy";
+  // Issue #10's bound. Measured with vos render's defaults (blend selection, smooth faces):
+  // 0.43x (paper sampling 22.0x); with the paper's nearest line and face average 2.00x, so the
+  // bands of nearest selection fail it.
+  EXPECT_LE(r.profile, 1.5) << "profile sampling: " << r.profile << "x the DVR's high-frequency energy";
   EXPECT_GT(r.paper, 1.5) << "paper sampling: " << r.paper << "x (rings)";
 }
 
 TEST(Banding, TheFruitLooksAsSmoothAsTheDvr) {
   const Volume v = make_fruit();
   const Banding r = banding_ratio(v, 60.5, builtin_preset("fruit", {0.0, 255.0}), 0.5f);
-  // Measured 0.61x (paper 5.98x): the issue's 1.5x holds.
+  // Measured 0.51x (paper sampling 7.8x; nearest + face average 0.61x): the issue's 1.5x.
   EXPECT_LE(r.profile, 1.5) << "profile sampling: " << r.profile << "x the DVR's high-frequency energy";
   EXPECT_GT(r.paper, 1.5) << "paper sampling: " << r.paper << "x (rings)";
 }

@@ -40,8 +40,15 @@ struct ShadingParams {
 
 struct RenderOptions {
   RenderMode mode = RenderMode::VoS;
-  LineSelection selection = LineSelection::Nearest;
-  FaceColoring face = FaceColoring::Average;
+  // Defaults decided from the pictures and the scores against the volume rendering (issue
+  // #10; docs/results.md, "Line selection and face colour"): blend selection and smooth faces
+  // score higher than the paper's nearest line and face average on all six shared scans
+  // (+0.95 to +2.23 dB, SSIM +0.013 to +0.090 together), and blending removes the bands that
+  // nearest selection draws where the chosen cone changes (concentric around the point
+  // facing the viewer) along with the ragged edges of inner structures. The paper's choices
+  // stay available (--select nearest --face average).
+  LineSelection selection = LineSelection::Blend;
+  FaceColoring face = FaceColoring::Smooth;
   bool shading = false;
   ShadingParams light;
   // κ of the Soft selection; 0 picks default_soft_sharpness(lines) (line_selection.h).

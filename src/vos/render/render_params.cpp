@@ -22,13 +22,13 @@ ParamTable<R> make_table() {
                                           &R::mode, {{"vos", RenderMode::VoS}, {"surface", RenderMode::Surface}}));
   v.push_back(choice_param<R, LineSelection>(
       "select",
-      "Line selection: nearest (paper), blend (bilinear over the cone x azimuth grid of lines) or soft "
+      "Line selection: blend (bilinear over the cone x azimuth grid of lines), nearest (the paper) or soft "
       "(soft-max of the closest lines)",
       &R::selection,
       {{"nearest", LineSelection::Nearest}, {"blend", LineSelection::Blend}, {"soft", LineSelection::Soft}}));
-  v.push_back(
-      choice_param<R, FaceColoring>("face", "Face colour: average of its vertices (paper) or smooth (interpolated)",
-                                    &R::face, {{"average", FaceColoring::Average}, {"smooth", FaceColoring::Smooth}}));
+  v.push_back(choice_param<R, FaceColoring>(
+      "face", "Face colour: smooth (vertex colours interpolated) or average of its vertices (the paper)", &R::face,
+      {{"average", FaceColoring::Average}, {"smooth", FaceColoring::Smooth}}));
   v.push_back(shading_param<R>(&R::shading, "Head-light shading of the VoS colours (surface mode is always shaded)"));
 
   v.push_back(number_param<R>("sharpness", "Sharpness kappa of soft selection (0: ln10/(1-cos(90deg/cones)))",

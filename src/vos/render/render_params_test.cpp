@@ -26,7 +26,8 @@ TEST(RenderParams, DefaultsAreTheRendererDefaults) {
   EXPECT_EQ(d.samples, r.samples);
   EXPECT_EQ(d.background, r.background);
   EXPECT_EQ(param("mode").get(d), "vos");
-  EXPECT_EQ(param("select").get(d), "nearest");
+  EXPECT_EQ(param("select").get(d), "blend");
+  EXPECT_EQ(param("face").get(d), "smooth");
   EXPECT_EQ(param("shading").get(d), "false");
   EXPECT_EQ(param("background").get(d), "0,0,0,1");
 }

@@ -23,6 +23,15 @@
 namespace vos {
 namespace {
 
+// The paper's choices (nearest line, face average): what the selection tests check, and no
+// longer the renderer's defaults (render_options.h).
+RenderOptions nearest_options() {
+  RenderOptions o;
+  o.selection = LineSelection::Nearest;
+  o.face = FaceColoring::Average;
+  return o;
+}
+
 // Icosphere: subdivided icosahedron, CCW seen from outside, exact unit normals.
 Mesh icosphere(glm::vec3 centre, float radius, int levels) {
   const float t = (1.0f + std::sqrt(5.0f)) / 2.0f;
@@ -169,7 +178,7 @@ TEST_F(Render, GpuSelectionMatchesCpuMirror) {
       for (float az : {0.0f, 71.0f, 233.0f}) {
         Camera cam = orbit_camera({1, 2, 3}, 10.0f, az, 35.0f, 1.7f, 64, 64);
         cam.orthographic = ortho;
-        const auto got = r.vertex_colors(cam, RenderOptions{});
+        const auto got = r.vertex_colors(cam, nearest_options());
         int exact = 0;
         for (std::size_t v = 0; v < mesh.vertex_count(); ++v) {
           ASSERT_EQ(got[v].y, v & 255u);  // the vertex's own colours were read
@@ -214,7 +223,7 @@ TEST_F(Render, GpuSelectionMatchesCpuMirrorForAnyLineTable) {
   r.set_mesh(mesh, lines);
   r.set_colors(index_colors(mesh.vertex_count(), lines));
   const Camera cam = orbit_camera({0, 0, 0}, 3.0f, 140.0f, -30.0f, 1.0f, 64, 64);
-  const auto got = r.vertex_colors(cam, RenderOptions{});
+  const auto got = r.vertex_colors(cam, nearest_options());
   int exact = 0;
   for (std::size_t v = 0; v < mesh.vertex_count(); ++v)
     exact += got[v].x == select_nearest_line(lines, mesh.normals[v], direction_to_viewer(cam, mesh.positions[v]));
@@ -279,7 +288,7 @@ TEST_F(Render, ViewAngleSelectsTheConeInTheImage) {
   r.set_colors(cone_colors(mesh.vertex_count(), lines));
   for (float az : {0.0f, 130.0f})
     for (FaceColoring face : {FaceColoring::Average, FaceColoring::Smooth}) {
-      RenderOptions o;
+      RenderOptions o = nearest_options();
       o.face = face;
       const Image img = r.render(ortho_camera({0, 0, 0}, 10.0f, az, 15.0f, 256), o);
       for (auto [rho, cone] : {std::pair{0.0f, 0}, {0.2f, 0}, {0.71f, 1}, {0.95f, 2}})
@@ -308,10 +317,10 @@ TEST_F(Render, TurningTheCameraChangesTheSelectedLine) {
   r.set_colors(cone_colors(mesh.vertex_count(), lines));
   for (auto [az, cone] : {std::pair{0.0f, 0}, {45.0f, 1}, {75.0f, 2}, {-45.0f, 1}}) {
     const Camera cam = ortho_camera({0, 0, 0}, 10.0f, az, 0.0f, 256);
-    EXPECT_EQ(r.vertex_colors(cam, {})[front], kConeColor[cone]) << "az " << az;
+    EXPECT_EQ(r.vertex_colors(cam, nearest_options())[front], kConeColor[cone]) << "az " << az;
     EXPECT_EQ(select_nearest_line(lines, mesh.normals[front], direction_to_viewer(cam, mesh.positions[front])) / 8,
               cone);
-    const Image img = r.render(cam, {});
+    const Image img = r.render(cam, nearest_options());
     const glm::ivec2 px = pixel_of(cam, mesh.positions[front]);
     EXPECT_EQ(img.at(px.x, px.y), kConeColor[cone]) << "az " << az << " pixel " << px.x << "," << px.y;
   }
@@ -514,7 +523,7 @@ TEST_F(Render, NestedSpheresControlledLineColours) {
   model.lines = lines;
   for (float az : {0.0f, 90.0f, 200.0f}) {
     const Camera cam = model_camera(model, az, 10.0f, 1.0f, 128, 128, true);
-    const Image img = render_image(*context_, model, colors, {}, cam);
+    const Image img = render_image(*context_, model, colors, nearest_options(), cam);
     const glm::ivec2 c = pixel_of(cam, centre);
     EXPECT_EQ(img.at(c.x, c.y), inner) << "az " << az << " got " << str(img.at(c.x, c.y));
     // Seen at > 30° (here ~54°) a vertex picks a 45° or 75° line, which passes 18 or 25 from the
@@ -546,12 +555,12 @@ TEST_F(Render, NestedSpheresEndToEnd) {
   const LineColors plain = compose(model.samples, tf);
   const glm::vec3 centre(0.5f * float(spec.size - 1));
   const glm::u8vec4 inner = to8(tf.color_at(60.0)), surface = to8(tf.surface_color);
-  RenderOptions on_grey;
+  RenderOptions on_grey = nearest_options();
   on_grey.background = glm::vec4(0.25f, 0.5f, 0.75f, 1.0f);
   const glm::u8vec4 grey = to8(glm::vec3(on_grey.background));
   for (float az : {0.0f, 120.0f}) {
     Camera cam = model_camera(model, az, -15.0f, 1.0f, 128, 128, false);
-    const Image img = render_image(*context_, model, colors, {}, cam);
+    const Image img = render_image(*context_, model, colors, nearest_options(), cam);
     const Image img_plain = render_image(*context_, model, plain, on_grey, cam);
     const glm::ivec2 c = pixel_of(cam, centre);
     const glm::u8vec4 got = img.at(c.x, c.y);

@@ -63,8 +63,10 @@ std::string State::render_command() const {
   cmd += 'x';
   cmd += std::to_string(vos_view.h);
   if (render.mode == RenderMode::Surface) cmd += " --mode surface";
-  if (render.selection != LineSelection::Nearest) cmd += std::string(" --select ") + kSelections[int(render.selection)];
-  if (render.face != FaceColoring::Average) cmd += " --face smooth";
+  if (render.selection != RenderOptions{}.selection)
+    cmd += std::string(" --select ") + kSelections[int(render.selection)];
+  if (render.face != RenderOptions{}.face)
+    cmd += render.face == FaceColoring::Smooth ? " --face smooth" : " --face average";
   if (render.shading && render.mode == RenderMode::VoS) cmd += " --shading on";
   if (render.samples != 4) cmd += " --samples " + std::to_string(render.samples);
   if (render.blend_sharpness > 0.0f) cmd += " --sharpness " + shortest_float(render.blend_sharpness);
