@@ -200,8 +200,9 @@ Command add_surface_command(CLI::App& app) {
   sub->add_flag("--close-boundary", args->close_boundary,
                 "Treat outside the volume as outside, so surfaces cut by the volume border are closed");
   sub->add_option("--normals", args->normals,
-                  "Vertex normals from the sobel (default; 3x3x3, smooth) or the central difference gradient")
-      ->check(CLI::IsMember({"sobel", "central"}));
+                  "Vertex normals from the sobel (3x3x3, smooth) or the central difference gradient, as vos precompute")
+      ->check(CLI::IsMember({"sobel", "central"}))
+      ->capture_default_str();
   return {sub, [args] { run_surface(*args); }};
 }
 

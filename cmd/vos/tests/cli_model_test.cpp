@@ -27,7 +27,32 @@ TEST(CliSurface, WritesPlyAndLeavesNothingOnFailure) {
   expect_error(vos({"surface", "phantom:spheres:24", "--iso", "999", "-o", (dir / "t.ply").string()}),
                "phantom:spheres:24: no surface at iso 999");
   expect_error(vos({"surface", "phantom:spheres:24", "-o", (dir / "t.ply").string()}), "--iso: required");
+  expect_error(
+      vos({"surface", "phantom:spheres:24", "--iso", "150", "--normals", "bogus", "-o", (dir / "t.ply").string()}),
+      "--normals:");
   EXPECT_EQ(listing(dir), before);
+  // Both normal gradients extract the same vertices (only the normals differ).
+  expect_ok(
+      vos({"surface", "phantom:spheres:24", "--iso", "150", "--normals", "central", "-o", (dir / "c.ply").string()}));
+  EXPECT_EQ(fs::file_size(dir / "c.ply"), fs::file_size(dir / "s.ply"));
+  EXPECT_NE(slurp((dir / "c.ply").string()), slurp((dir / "s.ply").string()));
+}
+
+TEST(CliPrecompute, NormalsAreRecordedAndShown) {
+  const auto dir = testing::temp_dir();
+  for (const char* n : {"sobel", "central"}) {
+    const std::string out = (dir / (std::string(n) + ".vos")).string();
+    expect_ok(vos({"precompute", "phantom:spheres:24", "--iso", "150", "--cones", "1", "--lines", "2", "--normals", n,
+                   "-o", out}));
+    const Result info = vos({"info", out});
+    expect_ok(info);
+    const std::string want = std::string(n) == "sobel" ? ", sobel normals" : ", central-difference normals";
+    EXPECT_NE(info.out.find(want), std::string::npos) << show(info);
+  }
+  expect_error(
+      vos({"precompute", "phantom:spheres:24", "--iso", "150", "--normals", "gauss", "-o", (dir / "bad.vos").string()}),
+      "--normals:");
+  EXPECT_FALSE(fs::exists(dir / "bad.vos"));
 }
 
 TEST(CliPrecompute, SuccessAndErrorsLeaveNoFile) {
