@@ -63,15 +63,16 @@ std::string State::render_command() const {
   cmd += 'x';
   cmd += std::to_string(vos_view.h);
   if (render.mode == RenderMode::Surface) cmd += " --mode surface";
-  if (render.selection != RenderOptions{}.selection)
-    cmd += std::string(" --select ") + kSelections[int(render.selection)];
-  if (render.face != RenderOptions{}.face)
-    cmd += render.face == FaceColoring::Smooth ? " --face smooth" : " --face average";
+  // Flags only where the view differs from vos render's defaults (= RenderOptions{}, test
+  // RenderParams.DefaultsAreTheRendererDefaults).
+  const RenderOptions defaults;
+  if (render.selection != defaults.selection) cmd += std::string(" --select ") + kSelections[int(render.selection)];
+  if (render.face != defaults.face) cmd += std::string(" --face ") + kFaces[int(render.face)];
   if (render.shading && render.mode == RenderMode::VoS) cmd += " --shading on";
-  if (render.samples != 4) cmd += " --samples " + std::to_string(render.samples);
+  if (render.samples != defaults.samples) cmd += " --samples " + std::to_string(render.samples);
   if (render.blend_sharpness > 0.0f) cmd += " --sharpness " + shortest_float(render.blend_sharpness);
   const glm::vec4 bg = render.background;
-  if (bg != glm::vec4(0, 0, 0, 1))
+  if (bg != defaults.background)
     cmd += " --background " + shortest_float(bg.x) + "," + shortest_float(bg.y) + "," + shortest_float(bg.z) + "," +
            shortest_float(bg.w);
   const Camera& c = cfg.camera;
