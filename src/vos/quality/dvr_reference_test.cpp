@@ -147,10 +147,10 @@ TEST(DvrReference, AVoSLineAlongTheViewRayReproducesTheReference) {
   // leave up to 1 − termination (2.55/255) of difference; the integration itself is compared.
   tf.termination = 1.0f;
   // Both vertex-normal gradients: they give different line frames, hence other rays.
-  for (NormalGradient normals : {NormalGradient::Sobel, NormalGradient::Central})
+  for (NormalGradient normals : {NormalGradient::Sobel, NormalGradient::Central}) {
+    p.normals = normals;
+    const VosModel model = precompute(v, p);  // shading is a composition option: one model for both
     for (bool shading : {false, true}) {
-      p.normals = normals;
-      const VosModel model = precompute(v, p);
       ComposeOptions co;
       co.shading = shading;
       const LineColors colors = compose(model.samples, tf, co);
@@ -198,6 +198,7 @@ TEST(DvrReference, AVoSLineAlongTheViewRayReproducesTheReference) {
       EXPECT_EQ(tested, 16);
       EXPECT_GE(distinct, 12);
     }
+  }
 }
 
 TEST(DvrReference, RayColorOfAVertexLineIsTheLosslessStoredColour) {
