@@ -248,6 +248,78 @@ VOS_AVX2 inline __m256i unorm8_unclamped_avx2(__m256 v) {
 
 VOS_AVX2 inline __m128 load_entry(const LutEntry* lut, std::uint32_t q) { return _mm_load_ps(&lut[q].r); }
 
+// The ray counts of a group of 8 rays: per lane (n), their sum (the group's samples), the
+// largest, and each lane's first sample relative to the group's in `first` — as scalars: they
+// address the loads of the kernels, and scalar stores forward to scalar loads where a vector
+// store might not.
+struct GroupCounts {
+  __m256i n;
+  std::uint32_t group;
+  int max_n;
+};
+VOS_AVX2 inline GroupCounts group_counts_avx2(const std::uint16_t* counts, std::uint32_t* first) {
+  const __m256i n = _mm256_cvtepu16_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(counts)));
+  // Inclusive prefix sum of the 8 counts: within each 128-bit half, then carry the low half.
+  const __m256i high_half = _mm256_setr_epi32(0, 0, 0, 0, -1, -1, -1, -1);
+  __m256i incl = _mm256_add_epi32(n, _mm256_slli_si256(n, 4));
+  incl = _mm256_add_epi32(incl, _mm256_slli_si256(incl, 8));
+  incl = _mm256_add_epi32(incl, _mm256_and_si256(_mm256_permutevar8x32_epi32(incl, _mm256_set1_epi32(3)), high_half));
+  __m256i m = _mm256_max_epu32(n, _mm256_permute2x128_si256(n, n, 1));
+  m = _mm256_max_epu32(m, _mm256_shuffle_epi32(m, 0x4e));
+  m = _mm256_max_epu32(m, _mm256_shuffle_epi32(m, 0xb1));
+  std::uint32_t acc = 0;
+  for (int l = 0; l < 8; ++l) {
+    first[l] = acc;
+    acc += counts[l];
+  }
+  return {n, static_cast<std::uint32_t>(_mm256_extract_epi32(incl, 7)), _mm256_cvtsi256_si32(m)};
+}
+
+// Resolves (resolve_ray) and rounds (to_rgba8) the 8 rays of a group with accumulated colour
+// (r, g, b) and transmittance t: their RGBA8 pixels in lane order (px) and 8-bit opacities (ia).
+struct GroupPixels {
+  __m256i px, ia;
+};
+VOS_AVX2 inline GroupPixels pack_group_avx2(__m256 r, __m256 g, __m256 b, __m256 t, const Settings& set) {
+  const __m256 one = _mm256_set1_ps(1.0f), zero = _mm256_setzero_ps();
+  const __m256 a = _mm256_sub_ps(one, t);
+  __m256 fr, fg, fb;
+  if (set.blend) {
+    fr = _mm256_add_ps(r, _mm256_mul_ps(t, _mm256_set1_ps(set.surface.x)));
+    fg = _mm256_add_ps(g, _mm256_mul_ps(t, _mm256_set1_ps(set.surface.y)));
+    fb = _mm256_add_ps(b, _mm256_mul_ps(t, _mm256_set1_ps(set.surface.z)));
+  } else {
+    const __m256 none = _mm256_cmp_ps(a, zero, _CMP_LE_OQ);  // A = 0: black
+    fr = _mm256_blendv_ps(_mm256_div_ps(r, a), zero, none);
+    fg = _mm256_blendv_ps(_mm256_div_ps(g, a), zero, none);
+    fb = _mm256_blendv_ps(_mm256_div_ps(b, a), zero, none);
+  }
+  const __m256i ia = unorm8_unclamped_avx2(a);  // A ∈ [0, 1]; where it is 0 both resolves give 0
+  // Stored alpha: A, or opaque with the surface blend (resolve_ray).
+  const __m256i sa = set.blend ? _mm256_set1_epi32(255) : ia;
+  // Saturating packs clamp to [0, 255] and leave, per 128-bit half (4 rays), the bytes
+  // R0..3 G0..3 B0..3 A0..3; the byte shuffle interleaves them to R0 G0 B0 A0 R1 ....
+  const __m256i interleave = _mm256_setr_epi8(0, 4, 8, 12, 1, 5, 9, 13, 2, 6, 10, 14, 3, 7, 11, 15,  //
+                                              0, 4, 8, 12, 1, 5, 9, 13, 2, 6, 10, 14, 3, 7, 11, 15);
+  const __m256i rg = _mm256_packs_epi32(unorm8_unclamped_avx2(fr), unorm8_unclamped_avx2(fg));
+  const __m256i ba = _mm256_packs_epi32(unorm8_unclamped_avx2(fb), sa);
+  return {_mm256_shuffle_epi8(_mm256_packus_epi16(rg, ba), interleave), ia};
+}
+
+// pack_group_avx2() of 8 consecutive rays, stored at `out` (non-temporal when `stream`: the
+// colours are not read back soon, skip the read-for-ownership); returns their opacities.
+VOS_AVX2 inline __m256i store_group_avx2(glm::u8vec4* out, __m256 r, __m256 g, __m256 b, __m256 t, const Settings& set,
+                                         bool stream) {
+  const GroupPixels p = pack_group_avx2(r, g, b, t, set);
+  if (stream) {
+    _mm_stream_si128(reinterpret_cast<__m128i*>(out), _mm256_castsi256_si128(p.px));
+    _mm_stream_si128(reinterpret_cast<__m128i*>(out + 4), _mm256_extracti128_si256(p.px, 1));
+  } else {
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(out), p.px);
+  }
+  return p.ia;
+}
+
 template <bool WithT>
 VOS_AVX2 std::uint64_t rays_avx2(const Job& j, std::size_t r0, std::size_t r1, std::uint64_t s, ChunkStats& cs) {
   const LutEntry* lut = j.tab.code;
@@ -255,12 +327,7 @@ VOS_AVX2 std::uint64_t rays_avx2(const Job& j, std::size_t r0, std::size_t r1, s
   const __m256 one = _mm256_set1_ps(1.0f), zero = _mm256_setzero_ps();
   const __m256 stop = _mm256_set1_ps(j.set.stop_t);
   const __m256 ident_k = WithT ? zero : one;
-  const __m256 sr = _mm256_set1_ps(j.set.surface.x), sg = _mm256_set1_ps(j.set.surface.y),
-               sb = _mm256_set1_ps(j.set.surface.z);
-  const __m256i high_half = _mm256_setr_epi32(0, 0, 0, 0, -1, -1, -1, -1);
   const __m256i zero_i = _mm256_setzero_si256();
-  const __m256i interleave = _mm256_setr_epi8(0, 4, 8, 12, 1, 5, 9, 13, 2, 6, 10, 14, 3, 7, 11, 15,  //
-                                              0, 4, 8, 12, 1, 5, 9, 13, 2, 6, 10, 14, 3, 7, 11, 15);
   // Per-lane 32-bit sums, flushed to the 64-bit stats before they could overflow.
   __m256i composed_acc = zero_i, alpha_acc = zero_i, empty_acc = zero_i, terminated_acc = zero_i;
   std::uint32_t since_flush = 0;
@@ -277,27 +344,11 @@ VOS_AVX2 std::uint64_t rays_avx2(const Job& j, std::size_t r0, std::size_t r1, s
 
   std::size_t ray = r0;
   for (; ray + 8 <= r1; ray += 8) {
-    const __m256i n = _mm256_cvtepu16_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(j.counts + ray)));
-    // Inclusive prefix sum of the 8 counts: within each 128-bit half, then carry the low half.
-    __m256i incl = _mm256_add_epi32(n, _mm256_slli_si256(n, 4));
-    incl = _mm256_add_epi32(incl, _mm256_slli_si256(incl, 8));
-    incl = _mm256_add_epi32(incl, _mm256_and_si256(_mm256_permutevar8x32_epi32(incl, _mm256_set1_epi32(3)), high_half));
-    const std::uint32_t group = static_cast<std::uint32_t>(_mm256_extract_epi32(incl, 7));
-    __m256i m = _mm256_max_epu32(n, _mm256_permute2x128_si256(n, n, 1));
-    m = _mm256_max_epu32(m, _mm256_shuffle_epi32(m, 0x4e));
-    m = _mm256_max_epu32(m, _mm256_shuffle_epi32(m, 0xb1));
-    const int max_n = _mm256_cvtsi256_si32(m);
+    const GroupCounts gc = group_counts_avx2(j.counts + ray, first);
+    const __m256i n = gc.n;
+    const std::uint32_t group = gc.group;
+    const int max_n = gc.max_n;
     if (s + group + std::uint64_t(max_n) > j.total) break;  // lanes' reads must stay in the store
-    // The lanes' first samples, relative to s, as scalars: they address the loads below, and
-    // scalar stores forward to scalar loads where a vector store might not.
-    {
-      const std::uint16_t* c = j.counts + ray;
-      std::uint32_t acc = 0;
-      for (int l = 0; l < 8; ++l) {
-        first[l] = acc;
-        acc += c[l];
-      }
-    }
 
     __m256 r = zero, g = zero, b = zero, t = one;
     __m256i composed = zero_i;
@@ -337,33 +388,7 @@ VOS_AVX2 std::uint64_t rays_avx2(const Job& j, std::size_t r0, std::size_t r1, s
     }
     s += group;
 
-    // Resolve (resolve_ray) and round (to_rgba8), per lane.
-    const __m256 a = _mm256_sub_ps(one, t);
-    __m256 fr, fg, fb;
-    if (j.set.blend) {
-      fr = _mm256_add_ps(r, _mm256_mul_ps(t, sr));
-      fg = _mm256_add_ps(g, _mm256_mul_ps(t, sg));
-      fb = _mm256_add_ps(b, _mm256_mul_ps(t, sb));
-    } else {
-      const __m256 none = _mm256_cmp_ps(a, zero, _CMP_LE_OQ);  // A = 0: black
-      fr = _mm256_blendv_ps(_mm256_div_ps(r, a), zero, none);
-      fg = _mm256_blendv_ps(_mm256_div_ps(g, a), zero, none);
-      fb = _mm256_blendv_ps(_mm256_div_ps(b, a), zero, none);
-    }
-    const __m256i ia = unorm8_unclamped_avx2(a);  // A ∈ [0, 1]; where it is 0 both resolves give 0
-    // Stored alpha: A, or opaque with the surface blend (resolve_ray).
-    const __m256i sa = j.set.blend ? _mm256_set1_epi32(255) : ia;
-    // Saturating packs clamp to [0, 255] and leave, per 128-bit half (4 rays), the bytes
-    // R0..3 G0..3 B0..3 A0..3; the byte shuffle interleaves them to R0 G0 B0 A0 R1 ....
-    const __m256i rg = _mm256_packs_epi32(unorm8_unclamped_avx2(fr), unorm8_unclamped_avx2(fg));
-    const __m256i ba = _mm256_packs_epi32(unorm8_unclamped_avx2(fb), sa);
-    const __m256i px = _mm256_shuffle_epi8(_mm256_packus_epi16(rg, ba), interleave);
-    if (stream) {  // non-temporal: the colours are not read back soon, skip the read-for-ownership
-      _mm_stream_si128(reinterpret_cast<__m128i*>(j.out + ray), _mm256_castsi256_si128(px));
-      _mm_stream_si128(reinterpret_cast<__m128i*>(j.out + ray + 4), _mm256_extracti128_si256(px, 1));
-    } else {
-      _mm256_storeu_si256(reinterpret_cast<__m256i*>(j.out + ray), px);
-    }
+    const __m256i ia = store_group_avx2(j.out + ray, r, g, b, t, j.set, stream);
 
     composed_acc = _mm256_add_epi32(composed_acc, composed);
     alpha_acc = _mm256_add_epi32(alpha_acc, ia);
@@ -375,6 +400,369 @@ VOS_AVX2 std::uint64_t rays_avx2(const Job& j, std::size_t r0, std::size_t r1, s
   flush();
   if (stream) _mm_sfence();  // order the streaming stores before the task completes
   return rays_portable<WithT>(j, ray, r1, s, cs);
+}
+#undef VOS_AVX2
+#endif
+
+// The profile rays of a chunk (SampleLayout::Profile), what the profile kernels read.
+struct ProfileJob {
+  const std::uint16_t* counts;
+  const std::uint16_t* q;
+  const std::uint8_t* steps;
+  const std::uint8_t* shade;      // null: no shade codes
+  const std::uint8_t* shade_mid;  // null with shade
+  std::uint64_t total;            // samples in the store
+  const ProfileTables* tab;
+  Settings set;
+  glm::u8vec4* out;
+};
+
+// One profile ray through compose_profile_ray() (profile_ray.h, the definition): ray `ray`,
+// whose knots start at sample s.
+void profile_ray_portable(const ProfileJob& j, std::size_t ray, std::uint64_t s, ChunkStats& cs) {
+  const int n = j.counts[ray];
+  RayAccumulator acc;
+  const int used = compose_profile_ray(*j.tab, j.q + s, j.steps + s, j.shade ? j.shade + s : nullptr,
+                                       j.shade_mid ? j.shade_mid + s : nullptr, n, acc);
+  cs.composed += std::uint64_t(used);
+  cs.empty += n == 0;
+  cs.terminated += used < n;
+  j.out[ray] = to_rgba8(resolve_ray(acc, j.set.blend, j.set.surface));
+  cs.alpha_sum += unorm8(acc.opacity());
+}
+
+// Portable profile kernel: rays [r0, r1), whose samples start at s. Returns the sample after them.
+std::uint64_t profile_rays_portable(const ProfileJob& j, std::size_t r0, std::size_t r1, std::uint64_t s,
+                                    ChunkStats& cs) {
+  for (std::size_t ray = r0; ray < r1; ++ray) {
+    profile_ray_portable(j, ray, s, cs);
+    s += j.counts[ray];
+  }
+  return s;
+}
+
+#if VOS_COMPOSE_X86
+#define VOS_AVX2 __attribute__((target("avx2")))
+
+// Four consecutive floats (one 16-byte quad) of 8 table rows, one per lane, transposed: f0 holds
+// the first float of every lane's quad, … f3 the fourth. Lanes (l, l + 4) share a register and
+// a 4×4 transpose per 128-bit half puts them in order (as rays_avx2's entries).
+VOS_AVX2 inline void load_quads(const float* const* p, int offset, __m256& f0, __m256& f1, __m256& f2, __m256& f3) {
+  const __m256 x0 = _mm256_set_m128(_mm_load_ps(p[4] + offset), _mm_load_ps(p[0] + offset));
+  const __m256 x1 = _mm256_set_m128(_mm_load_ps(p[5] + offset), _mm_load_ps(p[1] + offset));
+  const __m256 x2 = _mm256_set_m128(_mm_load_ps(p[6] + offset), _mm_load_ps(p[2] + offset));
+  const __m256 x3 = _mm256_set_m128(_mm_load_ps(p[7] + offset), _mm_load_ps(p[3] + offset));
+  const __m256 t0 = _mm256_unpacklo_ps(x0, x1), t1 = _mm256_unpacklo_ps(x2, x3);
+  const __m256 t2 = _mm256_unpackhi_ps(x0, x1), t3 = _mm256_unpackhi_ps(x2, x3);
+  f0 = _mm256_shuffle_ps(t0, t1, 0x44);
+  f1 = _mm256_shuffle_ps(t0, t1, 0xee);
+  f2 = _mm256_shuffle_ps(t2, t3, 0x44);
+  f3 = _mm256_shuffle_ps(t2, t3, 0xee);
+}
+
+// detail::one_minus_exp_neg() on 8 lanes: the same operations, both branches computed and the
+// lane's own selected.
+VOS_AVX2 inline __m256 one_minus_exp_neg_avx2(__m256 x) {
+  const __m256 one = _mm256_set1_ps(1.0f), zero = _mm256_setzero_ps();
+#define c(v) _mm256_set1_ps(v)
+#define mul(a, b) _mm256_mul_ps(a, b)
+#define sub(a, b) _mm256_sub_ps(a, b)
+#define add(a, b) _mm256_add_ps(a, b)
+  // x < ½: x·(1 − x·(½ − x·(1/6 − …)))
+  __m256 a = sub(c(1.0f / 720.0f), mul(x, c(1.0f / 5040.0f)));
+  a = sub(c(1.0f / 120.0f), mul(x, a));
+  a = sub(c(1.0f / 24.0f), mul(x, a));
+  a = sub(c(1.0f / 6.0f), mul(x, a));
+  a = sub(c(0.5f), mul(x, a));
+  a = mul(x, sub(one, mul(x, a)));
+  // otherwise 1 − 2^t, t = −x·log2 e = i + f/ln 2
+  const __m256 t = mul(sub(zero, x), c(1.4426950408889634f));
+  const __m256i i = _mm256_cvttps_epi32(sub(t, c(0.5f)));
+  const __m256 f = mul(sub(t, _mm256_cvtepi32_ps(i)), c(0.693147180559945f));
+  __m256 p = add(c(1.0f / 720.0f), mul(f, c(1.0f / 5040.0f)));
+  p = add(c(1.0f / 120.0f), mul(f, p));
+  p = add(c(1.0f / 24.0f), mul(f, p));
+  p = add(c(1.0f / 6.0f), mul(f, p));
+  p = add(c(0.5f), mul(f, p));
+  p = add(one, mul(f, p));
+  p = add(one, mul(f, p));
+  const __m256 e = _mm256_castsi256_ps(_mm256_add_epi32(_mm256_castps_si256(p), _mm256_slli_epi32(i, 23)));
+  __m256 r = sub(one, e);
+  r = _mm256_blendv_ps(r, one, _mm256_cmp_ps(x, c(87.0f), _CMP_GT_OQ));
+  r = _mm256_blendv_ps(r, a, _mm256_cmp_ps(x, c(0.5f), _CMP_LT_OQ));
+#undef c
+#undef mul
+#undef sub
+#undef add
+  return _mm256_and_ps(r, _mm256_cmp_ps(x, zero, _CMP_GT_OQ));
+}
+
+// Lane l of the result: table entry / value at first[l] + d (the kernels' per-lane loads).
+VOS_AVX2 inline __m256i lanes16(const std::uint16_t* v, const std::uint32_t* first, int d) {
+  return _mm256_setr_epi32(v[first[0] + d], v[first[1] + d], v[first[2] + d], v[first[3] + d], v[first[4] + d],
+                           v[first[5] + d], v[first[6] + d], v[first[7] + d]);
+}
+VOS_AVX2 inline __m256i lanes8(const std::uint8_t* v, const std::uint32_t* first) {
+  return _mm256_setr_epi32(v[first[0]], v[first[1]], v[first[2]], v[first[3]], v[first[4]], v[first[5]], v[first[6]],
+                           v[first[7]]);
+}
+VOS_AVX2 inline __m256 lanes_table(const float* table, __m256i code) {
+  alignas(32) std::int32_t c[8];
+  _mm256_store_si256(reinterpret_cast<__m256i*>(c), code);
+  return _mm256_setr_ps(table[c[0]], table[c[1]], table[c[2]], table[c[3]], table[c[4]], table[c[5]], table[c[6]],
+                        table[c[7]]);
+}
+// ProfileTables::entry() and the clamp of a fraction to [0, 1], on 8 lanes.
+VOS_AVX2 inline __m256i entry_avx2(__m256 u, __m256i last_entry) {
+  return _mm256_min_epi32(_mm256_max_epi32(_mm256_cvttps_epi32(u), _mm256_setzero_si256()), last_entry);
+}
+VOS_AVX2 inline __m256 clamp01_avx2(__m256 x) {
+  return _mm256_min_ps(_mm256_max_ps(x, _mm256_setzero_ps()), _mm256_set1_ps(1.0f));
+}
+
+// Profile AVX2 kernel (Intensity mode): 8 rays in lockstep, one knot of every lane per step —
+// knot_contribution() (profile_ray.h) spelled out on 8 lanes with the same float operations
+// in the same order, so every lane gets the bits the portable kernel gets. Profile rays vary
+// in length (on the stent 84k 8×8, 8 consecutive rays fill 55 % of their lockstep slots), so
+// the rays of a window of kProfileWindow are first ordered by knot count (a counting sort, keys
+// capped at kProfileKeys − 1) and the groups of 8 taken in that order; each lane's pixel is
+// stored at its own ray. Table rows are fetched as 16-byte quads and transposed (load_quads).
+// An optically thick segment (cut into pieces by the definition) is rare; its lane is
+// recomputed by knot_contribution() itself. Lanes past their ray or terminated compose
+// (0, 0, 0, α = 0), an exact no-op. Lanes read knots beyond their own ray (masked), so a group
+// whose reads could pass the store's end goes through the portable kernel, as do the < 8 rays
+// left at the end of a window.
+constexpr std::size_t kProfileWindow = 512;
+constexpr std::uint32_t kProfileKeys = 64;
+constexpr std::uint64_t kProfileSortAbove = 8;
+
+template <bool Shading>
+VOS_AVX2 void profile_rays_avx2(const ProfileJob& j, std::size_t r0, std::size_t r1, std::uint64_t s, ChunkStats& cs) {
+  const ProfileTables& tab = *j.tab;
+  const ProfilePoint* point = tab.point.data();
+  const ProfileRow* row = tab.row.data();
+  const __m256 one = _mm256_set1_ps(1.0f), zero = _mm256_setzero_ps(), half = _mm256_set1_ps(0.5f);
+  const __m256 stop = _mm256_set1_ps(j.set.stop_t);
+  const __m256 code_a = _mm256_set1_ps(tab.code_a), code_b = _mm256_set1_ps(tab.code_b);
+  const __m256 step = _mm256_set1_ps(tab.step_mm), inv_w = _mm256_set1_ps(tab.inv_w);
+  const __m256 thick_depth = _mm256_set1_ps(kMaxPieceDepth), tiny = _mm256_set1_ps(1e-30f);
+  const __m256 abs_mask = _mm256_castsi256_ps(_mm256_set1_epi32(0x7fffffff));
+  const __m256i zero_i = _mm256_setzero_si256(), one_i = _mm256_set1_epi32(1), two_i = _mm256_set1_epi32(2);
+  const __m256i last_entry = _mm256_set1_epi32(tab.n - 1);
+  __m256i composed_acc = zero_i, alpha_acc = zero_i, empty_acc = zero_i, terminated_acc = zero_i;
+  std::uint32_t since_flush = 0;
+  auto flush = [&]() VOS_AVX2 {
+    cs.composed += hsum_epu32(composed_acc);
+    cs.alpha_sum += hsum_epu32(alpha_acc);
+    cs.empty += hsum_epu32(empty_acc);
+    cs.terminated += hsum_epu32(terminated_acc);
+    composed_acc = alpha_acc = empty_acc = terminated_acc = zero_i;
+    since_flush = 0;
+  };
+  alignas(32) std::uint32_t first[8];
+  alignas(32) std::int32_t e_idx[8], ea_idx[8], eb_idx[8];
+  alignas(32) float lane_pr[8], lane_pg[8], lane_pb[8], lane_a[8];
+  const float* pp[8];
+  std::uint32_t start[kProfileWindow], order[kProfileWindow], bucket[4][kProfileKeys];
+  std::uint32_t lane_ray[8];
+  bool sort = false;
+
+  for (std::size_t w0 = r0; w0 < r1; w0 += kProfileWindow) {
+    const std::size_t wn = std::min(kProfileWindow, r1 - w0);
+    const std::uint16_t* counts = j.counts + w0;
+    // Knot offsets relative to the window's first sample; the rays in their own order, or —
+    // from the first window on whose groups left more than kProfileSortAbove lockstep slots
+    // idle each (one step of 8 lanes: lanes ran to unequal ends) to the end of the range —
+    // ordered by count. Sorting costs about a third of one step per group, so a TF that stops
+    // every ray at its first knots (≤ 1 step per group) is better off unsorted. The order
+    // changes no ray's bits.
+    // The counting sort keeps its histogram and cursors 4 times (ray x uses copy x mod 4), so
+    // rays of equal count (most of them) do not wait on one counter in memory.
+    std::uint32_t wsamples = 0;
+    if (!sort) {
+      for (std::size_t x = 0; x < wn; ++x) {
+        start[x] = wsamples;
+        wsamples += counts[x];
+        order[x] = static_cast<std::uint32_t>(x);
+      }
+    } else {
+      std::fill(&bucket[0][0], &bucket[0][0] + 4 * kProfileKeys, 0u);
+      for (std::size_t x = 0; x < wn; ++x) {
+        start[x] = wsamples;
+        wsamples += counts[x];
+        ++bucket[x & 3][std::min<std::uint32_t>(counts[x], kProfileKeys - 1)];
+      }
+      for (std::uint32_t key = 0, at = 0; key < kProfileKeys; ++key)
+        for (int c = 0; c < 4; ++c) {
+          const std::uint32_t n = bucket[c][key];
+          bucket[c][key] = at;
+          at += n;
+        }
+      for (std::size_t x = 0; x < wn; ++x)
+        order[bucket[x & 3][std::min<std::uint32_t>(counts[x], kProfileKeys - 1)]++] = static_cast<std::uint32_t>(x);
+    }
+    std::uint64_t slots = 0, filled = 0;
+    const std::uint64_t sw = s;
+    s += wsamples;
+    std::size_t g0 = 0;
+    for (; g0 + 8 <= wn; g0 += 8) {
+      std::uint32_t max_n = 0, max_first = 0;
+      for (int l = 0; l < 8; ++l) {
+        const std::uint32_t x = order[g0 + std::size_t(l)];
+        lane_ray[l] = x;
+        first[l] = start[x];
+        max_n = std::max<std::uint32_t>(max_n, counts[x]);
+        max_first = std::max(max_first, start[x]);
+      }
+      // Lanes read knot i + 1 (the segment's far end) for i < max_n.
+      if (sw + max_first + max_n >= j.total) {
+        for (int l = 0; l < 8; ++l) profile_ray_portable(j, w0 + lane_ray[l], sw + first[l], cs);
+        continue;
+      }
+      const __m256i n =
+          _mm256_setr_epi32(counts[lane_ray[0]], counts[lane_ray[1]], counts[lane_ray[2]], counts[lane_ray[3]],
+                            counts[lane_ray[4]], counts[lane_ray[5]], counts[lane_ray[6]], counts[lane_ray[7]]);
+      __m256 r = zero, g = zero, b = zero, t = one;
+      __m256i composed = zero_i;
+      for (int i = 0; i < int(max_n); ++i) {
+        const __m256i iv = _mm256_set1_epi32(i);
+        const __m256 act =
+            _mm256_and_ps(_mm256_castsi256_ps(_mm256_cmpgt_epi32(n, iv)), _mm256_cmp_ps(t, stop, _CMP_GT_OQ));
+        if (_mm256_testz_ps(act, act)) break;
+        slots += 8;
+        filled += unsigned(__builtin_popcount(unsigned(_mm256_movemask_ps(act))));
+        const std::uint64_t base = sw + std::uint64_t(i);
+        const std::uint16_t* q = j.q + base;
+        const std::uint8_t* st = j.steps + base;
+        // m = steps[i], or 1 for a ray's last knot (i + 1 = n).
+        const __m256i last = _mm256_cmpgt_epi32(_mm256_add_epi32(iv, one_i), _mm256_sub_epi32(n, one_i));
+        const __m256i m = _mm256_blendv_epi8(lanes8(st, first), one_i, last);
+        const __m256 u = _mm256_add_ps(_mm256_mul_ps(_mm256_cvtepi32_ps(lanes16(q, first, 0)), code_a), code_b);
+        _mm256_store_si256(reinterpret_cast<__m256i*>(e_idx), entry_avx2(u, last_entry));
+        for (int l = 0; l < 8; ++l) pp[l] = &point[e_idx[l]].pr;
+        // 1. the knot's point sample
+        __m256 pr, pg, pb, pa;
+        load_quads(pp, 0, pr, pg, pb, pa);
+        if constexpr (Shading) {
+          __m256 cr, cg, cb, unused;
+          load_quads(pp, 4, cr, cg, cb, unused);
+          const __m256i code = lanes8(j.shade + base, first);
+          const __m256 d = lanes_table(tab.shade.diffuse, code), sp = lanes_table(tab.shade.specular, code);
+          pr = _mm256_mul_ps(_mm256_add_ps(_mm256_mul_ps(cr, d), sp), pa);
+          pg = _mm256_mul_ps(_mm256_add_ps(_mm256_mul_ps(cg, d), sp), pa);
+          pb = _mm256_mul_ps(_mm256_add_ps(_mm256_mul_ps(cb, d), sp), pa);
+        }
+        // 2. the segment of the dropped samples, where m ≥ 2 and the knot is not opaque
+        const __m256 seg = _mm256_and_ps(
+            act, _mm256_and_ps(_mm256_castsi256_ps(_mm256_cmpgt_epi32(m, one_i)), _mm256_cmp_ps(pa, one, _CMP_LT_OQ)));
+        if (!_mm256_testz_ps(seg, seg)) {
+          const __m256 mf = _mm256_cvtepi32_ps(m);
+          const __m256 un = _mm256_add_ps(_mm256_mul_ps(_mm256_cvtepi32_ps(lanes16(q, first, 1)), code_a), code_b);
+          const __m256 delta = _mm256_mul_ps(_mm256_sub_ps(un, u), _mm256_div_ps(one, mf));
+          const __m256 ua = _mm256_add_ps(u, _mm256_mul_ps(half, delta));
+          const __m256 ub = _mm256_sub_ps(un, _mm256_mul_ps(half, delta));
+          const __m256 len = _mm256_mul_ps(_mm256_sub_ps(mf, one), step);
+          const __m256i eai = entry_avx2(ua, last_entry), ebi = entry_avx2(ub, last_entry);
+          _mm256_store_si256(reinterpret_cast<__m256i*>(ea_idx), eai);
+          _mm256_store_si256(reinterpret_cast<__m256i*>(eb_idx), ebi);
+          const __m256 fa = clamp01_avx2(_mm256_sub_ps(ua, _mm256_cvtepi32_ps(eai)));
+          const __m256 fb = clamp01_avx2(_mm256_sub_ps(ub, _mm256_cvtepi32_ps(ebi)));
+          const float* pa_row[8];
+          for (int l = 0; l < 8; ++l) {
+            pa_row[l] = &row[ea_idx[l]].ih;
+            pp[l] = &row[eb_idx[l]].ih;
+          }
+          // ΔI, ΔJ = ((hi_b − hi_a) + (lo_b − lo_a)) + (f_b·w_b − f_a·w_a), a quad at a time.
+          __m256 a0, a1, a2, a3, b0, b1, b2, b3;
+          load_quads(pa_row, 0, a0, a1, a2, a3);  // ih il jrh jgh
+          load_quads(pp, 0, b0, b1, b2, b3);
+          __m256 di = _mm256_add_ps(_mm256_sub_ps(b0, a0), _mm256_sub_ps(b1, a1));
+          __m256 djr = _mm256_sub_ps(b2, a2), djg = _mm256_sub_ps(b3, a3), djb;
+          load_quads(pa_row, 4, a0, a1, a2, a3);  // jbh jrl jgl jbl
+          load_quads(pp, 4, b0, b1, b2, b3);
+          djb = _mm256_sub_ps(b0, a0);
+          djr = _mm256_add_ps(djr, _mm256_sub_ps(b1, a1));
+          djg = _mm256_add_ps(djg, _mm256_sub_ps(b2, a2));
+          djb = _mm256_add_ps(djb, _mm256_sub_ps(b3, a3));
+          load_quads(pa_row, 8, a0, a1, a2, a3);  // tw ctr ctg ctb
+          load_quads(pp, 8, b0, b1, b2, b3);
+          di = _mm256_add_ps(di, _mm256_sub_ps(_mm256_mul_ps(fb, b0), _mm256_mul_ps(fa, a0)));
+          djr = _mm256_add_ps(djr, _mm256_sub_ps(_mm256_mul_ps(fb, b1), _mm256_mul_ps(fa, a1)));
+          djg = _mm256_add_ps(djg, _mm256_sub_ps(_mm256_mul_ps(fb, b2), _mm256_mul_ps(fa, a2)));
+          djb = _mm256_add_ps(djb, _mm256_sub_ps(_mm256_mul_ps(fb, b3), _mm256_mul_ps(fa, a3)));
+          // One entry: ΔI, ΔJ are the entry's τw, cτw and D = linv·τw (detail::profile_piece).
+          const __m256 same = _mm256_castsi256_ps(_mm256_cmpeq_epi32(eai, ebi));
+          const __m256 linv = _mm256_mul_ps(len, inv_w);
+          __m256 depth = _mm256_max_ps(_mm256_div_ps(_mm256_mul_ps(linv, di), _mm256_sub_ps(ub, ua)), zero);
+          depth = _mm256_blendv_ps(depth, _mm256_mul_ps(linv, a0), same);
+          di = _mm256_blendv_ps(di, a0, same);
+          djr = _mm256_blendv_ps(djr, a1, same);
+          djg = _mm256_blendv_ps(djg, a2, same);
+          djb = _mm256_blendv_ps(djb, a3, same);
+          const __m256 own = _mm256_cmp_ps(_mm256_and_ps(di, abs_mask), tiny, _CMP_GT_OQ);
+          const __m256 rdi = _mm256_div_ps(one, di);
+          __m256 sr = _mm256_and_ps(_mm256_mul_ps(djr, rdi), own);
+          __m256 sg = _mm256_and_ps(_mm256_mul_ps(djg, rdi), own);
+          __m256 sb = _mm256_and_ps(_mm256_mul_ps(djb, rdi), own);
+          if constexpr (Shading) {
+            const __m256i code = lanes8(j.shade_mid + base, first);
+            const __m256 d = lanes_table(tab.shade.diffuse, code), sp = lanes_table(tab.shade.specular, code);
+            sr = _mm256_add_ps(_mm256_mul_ps(sr, d), sp);
+            sg = _mm256_add_ps(_mm256_mul_ps(sg, d), sp);
+            sb = _mm256_add_ps(_mm256_mul_ps(sb, d), sp);
+          }
+          const __m256 as = one_minus_exp_neg_avx2(depth);
+          const __m256 use = _mm256_and_ps(seg, _mm256_cmp_ps(as, zero, _CMP_GT_OQ));
+          const __m256 tp = _mm256_sub_ps(one, pa);
+          pr = _mm256_blendv_ps(pr, _mm256_add_ps(pr, _mm256_mul_ps(tp, _mm256_mul_ps(sr, as))), use);
+          pg = _mm256_blendv_ps(pg, _mm256_add_ps(pg, _mm256_mul_ps(tp, _mm256_mul_ps(sg, as))), use);
+          pb = _mm256_blendv_ps(pb, _mm256_add_ps(pb, _mm256_mul_ps(tp, _mm256_mul_ps(sb, as))), use);
+          pa = _mm256_blendv_ps(pa, _mm256_sub_ps(one, _mm256_mul_ps(tp, _mm256_sub_ps(one, as))), use);
+          // Thick segments (m ≥ 3): the definition cuts them into pieces; recompute those lanes.
+          const __m256 thick = _mm256_and_ps(_mm256_and_ps(seg, _mm256_cmp_ps(depth, thick_depth, _CMP_GT_OQ)),
+                                             _mm256_castsi256_ps(_mm256_cmpgt_epi32(m, two_i)));
+          if (const int lanes = _mm256_movemask_ps(thick)) {
+            _mm256_store_ps(lane_pr, pr);
+            _mm256_store_ps(lane_pg, pg);
+            _mm256_store_ps(lane_pb, pb);
+            _mm256_store_ps(lane_a, pa);
+            for (int l = 0; l < 8; ++l) {
+              if (!(lanes >> l & 1)) continue;
+              const std::uint64_t x = base + first[l];
+              const KnotContribution kc = knot_contribution(tab, j.q[x], j.steps[x], Shading ? j.shade[x] : kShadeNone,
+                                                            Shading ? j.shade_mid[x] : kShadeNone, j.q[x + 1]);
+              lane_pr[l] = kc.premultiplied.x;
+              lane_pg[l] = kc.premultiplied.y;
+              lane_pb[l] = kc.premultiplied.z;
+              lane_a[l] = kc.alpha;
+            }
+            pr = _mm256_load_ps(lane_pr);
+            pg = _mm256_load_ps(lane_pg);
+            pb = _mm256_load_ps(lane_pb);
+            pa = _mm256_load_ps(lane_a);
+          }
+        }
+        // composite_sample(), finished lanes as (0, 0, 0, 0)
+        r = _mm256_add_ps(r, _mm256_mul_ps(t, _mm256_and_ps(pr, act)));
+        g = _mm256_add_ps(g, _mm256_mul_ps(t, _mm256_and_ps(pg, act)));
+        b = _mm256_add_ps(b, _mm256_mul_ps(t, _mm256_and_ps(pb, act)));
+        t = _mm256_mul_ps(t, _mm256_sub_ps(one, _mm256_and_ps(pa, act)));
+        composed = _mm256_sub_epi32(composed, _mm256_castps_si256(act));  // active lanes are −1
+      }
+      const GroupPixels px = pack_group_avx2(r, g, b, t, j.set);
+      alignas(32) glm::u8vec4 pixel[8];
+      _mm256_store_si256(reinterpret_cast<__m256i*>(pixel), px.px);
+      for (int l = 0; l < 8; ++l) j.out[w0 + lane_ray[l]] = pixel[l];
+      composed_acc = _mm256_add_epi32(composed_acc, composed);
+      alpha_acc = _mm256_add_epi32(alpha_acc, px.ia);
+      empty_acc = _mm256_sub_epi32(empty_acc, _mm256_cmpeq_epi32(n, zero_i));
+      terminated_acc = _mm256_sub_epi32(terminated_acc, _mm256_cmpgt_epi32(n, composed));
+      if (++since_flush == 1u << 15) flush();
+    }
+    for (; g0 < wn; ++g0) profile_ray_portable(j, w0 + order[g0], sw + start[order[g0]], cs);
+    sort = sort || slots - filled > kProfileSortAbove * (wn / 8);  // sorted slots say nothing of unsorted ones
+  }
+  flush();
 }
 #undef VOS_AVX2
 #endif
@@ -418,42 +806,39 @@ double ms_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
-// Profile layout: every ray through compose_profile_ray() (profile_ray.h).
-ChunkStats compose_profile_chunk(const SampleStore& st, const ProfileTables& tab, const Settings& set, glm::u8vec4* out,
-                                 std::uint32_t v0, std::uint32_t v1) {
+// Profile layout: checks the chunk's counts as compose_chunk() does, then composes its rays
+// with the AVX2 kernel (Intensity mode) or through compose_profile_ray() (the definition, and
+// the position-opacity modes, whose per-sample pow has no lockstep form here).
+ChunkStats compose_profile_chunk(const SampleStore& st, const ProfileJob& j, bool avx2, std::uint32_t v0,
+                                 std::uint32_t v1) {
   ChunkStats cs;
   const std::uint32_t k = st.lines_per_vertex;
-  const std::uint64_t total = st.intensity.size();
   for (std::uint32_t v = v0; v < v1; ++v) {
-    std::uint64_t s = st.vertex_offset[v];
-    const std::uint64_t s_end = st.vertex_offset[v + 1];
-    if (s_end < s || s_end > total) {
-      cs.bad_vertex = std::min(cs.bad_vertex, v);
-      return cs;
-    }
     std::uint64_t sum = 0;
-    for (std::uint32_t l = 0; l < k; ++l) sum += st.ray_count[std::size_t(v) * k + l];
-    if (sum != s_end - s) {
-      cs.bad_vertex = std::min(cs.bad_vertex, v);
+    const std::uint16_t* c = j.counts + std::size_t(v) * k;
+    for (std::uint32_t l = 0; l < k; ++l) sum += c[l];
+    if (st.vertex_offset[v + 1] < st.vertex_offset[v] || sum != st.vertex_offset[v + 1] - st.vertex_offset[v]) {
+      cs.bad_vertex = v;
       return cs;
     }
-    const std::uint8_t* shade = st.shade.empty() ? nullptr : st.shade.data();
-    const std::uint8_t* shade_mid = st.shade_mid.empty() ? nullptr : st.shade_mid.data();
-    for (std::uint32_t l = 0; l < k; ++l) {
-      const std::size_t ray = std::size_t(v) * k + l;
-      const int n = st.ray_count[ray];
-      RayAccumulator acc;
-      const int used = compose_profile_ray(tab, st.intensity.data() + s, st.steps.data() + s,
-                                           shade ? shade + s : nullptr, shade_mid ? shade_mid + s : nullptr, n, acc);
-      s += std::uint64_t(n);
-      cs.composed += std::uint64_t(used);
-      cs.empty += n == 0;
-      cs.terminated += used < n;
-      out[ray] = to_rgba8(resolve_ray(acc, set.blend, set.surface));
-      cs.alpha_sum += unorm8(acc.opacity());
-    }
-    cs.rays += k;
   }
+  if (st.vertex_offset[v1] > j.total) {
+    cs.bad_vertex = v1;
+    return cs;
+  }
+  const std::size_t r0 = std::size_t(v0) * k, r1 = std::size_t(v1) * k;
+  const std::uint64_t s0 = st.vertex_offset[v0];
+#if VOS_COMPOSE_X86
+  if (avx2) {
+    j.tab->shading ? profile_rays_avx2<true>(j, r0, r1, s0, cs) : profile_rays_avx2<false>(j, r0, r1, s0, cs);
+    cs.rays = r1 - r0;
+    return cs;
+  }
+#else
+  (void)avx2;
+#endif
+  profile_rays_portable(j, r0, r1, s0, cs);
+  cs.rays = r1 - r0;
   return cs;
 }
 
@@ -488,10 +873,21 @@ void compose_into(const SampleStore& store, const TransferFunction& tf, LineColo
     out.lines_per_vertex = store.lines_per_vertex;
     out.rgba.resize(store.ray_total());
     const std::uint32_t chunk = std::max<std::uint32_t>(1, options.chunk_vertices);
+    const bool avx2 =
+        options.kernel != ComposeKernel::Portable && compose_avx2_available() && tf.mode == OpacityMode::Intensity;
+    const ProfileJob job{store.ray_count.data(),
+                         store.intensity.data(),
+                         store.steps.data(),
+                         tab.shading ? store.shade.data() : nullptr,
+                         tab.shading ? store.shade_mid.data() : nullptr,
+                         store.intensity.size(),
+                         &tab,
+                         set,
+                         out.rgba.data()};
     const ChunkStats cs = tbb::parallel_reduce(
         tbb::blocked_range<std::uint32_t>(0, store.vertex_count, chunk), ChunkStats{},
         [&](const tbb::blocked_range<std::uint32_t>& r, ChunkStats acc) {
-          acc.add(compose_profile_chunk(store, tab, set, out.rgba.data(), r.begin(), r.end()));
+          acc.add(compose_profile_chunk(store, job, avx2, r.begin(), r.end()));
           return acc;
         },
         [](ChunkStats a, const ChunkStats& b) {
@@ -509,7 +905,7 @@ void compose_into(const SampleStore& store, const TransferFunction& tf, LineColo
       stats->alpha_sum = cs.alpha_sum;
       stats->bake_ms = bake_ms;
       stats->total_ms = ms_since(t0);
-      stats->kernel = ComposeKernel::Portable;
+      stats->kernel = avx2 ? ComposeKernel::Avx2 : ComposeKernel::Portable;
     }
     return;
   }

@@ -28,31 +28,36 @@ ProfileTables make_profile_tables(const SampleStore& store, const DvrTable& dvr,
   ProfileTables t;
   t.n = dvr.n;
   // u = (x − lo)·epu + ½ with x = offset + scale·q.
-  t.code_a = store.intensity_scale * dvr.entries_per_unit;
-  t.code_b = (store.intensity_offset - dvr.lo) * dvr.entries_per_unit + 0.5;
+  t.code_a = float(store.intensity_scale * dvr.entries_per_unit);
+  t.code_b = float((store.intensity_offset - dvr.lo) * dvr.entries_per_unit + 0.5);
   t.step_mm = store.step_mm;
-  t.inv_w = dvr.entries_per_unit;
+  t.inv_w = float(dvr.entries_per_unit);
   t.step_ratio = dvr.step_ratio;
   const std::size_t n = std::size_t(dvr.n);
   t.point.resize(n);
-  t.color.resize(n);
+  t.row.resize(n);
   t.alpha0.resize(n);
-  t.I.resize(n);
-  t.tw.resize(n);
-  t.J.resize(n);
-  t.ctw.resize(n);
-  t.tau.resize(n);
   const double w = 1.0 / dvr.entries_per_unit;
+  auto split = [](double x, float& hi, float& lo) {
+    hi = float(x);
+    lo = float(x - double(hi));
+  };
   for (std::size_t e = 0; e < n; ++e) {
     const glm::vec4 p = dvr.point[e];
-    t.color[e] = glm::vec3(p);
-    t.point[e] = glm::vec4(glm::vec3(p) * p.w, p.w);
+    const glm::vec3 c(p);
+    const glm::vec3 pc = c * p.w;
+    t.point[e] = {pc.x, pc.y, pc.z, p.w, c.x, c.y, c.z, 0.0f};
     t.alpha0[e] = dvr.alpha0[e];
-    t.I[e] = dvr.I[e];
-    t.J[e] = dvr.J[e];
-    t.tau[e] = dvr.tau[e];
-    t.tw[e] = dvr.tau[e] * w;  // as DvrTable accumulated I: I[e + 1] = I[e] + tw[e]
-    t.ctw[e] = glm::dvec3(t.color[e]) * (dvr.tau[e] * w);
+    ProfileRow& r = t.row[e];
+    split(dvr.I[e], r.ih, r.il);
+    split(dvr.J[e].x, r.jrh, r.jrl);
+    split(dvr.J[e].y, r.jgh, r.jgl);
+    split(dvr.J[e].z, r.jbh, r.jbl);
+    const double tw = dvr.tau[e] * w;  // as DvrTable accumulated I: I[e + 1] = I[e] + tw
+    r.tw = float(tw);
+    r.ctr = float(double(c.x) * tw);
+    r.ctg = float(double(c.y) * tw);
+    r.ctb = float(double(c.z) * tw);
   }
   t.shading = shading && !store.shade.empty();
   if (t.shading) t.shade = make_shade_table(light);

@@ -46,28 +46,52 @@ struct ShadeTable {
 };
 ShadeTable make_shade_table(const SampleLight& light);
 
+// Arithmetic. Composition runs in single precision throughout, so that the scalar definition
+// below and the 8-lane kernel of compose.cpp perform the same IEEE operations and give the
+// same bits. The one quantity float alone cannot carry is the prefix integrals I and J: they
+// grow over the whole table (an opaque bone range adds ~16 per entry), and a segment in a
+// faint range subtracts two of them, so a plain float would lose up to ~1e-3·L of optical
+// depth there. Each is therefore stored as a pair hi + lo (hi = float(x), lo = float(x − hi)),
+// ~48 bits of the double it comes from; the difference (hi_b − hi_a) + (lo_b − lo_a) is then
+// accurate to the float rounding of the result.
+//
+// Per DVR table entry e, one 48-byte row (the kernel loads it as three 16-byte quads, so the
+// field order is the lane order of its transposes — do not reorder):
+struct alignas(16) ProfileRow {
+  float ih, il;         // I at the entry's lower boundary (hi, lo)
+  float jrh, jgh;       // J (hi) …
+  float jbh, jrl;       // … J (lo) …
+  float jgl, jbl;       // … (lo)
+  float tw;             // τ·w (I grows by this across the entry)
+  float ctr, ctg, ctb;  // c·τ·w
+};
+static_assert(sizeof(ProfileRow) == 48);
+// And the point sample of entry e: premultiplied colour c·α and α for the step Δ, and the
+// straight colour again (read with the knot when it is shaded).
+struct alignas(32) ProfilePoint {
+  float pr, pg, pb, a;
+  float cr, cg, cb, unused;
+};
+static_assert(sizeof(ProfilePoint) == 32);
+
 struct ProfileTables {
   int n = 0;  // DVR table entries
   // Code q → entry coordinate u = q·code_a + code_b (DvrTable::entry_of's u: entry = ⌊u⌋).
-  double code_a = 1.0, code_b = 0.5;
-  double step_mm = 1.0;  // Δ
-  double inv_w = 1.0;    // 1 / entry width (real units)
-  // Per entry e: the point sample (premultiplied c·α and α for the step Δ), the straight
-  // colour, the prefix integrals at the entry's lower boundary and their slopes inside it.
-  std::vector<glm::vec4> point;    // (c·α, α)
-  std::vector<glm::vec3> color;    // c
-  std::vector<double> alpha0;      // α0 (uncorrected; position-opacity modes)
-  std::vector<double> I, tw;       // I(lower boundary), τ·w
-  std::vector<glm::dvec3> J, ctw;  // J(lower boundary), c·τ·w
-  std::vector<double> tau;         // τ per mm
-  double step_ratio = 1.0;         // Δ / unit
+  float code_a = 1.0f, code_b = 0.5f;
+  float step_mm = 1.0f;  // Δ
+  float inv_w = 1.0f;    // 1 / entry width (real units)
+  std::vector<ProfilePoint> point;
+  std::vector<ProfileRow> row;
+  std::vector<double> alpha0;  // α0 (uncorrected; position-opacity modes)
+  double step_ratio = 1.0;     // Δ / unit
   bool shading = false;
   ShadeTable shade{};
   OpacityMode mode = OpacityMode::Intensity;
   const TransferFunction* tf = nullptr;  // position opacity (modes with t); must outlive the tables
   float stop_t = 0.01f;
 
-  int entry(double u) const { return u <= 0.0 ? 0 : std::min(int(u), n - 1); }
+  // ⌊u⌋ clamped to the table, for u ≥ 0 or not (truncation equals ⌊u⌋ where it is kept).
+  int entry(float u) const { return std::min(std::max(static_cast<int>(u), 0), n - 1); }
 };
 
 // Tables for composing `store` (Profile layout) with `tf` (which must outlive them for the
@@ -76,21 +100,17 @@ struct ProfileTables {
 ProfileTables make_profile_tables(const SampleStore& store, const DvrTable& dvr, const TransferFunction& tf,
                                   bool shading, const SampleLight& light, float termination);
 
-// 1/m for m = 0 … 255 (entry 0 unused), so a knot's segment costs no division by its steps.
-struct ProfileStepReciprocals {
-  double r[256];
-  constexpr ProfileStepReciprocals() : r{} {
-    for (int m = 1; m < 256; ++m) r[m] = 1.0 / double(m);
-  }
-};
-inline constexpr ProfileStepReciprocals kProfileStepReciprocals{};
+// An optically thick segment (depth D above this) is cut into ⌈D / kMaxPieceDepth⌉ pieces
+// (knot_contribution()).
+inline constexpr float kMaxPieceDepth = 0.25f;
 
 namespace detail {
 
 // 1 − e^−x for x ≥ 0 in float, relative error < 1e-6: below x = 1/2 the Taylor series of
 // 1 − e^−x (no cancellation), above it e^−x = 2^(−x·log2 e) with the exponent rounded to the
 // nearest integer and the remaining fraction f ∈ [−½, ½] by the degree-7 Taylor polynomial
-// of 2^f. The one definition every profile composition uses.
+// of 2^f. The one definition every profile composition uses (compose.cpp's 8-lane kernel
+// spells out the same operations).
 inline float one_minus_exp_neg(float x) {
   if (!(x > 0.0f)) return 0.0f;
   if (x < 0.5f)
@@ -118,6 +138,40 @@ inline glm::vec3 shaded(const ProfileTables& t, glm::vec3 c, int code) {
   return t.shading ? c * t.shade.diffuse[code] + glm::vec3(t.shade.specular[code]) : c;
 }
 
+// Optical depth and mean colour of the pre-integrated piece of values [ua, ub] (entry
+// coordinates) over `len` mm; `linv` = len·inv_w. Across entries D = L·ΔI/Δv and c̄ = ΔJ/ΔI
+// (dvr_table.h), ΔI the pair difference above; within one entry (τ and c constant) the same
+// with ΔI/Δv = τ·w: D = linv·τw, c̄ = cτw/τw. Where ΔI is 0 (or below 1e-30) the piece is
+// transparent (D ≤ ~1e-26) and its colour black.
+struct Piece {
+  float depth;
+  glm::vec3 color;
+};
+inline Piece profile_piece(const ProfileTables& t, float ua, float ub, float linv) {
+  const int ea = t.entry(ua), eb = t.entry(ub);
+  const ProfileRow& a = t.row[std::size_t(ea)];
+  float di, djr, djg, djb, depth;
+  if (ea == eb) {
+    di = a.tw;
+    djr = a.ctr;
+    djg = a.ctg;
+    djb = a.ctb;
+    depth = linv * a.tw;
+  } else {
+    const ProfileRow& b = t.row[std::size_t(eb)];
+    const float fa = std::min(std::max(ua - float(ea), 0.0f), 1.0f),
+                fb = std::min(std::max(ub - float(eb), 0.0f), 1.0f);
+    di = ((b.ih - a.ih) + (b.il - a.il)) + (fb * b.tw - fa * a.tw);
+    djr = ((b.jrh - a.jrh) + (b.jrl - a.jrl)) + (fb * b.ctr - fa * a.ctr);
+    djg = ((b.jgh - a.jgh) + (b.jgl - a.jgl)) + (fb * b.ctg - fa * a.ctg);
+    djb = ((b.jbh - a.jbh) + (b.jbl - a.jbl)) + (fb * b.ctb - fa * a.ctb);
+    depth = std::max((linv * di) / (ub - ua), 0.0f);  // ea ≠ eb: ub ≠ ua
+  }
+  if (!(std::abs(di) > 1e-30f)) return {depth, glm::vec3(0.0f)};
+  const float r = 1.0f / di;
+  return {depth, {djr * r, djg * r, djb * r}};
+}
+
 }  // namespace detail
 
 // What one knot adds to its ray, front to back: its point sample (shaded with `shade`), then
@@ -134,87 +188,56 @@ inline KnotContribution knot_contribution(const ProfileTables& t, std::uint16_t 
                                           std::uint16_t next_q, std::uint32_t k = 0, std::uint32_t K = 1) {
   KnotContribution out;
   const bool with_t = t.mode != OpacityMode::Intensity;
-  const double u = double(q) * t.code_a + t.code_b;
-  const int e = t.entry(u);
-  {  // 1. the knot: DVR's point sample, with DVR's arithmetic (shade the straight colour, then ·α)
-    float a = t.point[std::size_t(e)].w;
-    if (with_t) {
-      const double a0 = t.alpha0[std::size_t(e)] * double(t.tf->position_factor((double(k) + 0.5) / double(K)));
-      a = a0 >= 1.0 ? 1.0f : float(1.0 - std::pow(1.0 - a0, t.step_ratio));
-    }
-    const glm::vec3 c = detail::shaded(t, t.color[std::size_t(e)], shade);
-    out.premultiplied = c * a;
-    out.alpha = a;
+  const float u = float(q) * t.code_a + t.code_b;
+  const ProfilePoint& p = t.point[std::size_t(t.entry(u))];
+  if (with_t) {  // 1. the knot: DVR's point sample, with DVR's arithmetic (shade the straight colour, then ·α)
+    const double a0 = t.alpha0[std::size_t(t.entry(u))] * double(t.tf->position_factor((double(k) + 0.5) / double(K)));
+    out.alpha = a0 >= 1.0 ? 1.0f : float(1.0 - std::pow(1.0 - a0, t.step_ratio));
+    out.premultiplied = detail::shaded(t, {p.cr, p.cg, p.cb}, shade) * out.alpha;
+  } else if (t.shading) {
+    out.alpha = p.a;
+    out.premultiplied = detail::shaded(t, {p.cr, p.cg, p.cb}, shade) * p.a;
+  } else {
+    out.alpha = p.a;
+    out.premultiplied = {p.pr, p.pg, p.pb};  // c·α, baked
   }
   if (m < 2 || out.alpha >= 1.0f) return out;
   // 2. the m − 1 dropped samples as one pre-integrated segment.
-  const double un = double(next_q) * t.code_a + t.code_b;
-  const double delta = (un - u) * kProfileStepReciprocals.r[m];
-  const double ua = u + 0.5 * delta, ub = un - 0.5 * delta;
-  const double length = double(m - 1) * t.step_mm;
+  const float un = float(next_q) * t.code_a + t.code_b;
+  const float delta = (un - u) * (1.0f / float(m));
+  const float ua = u + 0.5f * delta, ub = un - 0.5f * delta;
+  const float len = float(m - 1) * t.step_mm;
+  auto add = [&](float alpha, glm::vec3 c) {
+    if (!(alpha > 0.0f)) return;
+    const glm::vec3 cs = detail::shaded(t, c, mid_shade);
+    const float tp = 1.0f - out.alpha;
+    out.premultiplied += tp * (cs * alpha);
+    out.alpha = 1.0f - tp * (1.0f - alpha);
+  };
   if (with_t) {
-    float alpha;
-    glm::vec3 c;
-    const int em = t.entry(0.5 * (ua + ub));
     const double tm = (double(k) + 0.5 * double(m) + 0.5) / double(K);
+    const int em = t.entry(0.5f * (ua + ub));
     const double a0 = t.alpha0[std::size_t(em)] * double(t.tf->position_factor(tm));
-    alpha = a0 >= 1.0 ? 1.0f : float(1.0 - std::pow(1.0 - a0, double(m - 1) * t.step_ratio));
-    c = t.color[std::size_t(em)];
-    if (alpha > 0.0f) {
-      const glm::vec3 cs = detail::shaded(t, c, mid_shade);
-      const float tp = 1.0f - out.alpha;
-      out.premultiplied += tp * (cs * alpha);
-      out.alpha = 1.0f - tp * (1.0f - alpha);
-    }
+    const ProfilePoint& c = t.point[std::size_t(em)];
+    add(a0 >= 1.0 ? 1.0f : float(1.0 - std::pow(1.0 - a0, double(m - 1) * t.step_ratio)), {c.cr, c.cg, c.cb});
     return out;
   }
-  const int sm = mid_shade;
-  // The pre-integrated pieces [ua0, ub0] of the segment, front to back.
-  auto piece = [&](double ua0, double ub0, double len) {
-    const int ea = t.entry(ua0), eb = t.entry(ub0);
-    double optical;
-    glm::vec3 col;
-    if (ea == eb) {  // within one entry: τ and c are constant
-      optical = len * t.tau[std::size_t(ea)];
-      col = t.color[std::size_t(ea)];
-    } else {
-      // D = L·∫τ dv / Δv over the piece's values (Δv = (ub − ua)·w).
-      const double fa = std::clamp(ua0 - double(ea), 0.0, 1.0), fb = std::clamp(ub0 - double(eb), 0.0, 1.0);
-      const double di =
-          (t.I[std::size_t(eb)] + fb * t.tw[std::size_t(eb)]) - (t.I[std::size_t(ea)] + fa * t.tw[std::size_t(ea)]);
-      const glm::dvec3 dj =
-          (t.J[std::size_t(eb)] + t.ctw[std::size_t(eb)] * fb) - (t.J[std::size_t(ea)] + t.ctw[std::size_t(ea)] * fa);
-      const double inv_dv = 1.0 / (ub0 - ua0);  // ea ≠ eb: |ub − ua| > 0
-      optical = len * t.inv_w * di * inv_dv;
-      col = std::abs(di) > 1e-300 ? glm::vec3(dj * (1.0 / di)) : t.color[std::size_t(ea)];
-    }
-    return std::pair<double, glm::vec3>(std::max(optical, 0.0), col);
-  };
-  const auto whole = piece(ua, ub, length);
+  const float linv = len * t.inv_w;
+  const detail::Piece whole = detail::profile_piece(t, ua, ub, linv);
   // The 1-D pre-integration weighs the colours a piece crosses by their opacity, not by what
   // lies in front; where the piece is optically thick that matters (a ramp into bone shows
   // the colour where it first turns opaque). So a thick segment is cut into N pieces of equal
   // value span, N = ⌈D / kMaxPieceDepth⌉ (at most one per dropped sample), composited front to
   // back — the point-sampled sum in the limit, one piece for the thin segments that dominate.
-  constexpr double kMaxPieceDepth = 0.25;
-  const int pieces =
-      whole.first <= kMaxPieceDepth ? 1 : int(std::min(double(m - 1), std::ceil(whole.first / kMaxPieceDepth)));
-  auto add = [&](double optical, glm::vec3 col, int code) {
-    const float alpha = detail::one_minus_exp_neg(float(optical));
-    if (!(alpha > 0.0f)) return;
-    const glm::vec3 cs = detail::shaded(t, col, code);
-    const float tp = 1.0f - out.alpha;
-    out.premultiplied += tp * (cs * alpha);
-    out.alpha = 1.0f - tp * (1.0f - alpha);
-  };
-  if (pieces == 1) {
-    add(whole.first, whole.second, sm);
-  } else {
-    const double du = (ub - ua) / double(pieces), dl = length / double(pieces);
-    for (int j = 0; j < pieces && out.alpha < 1.0f; ++j) {
-      const auto pc = piece(ua + du * double(j), ua + du * double(j + 1), dl);
-      add(pc.first, pc.second, sm);
-    }
+  if (!(whole.depth > kMaxPieceDepth) || m < 3) {
+    add(detail::one_minus_exp_neg(whole.depth), whole.color);
+    return out;
+  }
+  const int pieces = int(std::min(float(m - 1), std::ceil(whole.depth / kMaxPieceDepth)));
+  const float du = (ub - ua) / float(pieces), dl = len / float(pieces), dlinv = dl * t.inv_w;
+  for (int j = 0; j < pieces && out.alpha < 1.0f; ++j) {
+    const detail::Piece pc = detail::profile_piece(t, ua + du * float(j), ua + du * float(j + 1), dlinv);
+    add(detail::one_minus_exp_neg(pc.depth), pc.color);
   }
   return out;
 }

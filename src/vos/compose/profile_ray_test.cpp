@@ -1,6 +1,8 @@
 #include "vos/compose/profile_ray.h"
 
 #include <cmath>
+#include <random>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -30,6 +32,91 @@ VosModel fruit_model(double tolerance) {
   p.profile_tolerance = tolerance;
   p.record_shading = true;
   return precompute(v, p);
+}
+
+// A random profile store: n knots per ray (0 … max_n, many short, some long), values over the
+// whole code range or a narrow band (same-entry segments), steps 1 … 255, shade codes including
+// kShadeNone.
+SampleStore random_profile_store(std::uint32_t seed, std::uint32_t vertices, std::uint32_t k, int max_n) {
+  std::mt19937 rng(seed);
+  SampleStore st;
+  st.layout = SampleLayout::Profile;
+  st.vertex_count = vertices;
+  st.lines_per_vertex = k;
+  st.intensity_offset = -1000.0;
+  st.intensity_scale = 4000.0 / 65535.0;
+  st.step_mm = 0.4f;
+  st.unit_mm = 0.7f;
+  st.vertex_offset.push_back(0);
+  for (std::uint32_t v = 0; v < vertices; ++v) {
+    for (std::uint32_t l = 0; l < k; ++l) {
+      const int n = rng() % 4 == 0 ? int(rng() % std::uint32_t(max_n + 1)) : int(rng() % 6);
+      st.ray_count.push_back(static_cast<std::uint16_t>(n));
+      const bool narrow = rng() % 3 == 0;
+      const std::uint32_t centre = rng() % 65536;
+      for (int i = 0; i < n; ++i) {
+        const std::uint32_t q = narrow ? std::min<std::uint32_t>(65535, centre + rng() % 8) : rng() % 65536;
+        st.intensity.push_back(static_cast<std::uint16_t>(q));
+        st.steps.push_back(i + 1 == n ? 1 : static_cast<std::uint8_t>(1 + (rng() % 3 == 0 ? rng() % 255 : rng() % 6)));
+        st.shade.push_back(static_cast<std::uint8_t>(rng() % 8 == 0 ? kShadeNone : rng() % 255));
+        st.shade_mid.push_back(static_cast<std::uint8_t>(rng() % 8 == 0 ? kShadeNone : rng() % 255));
+      }
+    }
+    st.vertex_offset.push_back(st.intensity.size());
+  }
+  return st;
+}
+
+void expect_kernels_agree(const SampleStore& st, const TransferFunction& tf, const std::string& what) {
+  for (bool shading : {false, true})
+    for (bool blend : {false, true})
+      for (std::uint32_t chunk : {1u, 7u, 512u}) {
+        ComposeOptions fast, portable;
+        fast.shading = portable.shading = shading;
+        fast.blend_surface = portable.blend_surface = blend;
+        fast.chunk_vertices = portable.chunk_vertices = chunk;
+        fast.kernel = ComposeKernel::Avx2;
+        portable.kernel = ComposeKernel::Portable;
+        ComposeStats sf, sp;
+        const LineColors a = compose(st, tf, fast, &sf), b = compose(st, tf, portable, &sp);
+        const std::string at = what + " shading " + std::to_string(shading) + " blend " + std::to_string(blend) +
+                               " chunk " + std::to_string(chunk);
+        EXPECT_EQ(sf.kernel, tf.mode == OpacityMode::Intensity ? ComposeKernel::Avx2 : ComposeKernel::Portable) << at;
+        EXPECT_EQ(a.rgba, b.rgba) << at << ": max difference " << max_diff(a, b);
+        EXPECT_EQ(sf.samples_composed, sp.samples_composed) << at;
+        EXPECT_EQ(sf.terminated_rays, sp.terminated_rays) << at;
+        EXPECT_EQ(sf.empty_rays, sp.empty_rays) << at;
+        EXPECT_EQ(sf.alpha_sum, sp.alpha_sum) << at;
+      }
+}
+
+TEST(ProfileRay, KernelsAgreeBitForBit) {
+  // The 8-lane kernel spells out knot_contribution(): every ray must get the same bits as the
+  // portable kernel (the definition), with the same statistics — on a real store and on random
+  // ones that reach every branch (same-entry and thick segments, opaque knots, last knots,
+  // lanes of 0 knots, early termination mid-group, groups across vertices and chunk ends).
+  if (!compose_avx2_available()) GTEST_SKIP() << "this CPU has no AVX2";
+  const VosModel m = fruit_model(0.02);
+  ASSERT_FALSE(m.samples.shade.empty());
+  for (const char* preset : {"fruit", "ct-soft-tissue", "ct-bone"}) {
+    TransferFunction tf = builtin_preset(preset, {0.0, 255.0});
+    expect_kernels_agree(m.samples, tf, std::string("fruit model, ") + preset);
+    tf.termination = 1.0f;
+    expect_kernels_agree(m.samples, tf, std::string("fruit model, no termination, ") + preset);
+  }
+  for (std::uint32_t k : {1u, 3u, 8u, 13u}) {
+    const SampleStore st = random_profile_store(40 + k, 61, k, 70);
+    TransferFunction tf;
+    tf.color = {{-1000, {0.1f, 0.3f, 0.9f}}, {0, {0.9f, 0.4f, 0.1f}}, {3000, {1.0f, 1.0f, 0.9f}}};
+    tf.opacity = {{-1000, 0.0f}, {-200, 0.0f}, {100, 0.05f}, {400, 0.9f}, {401, 0.0f}, {1500, 0.02f}, {3000, 1.0f}};
+    for (float term : {0.95f, 1.0f}) {
+      tf.termination = term;
+      expect_kernels_agree(st, tf, "random store k " + std::to_string(k) + " termination " + std::to_string(term));
+    }
+    tf.mode = OpacityMode::Product;  // position modes compose through the portable kernel
+    tf.position_opacity = {{0.0, 1.0f}, {1.0, 0.2f}};
+    expect_kernels_agree(st, tf, "random store, product mode, k " + std::to_string(k));
+  }
 }
 
 TEST(ProfileRay, OneMinusExpIsAccurate) {
