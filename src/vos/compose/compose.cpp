@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <string>
 
@@ -498,9 +499,13 @@ VOS_AVX2 inline __m256 one_minus_exp_neg_avx2(__m256 x) {
 }
 
 // Lane l of the result: table entry / value at first[l] + d (the kernels' per-lane loads).
-VOS_AVX2 inline __m256i lanes16(const std::uint16_t* v, const std::uint32_t* first, int d) {
-  return _mm256_setr_epi32(v[first[0] + d], v[first[1] + d], v[first[2] + d], v[first[3] + d], v[first[4] + d],
-                           v[first[5] + d], v[first[6] + d], v[first[7] + d]);
+VOS_AVX2 inline __m256i lanes_pair16(const std::uint16_t* v, const std::uint32_t* first) {
+  auto at = [&](int l) {
+    std::int32_t x;
+    std::memcpy(&x, v + first[l], 4);
+    return x;
+  };
+  return _mm256_setr_epi32(at(0), at(1), at(2), at(3), at(4), at(5), at(6), at(7));
 }
 VOS_AVX2 inline __m256i lanes8(const std::uint8_t* v, const std::uint32_t* first) {
   return _mm256_setr_epi32(v[first[0]], v[first[1]], v[first[2]], v[first[3]], v[first[4]], v[first[5]], v[first[6]],
@@ -637,7 +642,10 @@ VOS_AVX2 void profile_rays_avx2(const ProfileJob& j, std::size_t r0, std::size_t
         // m = steps[i], or 1 for a ray's last knot (i + 1 = n).
         const __m256i last = _mm256_cmpgt_epi32(_mm256_add_epi32(iv, one_i), _mm256_sub_epi32(n, one_i));
         const __m256i m = _mm256_blendv_epi8(lanes8(st, first), one_i, last);
-        const __m256 u = _mm256_add_ps(_mm256_mul_ps(_mm256_cvtepi32_ps(lanes16(q, first, 0)), code_a), code_b);
+        // Knot i and i + 1 of each lane in one 32-bit load (little-endian: knot i in the low half).
+        const __m256i qq = lanes_pair16(q, first);
+        const __m256 u = _mm256_add_ps(
+            _mm256_mul_ps(_mm256_cvtepi32_ps(_mm256_and_si256(qq, _mm256_set1_epi32(0xffff))), code_a), code_b);
         _mm256_store_si256(reinterpret_cast<__m256i*>(e_idx), entry_avx2(u, last_entry));
         for (int l = 0; l < 8; ++l) pp[l] = &point[e_idx[l]].pr;
         // 1. the knot's point sample
@@ -657,7 +665,7 @@ VOS_AVX2 void profile_rays_avx2(const ProfileJob& j, std::size_t r0, std::size_t
             act, _mm256_and_ps(_mm256_castsi256_ps(_mm256_cmpgt_epi32(m, one_i)), _mm256_cmp_ps(pa, one, _CMP_LT_OQ)));
         if (!_mm256_testz_ps(seg, seg)) {
           const __m256 mf = _mm256_cvtepi32_ps(m);
-          const __m256 un = _mm256_add_ps(_mm256_mul_ps(_mm256_cvtepi32_ps(lanes16(q, first, 1)), code_a), code_b);
+          const __m256 un = _mm256_add_ps(_mm256_mul_ps(_mm256_cvtepi32_ps(_mm256_srli_epi32(qq, 16)), code_a), code_b);
           const __m256 delta = _mm256_mul_ps(_mm256_sub_ps(un, u), _mm256_div_ps(one, mf));
           const __m256 ua = _mm256_add_ps(u, _mm256_mul_ps(half, delta));
           const __m256 ub = _mm256_sub_ps(un, _mm256_mul_ps(half, delta));
