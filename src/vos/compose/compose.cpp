@@ -465,36 +465,36 @@ VOS_AVX2 inline void load_quads(const float* const* p, int offset, __m256& f0, _
 // lane's own selected.
 VOS_AVX2 inline __m256 one_minus_exp_neg_avx2(__m256 x) {
   const __m256 one = _mm256_set1_ps(1.0f), zero = _mm256_setzero_ps();
-#define c(v) _mm256_set1_ps(v)
-#define mul(a, b) _mm256_mul_ps(a, b)
-#define sub(a, b) _mm256_sub_ps(a, b)
-#define add(a, b) _mm256_add_ps(a, b)
+#define VOS_F(v) _mm256_set1_ps(v)
+#define VOS_MUL(a, b) _mm256_mul_ps(a, b)
+#define VOS_SUB(a, b) _mm256_sub_ps(a, b)
+#define VOS_ADD(a, b) _mm256_add_ps(a, b)
   // x < ½: x·(1 − x·(½ − x·(1/6 − …)))
-  __m256 a = sub(c(1.0f / 720.0f), mul(x, c(1.0f / 5040.0f)));
-  a = sub(c(1.0f / 120.0f), mul(x, a));
-  a = sub(c(1.0f / 24.0f), mul(x, a));
-  a = sub(c(1.0f / 6.0f), mul(x, a));
-  a = sub(c(0.5f), mul(x, a));
-  a = mul(x, sub(one, mul(x, a)));
+  __m256 a = VOS_SUB(VOS_F(1.0f / 720.0f), VOS_MUL(x, VOS_F(1.0f / 5040.0f)));
+  a = VOS_SUB(VOS_F(1.0f / 120.0f), VOS_MUL(x, a));
+  a = VOS_SUB(VOS_F(1.0f / 24.0f), VOS_MUL(x, a));
+  a = VOS_SUB(VOS_F(1.0f / 6.0f), VOS_MUL(x, a));
+  a = VOS_SUB(VOS_F(0.5f), VOS_MUL(x, a));
+  a = VOS_MUL(x, VOS_SUB(one, VOS_MUL(x, a)));
   // otherwise 1 − 2^t, t = −x·log2 e = i + f/ln 2
-  const __m256 t = mul(sub(zero, x), c(1.4426950408889634f));
-  const __m256i i = _mm256_cvttps_epi32(sub(t, c(0.5f)));
-  const __m256 f = mul(sub(t, _mm256_cvtepi32_ps(i)), c(0.693147180559945f));
-  __m256 p = add(c(1.0f / 720.0f), mul(f, c(1.0f / 5040.0f)));
-  p = add(c(1.0f / 120.0f), mul(f, p));
-  p = add(c(1.0f / 24.0f), mul(f, p));
-  p = add(c(1.0f / 6.0f), mul(f, p));
-  p = add(c(0.5f), mul(f, p));
-  p = add(one, mul(f, p));
-  p = add(one, mul(f, p));
+  const __m256 t = VOS_MUL(VOS_SUB(zero, x), VOS_F(1.4426950408889634f));
+  const __m256i i = _mm256_cvttps_epi32(VOS_SUB(t, VOS_F(0.5f)));
+  const __m256 f = VOS_MUL(VOS_SUB(t, _mm256_cvtepi32_ps(i)), VOS_F(0.693147180559945f));
+  __m256 p = VOS_ADD(VOS_F(1.0f / 720.0f), VOS_MUL(f, VOS_F(1.0f / 5040.0f)));
+  p = VOS_ADD(VOS_F(1.0f / 120.0f), VOS_MUL(f, p));
+  p = VOS_ADD(VOS_F(1.0f / 24.0f), VOS_MUL(f, p));
+  p = VOS_ADD(VOS_F(1.0f / 6.0f), VOS_MUL(f, p));
+  p = VOS_ADD(VOS_F(0.5f), VOS_MUL(f, p));
+  p = VOS_ADD(one, VOS_MUL(f, p));
+  p = VOS_ADD(one, VOS_MUL(f, p));
   const __m256 e = _mm256_castsi256_ps(_mm256_add_epi32(_mm256_castps_si256(p), _mm256_slli_epi32(i, 23)));
-  __m256 r = sub(one, e);
-  r = _mm256_blendv_ps(r, one, _mm256_cmp_ps(x, c(87.0f), _CMP_GT_OQ));
-  r = _mm256_blendv_ps(r, a, _mm256_cmp_ps(x, c(0.5f), _CMP_LT_OQ));
-#undef c
-#undef mul
-#undef sub
-#undef add
+  __m256 r = VOS_SUB(one, e);
+  r = _mm256_blendv_ps(r, one, _mm256_cmp_ps(x, VOS_F(87.0f), _CMP_GT_OQ));
+  r = _mm256_blendv_ps(r, a, _mm256_cmp_ps(x, VOS_F(0.5f), _CMP_LT_OQ));
+#undef VOS_F
+#undef VOS_MUL
+#undef VOS_SUB
+#undef VOS_ADD
   return _mm256_and_ps(r, _mm256_cmp_ps(x, zero, _CMP_GT_OQ));
 }
 
