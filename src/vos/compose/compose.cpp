@@ -240,6 +240,38 @@ VOS_AVX2 inline std::uint64_t hsum_epu32(__m256i v) {
   return sum;
 }
 
+// Per-lane 32-bit sums of a kernel's groups (composed samples, 8-bit opacities, empty and
+// early-terminated rays), flushed to the 64-bit ChunkStats before they could overflow: a lane
+// gains ≤ 65535 composed samples and ≤ 255 alpha per group.
+class GroupStats {
+public:
+  VOS_AVX2 explicit GroupStats(ChunkStats& cs) : cs_(cs) {
+    composed_ = alpha_ = empty_ = terminated_ = _mm256_setzero_si256();
+  }
+  // One group: its lanes' counts n, composed samples and 8-bit opacities.
+  VOS_AVX2 void add(__m256i n, __m256i composed, __m256i ia) {
+    const __m256i zero = _mm256_setzero_si256();
+    composed_ = _mm256_add_epi32(composed_, composed);
+    alpha_ = _mm256_add_epi32(alpha_, ia);
+    empty_ = _mm256_sub_epi32(empty_, _mm256_cmpeq_epi32(n, zero));                // +1 per lane
+    terminated_ = _mm256_sub_epi32(terminated_, _mm256_cmpgt_epi32(n, composed));  // stopped early
+    if (++groups_ == 1u << 15) flush();
+  }
+  VOS_AVX2 void flush() {
+    cs_.composed += hsum_epu32(composed_);
+    cs_.alpha_sum += hsum_epu32(alpha_);
+    cs_.empty += hsum_epu32(empty_);
+    cs_.terminated += hsum_epu32(terminated_);
+    composed_ = alpha_ = empty_ = terminated_ = _mm256_setzero_si256();
+    groups_ = 0;
+  }
+
+private:
+  ChunkStats& cs_;
+  __m256i composed_, alpha_, empty_, terminated_;
+  std::uint32_t groups_ = 0;
+};
+
 // unorm8() without the clamp: v·255 + 0.5 truncated; the clamp to [0, 255] is done by the
 // saturating packs below. That equals unorm8() for every |v| < 8·10⁶ (beyond, the conversion
 // overflows), NaN included (→ 0); composed values are within [0, 1] up to rounding.
@@ -329,17 +361,7 @@ VOS_AVX2 std::uint64_t rays_avx2(const Job& j, std::size_t r0, std::size_t r1, s
   const __m256 stop = _mm256_set1_ps(j.set.stop_t);
   const __m256 ident_k = WithT ? zero : one;
   const __m256i zero_i = _mm256_setzero_si256();
-  // Per-lane 32-bit sums, flushed to the 64-bit stats before they could overflow.
-  __m256i composed_acc = zero_i, alpha_acc = zero_i, empty_acc = zero_i, terminated_acc = zero_i;
-  std::uint32_t since_flush = 0;
-  auto flush = [&]() VOS_AVX2 {
-    cs.composed += hsum_epu32(composed_acc);
-    cs.alpha_sum += hsum_epu32(alpha_acc);
-    cs.empty += hsum_epu32(empty_acc);
-    cs.terminated += hsum_epu32(terminated_acc);
-    composed_acc = alpha_acc = empty_acc = terminated_acc = zero_i;
-    since_flush = 0;
-  };
+  GroupStats stats(cs);
   alignas(32) std::uint32_t first[8];
   const bool stream = (reinterpret_cast<std::uintptr_t>(j.out + r0) & 15) == 0;
 
@@ -391,14 +413,9 @@ VOS_AVX2 std::uint64_t rays_avx2(const Job& j, std::size_t r0, std::size_t r1, s
 
     const __m256i ia = store_group_avx2(j.out + ray, r, g, b, t, j.set, stream);
 
-    composed_acc = _mm256_add_epi32(composed_acc, composed);
-    alpha_acc = _mm256_add_epi32(alpha_acc, ia);
-    empty_acc = _mm256_sub_epi32(empty_acc, _mm256_cmpeq_epi32(n, zero_i));              // +1 per lane
-    terminated_acc = _mm256_sub_epi32(terminated_acc, _mm256_cmpgt_epi32(n, composed));  // stopped early
-    // A lane gains ≤ 65535 composed samples and ≤ 255 alpha per group.
-    if (++since_flush == 1u << 15) flush();
+    stats.add(n, composed, ia);
   }
-  flush();
+  stats.flush();
   if (stream) _mm_sfence();  // order the streaming stores before the task completes
   return rays_portable<WithT>(j, ray, r1, s, cs);
 }
@@ -554,16 +571,7 @@ VOS_AVX2 void profile_rays_avx2(const ProfileJob& j, std::size_t r0, std::size_t
   const __m256 abs_mask = _mm256_castsi256_ps(_mm256_set1_epi32(0x7fffffff));
   const __m256i zero_i = _mm256_setzero_si256(), one_i = _mm256_set1_epi32(1), two_i = _mm256_set1_epi32(2);
   const __m256i last_entry = _mm256_set1_epi32(tab.n - 1);
-  __m256i composed_acc = zero_i, alpha_acc = zero_i, empty_acc = zero_i, terminated_acc = zero_i;
-  std::uint32_t since_flush = 0;
-  auto flush = [&]() VOS_AVX2 {
-    cs.composed += hsum_epu32(composed_acc);
-    cs.alpha_sum += hsum_epu32(alpha_acc);
-    cs.empty += hsum_epu32(empty_acc);
-    cs.terminated += hsum_epu32(terminated_acc);
-    composed_acc = alpha_acc = empty_acc = terminated_acc = zero_i;
-    since_flush = 0;
-  };
+  GroupStats stats(cs);
   alignas(32) std::uint32_t first[8];
   alignas(32) std::int32_t e_idx[8], ea_idx[8], eb_idx[8];
   alignas(32) float lane_pr[8], lane_pg[8], lane_pb[8], lane_a[8];
@@ -761,39 +769,42 @@ VOS_AVX2 void profile_rays_avx2(const ProfileJob& j, std::size_t r0, std::size_t
       alignas(32) glm::u8vec4 pixel[8];
       _mm256_store_si256(reinterpret_cast<__m256i*>(pixel), px.px);
       for (int l = 0; l < 8; ++l) j.out[w0 + lane_ray[l]] = pixel[l];
-      composed_acc = _mm256_add_epi32(composed_acc, composed);
-      alpha_acc = _mm256_add_epi32(alpha_acc, px.ia);
-      empty_acc = _mm256_sub_epi32(empty_acc, _mm256_cmpeq_epi32(n, zero_i));
-      terminated_acc = _mm256_sub_epi32(terminated_acc, _mm256_cmpgt_epi32(n, composed));
-      if (++since_flush == 1u << 15) flush();
+      stats.add(n, composed, px.ia);
     }
     for (; g0 < wn; ++g0) profile_ray_portable(j, w0 + order[g0], sw + start[order[g0]], cs);
     sort = sort || slots - filled > kProfileSortAbove * (wn / 8);  // sorted slots say nothing of unsorted ones
   }
-  flush();
+  stats.flush();
 }
 #undef VOS_AVX2
 #endif
 
-// Checks that the ray counts of vertices [v0, v1) add up to their offsets (so the kernels
-// can walk the chunk's rays as one flat run of samples), then composes them.
+// Whether the ray counts of vertices [v0, v1) add up to their offsets (so the kernels can
+// walk the chunk's rays as one flat run of samples); else the first bad vertex goes to cs.
+bool chunk_counts_add_up(const SampleStore& st, std::uint32_t v0, std::uint32_t v1, ChunkStats& cs) {
+  const std::uint32_t k = st.lines_per_vertex;
+  for (std::uint32_t v = v0; v < v1; ++v) {
+    std::uint64_t sum = 0;
+    const std::uint16_t* c = st.ray_count.data() + std::size_t(v) * k;
+    for (std::uint32_t l = 0; l < k; ++l) sum += c[l];
+    if (st.vertex_offset[v + 1] < st.vertex_offset[v] || sum != st.vertex_offset[v + 1] - st.vertex_offset[v]) {
+      cs.bad_vertex = v;
+      return false;
+    }
+  }
+  if (st.vertex_offset[v1] > st.intensity.size()) {  // offsets decrease somewhere after this chunk
+    cs.bad_vertex = v1;
+    return false;
+  }
+  return true;
+}
+
+// Composes the rays of vertices [v0, v1) once their counts check out (chunk_counts_add_up()).
 ChunkStats compose_chunk(const SampleStore& st, const Job& j, bool with_t, bool avx2, std::uint32_t v0,
                          std::uint32_t v1) {
   ChunkStats cs;
   const std::uint32_t k = st.lines_per_vertex;
-  for (std::uint32_t v = v0; v < v1; ++v) {
-    std::uint64_t sum = 0;
-    const std::uint16_t* c = j.counts + std::size_t(v) * k;
-    for (std::uint32_t l = 0; l < k; ++l) sum += c[l];
-    if (st.vertex_offset[v + 1] < st.vertex_offset[v] || sum != st.vertex_offset[v + 1] - st.vertex_offset[v]) {
-      cs.bad_vertex = v;
-      return cs;
-    }
-  }
-  if (st.vertex_offset[v1] > j.total) {  // offsets decrease somewhere after this chunk
-    cs.bad_vertex = v1;
-    return cs;
-  }
+  if (!chunk_counts_add_up(st, v0, v1, cs)) return cs;
   const std::size_t r0 = std::size_t(v0) * k, r1 = std::size_t(v1) * k;
   const std::uint64_t s0 = st.vertex_offset[v0];
 #if VOS_COMPOSE_X86
@@ -814,26 +825,14 @@ double ms_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
-// Profile layout: checks the chunk's counts as compose_chunk() does, then composes its rays
+// Profile layout: checks the chunk's counts (chunk_counts_add_up()), then composes its rays
 // with the AVX2 kernel (Intensity mode) or through compose_profile_ray() (the definition, and
 // the position-opacity modes, whose per-sample pow has no lockstep form here).
 ChunkStats compose_profile_chunk(const SampleStore& st, const ProfileJob& j, bool avx2, std::uint32_t v0,
                                  std::uint32_t v1) {
   ChunkStats cs;
   const std::uint32_t k = st.lines_per_vertex;
-  for (std::uint32_t v = v0; v < v1; ++v) {
-    std::uint64_t sum = 0;
-    const std::uint16_t* c = j.counts + std::size_t(v) * k;
-    for (std::uint32_t l = 0; l < k; ++l) sum += c[l];
-    if (st.vertex_offset[v + 1] < st.vertex_offset[v] || sum != st.vertex_offset[v + 1] - st.vertex_offset[v]) {
-      cs.bad_vertex = v;
-      return cs;
-    }
-  }
-  if (st.vertex_offset[v1] > j.total) {
-    cs.bad_vertex = v1;
-    return cs;
-  }
+  if (!chunk_counts_add_up(st, v0, v1, cs)) return cs;
   const std::size_t r0 = std::size_t(v0) * k, r1 = std::size_t(v1) * k;
   const std::uint64_t s0 = st.vertex_offset[v0];
 #if VOS_COMPOSE_X86
