@@ -56,7 +56,11 @@ TEST(MemoryLimit, ProcessWideLimitAppliesToChecksWithoutALimit) {
   }
   EXPECT_NO_THROW(check_memory("m.vos", 2000, 5000, "the model"));  // an explicit limit wins
   set_memory_limit(0);
-  EXPECT_EQ(memory_limit(), default_memory_limit());
+  // Back to the live default: the memory available now, read twice here, so other processes
+  // may move it between the two reads (seen: by 2 MiB of 23 GiB during a parallel build).
+  const double live = double(default_memory_limit()), back = double(memory_limit());
+  EXPECT_NEAR(back, live, live / 8.0);
+  EXPECT_GT(memory_limit(), 2000u);
   EXPECT_NO_THROW(check_memory("m.vos", 2000, 0, "the model"));
 }
 
