@@ -486,24 +486,22 @@ VOS_AVX2 inline __m256 one_minus_exp_neg_avx2(__m256 x) {
 #define VOS_MUL(a, b) _mm256_mul_ps(a, b)
 #define VOS_SUB(a, b) _mm256_sub_ps(a, b)
 #define VOS_ADD(a, b) _mm256_add_ps(a, b)
-  // x < ½: x·(1 − x·(½ − x·(1/6 − …)))
-  __m256 a = VOS_SUB(VOS_F(1.0f / 720.0f), VOS_MUL(x, VOS_F(1.0f / 5040.0f)));
-  a = VOS_SUB(VOS_F(1.0f / 120.0f), VOS_MUL(x, a));
-  a = VOS_SUB(VOS_F(1.0f / 24.0f), VOS_MUL(x, a));
-  a = VOS_SUB(VOS_F(1.0f / 6.0f), VOS_MUL(x, a));
-  a = VOS_SUB(VOS_F(0.5f), VOS_MUL(x, a));
-  a = VOS_MUL(x, VOS_SUB(one, VOS_MUL(x, a)));
+  // x < ½ (Estrin, as the scalar definition)
+  const __m256 x2 = VOS_MUL(x, x), x4 = VOS_MUL(x2, x2);
+  const __m256 p01 = VOS_SUB(one, VOS_MUL(VOS_F(0.5f), x));
+  const __m256 p23 = VOS_SUB(VOS_F(1.0f / 6.0f), VOS_MUL(VOS_F(1.0f / 24.0f), x));
+  const __m256 p45 = VOS_SUB(VOS_F(1.0f / 120.0f), VOS_MUL(VOS_F(1.0f / 720.0f), x));
+  const __m256 a = VOS_MUL(
+      x, VOS_ADD(VOS_ADD(p01, VOS_MUL(p23, x2)), VOS_MUL(VOS_ADD(p45, VOS_MUL(VOS_F(1.0f / 5040.0f), x2)), x4)));
   // otherwise 1 − 2^t, t = −x·log2 e = i + f/ln 2
   const __m256 t = VOS_MUL(VOS_SUB(zero, x), VOS_F(1.4426950408889634f));
   const __m256i i = _mm256_cvttps_epi32(VOS_SUB(t, VOS_F(0.5f)));
   const __m256 f = VOS_MUL(VOS_SUB(t, _mm256_cvtepi32_ps(i)), VOS_F(0.693147180559945f));
-  __m256 p = VOS_ADD(VOS_F(1.0f / 720.0f), VOS_MUL(f, VOS_F(1.0f / 5040.0f)));
-  p = VOS_ADD(VOS_F(1.0f / 120.0f), VOS_MUL(f, p));
-  p = VOS_ADD(VOS_F(1.0f / 24.0f), VOS_MUL(f, p));
-  p = VOS_ADD(VOS_F(1.0f / 6.0f), VOS_MUL(f, p));
-  p = VOS_ADD(VOS_F(0.5f), VOS_MUL(f, p));
-  p = VOS_ADD(one, VOS_MUL(f, p));
-  p = VOS_ADD(one, VOS_MUL(f, p));
+  const __m256 f2 = VOS_MUL(f, f), f4 = VOS_MUL(f2, f2);
+  const __m256 q01 = VOS_ADD(one, f), q23 = VOS_ADD(VOS_F(0.5f), VOS_MUL(VOS_F(1.0f / 6.0f), f));
+  const __m256 q45 = VOS_ADD(VOS_F(1.0f / 24.0f), VOS_MUL(VOS_F(1.0f / 120.0f), f));
+  const __m256 q67 = VOS_ADD(VOS_F(1.0f / 720.0f), VOS_MUL(VOS_F(1.0f / 5040.0f), f));
+  const __m256 p = VOS_ADD(VOS_ADD(q01, VOS_MUL(q23, f2)), VOS_MUL(VOS_ADD(q45, VOS_MUL(q67, f2)), f4));
   const __m256 e = _mm256_castsi256_ps(_mm256_add_epi32(_mm256_castps_si256(p), _mm256_slli_epi32(i, 23)));
   __m256 r = VOS_SUB(one, e);
   r = _mm256_blendv_ps(r, one, _mm256_cmp_ps(x, VOS_F(87.0f), _CMP_GT_OQ));

@@ -109,23 +109,28 @@ namespace detail {
 // 1 − e^−x for x ≥ 0 in float, relative error < 1e-6: below x = 1/2 the Taylor series of
 // 1 − e^−x (no cancellation), above it e^−x = 2^(−x·log2 e) with the exponent rounded to the
 // nearest integer and the remaining fraction f ∈ [−½, ½] by the degree-7 Taylor polynomial
-// of 2^f. The one definition every profile composition uses (compose.cpp's 8-lane kernel
-// spells out the same operations).
+// of 2^f. Both polynomials are evaluated by Estrin's scheme (pairs, then powers x², x⁴) rather
+// than Horner's: the same accuracy, a third of the dependent steps, which is what the 8-lane
+// kernel waits on. The one definition every profile composition uses (compose.cpp's 8-lane
+// kernel spells out the same operations).
 inline float one_minus_exp_neg(float x) {
   if (!(x > 0.0f)) return 0.0f;
-  if (x < 0.5f)
-    return x * (1.0f -
-                x * (0.5f - x * (1.0f / 6.0f - x * (1.0f / 24.0f - x * (1.0f / 120.0f -
-                                                                        x * (1.0f / 720.0f - x * (1.0f / 5040.0f)))))));
+  if (x < 0.5f) {
+    // x·(1 − x/2 + x²/6 − x³/24 + x⁴/120 − x⁵/720 + x⁶/5040)
+    const float x2 = x * x, x4 = x2 * x2;
+    const float p01 = 1.0f - 0.5f * x, p23 = 1.0f / 6.0f - (1.0f / 24.0f) * x;
+    const float p45 = 1.0f / 120.0f - (1.0f / 720.0f) * x;
+    return x * ((p01 + p23 * x2) + (p45 + (1.0f / 5040.0f) * x2) * x4);
+  }
   if (x > 87.0f) return 1.0f;
   const float t = -x * 1.4426950408889634f;             // ≤ −0.72
   const int i = static_cast<int>(t - 0.5f);             // round to nearest (t < 0: truncation of t − ½)
   const float f = (t - float(i)) * 0.693147180559945f;  // ln 2 · [−½, ½]
-  const float p =
-      1.0f +
-      f * (1.0f +
-           f * (0.5f + f * (1.0f / 6.0f +
-                            f * (1.0f / 24.0f + f * (1.0f / 120.0f + f * (1.0f / 720.0f + f * (1.0f / 5040.0f)))))));
+  // e^f = 1 + f + f²/2 + … + f⁷/5040
+  const float f2 = f * f, f4 = f2 * f2;
+  const float q01 = 1.0f + f, q23 = 0.5f + (1.0f / 6.0f) * f;
+  const float q45 = 1.0f / 24.0f + (1.0f / 120.0f) * f, q67 = 1.0f / 720.0f + (1.0f / 5040.0f) * f;
+  const float p = (q01 + q23 * f2) + (q45 + q67 * f2) * f4;
   std::uint32_t bits;
   std::memcpy(&bits, &p, 4);
   bits += static_cast<std::uint32_t>(i) << 23;  // p·2^i (i ≥ −126 here)
