@@ -39,7 +39,7 @@
 //     left more than one step of lanes idle per group, the later windows' rays are grouped by
 //     knot count (a counting sort per 512 rays). The position-opacity modes (a pow per
 //     sample) stay on the portable kernel. (bench_compose, stent 84k 8×8 on 2 cores: worst
-//     case ~2× faster than the portable kernel; numbers in docs/fidelity.md.)
+//     case 1.9× faster than the portable kernel; numbers in docs/fidelity.md.)
 //  3. Parallel over fixed chunks of vertices (TBB, simple partitioner); each chunk first checks
 //     that its vertices' ray counts add up to their offsets, then walks its rays as one flat run
 //     of samples. Every ray is computed from its own samples only and statistics are integer
