@@ -478,7 +478,7 @@ VOS_AVX2 inline void load_quads(const float* const* p, int offset, __m256& f0, _
   f3 = _mm256_shuffle_ps(t2, t3, 0xee);
 }
 
-// detail::one_minus_exp_neg() on 8 lanes: the same operations, both branches computed and the
+// detail::one_minus_exp_neg() on 8 lanes (one register): the same operations, both branches computed and the
 // lane's own selected.
 VOS_AVX2 inline __m256 one_minus_exp_neg_avx2(__m256 x) {
   const __m256 one = _mm256_set1_ps(1.0f), zero = _mm256_setzero_ps();
@@ -540,42 +540,172 @@ VOS_AVX2 inline __m256 clamp01_avx2(__m256 x) {
   return _mm256_min_ps(_mm256_max_ps(x, _mm256_setzero_ps()), _mm256_set1_ps(1.0f));
 }
 
-// Profile AVX2 kernel (Intensity mode): 8 rays in lockstep, one knot of every lane per step —
-// knot_contribution() (profile_ray.h) spelled out on 8 lanes with the same float operations
-// in the same order, so every lane gets the bits the portable kernel gets. Profile rays vary
-// in length (on the stent 84k 8×8, 8 consecutive rays fill 55 % of their lockstep slots), so
-// the rays of a window of kProfileWindow are first ordered by knot count (a counting sort, keys
-// capped at kProfileKeys − 1) and the groups of 8 taken in that order; each lane's pixel is
-// stored at its own ray. Table rows are fetched as 16-byte quads and transposed (load_quads).
-// An optically thick segment (cut into pieces by the definition) is rare; its lane is
-// recomputed by knot_contribution() itself. Lanes past their ray or terminated compose
-// (0, 0, 0, α = 0), an exact no-op. Lanes read knots beyond their own ray (masked), so a group
-// whose reads could pass the store's end goes through the portable kernel, as do the < 8 rays
-// left at the end of a window.
+// The profile kernel is written once over a lane vector type: F8/I8 (one AVX2 register) or
+// F16/I16 (two). With 16 lanes every operation is issued for both halves back to back, so
+// two independent dependency chains are in flight: one lockstep step is ~350 instructions per
+// register, more than the core's reorder window, and with 8 lanes its chain (lane loads →
+// entry → row → ΔI → depth → 1 − e^−x → composite) is more exposed. Measured on the stent
+// 84k 8×8 (bench_compose, 2 cores, alternating runs): worst case 120.4 / 121.0 ms with 8 lanes,
+// 111.5 / 113.6 ms with 16 (kProfileLanes). Each lane still performs exactly the scalar
+// definition's operations.
+struct F16 {
+  __m256 h[2];
+};
+struct I16 {
+  __m256i h[2];
+};
+template <int Lanes> struct LaneTypes;
+template <> struct LaneTypes<8> {
+  using F = __m256;
+  using I = __m256i;
+};
+template <> struct LaneTypes<16> {
+  using F = F16;
+  using I = I16;
+};
+
+using F8 = __m256;
+using I8 = __m256i;
+#define VOS_LANE_OP2(name, T, op)                                \
+  VOS_AVX2 inline T##8 name(T##8 a, T##8 b) { return op(a, b); } \
+  VOS_AVX2 inline T##16 name(T##16 a, T##16 b) { return {{op(a.h[0], b.h[0]), op(a.h[1], b.h[1])}}; }
+VOS_LANE_OP2(vadd, F, _mm256_add_ps)
+VOS_LANE_OP2(vsub, F, _mm256_sub_ps)
+VOS_LANE_OP2(vmul, F, _mm256_mul_ps)
+VOS_LANE_OP2(vdiv, F, _mm256_div_ps)
+VOS_LANE_OP2(vmax, F, _mm256_max_ps)
+VOS_LANE_OP2(vmin, F, _mm256_min_ps)
+VOS_LANE_OP2(vand, F, _mm256_and_ps)
+VOS_LANE_OP2(viadd, I, _mm256_add_epi32)
+VOS_LANE_OP2(visub, I, _mm256_sub_epi32)
+VOS_LANE_OP2(viand, I, _mm256_and_si256)
+VOS_LANE_OP2(vimin, I, _mm256_min_epi32)
+VOS_LANE_OP2(vimax, I, _mm256_max_epi32)
+VOS_LANE_OP2(vigt, I, _mm256_cmpgt_epi32)
+VOS_LANE_OP2(vieq, I, _mm256_cmpeq_epi32)
+#undef VOS_LANE_OP2
+VOS_AVX2 inline F8 vgt(F8 a, F8 b) { return _mm256_cmp_ps(a, b, _CMP_GT_OQ); }
+VOS_AVX2 inline F16 vgt(F16 a, F16 b) { return {{vgt(a.h[0], b.h[0]), vgt(a.h[1], b.h[1])}}; }
+VOS_AVX2 inline F8 vlt(F8 a, F8 b) { return _mm256_cmp_ps(a, b, _CMP_LT_OQ); }
+VOS_AVX2 inline F16 vlt(F16 a, F16 b) { return {{vlt(a.h[0], b.h[0]), vlt(a.h[1], b.h[1])}}; }
+VOS_AVX2 inline F8 vblend(F8 a, F8 b, F8 mask) { return _mm256_blendv_ps(a, b, mask); }
+VOS_AVX2 inline F16 vblend(F16 a, F16 b, F16 m) {
+  return {{vblend(a.h[0], b.h[0], m.h[0]), vblend(a.h[1], b.h[1], m.h[1])}};
+}
+VOS_AVX2 inline I8 viblend(I8 a, I8 b, I8 mask) { return _mm256_blendv_epi8(a, b, mask); }
+VOS_AVX2 inline I16 viblend(I16 a, I16 b, I16 m) {
+  return {{viblend(a.h[0], b.h[0], m.h[0]), viblend(a.h[1], b.h[1], m.h[1])}};
+}
+VOS_AVX2 inline F8 vtof(I8 a) { return _mm256_castsi256_ps(a); }
+VOS_AVX2 inline F16 vtof(I16 a) { return {{vtof(a.h[0]), vtof(a.h[1])}}; }
+VOS_AVX2 inline I8 vtoi(F8 a) { return _mm256_castps_si256(a); }
+VOS_AVX2 inline I16 vtoi(F16 a) { return {{vtoi(a.h[0]), vtoi(a.h[1])}}; }
+VOS_AVX2 inline F8 vcvt(I8 a) { return _mm256_cvtepi32_ps(a); }
+VOS_AVX2 inline F16 vcvt(I16 a) { return {{vcvt(a.h[0]), vcvt(a.h[1])}}; }
+VOS_AVX2 inline I8 vsrl16(I8 a) { return _mm256_srli_epi32(a, 16); }
+VOS_AVX2 inline I16 vsrl16(I16 a) { return {{vsrl16(a.h[0]), vsrl16(a.h[1])}}; }
+VOS_AVX2 inline bool vnone(F8 a) { return _mm256_testz_ps(a, a); }
+VOS_AVX2 inline bool vnone(F16 a) { return vnone(vtof(_mm256_or_si256(vtoi(a.h[0]), vtoi(a.h[1])))); }
+VOS_AVX2 inline int vmask(F8 a) { return _mm256_movemask_ps(a); }
+VOS_AVX2 inline int vmask(F16 a) { return vmask(a.h[0]) | vmask(a.h[1]) << 8; }
+VOS_AVX2 inline void vstore(float* p, F8 a) { _mm256_store_ps(p, a); }
+VOS_AVX2 inline void vstore(float* p, F16 a) {
+  vstore(p, a.h[0]);
+  vstore(p + 8, a.h[1]);
+}
+VOS_AVX2 inline void vload(const float* p, F8& a) { a = _mm256_load_ps(p); }
+VOS_AVX2 inline void vload(const float* p, F16& a) {
+  vload(p, a.h[0]);
+  vload(p + 8, a.h[1]);
+}
+VOS_AVX2 inline void viload(const std::int32_t* p, I8& a) {
+  a = _mm256_load_si256(reinterpret_cast<const __m256i*>(p));
+}
+VOS_AVX2 inline void viload(const std::int32_t* p, I16& a) {
+  viload(p, a.h[0]);
+  viload(p + 8, a.h[1]);
+}
+VOS_AVX2 inline void vistore(std::int32_t* p, I8 a) { _mm256_store_si256(reinterpret_cast<__m256i*>(p), a); }
+VOS_AVX2 inline void vistore(std::int32_t* p, I16 a) {
+  vistore(p, a.h[0]);
+  vistore(p + 8, a.h[1]);
+}
+template <class V> VOS_AVX2 inline V vset(float x);
+template <> VOS_AVX2 inline F8 vset<F8>(float x) { return _mm256_set1_ps(x); }
+template <> VOS_AVX2 inline F16 vset<F16>(float x) { return {{_mm256_set1_ps(x), _mm256_set1_ps(x)}}; }
+template <class V> VOS_AVX2 inline V viset(int x);
+template <> VOS_AVX2 inline I8 viset<I8>(int x) { return _mm256_set1_epi32(x); }
+template <> VOS_AVX2 inline I16 viset<I16>(int x) { return {{_mm256_set1_epi32(x), _mm256_set1_epi32(x)}}; }
+// Per-lane loads (lane l at first[l]) and table fetches, 8 lanes per register.
+VOS_AVX2 inline void vlanes8(const std::uint8_t* v, const std::uint32_t* first, I8& out) { out = lanes8(v, first); }
+VOS_AVX2 inline void vlanes8(const std::uint8_t* v, const std::uint32_t* first, I16& out) {
+  out = {{lanes8(v, first), lanes8(v, first + 8)}};
+}
+VOS_AVX2 inline void vpairs(const std::uint16_t* v, const std::uint32_t* first, I8& out) {
+  out = lanes_pair16(v, first);
+}
+VOS_AVX2 inline void vpairs(const std::uint16_t* v, const std::uint32_t* first, I16& out) {
+  out = {{lanes_pair16(v, first), lanes_pair16(v, first + 8)}};
+}
+VOS_AVX2 inline F8 vtable(const float* table, I8 code) { return lanes_table(table, code); }
+VOS_AVX2 inline F16 vtable(const float* table, I16 code) {
+  return {{lanes_table(table, code.h[0]), lanes_table(table, code.h[1])}};
+}
+VOS_AVX2 inline void vquads(const float* const* p, int offset, F8& f0, F8& f1, F8& f2, F8& f3) {
+  load_quads(p, offset, f0, f1, f2, f3);
+}
+VOS_AVX2 inline void vquads(const float* const* p, int offset, F16& f0, F16& f1, F16& f2, F16& f3) {
+  load_quads(p, offset, f0.h[0], f1.h[0], f2.h[0], f3.h[0]);
+  load_quads(p + 8, offset, f0.h[1], f1.h[1], f2.h[1], f3.h[1]);
+}
+VOS_AVX2 inline I8 ventry(F8 u, I8 last) { return entry_avx2(u, last); }
+VOS_AVX2 inline I16 ventry(F16 u, I16 last) { return {{entry_avx2(u.h[0], last.h[0]), entry_avx2(u.h[1], last.h[1])}}; }
+VOS_AVX2 inline F8 vclamp01(F8 x) { return clamp01_avx2(x); }
+VOS_AVX2 inline F16 vclamp01(F16 x) { return {{clamp01_avx2(x.h[0]), clamp01_avx2(x.h[1])}}; }
+VOS_AVX2 inline F8 vome(F8 x) { return one_minus_exp_neg_avx2(x); }
+VOS_AVX2 inline F16 vome(F16 x) { return {{one_minus_exp_neg_avx2(x.h[0]), one_minus_exp_neg_avx2(x.h[1])}}; }
+
+// Profile AVX2 kernel (Intensity mode): kProfileLanes rays in lockstep (two AVX2 registers),
+// one knot of every lane per step — knot_contribution() (profile_ray.h) spelled out on the
+// lanes with the same float operations in the same order, so every lane gets the bits the
+// portable kernel gets. Profile rays vary in length (on the stent 84k 8×8, 8 consecutive rays
+// fill 55 % of their lockstep slots), so the rays of a window of kProfileWindow may first be
+// ordered by knot count (a counting sort, keys capped at kProfileKeys − 1; see below when) and
+// the groups taken in that order; each lane's pixel is stored at its own ray. Table rows are
+// fetched as 16-byte quads and transposed (load_quads). An optically thick segment (cut into
+// pieces by the definition) is rare; its lane is recomputed by knot_contribution() itself.
+// Lanes past their ray or terminated compose (0, 0, 0, α = 0), an exact no-op. Lanes read
+// knots beyond their own ray (masked), so a group whose reads could pass the store's end goes
+// through the portable kernel, as do the < kProfileLanes rays left at the end of a window.
 constexpr std::size_t kProfileWindow = 512;
 constexpr std::uint32_t kProfileKeys = 64;
 constexpr std::uint64_t kProfileSortAbove = 8;
+constexpr int kProfileLanes = 16;
 
-template <bool Shading>
+template <int Lanes, bool Shading>
 VOS_AVX2 void profile_rays_avx2(const ProfileJob& j, std::size_t r0, std::size_t r1, std::uint64_t s, ChunkStats& cs) {
+  using F = typename LaneTypes<Lanes>::F;
+  using I = typename LaneTypes<Lanes>::I;
+  constexpr int L = Lanes;
   const ProfileTables& tab = *j.tab;
   const ProfilePoint* point = tab.point.data();
   const ProfileRow* row = tab.row.data();
-  const __m256 one = _mm256_set1_ps(1.0f), zero = _mm256_setzero_ps(), half = _mm256_set1_ps(0.5f);
-  const __m256 stop = _mm256_set1_ps(j.set.stop_t);
-  const __m256 code_a = _mm256_set1_ps(tab.code_a), code_b = _mm256_set1_ps(tab.code_b);
-  const __m256 step = _mm256_set1_ps(tab.step_mm), inv_w = _mm256_set1_ps(tab.inv_w);
-  const __m256 thick_depth = _mm256_set1_ps(kMaxPieceDepth), tiny = _mm256_set1_ps(1e-30f);
-  const __m256 abs_mask = _mm256_castsi256_ps(_mm256_set1_epi32(0x7fffffff));
-  const __m256i zero_i = _mm256_setzero_si256(), one_i = _mm256_set1_epi32(1), two_i = _mm256_set1_epi32(2);
-  const __m256i last_entry = _mm256_set1_epi32(tab.n - 1);
+  const F one = vset<F>(1.0f), zero = vset<F>(0.0f), half = vset<F>(0.5f);
+  const F stop = vset<F>(j.set.stop_t);
+  const F code_a = vset<F>(tab.code_a), code_b = vset<F>(tab.code_b);
+  const F step = vset<F>(tab.step_mm), inv_w = vset<F>(tab.inv_w);
+  const F thick_depth = vset<F>(kMaxPieceDepth), tiny = vset<F>(1e-30f);
+  const F abs_mask = vtof(viset<I>(0x7fffffff));
+  const I zero_i = viset<I>(0), one_i = viset<I>(1), two_i = viset<I>(2), low16 = viset<I>(0xffff);
+  const I last_entry = viset<I>(tab.n - 1);
   GroupStats stats(cs);
-  alignas(32) std::uint32_t first[8];
-  alignas(32) std::int32_t e_idx[8], ea_idx[8], eb_idx[8];
-  alignas(32) float lane_pr[8], lane_pg[8], lane_pb[8], lane_a[8];
-  const float* pp[8];
+  alignas(32) std::uint32_t first[L];
+  alignas(32) std::int32_t e_idx[L], ea_idx[L], eb_idx[L], counts_l[L];
+  alignas(32) float lane_pr[L], lane_pg[L], lane_pb[L], lane_a[L];
+  const float* pp[L];
+  const float* pa_row[L];
   std::uint32_t start[kProfileWindow], order[kProfileWindow], bucket[4][kProfileKeys];
-  std::uint32_t lane_ray[8];
+  std::uint32_t lane_ray[L];
   bool sort = false;
 
   for (std::size_t w0 = r0; w0 < r1; w0 += kProfileWindow) {
@@ -583,7 +713,7 @@ VOS_AVX2 void profile_rays_avx2(const ProfileJob& j, std::size_t r0, std::size_t
     const std::uint16_t* counts = j.counts + w0;
     // Knot offsets relative to the window's first sample; the rays in their own order, or —
     // from the first window on whose groups left more than kProfileSortAbove lockstep slots
-    // idle each (one step of 8 lanes: lanes ran to unequal ends) to the end of the range —
+    // idle per 8 lanes (one step of a register: lanes ran to unequal ends) to the end of the range —
     // ordered by count. Sorting costs about a third of one step per group, so a TF that stops
     // every ray at its first knots (≤ 1 step per group) is better off unsorted. The order
     // changes no ray's bits.
@@ -616,131 +746,131 @@ VOS_AVX2 void profile_rays_avx2(const ProfileJob& j, std::size_t r0, std::size_t
     const std::uint64_t sw = s;
     s += wsamples;
     std::size_t g0 = 0;
-    for (; g0 + 8 <= wn; g0 += 8) {
+    for (; g0 + L <= wn; g0 += L) {
       std::uint32_t max_n = 0, max_first = 0;
-      for (int l = 0; l < 8; ++l) {
+      for (int l = 0; l < L; ++l) {
         const std::uint32_t x = order[g0 + std::size_t(l)];
         lane_ray[l] = x;
         first[l] = start[x];
+        counts_l[l] = counts[x];
         max_n = std::max<std::uint32_t>(max_n, counts[x]);
         max_first = std::max(max_first, start[x]);
       }
       // Lanes read knot i + 1 (the segment's far end) for i < max_n.
       if (sw + max_first + max_n >= j.total) {
-        for (int l = 0; l < 8; ++l) profile_ray_portable(j, w0 + lane_ray[l], sw + first[l], cs);
+        for (int l = 0; l < L; ++l) profile_ray_portable(j, w0 + lane_ray[l], sw + first[l], cs);
         continue;
       }
-      const __m256i n =
-          _mm256_setr_epi32(counts[lane_ray[0]], counts[lane_ray[1]], counts[lane_ray[2]], counts[lane_ray[3]],
-                            counts[lane_ray[4]], counts[lane_ray[5]], counts[lane_ray[6]], counts[lane_ray[7]]);
-      __m256 r = zero, g = zero, b = zero, t = one;
-      __m256i composed = zero_i;
+      I n;
+      viload(counts_l, n);
+      F r = zero, g = zero, b = zero, t = one;
+      I composed = zero_i;
       for (int i = 0; i < int(max_n); ++i) {
-        const __m256i iv = _mm256_set1_epi32(i);
-        const __m256 act =
-            _mm256_and_ps(_mm256_castsi256_ps(_mm256_cmpgt_epi32(n, iv)), _mm256_cmp_ps(t, stop, _CMP_GT_OQ));
-        if (_mm256_testz_ps(act, act)) break;
-        slots += 8;
-        filled += unsigned(__builtin_popcount(unsigned(_mm256_movemask_ps(act))));
+        const I iv = viset<I>(i);
+        const F act = vand(vtof(vigt(n, iv)), vgt(t, stop));
+        if (vnone(act)) break;
+        slots += L;
+        filled += unsigned(__builtin_popcount(unsigned(vmask(act))));
         const std::uint64_t base = sw + std::uint64_t(i);
         const std::uint16_t* q = j.q + base;
         const std::uint8_t* st = j.steps + base;
         // m = steps[i], or 1 for a ray's last knot (i + 1 = n).
-        const __m256i last = _mm256_cmpgt_epi32(_mm256_add_epi32(iv, one_i), _mm256_sub_epi32(n, one_i));
-        const __m256i m = _mm256_blendv_epi8(lanes8(st, first), one_i, last);
+        const I last = vigt(viadd(iv, one_i), visub(n, one_i));
+        I steps_i;
+        vlanes8(st, first, steps_i);
+        const I m = viblend(steps_i, one_i, last);
         // Knot i and i + 1 of each lane in one 32-bit load (little-endian: knot i in the low half).
-        const __m256i qq = lanes_pair16(q, first);
-        const __m256 u = _mm256_add_ps(
-            _mm256_mul_ps(_mm256_cvtepi32_ps(_mm256_and_si256(qq, _mm256_set1_epi32(0xffff))), code_a), code_b);
-        _mm256_store_si256(reinterpret_cast<__m256i*>(e_idx), entry_avx2(u, last_entry));
-        for (int l = 0; l < 8; ++l) pp[l] = &point[e_idx[l]].pr;
+        I qq;
+        vpairs(q, first, qq);
+        const F u = vadd(vmul(vcvt(viand(qq, low16)), code_a), code_b);
+        vistore(e_idx, ventry(u, last_entry));
+        for (int l = 0; l < L; ++l) pp[l] = &point[e_idx[l]].pr;
         // 1. the knot's point sample
-        __m256 pr, pg, pb, pa;
-        load_quads(pp, 0, pr, pg, pb, pa);
+        F pr, pg, pb, pa;
+        vquads(pp, 0, pr, pg, pb, pa);
         if constexpr (Shading) {
-          __m256 cr, cg, cb, unused;
-          load_quads(pp, 4, cr, cg, cb, unused);
-          const __m256i code = lanes8(j.shade + base, first);
-          const __m256 d = lanes_table(tab.shade.diffuse, code), sp = lanes_table(tab.shade.specular, code);
-          pr = _mm256_mul_ps(_mm256_add_ps(_mm256_mul_ps(cr, d), sp), pa);
-          pg = _mm256_mul_ps(_mm256_add_ps(_mm256_mul_ps(cg, d), sp), pa);
-          pb = _mm256_mul_ps(_mm256_add_ps(_mm256_mul_ps(cb, d), sp), pa);
+          F cr, cg, cb, unused;
+          vquads(pp, 4, cr, cg, cb, unused);
+          I code;
+          vlanes8(j.shade + base, first, code);
+          const F d = vtable(tab.shade.diffuse, code), sp = vtable(tab.shade.specular, code);
+          pr = vmul(vadd(vmul(cr, d), sp), pa);
+          pg = vmul(vadd(vmul(cg, d), sp), pa);
+          pb = vmul(vadd(vmul(cb, d), sp), pa);
         }
         // 2. the segment of the dropped samples, where m ≥ 2 and the knot is not opaque
-        const __m256 seg = _mm256_and_ps(
-            act, _mm256_and_ps(_mm256_castsi256_ps(_mm256_cmpgt_epi32(m, one_i)), _mm256_cmp_ps(pa, one, _CMP_LT_OQ)));
-        if (!_mm256_testz_ps(seg, seg)) {
-          const __m256 mf = _mm256_cvtepi32_ps(m);
-          const __m256 un = _mm256_add_ps(_mm256_mul_ps(_mm256_cvtepi32_ps(_mm256_srli_epi32(qq, 16)), code_a), code_b);
-          const __m256 delta = _mm256_mul_ps(_mm256_sub_ps(un, u), _mm256_div_ps(one, mf));
-          const __m256 ua = _mm256_add_ps(u, _mm256_mul_ps(half, delta));
-          const __m256 ub = _mm256_sub_ps(un, _mm256_mul_ps(half, delta));
-          const __m256 len = _mm256_mul_ps(_mm256_sub_ps(mf, one), step);
-          const __m256i eai = entry_avx2(ua, last_entry), ebi = entry_avx2(ub, last_entry);
-          _mm256_store_si256(reinterpret_cast<__m256i*>(ea_idx), eai);
-          _mm256_store_si256(reinterpret_cast<__m256i*>(eb_idx), ebi);
-          const __m256 fa = clamp01_avx2(_mm256_sub_ps(ua, _mm256_cvtepi32_ps(eai)));
-          const __m256 fb = clamp01_avx2(_mm256_sub_ps(ub, _mm256_cvtepi32_ps(ebi)));
-          const float* pa_row[8];
-          for (int l = 0; l < 8; ++l) {
+        const F seg = vand(act, vand(vtof(vigt(m, one_i)), vlt(pa, one)));
+        if (!vnone(seg)) {
+          const F mf = vcvt(m);
+          const F un = vadd(vmul(vcvt(vsrl16(qq)), code_a), code_b);
+          const F delta = vmul(vsub(un, u), vdiv(one, mf));
+          const F ua = vadd(u, vmul(half, delta));
+          const F ub = vsub(un, vmul(half, delta));
+          const F len = vmul(vsub(mf, one), step);
+          const I eai = ventry(ua, last_entry), ebi = ventry(ub, last_entry);
+          vistore(ea_idx, eai);
+          vistore(eb_idx, ebi);
+          const F fa = vclamp01(vsub(ua, vcvt(eai)));
+          const F fb = vclamp01(vsub(ub, vcvt(ebi)));
+          for (int l = 0; l < L; ++l) {
             pa_row[l] = &row[ea_idx[l]].ih;
             pp[l] = &row[eb_idx[l]].ih;
           }
           // ΔI, ΔJ = ((hi_b − hi_a) + (lo_b − lo_a)) + (f_b·w_b − f_a·w_a), a quad at a time.
-          __m256 a0, a1, a2, a3, b0, b1, b2, b3;
-          load_quads(pa_row, 0, a0, a1, a2, a3);  // ih il jrh jgh
-          load_quads(pp, 0, b0, b1, b2, b3);
-          __m256 di = _mm256_add_ps(_mm256_sub_ps(b0, a0), _mm256_sub_ps(b1, a1));
-          __m256 djr = _mm256_sub_ps(b2, a2), djg = _mm256_sub_ps(b3, a3), djb;
-          load_quads(pa_row, 4, a0, a1, a2, a3);  // jbh jrl jgl jbl
-          load_quads(pp, 4, b0, b1, b2, b3);
-          djb = _mm256_sub_ps(b0, a0);
-          djr = _mm256_add_ps(djr, _mm256_sub_ps(b1, a1));
-          djg = _mm256_add_ps(djg, _mm256_sub_ps(b2, a2));
-          djb = _mm256_add_ps(djb, _mm256_sub_ps(b3, a3));
-          load_quads(pa_row, 8, a0, a1, a2, a3);  // tw ctr ctg ctb
-          load_quads(pp, 8, b0, b1, b2, b3);
-          di = _mm256_add_ps(di, _mm256_sub_ps(_mm256_mul_ps(fb, b0), _mm256_mul_ps(fa, a0)));
-          djr = _mm256_add_ps(djr, _mm256_sub_ps(_mm256_mul_ps(fb, b1), _mm256_mul_ps(fa, a1)));
-          djg = _mm256_add_ps(djg, _mm256_sub_ps(_mm256_mul_ps(fb, b2), _mm256_mul_ps(fa, a2)));
-          djb = _mm256_add_ps(djb, _mm256_sub_ps(_mm256_mul_ps(fb, b3), _mm256_mul_ps(fa, a3)));
+          F a0, a1, a2, a3, b0, b1, b2, b3;
+          vquads(pa_row, 0, a0, a1, a2, a3);  // ih il jrh jgh
+          vquads(pp, 0, b0, b1, b2, b3);
+          F di = vadd(vsub(b0, a0), vsub(b1, a1));
+          F djr = vsub(b2, a2), djg = vsub(b3, a3), djb;
+          vquads(pa_row, 4, a0, a1, a2, a3);  // jbh jrl jgl jbl
+          vquads(pp, 4, b0, b1, b2, b3);
+          djb = vsub(b0, a0);
+          djr = vadd(djr, vsub(b1, a1));
+          djg = vadd(djg, vsub(b2, a2));
+          djb = vadd(djb, vsub(b3, a3));
+          vquads(pa_row, 8, a0, a1, a2, a3);  // tw ctr ctg ctb
+          vquads(pp, 8, b0, b1, b2, b3);
+          di = vadd(di, vsub(vmul(fb, b0), vmul(fa, a0)));
+          djr = vadd(djr, vsub(vmul(fb, b1), vmul(fa, a1)));
+          djg = vadd(djg, vsub(vmul(fb, b2), vmul(fa, a2)));
+          djb = vadd(djb, vsub(vmul(fb, b3), vmul(fa, a3)));
           // One entry: ΔI, ΔJ are the entry's τw, cτw and D = linv·τw (detail::profile_piece).
-          const __m256 same = _mm256_castsi256_ps(_mm256_cmpeq_epi32(eai, ebi));
-          const __m256 linv = _mm256_mul_ps(len, inv_w);
-          __m256 depth = _mm256_max_ps(_mm256_div_ps(_mm256_mul_ps(linv, di), _mm256_sub_ps(ub, ua)), zero);
-          depth = _mm256_blendv_ps(depth, _mm256_mul_ps(linv, a0), same);
-          di = _mm256_blendv_ps(di, a0, same);
-          djr = _mm256_blendv_ps(djr, a1, same);
-          djg = _mm256_blendv_ps(djg, a2, same);
-          djb = _mm256_blendv_ps(djb, a3, same);
-          const __m256 own = _mm256_cmp_ps(_mm256_and_ps(di, abs_mask), tiny, _CMP_GT_OQ);
-          const __m256 rdi = _mm256_div_ps(one, di);
-          __m256 sr = _mm256_and_ps(_mm256_mul_ps(djr, rdi), own);
-          __m256 sg = _mm256_and_ps(_mm256_mul_ps(djg, rdi), own);
-          __m256 sb = _mm256_and_ps(_mm256_mul_ps(djb, rdi), own);
+          const F same = vtof(vieq(eai, ebi));
+          const F linv = vmul(len, inv_w);
+          F depth = vmax(vdiv(vmul(linv, di), vsub(ub, ua)), zero);
+          depth = vblend(depth, vmul(linv, a0), same);
+          di = vblend(di, a0, same);
+          djr = vblend(djr, a1, same);
+          djg = vblend(djg, a2, same);
+          djb = vblend(djb, a3, same);
+          const F own = vgt(vand(di, abs_mask), tiny);
+          const F rdi = vdiv(one, di);
+          F sr = vand(vmul(djr, rdi), own);
+          F sg = vand(vmul(djg, rdi), own);
+          F sb = vand(vmul(djb, rdi), own);
           if constexpr (Shading) {
-            const __m256i code = lanes8(j.shade_mid + base, first);
-            const __m256 d = lanes_table(tab.shade.diffuse, code), sp = lanes_table(tab.shade.specular, code);
-            sr = _mm256_add_ps(_mm256_mul_ps(sr, d), sp);
-            sg = _mm256_add_ps(_mm256_mul_ps(sg, d), sp);
-            sb = _mm256_add_ps(_mm256_mul_ps(sb, d), sp);
+            I code;
+            vlanes8(j.shade_mid + base, first, code);
+            const F d = vtable(tab.shade.diffuse, code), sp = vtable(tab.shade.specular, code);
+            sr = vadd(vmul(sr, d), sp);
+            sg = vadd(vmul(sg, d), sp);
+            sb = vadd(vmul(sb, d), sp);
           }
-          const __m256 as = one_minus_exp_neg_avx2(depth);
-          const __m256 use = _mm256_and_ps(seg, _mm256_cmp_ps(as, zero, _CMP_GT_OQ));
-          const __m256 tp = _mm256_sub_ps(one, pa);
-          pr = _mm256_blendv_ps(pr, _mm256_add_ps(pr, _mm256_mul_ps(tp, _mm256_mul_ps(sr, as))), use);
-          pg = _mm256_blendv_ps(pg, _mm256_add_ps(pg, _mm256_mul_ps(tp, _mm256_mul_ps(sg, as))), use);
-          pb = _mm256_blendv_ps(pb, _mm256_add_ps(pb, _mm256_mul_ps(tp, _mm256_mul_ps(sb, as))), use);
-          pa = _mm256_blendv_ps(pa, _mm256_sub_ps(one, _mm256_mul_ps(tp, _mm256_sub_ps(one, as))), use);
+          const F as = vome(depth);
+          const F use = vand(seg, vgt(as, zero));
+          const F tp = vsub(one, pa);
+          pr = vblend(pr, vadd(pr, vmul(tp, vmul(sr, as))), use);
+          pg = vblend(pg, vadd(pg, vmul(tp, vmul(sg, as))), use);
+          pb = vblend(pb, vadd(pb, vmul(tp, vmul(sb, as))), use);
+          pa = vblend(pa, vsub(one, vmul(tp, vsub(one, as))), use);
           // Thick segments (m ≥ 3): the definition cuts them into pieces; recompute those lanes.
-          const __m256 thick = _mm256_and_ps(_mm256_and_ps(seg, _mm256_cmp_ps(depth, thick_depth, _CMP_GT_OQ)),
-                                             _mm256_castsi256_ps(_mm256_cmpgt_epi32(m, two_i)));
-          if (const int lanes = _mm256_movemask_ps(thick)) {
-            _mm256_store_ps(lane_pr, pr);
-            _mm256_store_ps(lane_pg, pg);
-            _mm256_store_ps(lane_pb, pb);
-            _mm256_store_ps(lane_a, pa);
-            for (int l = 0; l < 8; ++l) {
+          const F thick = vand(vand(seg, vgt(depth, thick_depth)), vtof(vigt(m, two_i)));
+          if (const int lanes = vmask(thick)) {
+            vstore(lane_pr, pr);
+            vstore(lane_pg, pg);
+            vstore(lane_pb, pb);
+            vstore(lane_a, pa);
+            for (int l = 0; l < L; ++l) {
               if (!(lanes >> l & 1)) continue;
               const std::uint64_t x = base + first[l];
               const KnotContribution kc = knot_contribution(tab, j.q[x], j.steps[x], Shading ? j.shade[x] : kShadeNone,
@@ -750,27 +880,34 @@ VOS_AVX2 void profile_rays_avx2(const ProfileJob& j, std::size_t r0, std::size_t
               lane_pb[l] = kc.premultiplied.z;
               lane_a[l] = kc.alpha;
             }
-            pr = _mm256_load_ps(lane_pr);
-            pg = _mm256_load_ps(lane_pg);
-            pb = _mm256_load_ps(lane_pb);
-            pa = _mm256_load_ps(lane_a);
+            vload(lane_pr, pr);
+            vload(lane_pg, pg);
+            vload(lane_pb, pb);
+            vload(lane_a, pa);
           }
         }
         // composite_sample(), finished lanes as (0, 0, 0, 0)
-        r = _mm256_add_ps(r, _mm256_mul_ps(t, _mm256_and_ps(pr, act)));
-        g = _mm256_add_ps(g, _mm256_mul_ps(t, _mm256_and_ps(pg, act)));
-        b = _mm256_add_ps(b, _mm256_mul_ps(t, _mm256_and_ps(pb, act)));
-        t = _mm256_mul_ps(t, _mm256_sub_ps(one, _mm256_and_ps(pa, act)));
-        composed = _mm256_sub_epi32(composed, _mm256_castps_si256(act));  // active lanes are −1
+        r = vadd(r, vmul(t, vand(pr, act)));
+        g = vadd(g, vmul(t, vand(pg, act)));
+        b = vadd(b, vmul(t, vand(pb, act)));
+        t = vmul(t, vsub(one, vand(pa, act)));
+        composed = visub(composed, vtoi(act));  // active lanes are −1
       }
-      const GroupPixels px = pack_group_avx2(r, g, b, t, j.set);
-      alignas(32) glm::u8vec4 pixel[8];
-      _mm256_store_si256(reinterpret_cast<__m256i*>(pixel), px.px);
-      for (int l = 0; l < 8; ++l) j.out[w0 + lane_ray[l]] = pixel[l];
-      stats.add(n, composed, px.ia);
+      for (int h = 0; h < L / 8; ++h) {
+        auto half_of = [h](const auto& v) VOS_AVX2 {
+          if constexpr (L == 8) return v;
+          else return v.h[h];
+        };
+        const GroupPixels px = pack_group_avx2(half_of(r), half_of(g), half_of(b), half_of(t), j.set);
+        alignas(32) glm::u8vec4 pixel[8];
+        _mm256_store_si256(reinterpret_cast<__m256i*>(pixel), px.px);
+        for (int l = 0; l < 8; ++l) j.out[w0 + lane_ray[8 * h + l]] = pixel[l];
+        stats.add(half_of(n), half_of(composed), px.ia);
+      }
     }
     for (; g0 < wn; ++g0) profile_ray_portable(j, w0 + order[g0], sw + start[order[g0]], cs);
-    sort = sort || slots - filled > kProfileSortAbove * (wn / 8);  // sorted slots say nothing of unsorted ones
+    sort =
+        sort || slots - filled > kProfileSortAbove * (wn / L) * (L / 8);  // sorted slots say nothing of unsorted ones
   }
   stats.flush();
 }
@@ -835,7 +972,8 @@ ChunkStats compose_profile_chunk(const SampleStore& st, const ProfileJob& j, boo
   const std::uint64_t s0 = st.vertex_offset[v0];
 #if VOS_COMPOSE_X86
   if (avx2) {
-    j.tab->shading ? profile_rays_avx2<true>(j, r0, r1, s0, cs) : profile_rays_avx2<false>(j, r0, r1, s0, cs);
+    j.tab->shading ? profile_rays_avx2<kProfileLanes, true>(j, r0, r1, s0, cs)
+                   : profile_rays_avx2<kProfileLanes, false>(j, r0, r1, s0, cs);
     cs.rays = r1 - r0;
     return cs;
   }

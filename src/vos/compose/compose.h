@@ -34,12 +34,13 @@
 //     Profile stores (SampleLayout::Profile, the default) compose knot by knot through
 //     compose/profile_ray.h (point sample + pre-integrated segment per knot, from the DVR
 //     table; no 65536-entry bake). Portable kernel: compose_profile_ray() per ray, the
-//     definition. AVX2 kernel (Intensity mode): 8 rays in lockstep, knot_contribution()'s
-//     float operations on 8 lanes; profile rays vary in length, so once a window of rays has
-//     left more than one step of lanes idle per group, the later windows' rays are grouped by
-//     knot count (a counting sort per 512 rays). The position-opacity modes (a pow per
-//     sample) stay on the portable kernel. (bench_compose, stent 84k 8×8 on 2 cores: worst
-//     case 1.9× faster than the portable kernel; numbers in docs/fidelity.md.)
+//     definition. AVX2 kernel (Intensity mode): 16 rays in lockstep (two registers),
+//     knot_contribution()'s float operations on every lane; profile rays vary in length, so
+//     once a window of rays has left more than one step of lanes idle per group, the later
+//     windows' rays are grouped by knot count (a counting sort per 512 rays). The
+//     position-opacity modes (a pow per sample) stay on the portable kernel. (bench_compose,
+//     stent 84k 8×8 on 2 cores: worst case ~2× faster than the portable kernel; numbers in
+//     docs/fidelity.md.)
 //  3. Parallel over fixed chunks of vertices (TBB, simple partitioner); each chunk first checks
 //     that its vertices' ray counts add up to their offsets, then walks its rays as one flat run
 //     of samples. Every ray is computed from its own samples only and statistics are integer

@@ -47,7 +47,7 @@ struct ShadeTable {
 ShadeTable make_shade_table(const SampleLight& light);
 
 // Arithmetic. Composition runs in single precision throughout, so that the scalar definition
-// below and the 8-lane kernel of compose.cpp perform the same IEEE operations and give the
+// below and the AVX2 kernel of compose.cpp perform the same IEEE operations and give the
 // same bits. The one quantity float alone cannot carry is the prefix integrals I and J: they
 // grow over the whole table (an opaque bone range adds ~16 per entry), and a segment in a
 // faint range subtracts two of them, so a plain float would lose up to ~1e-3·L of optical
@@ -110,8 +110,8 @@ namespace detail {
 // 1 − e^−x (no cancellation), above it e^−x = 2^(−x·log2 e) with the exponent rounded to the
 // nearest integer and the remaining fraction f ∈ [−½, ½] by the degree-7 Taylor polynomial
 // of 2^f. Both polynomials are evaluated by Estrin's scheme (pairs, then powers x², x⁴) rather
-// than Horner's: the same accuracy, a third of the dependent steps, which is what the 8-lane
-// kernel waits on. The one definition every profile composition uses (compose.cpp's 8-lane
+// than Horner's: the same accuracy, a third of the dependent steps, which is what the AVX2
+// kernel waits on. The one definition every profile composition uses (compose.cpp's AVX2
 // kernel spells out the same operations).
 inline float one_minus_exp_neg(float x) {
   if (!(x > 0.0f)) return 0.0f;

@@ -91,7 +91,7 @@ void expect_kernels_agree(const SampleStore& st, const TransferFunction& tf, con
 }
 
 TEST(ProfileRay, KernelsAgreeBitForBit) {
-  // The 8-lane kernel spells out knot_contribution(): every ray must get the same bits as the
+  // The AVX2 kernel spells out knot_contribution(): every ray must get the same bits as the
   // portable kernel (the definition), with the same statistics — on a real store and on random
   // ones that reach every branch (same-entry and thick segments, opaque knots, last knots,
   // lanes of 0 knots, early termination mid-group, groups across vertices and chunk ends).
