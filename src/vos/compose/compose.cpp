@@ -540,7 +540,8 @@ VOS_AVX2 inline __m256 clamp01_avx2(__m256 x) {
   return _mm256_min_ps(_mm256_max_ps(x, _mm256_setzero_ps()), _mm256_set1_ps(1.0f));
 }
 
-// The profile kernel is written once over a lane vector type: F8/I8 (one AVX2 register) or
+// The profile kernel is written once over a lane vector type: F8/I8 (one AVX2 register; its
+// overloads are [[maybe_unused]] while kProfileLanes is 16) or
 // F16/I16 (two). With 16 lanes every operation is issued for both halves back to back, so
 // two independent dependency chains are in flight: one lockstep step is ~350 instructions per
 // register, more than the core's reorder window, and with 8 lanes its chain (lane loads →
@@ -566,103 +567,104 @@ template <> struct LaneTypes<16> {
 
 using F8 = __m256;
 using I8 = __m256i;
-#define VOS_LANE_OP2(name, T, op)                                \
-  VOS_AVX2 inline T##8 name(T##8 a, T##8 b) { return op(a, b); } \
+#define VOS_LANE_OP2(name, T, op)                                                 \
+  [[maybe_unused]] VOS_AVX2 inline T##8 name(T##8 a, T##8 b) { return op(a, b); } \
   VOS_AVX2 inline T##16 name(T##16 a, T##16 b) { return {{op(a.h[0], b.h[0]), op(a.h[1], b.h[1])}}; }
 VOS_LANE_OP2(vadd, F, _mm256_add_ps)
 VOS_LANE_OP2(vsub, F, _mm256_sub_ps)
 VOS_LANE_OP2(vmul, F, _mm256_mul_ps)
 VOS_LANE_OP2(vdiv, F, _mm256_div_ps)
 VOS_LANE_OP2(vmax, F, _mm256_max_ps)
-VOS_LANE_OP2(vmin, F, _mm256_min_ps)
 VOS_LANE_OP2(vand, F, _mm256_and_ps)
 VOS_LANE_OP2(viadd, I, _mm256_add_epi32)
 VOS_LANE_OP2(visub, I, _mm256_sub_epi32)
 VOS_LANE_OP2(viand, I, _mm256_and_si256)
-VOS_LANE_OP2(vimin, I, _mm256_min_epi32)
-VOS_LANE_OP2(vimax, I, _mm256_max_epi32)
 VOS_LANE_OP2(vigt, I, _mm256_cmpgt_epi32)
 VOS_LANE_OP2(vieq, I, _mm256_cmpeq_epi32)
 #undef VOS_LANE_OP2
-VOS_AVX2 inline F8 vgt(F8 a, F8 b) { return _mm256_cmp_ps(a, b, _CMP_GT_OQ); }
+[[maybe_unused]] VOS_AVX2 inline F8 vgt(F8 a, F8 b) { return _mm256_cmp_ps(a, b, _CMP_GT_OQ); }
 VOS_AVX2 inline F16 vgt(F16 a, F16 b) { return {{vgt(a.h[0], b.h[0]), vgt(a.h[1], b.h[1])}}; }
-VOS_AVX2 inline F8 vlt(F8 a, F8 b) { return _mm256_cmp_ps(a, b, _CMP_LT_OQ); }
+[[maybe_unused]] VOS_AVX2 inline F8 vlt(F8 a, F8 b) { return _mm256_cmp_ps(a, b, _CMP_LT_OQ); }
 VOS_AVX2 inline F16 vlt(F16 a, F16 b) { return {{vlt(a.h[0], b.h[0]), vlt(a.h[1], b.h[1])}}; }
-VOS_AVX2 inline F8 vblend(F8 a, F8 b, F8 mask) { return _mm256_blendv_ps(a, b, mask); }
+[[maybe_unused]] VOS_AVX2 inline F8 vblend(F8 a, F8 b, F8 mask) { return _mm256_blendv_ps(a, b, mask); }
 VOS_AVX2 inline F16 vblend(F16 a, F16 b, F16 m) {
   return {{vblend(a.h[0], b.h[0], m.h[0]), vblend(a.h[1], b.h[1], m.h[1])}};
 }
-VOS_AVX2 inline I8 viblend(I8 a, I8 b, I8 mask) { return _mm256_blendv_epi8(a, b, mask); }
+[[maybe_unused]] VOS_AVX2 inline I8 viblend(I8 a, I8 b, I8 mask) { return _mm256_blendv_epi8(a, b, mask); }
 VOS_AVX2 inline I16 viblend(I16 a, I16 b, I16 m) {
   return {{viblend(a.h[0], b.h[0], m.h[0]), viblend(a.h[1], b.h[1], m.h[1])}};
 }
-VOS_AVX2 inline F8 vtof(I8 a) { return _mm256_castsi256_ps(a); }
+[[maybe_unused]] VOS_AVX2 inline F8 vtof(I8 a) { return _mm256_castsi256_ps(a); }
 VOS_AVX2 inline F16 vtof(I16 a) { return {{vtof(a.h[0]), vtof(a.h[1])}}; }
-VOS_AVX2 inline I8 vtoi(F8 a) { return _mm256_castps_si256(a); }
+[[maybe_unused]] VOS_AVX2 inline I8 vtoi(F8 a) { return _mm256_castps_si256(a); }
 VOS_AVX2 inline I16 vtoi(F16 a) { return {{vtoi(a.h[0]), vtoi(a.h[1])}}; }
-VOS_AVX2 inline F8 vcvt(I8 a) { return _mm256_cvtepi32_ps(a); }
+[[maybe_unused]] VOS_AVX2 inline F8 vcvt(I8 a) { return _mm256_cvtepi32_ps(a); }
 VOS_AVX2 inline F16 vcvt(I16 a) { return {{vcvt(a.h[0]), vcvt(a.h[1])}}; }
-VOS_AVX2 inline I8 vsrl16(I8 a) { return _mm256_srli_epi32(a, 16); }
+[[maybe_unused]] VOS_AVX2 inline I8 vsrl16(I8 a) { return _mm256_srli_epi32(a, 16); }
 VOS_AVX2 inline I16 vsrl16(I16 a) { return {{vsrl16(a.h[0]), vsrl16(a.h[1])}}; }
-VOS_AVX2 inline bool vnone(F8 a) { return _mm256_testz_ps(a, a); }
+[[maybe_unused]] VOS_AVX2 inline bool vnone(F8 a) { return _mm256_testz_ps(a, a); }
 VOS_AVX2 inline bool vnone(F16 a) { return vnone(vtof(_mm256_or_si256(vtoi(a.h[0]), vtoi(a.h[1])))); }
-VOS_AVX2 inline int vmask(F8 a) { return _mm256_movemask_ps(a); }
+[[maybe_unused]] VOS_AVX2 inline int vmask(F8 a) { return _mm256_movemask_ps(a); }
 VOS_AVX2 inline int vmask(F16 a) { return vmask(a.h[0]) | vmask(a.h[1]) << 8; }
-VOS_AVX2 inline void vstore(float* p, F8 a) { _mm256_store_ps(p, a); }
+[[maybe_unused]] VOS_AVX2 inline void vstore(float* p, F8 a) { _mm256_store_ps(p, a); }
 VOS_AVX2 inline void vstore(float* p, F16 a) {
   vstore(p, a.h[0]);
   vstore(p + 8, a.h[1]);
 }
-VOS_AVX2 inline void vload(const float* p, F8& a) { a = _mm256_load_ps(p); }
+[[maybe_unused]] VOS_AVX2 inline void vload(const float* p, F8& a) { a = _mm256_load_ps(p); }
 VOS_AVX2 inline void vload(const float* p, F16& a) {
   vload(p, a.h[0]);
   vload(p + 8, a.h[1]);
 }
-VOS_AVX2 inline void viload(const std::int32_t* p, I8& a) {
+[[maybe_unused]] VOS_AVX2 inline void viload(const std::int32_t* p, I8& a) {
   a = _mm256_load_si256(reinterpret_cast<const __m256i*>(p));
 }
 VOS_AVX2 inline void viload(const std::int32_t* p, I16& a) {
   viload(p, a.h[0]);
   viload(p + 8, a.h[1]);
 }
-VOS_AVX2 inline void vistore(std::int32_t* p, I8 a) { _mm256_store_si256(reinterpret_cast<__m256i*>(p), a); }
+[[maybe_unused]] VOS_AVX2 inline void vistore(std::int32_t* p, I8 a) {
+  _mm256_store_si256(reinterpret_cast<__m256i*>(p), a);
+}
 VOS_AVX2 inline void vistore(std::int32_t* p, I16 a) {
   vistore(p, a.h[0]);
   vistore(p + 8, a.h[1]);
 }
 template <class V> VOS_AVX2 inline V vset(float x);
-template <> VOS_AVX2 inline F8 vset<F8>(float x) { return _mm256_set1_ps(x); }
+template <> [[maybe_unused]] VOS_AVX2 inline F8 vset<F8>(float x) { return _mm256_set1_ps(x); }
 template <> VOS_AVX2 inline F16 vset<F16>(float x) { return {{_mm256_set1_ps(x), _mm256_set1_ps(x)}}; }
 template <class V> VOS_AVX2 inline V viset(int x);
-template <> VOS_AVX2 inline I8 viset<I8>(int x) { return _mm256_set1_epi32(x); }
+template <> [[maybe_unused]] VOS_AVX2 inline I8 viset<I8>(int x) { return _mm256_set1_epi32(x); }
 template <> VOS_AVX2 inline I16 viset<I16>(int x) { return {{_mm256_set1_epi32(x), _mm256_set1_epi32(x)}}; }
 // Per-lane loads (lane l at first[l]) and table fetches, 8 lanes per register.
-VOS_AVX2 inline void vlanes8(const std::uint8_t* v, const std::uint32_t* first, I8& out) { out = lanes8(v, first); }
+[[maybe_unused]] VOS_AVX2 inline void vlanes8(const std::uint8_t* v, const std::uint32_t* first, I8& out) {
+  out = lanes8(v, first);
+}
 VOS_AVX2 inline void vlanes8(const std::uint8_t* v, const std::uint32_t* first, I16& out) {
   out = {{lanes8(v, first), lanes8(v, first + 8)}};
 }
-VOS_AVX2 inline void vpairs(const std::uint16_t* v, const std::uint32_t* first, I8& out) {
+[[maybe_unused]] VOS_AVX2 inline void vpairs(const std::uint16_t* v, const std::uint32_t* first, I8& out) {
   out = lanes_pair16(v, first);
 }
 VOS_AVX2 inline void vpairs(const std::uint16_t* v, const std::uint32_t* first, I16& out) {
   out = {{lanes_pair16(v, first), lanes_pair16(v, first + 8)}};
 }
-VOS_AVX2 inline F8 vtable(const float* table, I8 code) { return lanes_table(table, code); }
+[[maybe_unused]] VOS_AVX2 inline F8 vtable(const float* table, I8 code) { return lanes_table(table, code); }
 VOS_AVX2 inline F16 vtable(const float* table, I16 code) {
   return {{lanes_table(table, code.h[0]), lanes_table(table, code.h[1])}};
 }
-VOS_AVX2 inline void vquads(const float* const* p, int offset, F8& f0, F8& f1, F8& f2, F8& f3) {
+[[maybe_unused]] VOS_AVX2 inline void vquads(const float* const* p, int offset, F8& f0, F8& f1, F8& f2, F8& f3) {
   load_quads(p, offset, f0, f1, f2, f3);
 }
 VOS_AVX2 inline void vquads(const float* const* p, int offset, F16& f0, F16& f1, F16& f2, F16& f3) {
   load_quads(p, offset, f0.h[0], f1.h[0], f2.h[0], f3.h[0]);
   load_quads(p + 8, offset, f0.h[1], f1.h[1], f2.h[1], f3.h[1]);
 }
-VOS_AVX2 inline I8 ventry(F8 u, I8 last) { return entry_avx2(u, last); }
+[[maybe_unused]] VOS_AVX2 inline I8 ventry(F8 u, I8 last) { return entry_avx2(u, last); }
 VOS_AVX2 inline I16 ventry(F16 u, I16 last) { return {{entry_avx2(u.h[0], last.h[0]), entry_avx2(u.h[1], last.h[1])}}; }
-VOS_AVX2 inline F8 vclamp01(F8 x) { return clamp01_avx2(x); }
+[[maybe_unused]] VOS_AVX2 inline F8 vclamp01(F8 x) { return clamp01_avx2(x); }
 VOS_AVX2 inline F16 vclamp01(F16 x) { return {{clamp01_avx2(x.h[0]), clamp01_avx2(x.h[1])}}; }
-VOS_AVX2 inline F8 vome(F8 x) { return one_minus_exp_neg_avx2(x); }
+[[maybe_unused]] VOS_AVX2 inline F8 vome(F8 x) { return one_minus_exp_neg_avx2(x); }
 VOS_AVX2 inline F16 vome(F16 x) { return {{one_minus_exp_neg_avx2(x.h[0]), one_minus_exp_neg_avx2(x.h[1])}}; }
 
 // Profile AVX2 kernel (Intensity mode): kProfileLanes rays in lockstep (two AVX2 registers),
