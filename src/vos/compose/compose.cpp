@@ -513,7 +513,8 @@ VOS_AVX2 inline __m256 one_minus_exp_neg_avx2(__m256 x) {
   return _mm256_and_ps(r, _mm256_cmp_ps(x, zero, _CMP_GT_OQ));
 }
 
-// Lane l of the result: table entry / value at first[l] + d (the kernels' per-lane loads).
+// Lane l of the result: the value at first[l] (lanes_pair16: the 16-bit pair there), or the
+// table entry of code lane l (lanes_table) — the profile kernel's per-lane loads.
 VOS_AVX2 inline __m256i lanes_pair16(const std::uint16_t* v, const std::uint32_t* first) {
   auto at = [&](int l) {
     std::int32_t x;
@@ -540,134 +541,88 @@ VOS_AVX2 inline __m256 clamp01_avx2(__m256 x) {
   return _mm256_min_ps(_mm256_max_ps(x, _mm256_setzero_ps()), _mm256_set1_ps(1.0f));
 }
 
-// The profile kernel is written once over a lane vector type: F8/I8 (one AVX2 register; its
-// overloads are [[maybe_unused]] while kProfileLanes is 16) or
-// F16/I16 (two). With 16 lanes every operation is issued for both halves back to back, so
-// two independent dependency chains are in flight: one lockstep step is ~350 instructions per
-// register, more than the core's reorder window, and with 8 lanes its chain (lane loads →
-// entry → row → ΔI → depth → 1 − e^−x → composite) is more exposed. Measured on the stent
-// 84k 8×8 (bench_compose, 2 cores, alternating runs): worst case 120.4 / 121.0 ms with 8 lanes,
-// 111.5 / 113.6 ms with 16 (kProfileLanes). Each lane still performs exactly the scalar
-// definition's operations.
+// The profile kernel runs 16 lanes held in two AVX2 registers (F16 / I16): every operation
+// below is issued for both halves back to back, so two independent dependency chains are in
+// flight. One lockstep step is ~350 instructions per register, more than the core's reorder
+// window, and with one register its chain (lane loads → entry → row → ΔI → depth → 1 − e^−x →
+// composite) is more exposed: on the stent 84k 8×8 (bench_compose, 2 cores, alternating runs)
+// the worst case took 120.4 / 121.0 ms with 8 lanes, 111.5 / 113.6 ms with 16. Each lane still
+// performs exactly the scalar definition's operations.
 struct F16 {
   __m256 h[2];
 };
 struct I16 {
   __m256i h[2];
 };
-template <int Lanes> struct LaneTypes;
-template <> struct LaneTypes<8> {
-  using F = __m256;
-  using I = __m256i;
-};
-template <> struct LaneTypes<16> {
-  using F = F16;
-  using I = I16;
-};
-
-using F8 = __m256;
-using I8 = __m256i;
-#define VOS_LANE_OP2(name, T, op)                                                 \
-  [[maybe_unused]] VOS_AVX2 inline T##8 name(T##8 a, T##8 b) { return op(a, b); } \
-  VOS_AVX2 inline T##16 name(T##16 a, T##16 b) { return {{op(a.h[0], b.h[0]), op(a.h[1], b.h[1])}}; }
-VOS_LANE_OP2(vadd, F, _mm256_add_ps)
-VOS_LANE_OP2(vsub, F, _mm256_sub_ps)
-VOS_LANE_OP2(vmul, F, _mm256_mul_ps)
-VOS_LANE_OP2(vdiv, F, _mm256_div_ps)
-VOS_LANE_OP2(vmax, F, _mm256_max_ps)
-VOS_LANE_OP2(vand, F, _mm256_and_ps)
-VOS_LANE_OP2(viadd, I, _mm256_add_epi32)
-VOS_LANE_OP2(visub, I, _mm256_sub_epi32)
-VOS_LANE_OP2(viand, I, _mm256_and_si256)
-VOS_LANE_OP2(vigt, I, _mm256_cmpgt_epi32)
-VOS_LANE_OP2(vieq, I, _mm256_cmpeq_epi32)
+#define VOS_LANE_OP2(name, T, op) \
+  VOS_AVX2 inline T name(T a, T b) { return {{op(a.h[0], b.h[0]), op(a.h[1], b.h[1])}}; }
+VOS_LANE_OP2(vadd, F16, _mm256_add_ps)
+VOS_LANE_OP2(vsub, F16, _mm256_sub_ps)
+VOS_LANE_OP2(vmul, F16, _mm256_mul_ps)
+VOS_LANE_OP2(vdiv, F16, _mm256_div_ps)
+VOS_LANE_OP2(vmax, F16, _mm256_max_ps)
+VOS_LANE_OP2(vand, F16, _mm256_and_ps)
+VOS_LANE_OP2(viadd, I16, _mm256_add_epi32)
+VOS_LANE_OP2(visub, I16, _mm256_sub_epi32)
+VOS_LANE_OP2(viand, I16, _mm256_and_si256)
+VOS_LANE_OP2(vigt, I16, _mm256_cmpgt_epi32)
+VOS_LANE_OP2(vieq, I16, _mm256_cmpeq_epi32)
 #undef VOS_LANE_OP2
-[[maybe_unused]] VOS_AVX2 inline F8 vgt(F8 a, F8 b) { return _mm256_cmp_ps(a, b, _CMP_GT_OQ); }
-VOS_AVX2 inline F16 vgt(F16 a, F16 b) { return {{vgt(a.h[0], b.h[0]), vgt(a.h[1], b.h[1])}}; }
-[[maybe_unused]] VOS_AVX2 inline F8 vlt(F8 a, F8 b) { return _mm256_cmp_ps(a, b, _CMP_LT_OQ); }
-VOS_AVX2 inline F16 vlt(F16 a, F16 b) { return {{vlt(a.h[0], b.h[0]), vlt(a.h[1], b.h[1])}}; }
-[[maybe_unused]] VOS_AVX2 inline F8 vblend(F8 a, F8 b, F8 mask) { return _mm256_blendv_ps(a, b, mask); }
+VOS_AVX2 inline F16 vgt(F16 a, F16 b) {
+  return {{_mm256_cmp_ps(a.h[0], b.h[0], _CMP_GT_OQ), _mm256_cmp_ps(a.h[1], b.h[1], _CMP_GT_OQ)}};
+}
+VOS_AVX2 inline F16 vlt(F16 a, F16 b) {
+  return {{_mm256_cmp_ps(a.h[0], b.h[0], _CMP_LT_OQ), _mm256_cmp_ps(a.h[1], b.h[1], _CMP_LT_OQ)}};
+}
 VOS_AVX2 inline F16 vblend(F16 a, F16 b, F16 m) {
-  return {{vblend(a.h[0], b.h[0], m.h[0]), vblend(a.h[1], b.h[1], m.h[1])}};
+  return {{_mm256_blendv_ps(a.h[0], b.h[0], m.h[0]), _mm256_blendv_ps(a.h[1], b.h[1], m.h[1])}};
 }
-[[maybe_unused]] VOS_AVX2 inline I8 viblend(I8 a, I8 b, I8 mask) { return _mm256_blendv_epi8(a, b, mask); }
 VOS_AVX2 inline I16 viblend(I16 a, I16 b, I16 m) {
-  return {{viblend(a.h[0], b.h[0], m.h[0]), viblend(a.h[1], b.h[1], m.h[1])}};
+  return {{_mm256_blendv_epi8(a.h[0], b.h[0], m.h[0]), _mm256_blendv_epi8(a.h[1], b.h[1], m.h[1])}};
 }
-[[maybe_unused]] VOS_AVX2 inline F8 vtof(I8 a) { return _mm256_castsi256_ps(a); }
-VOS_AVX2 inline F16 vtof(I16 a) { return {{vtof(a.h[0]), vtof(a.h[1])}}; }
-[[maybe_unused]] VOS_AVX2 inline I8 vtoi(F8 a) { return _mm256_castps_si256(a); }
-VOS_AVX2 inline I16 vtoi(F16 a) { return {{vtoi(a.h[0]), vtoi(a.h[1])}}; }
-[[maybe_unused]] VOS_AVX2 inline F8 vcvt(I8 a) { return _mm256_cvtepi32_ps(a); }
-VOS_AVX2 inline F16 vcvt(I16 a) { return {{vcvt(a.h[0]), vcvt(a.h[1])}}; }
-[[maybe_unused]] VOS_AVX2 inline I8 vsrl16(I8 a) { return _mm256_srli_epi32(a, 16); }
-VOS_AVX2 inline I16 vsrl16(I16 a) { return {{vsrl16(a.h[0]), vsrl16(a.h[1])}}; }
-[[maybe_unused]] VOS_AVX2 inline bool vnone(F8 a) { return _mm256_testz_ps(a, a); }
-VOS_AVX2 inline bool vnone(F16 a) { return vnone(vtof(_mm256_or_si256(vtoi(a.h[0]), vtoi(a.h[1])))); }
-[[maybe_unused]] VOS_AVX2 inline int vmask(F8 a) { return _mm256_movemask_ps(a); }
-VOS_AVX2 inline int vmask(F16 a) { return vmask(a.h[0]) | vmask(a.h[1]) << 8; }
-[[maybe_unused]] VOS_AVX2 inline void vstore(float* p, F8 a) { _mm256_store_ps(p, a); }
+VOS_AVX2 inline F16 vtof(I16 a) { return {{_mm256_castsi256_ps(a.h[0]), _mm256_castsi256_ps(a.h[1])}}; }
+VOS_AVX2 inline I16 vtoi(F16 a) { return {{_mm256_castps_si256(a.h[0]), _mm256_castps_si256(a.h[1])}}; }
+VOS_AVX2 inline F16 vcvt(I16 a) { return {{_mm256_cvtepi32_ps(a.h[0]), _mm256_cvtepi32_ps(a.h[1])}}; }
+VOS_AVX2 inline I16 vsrl16(I16 a) { return {{_mm256_srli_epi32(a.h[0], 16), _mm256_srli_epi32(a.h[1], 16)}}; }
+VOS_AVX2 inline bool vnone(F16 a) {
+  const __m256 any = _mm256_or_ps(a.h[0], a.h[1]);
+  return _mm256_testz_ps(any, any);
+}
+VOS_AVX2 inline int vmask(F16 a) { return _mm256_movemask_ps(a.h[0]) | _mm256_movemask_ps(a.h[1]) << 8; }
 VOS_AVX2 inline void vstore(float* p, F16 a) {
-  vstore(p, a.h[0]);
-  vstore(p + 8, a.h[1]);
+  _mm256_store_ps(p, a.h[0]);
+  _mm256_store_ps(p + 8, a.h[1]);
 }
-[[maybe_unused]] VOS_AVX2 inline void vload(const float* p, F8& a) { a = _mm256_load_ps(p); }
-VOS_AVX2 inline void vload(const float* p, F16& a) {
-  vload(p, a.h[0]);
-  vload(p + 8, a.h[1]);
-}
-[[maybe_unused]] VOS_AVX2 inline void viload(const std::int32_t* p, I8& a) {
-  a = _mm256_load_si256(reinterpret_cast<const __m256i*>(p));
-}
-VOS_AVX2 inline void viload(const std::int32_t* p, I16& a) {
-  viload(p, a.h[0]);
-  viload(p + 8, a.h[1]);
-}
-[[maybe_unused]] VOS_AVX2 inline void vistore(std::int32_t* p, I8 a) {
-  _mm256_store_si256(reinterpret_cast<__m256i*>(p), a);
+VOS_AVX2 inline F16 vload(const float* p) { return {{_mm256_load_ps(p), _mm256_load_ps(p + 8)}}; }
+VOS_AVX2 inline I16 viload(const std::int32_t* p) {
+  return {{_mm256_load_si256(reinterpret_cast<const __m256i*>(p)),
+           _mm256_load_si256(reinterpret_cast<const __m256i*>(p + 8))}};
 }
 VOS_AVX2 inline void vistore(std::int32_t* p, I16 a) {
-  vistore(p, a.h[0]);
-  vistore(p + 8, a.h[1]);
+  _mm256_store_si256(reinterpret_cast<__m256i*>(p), a.h[0]);
+  _mm256_store_si256(reinterpret_cast<__m256i*>(p + 8), a.h[1]);
 }
-template <class V> VOS_AVX2 inline V vset(float x);
-template <> [[maybe_unused]] VOS_AVX2 inline F8 vset<F8>(float x) { return _mm256_set1_ps(x); }
-template <> VOS_AVX2 inline F16 vset<F16>(float x) { return {{_mm256_set1_ps(x), _mm256_set1_ps(x)}}; }
-template <class V> VOS_AVX2 inline V viset(int x);
-template <> [[maybe_unused]] VOS_AVX2 inline I8 viset<I8>(int x) { return _mm256_set1_epi32(x); }
-template <> VOS_AVX2 inline I16 viset<I16>(int x) { return {{_mm256_set1_epi32(x), _mm256_set1_epi32(x)}}; }
+VOS_AVX2 inline F16 vset(float x) { return {{_mm256_set1_ps(x), _mm256_set1_ps(x)}}; }
+VOS_AVX2 inline I16 viset(int x) { return {{_mm256_set1_epi32(x), _mm256_set1_epi32(x)}}; }
 // Per-lane loads (lane l at first[l]) and table fetches, 8 lanes per register.
-[[maybe_unused]] VOS_AVX2 inline void vlanes8(const std::uint8_t* v, const std::uint32_t* first, I8& out) {
-  out = lanes8(v, first);
+VOS_AVX2 inline I16 vlanes8(const std::uint8_t* v, const std::uint32_t* first) {
+  return {{lanes8(v, first), lanes8(v, first + 8)}};
 }
-VOS_AVX2 inline void vlanes8(const std::uint8_t* v, const std::uint32_t* first, I16& out) {
-  out = {{lanes8(v, first), lanes8(v, first + 8)}};
+VOS_AVX2 inline I16 vpairs(const std::uint16_t* v, const std::uint32_t* first) {
+  return {{lanes_pair16(v, first), lanes_pair16(v, first + 8)}};
 }
-[[maybe_unused]] VOS_AVX2 inline void vpairs(const std::uint16_t* v, const std::uint32_t* first, I8& out) {
-  out = lanes_pair16(v, first);
-}
-VOS_AVX2 inline void vpairs(const std::uint16_t* v, const std::uint32_t* first, I16& out) {
-  out = {{lanes_pair16(v, first), lanes_pair16(v, first + 8)}};
-}
-[[maybe_unused]] VOS_AVX2 inline F8 vtable(const float* table, I8 code) { return lanes_table(table, code); }
 VOS_AVX2 inline F16 vtable(const float* table, I16 code) {
   return {{lanes_table(table, code.h[0]), lanes_table(table, code.h[1])}};
-}
-[[maybe_unused]] VOS_AVX2 inline void vquads(const float* const* p, int offset, F8& f0, F8& f1, F8& f2, F8& f3) {
-  load_quads(p, offset, f0, f1, f2, f3);
 }
 VOS_AVX2 inline void vquads(const float* const* p, int offset, F16& f0, F16& f1, F16& f2, F16& f3) {
   load_quads(p, offset, f0.h[0], f1.h[0], f2.h[0], f3.h[0]);
   load_quads(p + 8, offset, f0.h[1], f1.h[1], f2.h[1], f3.h[1]);
 }
-[[maybe_unused]] VOS_AVX2 inline I8 ventry(F8 u, I8 last) { return entry_avx2(u, last); }
 VOS_AVX2 inline I16 ventry(F16 u, I16 last) { return {{entry_avx2(u.h[0], last.h[0]), entry_avx2(u.h[1], last.h[1])}}; }
-[[maybe_unused]] VOS_AVX2 inline F8 vclamp01(F8 x) { return clamp01_avx2(x); }
 VOS_AVX2 inline F16 vclamp01(F16 x) { return {{clamp01_avx2(x.h[0]), clamp01_avx2(x.h[1])}}; }
-[[maybe_unused]] VOS_AVX2 inline F8 vome(F8 x) { return one_minus_exp_neg_avx2(x); }
 VOS_AVX2 inline F16 vome(F16 x) { return {{one_minus_exp_neg_avx2(x.h[0]), one_minus_exp_neg_avx2(x.h[1])}}; }
 
-// Profile AVX2 kernel (Intensity mode): kProfileLanes rays in lockstep (two AVX2 registers),
+// Profile AVX2 kernel (Intensity mode): 16 rays in lockstep (two AVX2 registers, F16/I16),
 // one knot of every lane per step — knot_contribution() (profile_ray.h) spelled out on the
 // lanes with the same float operations in the same order, so every lane gets the bits the
 // portable kernel gets. Profile rays vary in length (on the stent 84k 8×8, 8 consecutive rays
@@ -678,28 +633,27 @@ VOS_AVX2 inline F16 vome(F16 x) { return {{one_minus_exp_neg_avx2(x.h[0]), one_m
 // pieces by the definition) is rare; its lane is recomputed by knot_contribution() itself.
 // Lanes past their ray or terminated compose (0, 0, 0, α = 0), an exact no-op. Lanes read
 // knots beyond their own ray (masked), so a group whose reads could pass the store's end goes
-// through the portable kernel, as do the < kProfileLanes rays left at the end of a window.
+// through the portable kernel, as do the < 16 rays left at the end of a window.
 constexpr std::size_t kProfileWindow = 512;
 constexpr std::uint32_t kProfileKeys = 64;
 constexpr std::uint64_t kProfileSortAbove = 8;
-constexpr int kProfileLanes = 16;
 
-template <int Lanes, bool Shading>
+template <bool Shading>
 VOS_AVX2 void profile_rays_avx2(const ProfileJob& j, std::size_t r0, std::size_t r1, std::uint64_t s, ChunkStats& cs) {
-  using F = typename LaneTypes<Lanes>::F;
-  using I = typename LaneTypes<Lanes>::I;
-  constexpr int L = Lanes;
+  using F = F16;
+  using I = I16;
+  constexpr int L = 16;
   const ProfileTables& tab = *j.tab;
   const ProfilePoint* point = tab.point.data();
   const ProfileRow* row = tab.row.data();
-  const F one = vset<F>(1.0f), zero = vset<F>(0.0f), half = vset<F>(0.5f);
-  const F stop = vset<F>(j.set.stop_t);
-  const F code_a = vset<F>(tab.code_a), code_b = vset<F>(tab.code_b);
-  const F step = vset<F>(tab.step_mm), inv_w = vset<F>(tab.inv_w);
-  const F thick_depth = vset<F>(kMaxPieceDepth), tiny = vset<F>(1e-30f);
-  const F abs_mask = vtof(viset<I>(0x7fffffff));
-  const I zero_i = viset<I>(0), one_i = viset<I>(1), two_i = viset<I>(2), low16 = viset<I>(0xffff);
-  const I last_entry = viset<I>(tab.n - 1);
+  const F one = vset(1.0f), zero = vset(0.0f), half = vset(0.5f);
+  const F stop = vset(j.set.stop_t);
+  const F code_a = vset(tab.code_a), code_b = vset(tab.code_b);
+  const F step = vset(tab.step_mm), inv_w = vset(tab.inv_w);
+  const F thick_depth = vset(kMaxPieceDepth), tiny = vset(1e-30f);
+  const F abs_mask = vtof(viset(0x7fffffff));
+  const I zero_i = viset(0), one_i = viset(1), two_i = viset(2), low16 = viset(0xffff);
+  const I last_entry = viset(tab.n - 1);
   GroupStats stats(cs);
   alignas(32) std::uint32_t first[L];
   alignas(32) std::int32_t e_idx[L], ea_idx[L], eb_idx[L], counts_l[L];
@@ -763,12 +717,11 @@ VOS_AVX2 void profile_rays_avx2(const ProfileJob& j, std::size_t r0, std::size_t
         for (int l = 0; l < L; ++l) profile_ray_portable(j, w0 + lane_ray[l], sw + first[l], cs);
         continue;
       }
-      I n;
-      viload(counts_l, n);
+      const I n = viload(counts_l);
       F r = zero, g = zero, b = zero, t = one;
       I composed = zero_i;
       for (int i = 0; i < int(max_n); ++i) {
-        const I iv = viset<I>(i);
+        const I iv = viset(i);
         const F act = vand(vtof(vigt(n, iv)), vgt(t, stop));
         if (vnone(act)) break;
         slots += L;
@@ -778,12 +731,9 @@ VOS_AVX2 void profile_rays_avx2(const ProfileJob& j, std::size_t r0, std::size_t
         const std::uint8_t* st = j.steps + base;
         // m = steps[i], or 1 for a ray's last knot (i + 1 = n).
         const I last = vigt(viadd(iv, one_i), visub(n, one_i));
-        I steps_i;
-        vlanes8(st, first, steps_i);
-        const I m = viblend(steps_i, one_i, last);
+        const I m = viblend(vlanes8(st, first), one_i, last);
         // Knot i and i + 1 of each lane in one 32-bit load (little-endian: knot i in the low half).
-        I qq;
-        vpairs(q, first, qq);
+        const I qq = vpairs(q, first);
         const F u = vadd(vmul(vcvt(viand(qq, low16)), code_a), code_b);
         vistore(e_idx, ventry(u, last_entry));
         for (int l = 0; l < L; ++l) pp[l] = &point[e_idx[l]].pr;
@@ -793,8 +743,7 @@ VOS_AVX2 void profile_rays_avx2(const ProfileJob& j, std::size_t r0, std::size_t
         if constexpr (Shading) {
           F cr, cg, cb, unused;
           vquads(pp, 4, cr, cg, cb, unused);
-          I code;
-          vlanes8(j.shade + base, first, code);
+          const I code = vlanes8(j.shade + base, first);
           const F d = vtable(tab.shade.diffuse, code), sp = vtable(tab.shade.specular, code);
           pr = vmul(vadd(vmul(cr, d), sp), pa);
           pg = vmul(vadd(vmul(cg, d), sp), pa);
@@ -851,8 +800,7 @@ VOS_AVX2 void profile_rays_avx2(const ProfileJob& j, std::size_t r0, std::size_t
           F sg = vand(vmul(djg, rdi), own);
           F sb = vand(vmul(djb, rdi), own);
           if constexpr (Shading) {
-            I code;
-            vlanes8(j.shade_mid + base, first, code);
+            const I code = vlanes8(j.shade_mid + base, first);
             const F d = vtable(tab.shade.diffuse, code), sp = vtable(tab.shade.specular, code);
             sr = vadd(vmul(sr, d), sp);
             sg = vadd(vmul(sg, d), sp);
@@ -882,10 +830,10 @@ VOS_AVX2 void profile_rays_avx2(const ProfileJob& j, std::size_t r0, std::size_t
               lane_pb[l] = kc.premultiplied.z;
               lane_a[l] = kc.alpha;
             }
-            vload(lane_pr, pr);
-            vload(lane_pg, pg);
-            vload(lane_pb, pb);
-            vload(lane_a, pa);
+            pr = vload(lane_pr);
+            pg = vload(lane_pg);
+            pb = vload(lane_pb);
+            pa = vload(lane_a);
           }
         }
         // composite_sample(), finished lanes as (0, 0, 0, 0)
@@ -895,21 +843,18 @@ VOS_AVX2 void profile_rays_avx2(const ProfileJob& j, std::size_t r0, std::size_t
         t = vmul(t, vsub(one, vand(pa, act)));
         composed = visub(composed, vtoi(act));  // active lanes are −1
       }
-      for (int h = 0; h < L / 8; ++h) {
-        auto half_of = [h](const auto& v) VOS_AVX2 {
-          if constexpr (L == 8) return v;
-          else return v.h[h];
-        };
-        const GroupPixels px = pack_group_avx2(half_of(r), half_of(g), half_of(b), half_of(t), j.set);
+      for (int h = 0; h < 2; ++h) {  // resolve and store each register's 8 rays
+        const GroupPixels px = pack_group_avx2(r.h[h], g.h[h], b.h[h], t.h[h], j.set);
         alignas(32) glm::u8vec4 pixel[8];
         _mm256_store_si256(reinterpret_cast<__m256i*>(pixel), px.px);
         for (int l = 0; l < 8; ++l) j.out[w0 + lane_ray[8 * h + l]] = pixel[l];
-        stats.add(half_of(n), half_of(composed), px.ia);
+        stats.add(n.h[h], composed.h[h], px.ia);
       }
     }
     for (; g0 < wn; ++g0) profile_ray_portable(j, w0 + order[g0], sw + start[order[g0]], cs);
-    sort =
-        sort || slots - filled > kProfileSortAbove * (wn / L) * (L / 8);  // sorted slots say nothing of unsorted ones
+    // Idle slots per register (2 per group); once sorted, stay sorted: sorted slots say
+    // nothing of unsorted ones.
+    sort = sort || slots - filled > kProfileSortAbove * 2 * (wn / L);
   }
   stats.flush();
 }
@@ -974,8 +919,7 @@ ChunkStats compose_profile_chunk(const SampleStore& st, const ProfileJob& j, boo
   const std::uint64_t s0 = st.vertex_offset[v0];
 #if VOS_COMPOSE_X86
   if (avx2) {
-    j.tab->shading ? profile_rays_avx2<kProfileLanes, true>(j, r0, r1, s0, cs)
-                   : profile_rays_avx2<kProfileLanes, false>(j, r0, r1, s0, cs);
+    j.tab->shading ? profile_rays_avx2<true>(j, r0, r1, s0, cs) : profile_rays_avx2<false>(j, r0, r1, s0, cs);
     cs.rays = r1 - r0;
     return cs;
   }
