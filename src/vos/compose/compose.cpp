@@ -281,33 +281,6 @@ VOS_AVX2 inline __m256i unorm8_unclamped_avx2(__m256 v) {
 
 VOS_AVX2 inline __m128 load_entry(const LutEntry* lut, std::uint32_t q) { return _mm_load_ps(&lut[q].r); }
 
-// The ray counts of a group of 8 rays: per lane (n), their sum (the group's samples), the
-// largest, and each lane's first sample relative to the group's in `first` — as scalars: they
-// address the loads of the kernels, and scalar stores forward to scalar loads where a vector
-// store might not.
-struct GroupCounts {
-  __m256i n;
-  std::uint32_t group;
-  int max_n;
-};
-VOS_AVX2 inline GroupCounts group_counts_avx2(const std::uint16_t* counts, std::uint32_t* first) {
-  const __m256i n = _mm256_cvtepu16_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(counts)));
-  // Inclusive prefix sum of the 8 counts: within each 128-bit half, then carry the low half.
-  const __m256i high_half = _mm256_setr_epi32(0, 0, 0, 0, -1, -1, -1, -1);
-  __m256i incl = _mm256_add_epi32(n, _mm256_slli_si256(n, 4));
-  incl = _mm256_add_epi32(incl, _mm256_slli_si256(incl, 8));
-  incl = _mm256_add_epi32(incl, _mm256_and_si256(_mm256_permutevar8x32_epi32(incl, _mm256_set1_epi32(3)), high_half));
-  __m256i m = _mm256_max_epu32(n, _mm256_permute2x128_si256(n, n, 1));
-  m = _mm256_max_epu32(m, _mm256_shuffle_epi32(m, 0x4e));
-  m = _mm256_max_epu32(m, _mm256_shuffle_epi32(m, 0xb1));
-  std::uint32_t acc = 0;
-  for (int l = 0; l < 8; ++l) {
-    first[l] = acc;
-    acc += counts[l];
-  }
-  return {n, static_cast<std::uint32_t>(_mm256_extract_epi32(incl, 7)), _mm256_cvtsi256_si32(m)};
-}
-
 // Resolves (resolve_ray) and rounds (to_rgba8) the 8 rays of a group with accumulated colour
 // (r, g, b) and transmittance t: their RGBA8 pixels in lane order (px) and 8-bit opacities (ia).
 struct GroupPixels {
@@ -360,6 +333,7 @@ VOS_AVX2 std::uint64_t rays_avx2(const Job& j, std::size_t r0, std::size_t r1, s
   const __m256 one = _mm256_set1_ps(1.0f), zero = _mm256_setzero_ps();
   const __m256 stop = _mm256_set1_ps(j.set.stop_t);
   const __m256 ident_k = WithT ? zero : one;
+  const __m256i high_half = _mm256_setr_epi32(0, 0, 0, 0, -1, -1, -1, -1);
   const __m256i zero_i = _mm256_setzero_si256();
   GroupStats stats(cs);
   alignas(32) std::uint32_t first[8];
@@ -367,11 +341,27 @@ VOS_AVX2 std::uint64_t rays_avx2(const Job& j, std::size_t r0, std::size_t r1, s
 
   std::size_t ray = r0;
   for (; ray + 8 <= r1; ray += 8) {
-    const GroupCounts gc = group_counts_avx2(j.counts + ray, first);
-    const __m256i n = gc.n;
-    const std::uint32_t group = gc.group;
-    const int max_n = gc.max_n;
+    const __m256i n = _mm256_cvtepu16_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(j.counts + ray)));
+    // Inclusive prefix sum of the 8 counts: within each 128-bit half, then carry the low half.
+    __m256i incl = _mm256_add_epi32(n, _mm256_slli_si256(n, 4));
+    incl = _mm256_add_epi32(incl, _mm256_slli_si256(incl, 8));
+    incl = _mm256_add_epi32(incl, _mm256_and_si256(_mm256_permutevar8x32_epi32(incl, _mm256_set1_epi32(3)), high_half));
+    const std::uint32_t group = static_cast<std::uint32_t>(_mm256_extract_epi32(incl, 7));
+    __m256i m = _mm256_max_epu32(n, _mm256_permute2x128_si256(n, n, 1));
+    m = _mm256_max_epu32(m, _mm256_shuffle_epi32(m, 0x4e));
+    m = _mm256_max_epu32(m, _mm256_shuffle_epi32(m, 0xb1));
+    const int max_n = _mm256_cvtsi256_si32(m);
     if (s + group + std::uint64_t(max_n) > j.total) break;  // lanes' reads must stay in the store
+    // The lanes' first samples, relative to s, as scalars: they address the loads below, and
+    // scalar stores forward to scalar loads where a vector store might not.
+    {
+      const std::uint16_t* c = j.counts + ray;
+      std::uint32_t acc = 0;
+      for (int l = 0; l < 8; ++l) {
+        first[l] = acc;
+        acc += c[l];
+      }
+    }
 
     __m256 r = zero, g = zero, b = zero, t = one;
     __m256i composed = zero_i;
@@ -449,14 +439,12 @@ void profile_ray_portable(const ProfileJob& j, std::size_t ray, std::uint64_t s,
   cs.alpha_sum += unorm8(acc.opacity());
 }
 
-// Portable profile kernel: rays [r0, r1), whose samples start at s. Returns the sample after them.
-std::uint64_t profile_rays_portable(const ProfileJob& j, std::size_t r0, std::size_t r1, std::uint64_t s,
-                                    ChunkStats& cs) {
+// Portable profile kernel: rays [r0, r1), whose samples start at s.
+void profile_rays_portable(const ProfileJob& j, std::size_t r0, std::size_t r1, std::uint64_t s, ChunkStats& cs) {
   for (std::size_t ray = r0; ray < r1; ++ray) {
     profile_ray_portable(j, ray, s, cs);
     s += j.counts[ray];
   }
-  return s;
 }
 
 #if VOS_COMPOSE_X86
