@@ -194,18 +194,16 @@ inline KnotContribution knot_contribution(const ProfileTables& t, std::uint16_t 
   KnotContribution out;
   const bool with_t = t.mode != OpacityMode::Intensity;
   const float u = float(q) * t.code_a + t.code_b;
-  const ProfilePoint& p = t.point[std::size_t(t.entry(u))];
-  if (with_t) {  // 1. the knot: DVR's point sample, with DVR's arithmetic (shade the straight colour, then ·α)
-    const double a0 = t.alpha0[std::size_t(t.entry(u))] * double(t.tf->position_factor((double(k) + 0.5) / double(K)));
+  const std::size_t e = std::size_t(t.entry(u));
+  const ProfilePoint& p = t.point[e];
+  // 1. the knot: DVR's point sample, with DVR's arithmetic (shade the straight colour, then ·α)
+  out.alpha = p.a;
+  if (with_t) {
+    const double a0 = t.alpha0[e] * double(t.tf->position_factor((double(k) + 0.5) / double(K)));
     out.alpha = a0 >= 1.0 ? 1.0f : float(1.0 - std::pow(1.0 - a0, t.step_ratio));
-    out.premultiplied = detail::shaded(t, {p.cr, p.cg, p.cb}, shade) * out.alpha;
-  } else if (t.shading) {
-    out.alpha = p.a;
-    out.premultiplied = detail::shaded(t, {p.cr, p.cg, p.cb}, shade) * p.a;
-  } else {
-    out.alpha = p.a;
-    out.premultiplied = {p.pr, p.pg, p.pb};  // c·α, baked
   }
+  if (with_t || t.shading) out.premultiplied = detail::shaded(t, {p.cr, p.cg, p.cb}, shade) * out.alpha;
+  else out.premultiplied = {p.pr, p.pg, p.pb};  // c·α, baked
   if (m < 2 || out.alpha >= 1.0f) return out;
   // 2. the m − 1 dropped samples as one pre-integrated segment.
   const float un = float(next_q) * t.code_a + t.code_b;
