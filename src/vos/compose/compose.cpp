@@ -326,6 +326,15 @@ VOS_AVX2 inline __m256i store_group_avx2(glm::u8vec4* out, __m256 r, __m256 g, _
   return p.ia;
 }
 
+// Inclusive prefix sum of 8 lanes: within each 128-bit half, then the low half's total
+// carried into the high half.
+VOS_AVX2 inline __m256i prefix_sum8_avx2(__m256i x) {
+  __m256i incl = _mm256_add_epi32(x, _mm256_slli_si256(x, 4));
+  incl = _mm256_add_epi32(incl, _mm256_slli_si256(incl, 8));
+  const __m256i high_half = _mm256_setr_epi32(0, 0, 0, 0, -1, -1, -1, -1);
+  return _mm256_add_epi32(incl, _mm256_and_si256(_mm256_permutevar8x32_epi32(incl, _mm256_set1_epi32(3)), high_half));
+}
+
 template <bool WithT>
 VOS_AVX2 std::uint64_t rays_avx2(const Job& j, std::size_t r0, std::size_t r1, std::uint64_t s, ChunkStats& cs) {
   const LutEntry* lut = j.tab.code;
@@ -333,7 +342,6 @@ VOS_AVX2 std::uint64_t rays_avx2(const Job& j, std::size_t r0, std::size_t r1, s
   const __m256 one = _mm256_set1_ps(1.0f), zero = _mm256_setzero_ps();
   const __m256 stop = _mm256_set1_ps(j.set.stop_t);
   const __m256 ident_k = WithT ? zero : one;
-  const __m256i high_half = _mm256_setr_epi32(0, 0, 0, 0, -1, -1, -1, -1);
   const __m256i zero_i = _mm256_setzero_si256();
   GroupStats stats(cs);
   alignas(32) std::uint32_t first[8];
@@ -342,10 +350,7 @@ VOS_AVX2 std::uint64_t rays_avx2(const Job& j, std::size_t r0, std::size_t r1, s
   std::size_t ray = r0;
   for (; ray + 8 <= r1; ray += 8) {
     const __m256i n = _mm256_cvtepu16_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(j.counts + ray)));
-    // Inclusive prefix sum of the 8 counts: within each 128-bit half, then carry the low half.
-    __m256i incl = _mm256_add_epi32(n, _mm256_slli_si256(n, 4));
-    incl = _mm256_add_epi32(incl, _mm256_slli_si256(incl, 8));
-    incl = _mm256_add_epi32(incl, _mm256_and_si256(_mm256_permutevar8x32_epi32(incl, _mm256_set1_epi32(3)), high_half));
+    const __m256i incl = prefix_sum8_avx2(n);
     const std::uint32_t group = static_cast<std::uint32_t>(_mm256_extract_epi32(incl, 7));
     __m256i m = _mm256_max_epu32(n, _mm256_permute2x128_si256(n, n, 1));
     m = _mm256_max_epu32(m, _mm256_shuffle_epi32(m, 0x4e));
@@ -609,25 +614,129 @@ VOS_AVX2 inline void vquads(const float* const* p, int offset, F16& f0, F16& f1,
 VOS_AVX2 inline I16 ventry(F16 u, I16 last) { return {{entry_avx2(u.h[0], last.h[0]), entry_avx2(u.h[1], last.h[1])}}; }
 VOS_AVX2 inline F16 vclamp01(F16 x) { return {{clamp01_avx2(x.h[0]), clamp01_avx2(x.h[1])}}; }
 VOS_AVX2 inline F16 vome(F16 x) { return {{one_minus_exp_neg_avx2(x.h[0]), one_minus_exp_neg_avx2(x.h[1])}}; }
+VOS_AVX2 inline F16 vor(F16 a, F16 b) { return {{_mm256_or_ps(a.h[0], b.h[0]), _mm256_or_ps(a.h[1], b.h[1])}}; }
+// ~a & b
+VOS_AVX2 inline F16 vandnot(F16 a, F16 b) {
+  return {{_mm256_andnot_ps(a.h[0], b.h[0]), _mm256_andnot_ps(a.h[1], b.h[1])}};
+}
+VOS_AVX2 inline F16 vmin(F16 a, F16 b) { return {{_mm256_min_ps(a.h[0], b.h[0]), _mm256_min_ps(a.h[1], b.h[1])}}; }
+VOS_AVX2 inline F16 vceil(F16 a) {
+  constexpr int up = _MM_FROUND_TO_POS_INF | _MM_FROUND_NO_EXC;
+  return {{_mm256_round_ps(a.h[0], up), _mm256_round_ps(a.h[1], up)}};
+}
+VOS_AVX2 inline I16 vcvtt(F16 a) { return {{_mm256_cvttps_epi32(a.h[0]), _mm256_cvttps_epi32(a.h[1])}}; }
 
-// Profile AVX2 kernel (Intensity mode): 16 rays in lockstep (two AVX2 registers, F16/I16),
-// one knot of every lane per step — knot_contribution() (profile_ray.h) spelled out on the
-// lanes with the same float operations in the same order, so every lane gets the bits the
-// portable kernel gets. Profile rays vary in length (on the stent 84k 8×8, 8 consecutive rays
-// fill 55 % of their lockstep slots), so the rays of a window of kProfileWindow may first be
-// ordered by knot count (a counting sort, keys capped at kProfileKeys − 1; see below when) and
-// the groups taken in that order; each lane's pixel is stored at its own ray. Table rows are
-// fetched as 16-byte quads and transposed (load_quads). An optically thick segment (cut into
-// pieces by the definition) is rare; its lane is recomputed by knot_contribution() itself.
-// Lanes past their ray or terminated compose (0, 0, 0, α = 0), an exact no-op. Lanes read
-// knots beyond their own ray (masked), so a group whose reads could pass the store's end goes
-// through the portable kernel, as do the < 16 rays left at the end of a window.
+// detail::profile_piece() on 16 lanes: the depth and (unshaded) mean colour of the piece of
+// values [ua, ub] over linv = len·inv_w, table rows fetched as 16-byte quads.
+struct Piece16 {
+  F16 depth, r, g, b;
+};
+VOS_AVX2 __attribute__((always_inline)) inline Piece16 vpiece(const ProfileRow* row, F16 ua, F16 ub, F16 linv,
+                                                              I16 last_entry) {
+  const F16 zero = vset(0.0f), one = vset(1.0f), tiny = vset(1e-30f), abs_mask = vtof(viset(0x7fffffff));
+  alignas(32) std::int32_t ea_idx[16], eb_idx[16];
+  const float* pa_row[16];
+  const float* pb_row[16];
+  const I16 eai = ventry(ua, last_entry), ebi = ventry(ub, last_entry);
+  vistore(ea_idx, eai);
+  vistore(eb_idx, ebi);
+  const F16 fa = vclamp01(vsub(ua, vcvt(eai)));
+  const F16 fb = vclamp01(vsub(ub, vcvt(ebi)));
+  for (int l = 0; l < 16; ++l) {
+    pa_row[l] = &row[ea_idx[l]].ih;
+    pb_row[l] = &row[eb_idx[l]].ih;
+  }
+  // ΔI, ΔJ = ((hi_b − hi_a) + (lo_b − lo_a)) + (f_b·w_b − f_a·w_a), a quad at a time.
+  F16 a0, a1, a2, a3, b0, b1, b2, b3;
+  vquads(pa_row, 0, a0, a1, a2, a3);  // ih il jrh jgh
+  vquads(pb_row, 0, b0, b1, b2, b3);
+  F16 di = vadd(vsub(b0, a0), vsub(b1, a1));
+  F16 djr = vsub(b2, a2), djg = vsub(b3, a3), djb;
+  vquads(pa_row, 4, a0, a1, a2, a3);  // jbh jrl jgl jbl
+  vquads(pb_row, 4, b0, b1, b2, b3);
+  djb = vsub(b0, a0);
+  djr = vadd(djr, vsub(b1, a1));
+  djg = vadd(djg, vsub(b2, a2));
+  djb = vadd(djb, vsub(b3, a3));
+  vquads(pa_row, 8, a0, a1, a2, a3);  // tw ctr ctg ctb
+  vquads(pb_row, 8, b0, b1, b2, b3);
+  di = vadd(di, vsub(vmul(fb, b0), vmul(fa, a0)));
+  djr = vadd(djr, vsub(vmul(fb, b1), vmul(fa, a1)));
+  djg = vadd(djg, vsub(vmul(fb, b2), vmul(fa, a2)));
+  djb = vadd(djb, vsub(vmul(fb, b3), vmul(fa, a3)));
+  // One entry: ΔI, ΔJ are the entry's τw, cτw and D = linv·τw.
+  const F16 same = vtof(vieq(eai, ebi));
+  F16 depth = vmax(vdiv(vmul(linv, di), vsub(ub, ua)), zero);
+  depth = vblend(depth, vmul(linv, a0), same);
+  di = vblend(di, a0, same);
+  djr = vblend(djr, a1, same);
+  djg = vblend(djg, a2, same);
+  djb = vblend(djb, a3, same);
+  const F16 own = vgt(vand(di, abs_mask), tiny);
+  const F16 rdi = vdiv(one, di);
+  return {depth, vand(vmul(djr, rdi), own), vand(vmul(djg, rdi), own), vand(vmul(djb, rdi), own)};
+}
+
+// Lane l: table entry idx[l] ∈ [0, 16) of the 16 lanes of `table`.
+VOS_AVX2 inline I16 vpick(I16 table, I16 idx, I16 seven) {
+  I16 out;
+  for (int h = 0; h < 2; ++h)
+    out.h[h] =
+        _mm256_blendv_epi8(_mm256_permutevar8x32_epi32(table.h[0], idx.h[h]),
+                           _mm256_permutevar8x32_epi32(table.h[1], idx.h[h]), _mm256_cmpgt_epi32(idx.h[h], seven.h[h]));
+  return out;
+}
+// kRank8.r[m][l]: how many of the lanes below l are set in the 8-lane mask m.
+struct RankTable {
+  std::uint8_t r[256][8];
+};
+constexpr RankTable make_rank_table() {
+  RankTable t{};
+  for (int m = 0; m < 256; ++m)
+    for (int l = 0, k = 0; l < 8; ++l) {
+      t.r[m][l] = std::uint8_t(k);
+      k += m >> l & 1;
+    }
+  return t;
+}
+constexpr RankTable kRank8 = make_rank_table();
+
 constexpr std::size_t kProfileWindow = 512;
 constexpr std::uint32_t kProfileKeys = 64;
-constexpr std::uint64_t kProfileSortAbove = 8;
 
-template <bool Shading>
-VOS_AVX2 void profile_rays_avx2(const ProfileJob& j, std::size_t r0, std::size_t r1, std::uint64_t s, ChunkStats& cs) {
+// Profile AVX2 kernel (Intensity mode): 16 lanes (two AVX2 registers, F16/I16), each working
+// through a ray of its own, one knot (or piece, below) of every lane per step —
+// knot_contribution() (profile_ray.h) spelled out on the lanes with the same float operations
+// in the same order, so every lane gets the bits the portable kernel gets. Table rows are
+// fetched as 16-byte quads and transposed (load_quads).
+//
+// Thick segments. A segment that is optically thick is cut by the definition into up to
+// m − 1 pieces. With bone TFs that is common, not rare: on the tooth 8×8 with ct-bone 67 % of
+// the composed knots are thick (5 pieces each on average, over 64 for a few), on colin27 with mri
+// 24 % (counted with a temporary counter). A lane with a thick segment enters pmode: from the
+// next step on it adds one piece per step to its knot's own accumulation, as the definition's
+// loop does, and composites that once the pieces are done or the knot is opaque; the other
+// lanes go on with their rays meanwhile.
+//
+// Handing out rays. Profile rays are unequal in length, and a lane that is done waits for the
+// next hand-out. Three ways, chosen per chunk and only ever advancing, after windows of
+// kProfileWindow rays:
+//   lockstep  groups of 16 consecutive rays, the next group once all 16 are done: the
+//             hand-out costs least per ray (a TF that stops every ray at its first knots);
+//   sorted    the same, the rays of each window ordered by knot count (a counting sort, keys
+//             capped at kProfileKeys − 1), from the first window whose groups left more than
+//             one step of 16 lanes idle on average (rays that end by their count);
+//   refill    after every step each lane that is done takes the next ray, once sorted groups
+//             still leave more than a quarter of their slots idle (rays that end by early
+//             termination or thick pieces, which the count does not predict).
+// On the stent 84k 8×8 with ct-soft-tissue 200 of 256 chunks end sorted and 56 in refill; with
+// ct-bone on the tooth and mri on colin27 all end in refill. The order changes no ray's bits.
+//
+// Lanes without a ray compose nothing and read the chunk's first two samples. A lane reads
+// the knot after its own (the segment's far end), so rays ending within the store's last two
+// samples go through the portable kernel.
+template <bool Shading> VOS_AVX2 void profile_rays_avx2(const ProfileJob& j, std::size_t r0, std::size_t r1,
+                                                        std::uint64_t s, std::uint64_t s_end, ChunkStats& cs) {
   using F = F16;
   using I = I16;
   constexpr int L = 16;
@@ -638,213 +747,306 @@ VOS_AVX2 void profile_rays_avx2(const ProfileJob& j, std::size_t r0, std::size_t
   const F stop = vset(j.set.stop_t);
   const F code_a = vset(tab.code_a), code_b = vset(tab.code_b);
   const F step = vset(tab.step_mm), inv_w = vset(tab.inv_w);
-  const F thick_depth = vset(kMaxPieceDepth), tiny = vset(1e-30f);
-  const F abs_mask = vtof(viset(0x7fffffff));
-  const I zero_i = viset(0), one_i = viset(1), two_i = viset(2), low16 = viset(0xffff);
+  const F thick_depth = vset(kMaxPieceDepth);
+  const I one_i = viset(1), two_i = viset(2), low16 = viset(0xffff), seven_i = viset(7);
   const I last_entry = viset(tab.n - 1);
-  GroupStats stats(cs);
-  alignas(32) std::uint32_t first[L];
-  alignas(32) std::int32_t e_idx[L], ea_idx[L], eb_idx[L], counts_l[L];
-  alignas(32) float lane_pr[L], lane_pg[L], lane_pb[L], lane_a[L];
+  // Lane l's current knot is sample base + pos[l] (the range holds < 2^31 samples and rays:
+  // compose_profile_chunk()); the vector `at` holds the same offsets, `ray` the lanes' rays
+  // (relative to r0), `n` their knot counts and `iv` the knots composed so far.
+  const std::uint64_t base = s;
+  const std::uint16_t* q = j.q + base;
+  const std::uint8_t* steps = j.steps + base;
+  const std::uint8_t* shade = Shading ? j.shade + base : nullptr;
+  const std::uint8_t* shade_mid = Shading ? j.shade_mid + base : nullptr;
+  // A lane reads the knot after its own, and one further while it cuts its ray's last knot
+  // into pieces (its position has moved on), so the rays ending within the store's last two
+  // samples are left to the portable kernel: rays [r_end, r1).
+  std::size_t r_end = r1;
+  for (std::uint64_t e = s_end; r_end > r0 && e + 1 >= j.total;) e -= j.counts[--r_end];
+  alignas(32) std::uint32_t pos_buf[2][L];
+  std::uint32_t* pos = pos_buf[0];       // this step's knots
+  std::uint32_t* pos_next = pos_buf[1];  // the next step's
+  alignas(32) std::int32_t e_idx[L], lane_ray[L], cnt[L], excl[L];
+  alignas(32) glm::u8vec4 lane_px[L];
   const float* pp[L];
-  const float* pa_row[L];
-  std::uint32_t start[kProfileWindow], order[kProfileWindow], bucket[4][kProfileKeys];
-  std::uint32_t lane_ray[L];
-  bool sort = false;
-
-  for (std::size_t w0 = r0; w0 < r1; w0 += kProfileWindow) {
-    const std::size_t wn = std::min(kProfileWindow, r1 - w0);
-    const std::uint16_t* counts = j.counts + w0;
-    // Knot offsets relative to the window's first sample; the rays in their own order, or —
-    // from the first window on whose groups left more than kProfileSortAbove lockstep slots
-    // idle per 8 lanes (one step of a register: lanes ran to unequal ends) to the end of the range —
-    // ordered by count. Sorting costs about a third of one step per group, so a TF that stops
-    // every ray at its first knots (≤ 1 step per group) is better off unsorted. The order
-    // changes no ray's bits.
-    // The counting sort keeps its histogram and cursors 4 times (ray x uses copy x mod 4), so
-    // rays of equal count (most of them) do not wait on one counter in memory.
-    std::uint32_t wsamples = 0;
-    if (!sort) {
-      for (std::size_t x = 0; x < wn; ++x) {
-        start[x] = wsamples;
-        wsamples += counts[x];
-        order[x] = static_cast<std::uint32_t>(x);
-      }
-    } else {
-      std::fill(&bucket[0][0], &bucket[0][0] + 4 * kProfileKeys, 0u);
-      for (std::size_t x = 0; x < wn; ++x) {
-        start[x] = wsamples;
-        wsamples += counts[x];
-        ++bucket[x & 3][std::min<std::uint32_t>(counts[x], kProfileKeys - 1)];
-      }
-      for (std::uint32_t key = 0, at = 0; key < kProfileKeys; ++key)
-        for (int c = 0; c < 4; ++c) {
-          const std::uint32_t n = bucket[c][key];
-          bucket[c][key] = at;
-          at += n;
+  std::size_t next = r0;  // the next ray to hand out, its knots from sample base + s_rel
+  std::uint32_t s_rel = 0;
+  int held = 0;  // lanes holding a ray not yet resolved
+  GroupStats stats(cs);
+  const I lane_bit = {{_mm256_setr_epi32(1, 2, 4, 8, 16, 32, 64, 128),
+                       _mm256_setr_epi32(256, 512, 1024, 2048, 4096, 8192, 16384, 32768)}};
+  F r = zero, g = zero, b = zero, t = one;
+  I iv = viset(0), n = viset(0), at = viset(0), ray = viset(0);
+  // Lanes cutting a thick segment into pieces (pmode): the knot's accumulation so far, the
+  // next piece j of n, the segment's start value, a piece's value span and linv. Kept in
+  // memory (lanes are rarely in pmode on thin TFs: no registers held for it), pmode also as
+  // the bit mask pbits.
+  struct alignas(32) {
+    float mode[L], kr[L], kg[L], kb[L], ka[L], ua[L], du[L], linv[L];
+    std::int32_t j[L], n[L], code[L];
+  } pst = {};
+  int pbits = 0;
+  int idle = 0xffff;  // lanes whose ray is done (or that have none)
+  // How rays are handed out (see the kernel's comment): the mode, the lockstep slots of the
+  // rays handed out since the last decision and how many of them were used; the window of
+  // rays ordered by count: its first ray w0, wn rays, wi handed out, first samples, order.
+  enum { kLockstep, kSorted, kRefill } mode = kLockstep;
+  std::uint64_t slots = 0, filled = 0;
+  std::size_t window_rays = 0, w0 = 0, wn = 0, wi = 0;
+  std::uint32_t wstart[kProfileWindow], order[kProfileWindow], bucket[4][kProfileKeys];
+  F act = zero;
+  for (;;) {
+    // Once all lanes are idle (refill: any lane): resolve their rays (pack_group_avx2(), as
+    // resolve_ray() and to_rgba8()) and hand them the next rays.
+    if (((next < r_end || wi < wn) && __builtin_popcount(unsigned(idle)) >= (mode == kRefill ? 1 : L)) ||
+        idle == 0xffff) {
+      const I idle_m = vieq(viand(viset(idle), lane_bit), lane_bit);
+      if (const int fin = idle & held) {
+        const I fin_m = vieq(viand(viset(fin), lane_bit), lane_bit);
+        for (int h = 0; h < 2; ++h) {
+          const GroupPixels px = pack_group_avx2(r.h[h], g.h[h], b.h[h], t.h[h], j.set);
+          _mm256_store_si256(reinterpret_cast<__m256i*>(lane_px + 8 * h), px.px);
+          // the finished lanes only: the others count as n = −1 (neither empty nor terminated)
+          stats.add(_mm256_blendv_epi8(_mm256_set1_epi32(-1), n.h[h], fin_m.h[h]),
+                    _mm256_and_si256(iv.h[h], fin_m.h[h]), _mm256_and_si256(px.ia, fin_m.h[h]));
         }
-      for (std::size_t x = 0; x < wn; ++x)
-        order[bucket[x & 3][std::min<std::uint32_t>(counts[x], kProfileKeys - 1)]++] = static_cast<std::uint32_t>(x);
-    }
-    std::uint64_t slots = 0, filled = 0;
-    const std::uint64_t sw = s;
-    s += wsamples;
-    std::size_t g0 = 0;
-    for (; g0 + L <= wn; g0 += L) {
-      std::uint32_t max_n = 0, max_first = 0;
-      for (int l = 0; l < L; ++l) {
-        const std::uint32_t x = order[g0 + std::size_t(l)];
-        lane_ray[l] = x;
-        first[l] = start[x];
-        counts_l[l] = counts[x];
-        max_n = std::max<std::uint32_t>(max_n, counts[x]);
-        max_first = std::max(max_first, start[x]);
-      }
-      // Lanes read knot i + 1 (the segment's far end) for i < max_n.
-      if (sw + max_first + max_n >= j.total) {
-        for (int l = 0; l < L; ++l) profile_ray_portable(j, w0 + lane_ray[l], sw + first[l], cs);
-        continue;
-      }
-      const I n = viload(counts_l);
-      F r = zero, g = zero, b = zero, t = one;
-      I composed = zero_i;
-      for (int i = 0; i < int(max_n); ++i) {
-        const I iv = viset(i);
-        const F act = vand(vtof(vigt(n, iv)), vgt(t, stop));
-        if (vnone(act)) break;
-        slots += L;
-        filled += unsigned(__builtin_popcount(unsigned(vmask(act))));
-        const std::uint64_t base = sw + std::uint64_t(i);
-        const std::uint16_t* q = j.q + base;
-        const std::uint8_t* st = j.steps + base;
-        // m = steps[i], or 1 for a ray's last knot (i + 1 = n).
-        const I last = vigt(viadd(iv, one_i), visub(n, one_i));
-        const I m = viblend(vlanes8(st, first), one_i, last);
-        // Knot i and i + 1 of each lane in one 32-bit load (little-endian: knot i in the low half).
-        const I qq = vpairs(q, first);
-        const F u = vadd(vmul(vcvt(viand(qq, low16)), code_a), code_b);
-        vistore(e_idx, ventry(u, last_entry));
-        for (int l = 0; l < L; ++l) pp[l] = &point[e_idx[l]].pr;
-        // 1. the knot's point sample
-        F pr, pg, pb, pa;
-        vquads(pp, 0, pr, pg, pb, pa);
-        if constexpr (Shading) {
-          F cr, cg, cb, unused;
-          vquads(pp, 4, cr, cg, cb, unused);
-          const I code = vlanes8(j.shade + base, first);
-          const F d = vtable(tab.shade.diffuse, code), sp = vtable(tab.shade.specular, code);
-          pr = vmul(vadd(vmul(cr, d), sp), pa);
-          pg = vmul(vadd(vmul(cg, d), sp), pa);
-          pb = vmul(vadd(vmul(cb, d), sp), pa);
+        vistore(lane_ray, ray);
+        for (int d = fin; d; d &= d - 1) {
+          const int l = __builtin_ctz(unsigned(d));
+          j.out[r0 + std::size_t(lane_ray[l])] = lane_px[l];
         }
-        // 2. the segment of the dropped samples, where m ≥ 2 and the knot is not opaque
-        const F seg = vand(act, vand(vtof(vigt(m, one_i)), vlt(pa, one)));
-        if (!vnone(seg)) {
-          const F mf = vcvt(m);
-          const F un = vadd(vmul(vcvt(vsrl16(qq)), code_a), code_b);
-          const F delta = vmul(vsub(un, u), vdiv(one, mf));
-          const F ua = vadd(u, vmul(half, delta));
-          const F ub = vsub(un, vmul(half, delta));
-          const F len = vmul(vsub(mf, one), step);
-          const I eai = ventry(ua, last_entry), ebi = ventry(ub, last_entry);
-          vistore(ea_idx, eai);
-          vistore(eb_idx, ebi);
-          const F fa = vclamp01(vsub(ua, vcvt(eai)));
-          const F fb = vclamp01(vsub(ub, vcvt(ebi)));
-          for (int l = 0; l < L; ++l) {
-            pa_row[l] = &row[ea_idx[l]].ih;
-            pp[l] = &row[eb_idx[l]].ih;
+        held &= ~fin;
+      }
+      const F reset = vtof(idle_m);
+      r = vandnot(reset, r);
+      g = vandnot(reset, g);
+      b = vandnot(reset, b);
+      t = vblend(t, one, reset);
+      iv = vtoi(vandnot(reset, vtof(iv)));
+      // The mode for the next rays, decided when all lanes are idle after ≥ kProfileWindow
+      // rays (see the kernel's comment).
+      if (mode != kRefill && idle == 0xffff && window_rays >= kProfileWindow && wi == wn) {
+        const std::uint64_t waste = slots - filled;
+        if (mode == kLockstep && waste > L * (window_rays / L)) mode = kSorted;
+        else if (mode == kSorted && 4 * waste > slots) mode = kRefill;
+        slots = filled = 0;
+        window_rays = 0;
+      }
+      if (mode == kSorted) {  // all lanes idle: the next 16 rays of the window, in count order
+        if (wi == wn) {
+          wn = std::min(kProfileWindow, r_end - next);
+          wi = 0;
+          w0 = next;
+          const std::uint16_t* counts = j.counts + next;
+          // The counting sort keeps its histogram and cursors 4 times (ray x uses copy
+          // x mod 4), so rays of equal count (most of them) do not wait on one counter.
+          std::fill(&bucket[0][0], &bucket[0][0] + 4 * kProfileKeys, 0u);
+          for (std::size_t x = 0; x < wn; ++x) {
+            wstart[x] = s_rel;
+            s_rel += counts[x];
+            ++bucket[x & 3][std::min<std::uint32_t>(counts[x], kProfileKeys - 1)];
           }
-          // ΔI, ΔJ = ((hi_b − hi_a) + (lo_b − lo_a)) + (f_b·w_b − f_a·w_a), a quad at a time.
-          F a0, a1, a2, a3, b0, b1, b2, b3;
-          vquads(pa_row, 0, a0, a1, a2, a3);  // ih il jrh jgh
-          vquads(pp, 0, b0, b1, b2, b3);
-          F di = vadd(vsub(b0, a0), vsub(b1, a1));
-          F djr = vsub(b2, a2), djg = vsub(b3, a3), djb;
-          vquads(pa_row, 4, a0, a1, a2, a3);  // jbh jrl jgl jbl
-          vquads(pp, 4, b0, b1, b2, b3);
-          djb = vsub(b0, a0);
-          djr = vadd(djr, vsub(b1, a1));
-          djg = vadd(djg, vsub(b2, a2));
-          djb = vadd(djb, vsub(b3, a3));
-          vquads(pa_row, 8, a0, a1, a2, a3);  // tw ctr ctg ctb
-          vquads(pp, 8, b0, b1, b2, b3);
-          di = vadd(di, vsub(vmul(fb, b0), vmul(fa, a0)));
-          djr = vadd(djr, vsub(vmul(fb, b1), vmul(fa, a1)));
-          djg = vadd(djg, vsub(vmul(fb, b2), vmul(fa, a2)));
-          djb = vadd(djb, vsub(vmul(fb, b3), vmul(fa, a3)));
-          // One entry: ΔI, ΔJ are the entry's τw, cτw and D = linv·τw (detail::profile_piece).
-          const F same = vtof(vieq(eai, ebi));
-          const F linv = vmul(len, inv_w);
-          F depth = vmax(vdiv(vmul(linv, di), vsub(ub, ua)), zero);
-          depth = vblend(depth, vmul(linv, a0), same);
-          di = vblend(di, a0, same);
-          djr = vblend(djr, a1, same);
-          djg = vblend(djg, a2, same);
-          djb = vblend(djb, a3, same);
-          const F own = vgt(vand(di, abs_mask), tiny);
-          const F rdi = vdiv(one, di);
-          F sr = vand(vmul(djr, rdi), own);
-          F sg = vand(vmul(djg, rdi), own);
-          F sb = vand(vmul(djb, rdi), own);
-          if constexpr (Shading) {
-            const I code = vlanes8(j.shade_mid + base, first);
-            const F d = vtable(tab.shade.diffuse, code), sp = vtable(tab.shade.specular, code);
-            sr = vadd(vmul(sr, d), sp);
-            sg = vadd(vmul(sg, d), sp);
-            sb = vadd(vmul(sb, d), sp);
-          }
-          const F as = vome(depth);
-          const F use = vand(seg, vgt(as, zero));
-          const F tp = vsub(one, pa);
-          pr = vblend(pr, vadd(pr, vmul(tp, vmul(sr, as))), use);
-          pg = vblend(pg, vadd(pg, vmul(tp, vmul(sg, as))), use);
-          pb = vblend(pb, vadd(pb, vmul(tp, vmul(sb, as))), use);
-          pa = vblend(pa, vsub(one, vmul(tp, vsub(one, as))), use);
-          // Thick segments (m ≥ 3): the definition cuts them into pieces; recompute those lanes.
-          const F thick = vand(vand(seg, vgt(depth, thick_depth)), vtof(vigt(m, two_i)));
-          if (const int lanes = vmask(thick)) {
-            vstore(lane_pr, pr);
-            vstore(lane_pg, pg);
-            vstore(lane_pb, pb);
-            vstore(lane_a, pa);
-            for (int l = 0; l < L; ++l) {
-              if (!(lanes >> l & 1)) continue;
-              const std::uint64_t x = base + first[l];
-              const KnotContribution kc = knot_contribution(tab, j.q[x], j.steps[x], Shading ? j.shade[x] : kShadeNone,
-                                                            Shading ? j.shade_mid[x] : kShadeNone, j.q[x + 1]);
-              lane_pr[l] = kc.premultiplied.x;
-              lane_pg[l] = kc.premultiplied.y;
-              lane_pb[l] = kc.premultiplied.z;
-              lane_a[l] = kc.alpha;
+          for (std::uint32_t key = 0, at_key = 0; key < kProfileKeys; ++key)
+            for (int c = 0; c < 4; ++c) {
+              const std::uint32_t k = bucket[c][key];
+              bucket[c][key] = at_key;
+              at_key += k;
             }
-            pr = vload(lane_pr);
-            pg = vload(lane_pg);
-            pb = vload(lane_pb);
-            pa = vload(lane_a);
+          for (std::size_t x = 0; x < wn; ++x)
+            order[bucket[x & 3][std::min<std::uint32_t>(counts[x], kProfileKeys - 1)]++] = std::uint32_t(x);
+          next += wn;
+        }
+        held = 0;
+        for (int l = 0; l < L; ++l) {
+          if (wi < wn) {
+            const std::uint32_t x = order[wi++];
+            cnt[l] = j.counts[w0 + x];
+            excl[l] = std::int32_t(wstart[x]);
+            lane_ray[l] = std::int32_t(w0 + x - r0);
+            held |= 1 << l;
+          } else {
+            cnt[l] = excl[l] = lane_ray[l] = 0;  // idle: no knots at sample 0
           }
         }
-        // composite_sample(), finished lanes as (0, 0, 0, 0)
-        r = vadd(r, vmul(t, vand(pr, act)));
-        g = vadd(g, vmul(t, vand(pg, act)));
-        b = vadd(b, vmul(t, vand(pb, act)));
-        t = vmul(t, vsub(one, vand(pa, act)));
-        composed = visub(composed, vtoi(act));  // active lanes are −1
+        window_rays += std::size_t(__builtin_popcount(unsigned(held)));
+        n = viload(cnt);
+        at = viload(excl);
+        ray = viload(lane_ray);
+      } else {
+        // Rays next … next + 15: counts and first samples; idle lane of rank k (idle lanes
+        // before it) takes ray next + k, if there is one; the others keep n = 0 at sample 0
+        // (the range's first two samples exist when any lane has a ray; else no step runs).
+        const int avail = int(std::min<std::size_t>(std::size_t(__builtin_popcount(unsigned(idle))), r_end - next));
+        if (next + L <= r_end) {
+          const __m256i c16 = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(j.counts + next));
+          _mm256_store_si256(reinterpret_cast<__m256i*>(cnt), _mm256_cvtepu16_epi32(_mm256_castsi256_si128(c16)));
+          _mm256_store_si256(reinterpret_cast<__m256i*>(cnt + 8),
+                             _mm256_cvtepu16_epi32(_mm256_extracti128_si256(c16, 1)));
+        } else {
+          for (int k = 0; k < L; ++k) cnt[k] = next + std::size_t(k) < r_end ? j.counts[next + std::size_t(k)] : 0;
+        }
+        const I c = viload(cnt);
+        const __m256i lo_incl = prefix_sum8_avx2(c.h[0]);
+        const __m256i hi_incl =
+            _mm256_add_epi32(prefix_sum8_avx2(c.h[1]), _mm256_permutevar8x32_epi32(lo_incl, _mm256_set1_epi32(7)));
+        const I ex = visub(I{{lo_incl, hi_incl}}, c);
+        vistore(excl, ex);
+        const I rank = {{_mm256_cvtepu8_epi32(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(kRank8.r[idle & 0xff]))),
+                         _mm256_add_epi32(_mm256_cvtepu8_epi32(
+                                              _mm_loadl_epi64(reinterpret_cast<const __m128i*>(kRank8.r[idle >> 8]))),
+                                          _mm256_set1_epi32(__builtin_popcount(unsigned(idle & 0xff))))}};
+        const I assign = viand(idle_m, vigt(viset(avail), rank));
+        n = viblend(n, viand(vpick(c, rank, seven_i), assign), idle_m);
+        at = viblend(at, viand(viadd(viset(int(s_rel)), vpick(ex, rank, seven_i)), assign), idle_m);
+        ray = viblend(ray, viadd(viset(int(next - r0)), rank), assign);
+        held = (held & ~idle) | vmask(vtof(assign));
+        if (avail > 0) s_rel += std::uint32_t(excl[avail - 1] + cnt[avail - 1]);
+        next += std::size_t(avail);
+        window_rays += std::size_t(avail);
       }
-      for (int h = 0; h < 2; ++h) {  // resolve and store each register's 8 rays
-        const GroupPixels px = pack_group_avx2(r.h[h], g.h[h], b.h[h], t.h[h], j.set);
-        alignas(32) glm::u8vec4 pixel[8];
-        _mm256_store_si256(reinterpret_cast<__m256i*>(pixel), px.px);
-        for (int l = 0; l < 8; ++l) j.out[w0 + lane_ray[8 * h + l]] = pixel[l];
-        stats.add(n.h[h], composed.h[h], px.ia);
+      vistore(reinterpret_cast<std::int32_t*>(pos), at);
+      act = vand(vtof(vigt(n, iv)), vgt(t, stop));
+      if (vnone(act)) {
+        if (held) {  // every ray handed out was empty: resolve them, hand out more
+          idle = 0xffff;
+          continue;
+        }
+        break;  // no ray left
       }
     }
-    for (; g0 < wn; ++g0) profile_ray_portable(j, w0 + order[g0], sw + start[order[g0]], cs);
-    // Idle slots per register (2 per group); once sorted, stay sorted: sorted slots say
-    // nothing of unsorted ones.
-    sort = sort || slots - filled > kProfileSortAbove * 2 * (wn / L);
+    // m = steps[i], or 1 for a ray's last knot (i + 1 = n).
+    const I last = vigt(viadd(iv, one_i), visub(n, one_i));
+    const I m = viblend(vlanes8(steps, pos), one_i, last);
+    // Knot i and i + 1 of each lane in one 32-bit load (little-endian: knot i in the low half).
+    const I qq = vpairs(q, pos);
+    const F u = vadd(vmul(vcvt(viand(qq, low16)), code_a), code_b);
+    vistore(e_idx, ventry(u, last_entry));
+    for (int l = 0; l < L; ++l) pp[l] = &point[e_idx[l]].pr;
+    // 1. the knot's point sample
+    F pr, pg, pb, pa;
+    vquads(pp, 0, pr, pg, pb, pa);
+    if constexpr (Shading) {
+      F cr, cg, cb, unused;
+      vquads(pp, 4, cr, cg, cb, unused);
+      const I code = vlanes8(shade, pos);
+      const F d = vtable(tab.shade.diffuse, code), sp = vtable(tab.shade.specular, code);
+      pr = vmul(vadd(vmul(cr, d), sp), pa);
+      pg = vmul(vadd(vmul(cg, d), sp), pa);
+      pb = vmul(vadd(vmul(cb, d), sp), pa);
+    }
+    // 2. the segment of the dropped samples, where m ≥ 2 and the knot is not opaque. A lane
+    // at a new knot (not in pmode) composites its point sample and, unless the segment is
+    // thick, the segment as one piece; a thick segment puts the lane in pmode: from the next
+    // step on it adds one piece per step to its knot's own accumulation (kr, kg, kb, ka, from
+    // the point sample on), as knot_contribution()'s loop does, and composites that when the
+    // pieces are done or the knot is opaque. So a lane with many pieces holds up no other.
+    const F pmode = pbits ? vload(pst.mode) : zero;
+    const F fresh = vandnot(pmode, act);
+    // Lanes at a new knot move on to the next (knots counted as they start: a thick one is
+    // composited later, a terminating lane's position is not read again). This depends on
+    // the previous step only, so the next step's loads need not wait for this step's result.
+    iv = visub(iv, vtoi(fresh));  // −1 per lane
+    at = visub(at, vtoi(fresh));
+    vistore(reinterpret_cast<std::int32_t*>(pos_next), at);
+    const F seg = vand(fresh, vand(vtof(vigt(m, one_i)), vlt(pa, one)));
+    F cr = pr, cg = pg, cb = pb, ca = pa;  // what the lanes composite this step …
+    F comp = fresh;                        // … if their knot is done
+    if (pbits || !vnone(seg)) {
+      const F mf = vcvt(m);
+      const F un = vadd(vmul(vcvt(vsrl16(qq)), code_a), code_b);
+      const F delta = vmul(vsub(un, u), vdiv(one, mf));
+      const F ua = vadd(u, vmul(half, delta));
+      const F ub = vsub(un, vmul(half, delta));
+      const F len = vmul(vsub(mf, one), step);
+      F lo = ua, hi = ub, linv = vmul(len, inv_w);
+      if (pbits) {  // piece j of [ua, ua + n·du]
+        const F pua = vload(pst.ua), pdu = vload(pst.du);
+        const I pj = viload(pst.j);
+        lo = vblend(lo, vadd(pua, vmul(pdu, vcvt(pj))), pmode);
+        hi = vblend(hi, vadd(pua, vmul(pdu, vcvt(viadd(pj, one_i)))), pmode);
+        linv = vblend(linv, vload(pst.linv), pmode);
+      }
+      const Piece16 pc = vpiece(row, lo, hi, linv, last_entry);
+      F sr = pc.r, sg = pc.g, sb = pc.b;
+      I mid_code = viset(0);  // the shade code of the dropped samples (pmode: saved, pos has moved on)
+      if constexpr (Shading) {
+        mid_code = vlanes8(shade_mid, pos);
+        if (pbits) mid_code = viblend(mid_code, viload(pst.code), vtoi(pmode));
+        const F d = vtable(tab.shade.diffuse, mid_code), sp = vtable(tab.shade.specular, mid_code);
+        sr = vadd(vmul(sr, d), sp);
+        sg = vadd(vmul(sg, d), sp);
+        sb = vadd(vmul(sb, d), sp);
+      }
+      const F as = vome(pc.depth);
+      // Thick segments (m ≥ 3) are cut into pieces.
+      const F thick = vand(vand(seg, vgt(pc.depth, thick_depth)), vtof(vigt(m, two_i)));
+      const F whole = vandnot(thick, vand(seg, vgt(as, zero)));
+      const F tp = vsub(one, pa);
+      cr = vblend(cr, vadd(pr, vmul(tp, vmul(sr, as))), whole);
+      cg = vblend(cg, vadd(pg, vmul(tp, vmul(sg, as))), whole);
+      cb = vblend(cb, vadd(pb, vmul(tp, vmul(sb, as))), whole);
+      ca = vblend(ca, vsub(one, vmul(tp, vsub(one, as))), whole);
+      F next_mode = pmode;
+      if (pbits) {
+        const F use = vand(pmode, vgt(as, zero));
+        F kr = vload(pst.kr), kg = vload(pst.kg), kb = vload(pst.kb), ka = vload(pst.ka);
+        const F tk = vsub(one, ka);
+        kr = vblend(kr, vadd(kr, vmul(tk, vmul(sr, as))), use);
+        kg = vblend(kg, vadd(kg, vmul(tk, vmul(sg, as))), use);
+        kb = vblend(kb, vadd(kb, vmul(tk, vmul(sb, as))), use);
+        ka = vblend(ka, vsub(one, vmul(tk, vsub(one, as))), use);
+        const I pj = visub(viload(pst.j), vtoi(pmode));
+        const F fin = vandnot(vand(vtof(vigt(viload(pst.n), pj)), vlt(ka, one)), pmode);
+        cr = vblend(cr, kr, fin);
+        cg = vblend(cg, kg, fin);
+        cb = vblend(cb, kb, fin);
+        ca = vblend(ca, ka, fin);
+        comp = vor(comp, fin);
+        next_mode = vandnot(fin, pmode);
+        vstore(pst.kr, kr);
+        vstore(pst.kg, kg);
+        vstore(pst.kb, kb);
+        vstore(pst.ka, ka);
+        vistore(pst.j, pj);
+      }
+      if (!vnone(thick)) {  // N = min(m − 1, ⌈D / kMaxPieceDepth⌉) pieces of equal value span
+        const F pf = vmin(vsub(mf, one), vceil(vdiv(pc.depth, thick_depth)));
+        const I th = vtoi(thick);
+        vistore(pst.n, viblend(viload(pst.n), vcvtt(pf), th));
+        vistore(pst.j, viblend(viload(pst.j), viset(0), th));
+        if constexpr (Shading) vistore(pst.code, viblend(viload(pst.code), mid_code, th));
+        vstore(pst.ua, vblend(vload(pst.ua), ua, thick));
+        vstore(pst.du, vblend(vload(pst.du), vdiv(vsub(ub, ua), pf), thick));
+        vstore(pst.linv, vblend(vload(pst.linv), vmul(vdiv(len, pf), inv_w), thick));
+        vstore(pst.kr, vblend(vload(pst.kr), pr, thick));
+        vstore(pst.kg, vblend(vload(pst.kg), pg, thick));
+        vstore(pst.kb, vblend(vload(pst.kb), pb, thick));
+        vstore(pst.ka, vblend(vload(pst.ka), pa, thick));
+        next_mode = vor(next_mode, thick);
+        comp = vandnot(thick, comp);
+      }
+      if (pbits || !vnone(thick)) {
+        vstore(pst.mode, next_mode);
+        pbits = vmask(next_mode);
+      }
+    }
+    // composite_sample() of the lanes whose knot is done; the others compose (0, 0, 0, 0)
+    r = vadd(r, vmul(t, vand(cr, comp)));
+    g = vadd(g, vmul(t, vand(cg, comp)));
+    b = vadd(b, vmul(t, vand(cb, comp)));
+    t = vmul(t, vsub(one, vand(ca, comp)));
+    std::swap(pos, pos_next);
+    slots += L;
+    filled += unsigned(__builtin_popcount(unsigned(vmask(act))));
+    act = vand(vor(vtof(vigt(n, iv)), pbits ? vload(pst.mode) : zero), vgt(t, stop));
+    idle = ~vmask(act) & 0xffff;
   }
   stats.flush();
+  // The rays left to the portable kernel (see r_end).
+  for (s = base + s_rel; next < r1; ++next) {
+    profile_ray_portable(j, next, s, cs);
+    s += j.counts[next];
+  }
 }
 #undef VOS_AVX2
 #endif
@@ -906,8 +1108,9 @@ ChunkStats compose_profile_chunk(const SampleStore& st, const ProfileJob& j, boo
   const std::size_t r0 = std::size_t(v0) * k, r1 = std::size_t(v1) * k;
   const std::uint64_t s0 = st.vertex_offset[v0];
 #if VOS_COMPOSE_X86
-  if (avx2) {
-    j.tab->shading ? profile_rays_avx2<true>(j, r0, r1, s0, cs) : profile_rays_avx2<false>(j, r0, r1, s0, cs);
+  const std::uint64_t s1 = st.vertex_offset[v1];
+  if (avx2 && s1 - s0 < std::uint64_t(1) << 31 && r1 - r0 < std::size_t(1) << 31) {  // 32-bit lane offsets
+    j.tab->shading ? profile_rays_avx2<true>(j, r0, r1, s0, s1, cs) : profile_rays_avx2<false>(j, r0, r1, s0, s1, cs);
     cs.rays = r1 - r0;
     return cs;
   }

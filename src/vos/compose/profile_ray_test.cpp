@@ -64,6 +64,12 @@ SampleStore random_profile_store(std::uint32_t seed, std::uint32_t vertices, std
     }
     st.vertex_offset.push_back(st.intensity.size());
   }
+  // No slack after the last sample: a read past the store's end is outside the allocation
+  // (which AddressSanitizer builds report).
+  st.intensity.shrink_to_fit();
+  st.steps.shrink_to_fit();
+  st.shade.shrink_to_fit();
+  st.shade_mid.shrink_to_fit();
   return st;
 }
 
@@ -105,7 +111,8 @@ TEST(ProfileRay, KernelsAgreeBitForBit) {
     expect_kernels_agree(m.samples, tf, std::string("fruit model, no termination, ") + preset);
   }
   for (std::uint32_t k : {1u, 3u, 8u, 13u}) {
-    const SampleStore st = random_profile_store(40 + k, 61, k, 70);
+    // ≥ 1024 rays for k ≥ 8, so that the AVX2 kernel changes how it hands out rays in a chunk.
+    const SampleStore st = random_profile_store(40 + k, 150, k, 70);
     TransferFunction tf;
     tf.color = {{-1000, {0.1f, 0.3f, 0.9f}}, {0, {0.9f, 0.4f, 0.1f}}, {3000, {1.0f, 1.0f, 0.9f}}};
     tf.opacity = {{-1000, 0.0f}, {-200, 0.0f}, {100, 0.05f}, {400, 0.9f}, {401, 0.0f}, {1500, 0.02f}, {3000, 1.0f}};
