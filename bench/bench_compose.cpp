@@ -3,6 +3,8 @@
 //   best   every sample fully opaque: each ray stops at its first sample
 //   worst  every sample composed: tiny opacity and termination disabled (1.0)
 //   typical  the ct-soft-tissue preset with the default termination 0.99 (for reference)
+//   bone     the ct-bone preset, termination 0.99: opaque, many optically thick segments
+//            (profile stores cut them into pieces), rays ending early at unequal knots
 // on the stent model (../shared/data/stent_128x128x256_uint8.raw.gz, iso 16.5) at 3×8, 6×8
 // and 8×8 observation lines, for the full surface and a ~84k-vertex one (the paper's mesh has
 // 83,949 vertices). Models are built with previs' precompute(); that cost is not timed.
@@ -106,8 +108,8 @@ struct Config {
 struct Result {
   std::string name, surface;
   std::uint32_t vertices = 0;
-  std::uint64_t rays = 0, samples = 0, best_composed = 0, typical_composed = 0;
-  bench::Timing best, worst, typical;
+  std::uint64_t rays = 0, samples = 0, best_composed = 0, typical_composed = 0, bone_composed = 0;
+  bench::Timing best, worst, typical, bone;
   double bake_ms = 0.0, precompute_ms = 0.0;
 };
 
@@ -130,6 +132,7 @@ Result run(const Config& c, int runs, double source_max) {
   ComposeStats s;
   const TransferFunction best = best_tf(), worst = worst_tf();
   const TransferFunction typical = builtin_preset("ct-soft-tissue", preset_range_for(0.0, source_max));
+  const TransferFunction bone = builtin_preset("ct-bone", preset_range_for(0.0, source_max));
   r.best = bench::time_runs([&] { compose_into(c.store, best, out, g_options, &s); }, runs);
   r.best_composed = s.samples_composed;
   r.worst = bench::time_runs([&] { compose_into(c.store, worst, out, g_options, &s); }, runs);
@@ -141,6 +144,8 @@ Result run(const Config& c, int runs, double source_max) {
   r.bake_ms = s.bake_ms;
   r.typical = bench::time_runs([&] { compose_into(c.store, typical, out, g_options, &s); }, runs);
   r.typical_composed = s.samples_composed;
+  r.bone = bench::time_runs([&] { compose_into(c.store, bone, out, g_options, &s); }, runs);
+  r.bone_composed = s.samples_composed;
   return r;
 }
 
@@ -239,15 +244,16 @@ int main(int argc, char** argv) {
   const bool avx2 = g_options.kernel != ComposeKernel::Portable && compose_avx2_available();
   std::printf("compose (recolour) on %d threads, %s kernel, %s; median of %d runs after a cold run\n", active_threads(),
               avx2 ? "avx2" : "portable", synthetic ? "synthetic stores" : data.c_str(), runs);
-  std::printf("%-6s %-9s %9s %10s %11s %8s | %9s %9s %9s | %9s %9s %9s %8s | %10s %8s\n", "lines", "surface",
+  std::printf("%-6s %-9s %9s %10s %11s %8s | %9s %9s %9s | %9s %9s %9s %8s | %10s %9s %8s\n", "lines", "surface",
               "vertices", "rays", "samples", "smp/ray", "best ms", "min", "cold", "worst ms", "min", "cold", "Gsmp/s",
-              "typical ms", "bake ms");
+              "typical ms", "bone ms", "bake ms");
   for (const Result& r : results)
-    std::printf("%-6s %-9s %9u %10llu %11llu %8.2f | %9.3f %9.3f %9.3f | %9.3f %9.3f %9.3f %8.3f | %10.3f %8.3f\n",
-                r.name.c_str(), r.surface.c_str(), r.vertices, (unsigned long long)r.rays,
-                (unsigned long long)r.samples, double(r.samples) / double(std::max<std::uint64_t>(1, r.rays)),
-                r.best.median_ms, r.best.min_ms, r.best.first_ms, r.worst.median_ms, r.worst.min_ms, r.worst.first_ms,
-                double(r.samples) / (r.worst.median_ms * 1e6), r.typical.median_ms, r.bake_ms);
+    std::printf(
+        "%-6s %-9s %9u %10llu %11llu %8.2f | %9.3f %9.3f %9.3f | %9.3f %9.3f %9.3f %8.3f | %10.3f %9.3f %8.3f\n",
+        r.name.c_str(), r.surface.c_str(), r.vertices, (unsigned long long)r.rays, (unsigned long long)r.samples,
+        double(r.samples) / double(std::max<std::uint64_t>(1, r.rays)), r.best.median_ms, r.best.min_ms,
+        r.best.first_ms, r.worst.median_ms, r.worst.min_ms, r.worst.first_ms,
+        double(r.samples) / (r.worst.median_ms * 1e6), r.typical.median_ms, r.bone.median_ms, r.bake_ms);
 
   // Headline: the ~84k-vertex 8×8 model (the synthetic 8×8; the full 8×8 if 84k was skipped).
   const Result* head = nullptr;
@@ -273,11 +279,13 @@ int main(int argc, char** argv) {
                   "%s{\"lines\":\"%s\",\"surface\":\"%s\",\"vertices\":%u,\"rays\":%llu,\"samples\":%llu,"
                   "\"compose_best_ms\":%.4f,\"compose_best_cold_ms\":%.4f,\"compose_worst_ms\":%.4f,"
                   "\"compose_worst_cold_ms\":%.4f,\"worst_samples_per_s\":%.4g,\"compose_typical_ms\":%.4f,"
-                  "\"typical_samples_composed\":%llu,\"bake_ms\":%.4f,\"precompute_ms\":%.1f}",
+                  "\"typical_samples_composed\":%llu,\"compose_bone_ms\":%.4f,\"bone_samples_composed\":%llu,"
+                  "\"bake_ms\":%.4f,\"precompute_ms\":%.1f}",
                   i ? "," : "", r.name.c_str(), r.surface.c_str(), r.vertices, (unsigned long long)r.rays,
                   (unsigned long long)r.samples, r.best.median_ms, r.best.first_ms, r.worst.median_ms, r.worst.first_ms,
                   double(r.samples) / (r.worst.median_ms * 1e-3), r.typical.median_ms,
-                  (unsigned long long)r.typical_composed, r.bake_ms, r.precompute_ms);
+                  (unsigned long long)r.typical_composed, r.bone.median_ms, (unsigned long long)r.bone_composed,
+                  r.bake_ms, r.precompute_ms);
     json += buf;
   }
   json += "]";

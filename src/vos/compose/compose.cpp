@@ -704,39 +704,235 @@ constexpr RankTable kRank8 = make_rank_table();
 constexpr std::size_t kProfileWindow = 512;
 constexpr std::uint32_t kProfileKeys = 64;
 
-// Profile AVX2 kernel (Intensity mode): 16 lanes (two AVX2 registers, F16/I16), each working
-// through a ray of its own, one knot (or piece, below) of every lane per step —
-// knot_contribution() (profile_ray.h) spelled out on the lanes with the same float operations
-// in the same order, so every lane gets the bits the portable kernel gets. Table rows are
-// fetched as 16-byte quads and transposed (load_quads).
+// Profile AVX2 kernel for thin segments (Intensity mode): 16 rays in lockstep (two AVX2
+// registers, F16/I16), one knot of every lane per step — knot_contribution() (profile_ray.h)
+// spelled out on the lanes with the same float operations in the same order, so every lane
+// gets the bits the portable kernel gets. Profile rays vary in length (on the stent 84k 8×8, 8 consecutive rays
+// fill 55 % of their lockstep slots), so the rays of a window of kProfileWindow may first be
+// ordered by knot count (a counting sort, keys capped at kProfileKeys − 1; see below when) and
+// the groups taken in that order; each lane's pixel is stored at its own ray. Table rows are
+// fetched as 16-byte quads and transposed (load_quads). An optically thick segment (cut into
+// pieces by the definition) is rare with soft-tissue TFs (0.9 % of the composed knots on the
+// stent 84k 8×8 with ct-soft-tissue); its lane is recomputed by knot_contribution() itself.
+// Once a window's thick lanes exceed 1/kThinShare of its composed knots (bone TFs: 67 % on
+// the tooth, 7 % on the chest with ct-soft-tissue) the kernel stops after that window and
+// returns the next ray: the rest of the range goes to profile_pieces_avx2().
+// Lanes past their ray or terminated compose (0, 0, 0, α = 0), an exact no-op. Lanes read
+// knots beyond their own ray (masked), so a group whose reads could pass the store's end goes
+// through the portable kernel, as do the < 16 rays left at the end of a window.
+constexpr std::uint64_t kProfileSortAbove = 8;
+constexpr std::uint64_t kThinShare = 50;
+
+template <bool Shading> VOS_AVX2 std::size_t profile_rays_avx2(const ProfileJob& j, std::size_t r0, std::size_t r1,
+                                                               std::uint64_t& s, ChunkStats& cs) {
+  using F = F16;
+  using I = I16;
+  constexpr int L = 16;
+  const ProfileTables& tab = *j.tab;
+  const ProfilePoint* point = tab.point.data();
+  const ProfileRow* row = tab.row.data();
+  const F one = vset(1.0f), zero = vset(0.0f), half = vset(0.5f);
+  const F stop = vset(j.set.stop_t);
+  const F code_a = vset(tab.code_a), code_b = vset(tab.code_b);
+  const F step = vset(tab.step_mm), inv_w = vset(tab.inv_w);
+  const F thick_depth = vset(kMaxPieceDepth);
+  const I zero_i = viset(0), one_i = viset(1), two_i = viset(2), low16 = viset(0xffff);
+  const I last_entry = viset(tab.n - 1);
+  GroupStats stats(cs);
+  alignas(32) std::uint32_t first[L];
+  alignas(32) std::int32_t e_idx[L], counts_l[L];
+  alignas(32) float lane_pr[L], lane_pg[L], lane_pb[L], lane_a[L];
+  const float* pp[L];
+  std::uint32_t start[kProfileWindow], order[kProfileWindow], bucket[4][kProfileKeys];
+  std::uint32_t lane_ray[L];
+  bool sort = false;
+
+  for (std::size_t w0 = r0; w0 < r1; w0 += kProfileWindow) {
+    const std::size_t wn = std::min(kProfileWindow, r1 - w0);
+    const std::uint16_t* counts = j.counts + w0;
+    // Knot offsets relative to the window's first sample; the rays in their own order, or —
+    // from the first window on whose groups left more than kProfileSortAbove lockstep slots
+    // idle per 8 lanes (one step of a register: lanes ran to unequal ends) to the end of the range —
+    // ordered by count. Sorting costs about a third of one step per group, so a TF that stops
+    // every ray at its first knots (≤ 1 step per group) is better off unsorted. The order
+    // changes no ray's bits.
+    // The counting sort keeps its histogram and cursors 4 times (ray x uses copy x mod 4), so
+    // rays of equal count (most of them) do not wait on one counter in memory.
+    std::uint32_t wsamples = 0;
+    if (!sort) {
+      for (std::size_t x = 0; x < wn; ++x) {
+        start[x] = wsamples;
+        wsamples += counts[x];
+        order[x] = static_cast<std::uint32_t>(x);
+      }
+    } else {
+      std::fill(&bucket[0][0], &bucket[0][0] + 4 * kProfileKeys, 0u);
+      for (std::size_t x = 0; x < wn; ++x) {
+        start[x] = wsamples;
+        wsamples += counts[x];
+        ++bucket[x & 3][std::min<std::uint32_t>(counts[x], kProfileKeys - 1)];
+      }
+      for (std::uint32_t key = 0, at = 0; key < kProfileKeys; ++key)
+        for (int c = 0; c < 4; ++c) {
+          const std::uint32_t n = bucket[c][key];
+          bucket[c][key] = at;
+          at += n;
+        }
+      for (std::size_t x = 0; x < wn; ++x)
+        order[bucket[x & 3][std::min<std::uint32_t>(counts[x], kProfileKeys - 1)]++] = static_cast<std::uint32_t>(x);
+    }
+    std::uint64_t slots = 0, filled = 0, thick_lanes = 0;
+    const std::uint64_t sw = s;
+    s += wsamples;
+    std::size_t g0 = 0;
+    for (; g0 + L <= wn; g0 += L) {
+      std::uint32_t max_n = 0, max_first = 0;
+      for (int l = 0; l < L; ++l) {
+        const std::uint32_t x = order[g0 + std::size_t(l)];
+        lane_ray[l] = x;
+        first[l] = start[x];
+        counts_l[l] = counts[x];
+        max_n = std::max<std::uint32_t>(max_n, counts[x]);
+        max_first = std::max(max_first, start[x]);
+      }
+      // Lanes read knot i + 1 (the segment's far end) for i < max_n.
+      if (sw + max_first + max_n >= j.total) {
+        for (int l = 0; l < L; ++l) profile_ray_portable(j, w0 + lane_ray[l], sw + first[l], cs);
+        continue;
+      }
+      const I n = viload(counts_l);
+      F r = zero, g = zero, b = zero, t = one;
+      I composed = zero_i;
+      for (int i = 0; i < int(max_n); ++i) {
+        const I iv = viset(i);
+        const F act = vand(vtof(vigt(n, iv)), vgt(t, stop));
+        if (vnone(act)) break;
+        slots += L;
+        filled += unsigned(__builtin_popcount(unsigned(vmask(act))));
+        const std::uint64_t base = sw + std::uint64_t(i);
+        const std::uint16_t* q = j.q + base;
+        const std::uint8_t* st = j.steps + base;
+        // m = steps[i], or 1 for a ray's last knot (i + 1 = n).
+        const I last = vigt(viadd(iv, one_i), visub(n, one_i));
+        const I m = viblend(vlanes8(st, first), one_i, last);
+        // Knot i and i + 1 of each lane in one 32-bit load (little-endian: knot i in the low half).
+        const I qq = vpairs(q, first);
+        const F u = vadd(vmul(vcvt(viand(qq, low16)), code_a), code_b);
+        vistore(e_idx, ventry(u, last_entry));
+        for (int l = 0; l < L; ++l) pp[l] = &point[e_idx[l]].pr;
+        // 1. the knot's point sample
+        F pr, pg, pb, pa;
+        vquads(pp, 0, pr, pg, pb, pa);
+        if constexpr (Shading) {
+          F cr, cg, cb, unused;
+          vquads(pp, 4, cr, cg, cb, unused);
+          const I code = vlanes8(j.shade + base, first);
+          const F d = vtable(tab.shade.diffuse, code), sp = vtable(tab.shade.specular, code);
+          pr = vmul(vadd(vmul(cr, d), sp), pa);
+          pg = vmul(vadd(vmul(cg, d), sp), pa);
+          pb = vmul(vadd(vmul(cb, d), sp), pa);
+        }
+        // 2. the segment of the dropped samples, where m ≥ 2 and the knot is not opaque
+        const F seg = vand(act, vand(vtof(vigt(m, one_i)), vlt(pa, one)));
+        if (!vnone(seg)) {
+          const F mf = vcvt(m);
+          const F un = vadd(vmul(vcvt(vsrl16(qq)), code_a), code_b);
+          const F delta = vmul(vsub(un, u), vdiv(one, mf));
+          const F ua = vadd(u, vmul(half, delta));
+          const F ub = vsub(un, vmul(half, delta));
+          const F len = vmul(vsub(mf, one), step);
+          const Piece16 pc = vpiece(row, ua, ub, vmul(len, inv_w), last_entry);
+          const F depth = pc.depth;
+          F sr = pc.r, sg = pc.g, sb = pc.b;
+          if constexpr (Shading) {
+            const I code = vlanes8(j.shade_mid + base, first);
+            const F d = vtable(tab.shade.diffuse, code), sp = vtable(tab.shade.specular, code);
+            sr = vadd(vmul(sr, d), sp);
+            sg = vadd(vmul(sg, d), sp);
+            sb = vadd(vmul(sb, d), sp);
+          }
+          const F as = vome(depth);
+          const F use = vand(seg, vgt(as, zero));
+          const F tp = vsub(one, pa);
+          pr = vblend(pr, vadd(pr, vmul(tp, vmul(sr, as))), use);
+          pg = vblend(pg, vadd(pg, vmul(tp, vmul(sg, as))), use);
+          pb = vblend(pb, vadd(pb, vmul(tp, vmul(sb, as))), use);
+          pa = vblend(pa, vsub(one, vmul(tp, vsub(one, as))), use);
+          // Thick segments (m ≥ 3): the definition cuts them into pieces; recompute those lanes.
+          const F thick = vand(vand(seg, vgt(depth, thick_depth)), vtof(vigt(m, two_i)));
+          if (const int lanes = vmask(thick)) {
+            thick_lanes += unsigned(__builtin_popcount(unsigned(lanes)));
+            vstore(lane_pr, pr);
+            vstore(lane_pg, pg);
+            vstore(lane_pb, pb);
+            vstore(lane_a, pa);
+            for (int l = 0; l < L; ++l) {
+              if (!(lanes >> l & 1)) continue;
+              const std::uint64_t x = base + first[l];
+              const KnotContribution kc = knot_contribution(tab, j.q[x], j.steps[x], Shading ? j.shade[x] : kShadeNone,
+                                                            Shading ? j.shade_mid[x] : kShadeNone, j.q[x + 1]);
+              lane_pr[l] = kc.premultiplied.x;
+              lane_pg[l] = kc.premultiplied.y;
+              lane_pb[l] = kc.premultiplied.z;
+              lane_a[l] = kc.alpha;
+            }
+            pr = vload(lane_pr);
+            pg = vload(lane_pg);
+            pb = vload(lane_pb);
+            pa = vload(lane_a);
+          }
+        }
+        // composite_sample(), finished lanes as (0, 0, 0, 0)
+        r = vadd(r, vmul(t, vand(pr, act)));
+        g = vadd(g, vmul(t, vand(pg, act)));
+        b = vadd(b, vmul(t, vand(pb, act)));
+        t = vmul(t, vsub(one, vand(pa, act)));
+        composed = visub(composed, vtoi(act));  // active lanes are −1
+      }
+      for (int h = 0; h < 2; ++h) {  // resolve and store each register's 8 rays
+        const GroupPixels px = pack_group_avx2(r.h[h], g.h[h], b.h[h], t.h[h], j.set);
+        alignas(32) glm::u8vec4 pixel[8];
+        _mm256_store_si256(reinterpret_cast<__m256i*>(pixel), px.px);
+        for (int l = 0; l < 8; ++l) j.out[w0 + lane_ray[8 * h + l]] = pixel[l];
+        stats.add(n.h[h], composed.h[h], px.ia);
+      }
+    }
+    for (; g0 < wn; ++g0) profile_ray_portable(j, w0 + order[g0], sw + start[order[g0]], cs);
+    // Idle slots per register (2 per group); once sorted, stay sorted: sorted slots say
+    // nothing of unsorted ones.
+    sort = sort || slots - filled > kProfileSortAbove * 2 * (wn / L);
+    if (thick_lanes * kThinShare > filled) {
+      stats.flush();
+      return w0 + wn;
+    }
+  }
+  stats.flush();
+  return r1;
+}
+
+// Profile AVX2 kernel for thick segments (Intensity mode; the rays profile_rays_avx2() hands
+// on): 16 lanes (two AVX2 registers, F16/I16), each working through a ray of its own, one
+// knot (or piece, below) of every lane per step — knot_contribution() spelled out on the lanes
+// with the same float operations in the same order, so every lane gets the bits the portable
+// kernel gets.
 //
 // Thick segments. A segment that is optically thick is cut by the definition into up to
-// m − 1 pieces. With bone TFs that is common, not rare: on the tooth 8×8 with ct-bone 67 % of
-// the composed knots are thick (5 pieces each on average, over 64 for a few), on colin27 with mri
+// m − 1 pieces. With bone TFs that is common: on the tooth 8×8 with ct-bone 67 % of the
+// composed knots are thick (5 pieces each on average, over 64 for a few), on colin27 with mri
 // 24 % (counted with a temporary counter). A lane with a thick segment enters pmode: from the
 // next step on it adds one piece per step to its knot's own accumulation, as the definition's
 // loop does, and composites that once the pieces are done or the knot is opaque; the other
 // lanes go on with their rays meanwhile.
 //
-// Handing out rays. Profile rays are unequal in length, and a lane that is done waits for the
-// next hand-out. Three ways, chosen per chunk and only ever advancing, after windows of
-// kProfileWindow rays:
-//   lockstep  groups of 16 consecutive rays, the next group once all 16 are done: the
-//             hand-out costs least per ray (a TF that stops every ray at its first knots);
-//   sorted    the same, the rays of each window ordered by knot count (a counting sort, keys
-//             capped at kProfileKeys − 1), from the first window whose groups left more than
-//             one step of 16 lanes idle on average (rays that end by their count);
-//   refill    after every step each lane that is done takes the next ray, once sorted groups
-//             still leave more than a quarter of their slots idle (rays that end by early
-//             termination or thick pieces, which the count does not predict).
-// On the stent 84k 8×8 with ct-soft-tissue 200 of 256 chunks end sorted and 56 in refill; with
-// ct-bone on the tooth and mri on colin27 all end in refill. The order changes no ray's bits.
+// Refill. Such rays end unpredictably (early termination, pieces), so lockstep groups would
+// wait for their slowest lane: after every step each lane that is done is resolved and takes
+// the next ray (a vector hand-out: ranks of the idle lanes, prefix sums of the next counts).
 //
-// Lanes without a ray compose nothing and read the chunk's first two samples. A lane reads
+// Lanes without a ray compose nothing and read the range's first two samples. A lane reads
 // the knot after its own (the segment's far end), so rays ending within the store's last two
 // samples go through the portable kernel.
-template <bool Shading> VOS_AVX2 void profile_rays_avx2(const ProfileJob& j, std::size_t r0, std::size_t r1,
-                                                        std::uint64_t s, std::uint64_t s_end, ChunkStats& cs) {
+template <bool Shading> VOS_AVX2 void profile_pieces_avx2(const ProfileJob& j, std::size_t r0, std::size_t r1,
+                                                          std::uint64_t s, std::uint64_t s_end, ChunkStats& cs) {
   using F = F16;
   using I = I16;
   constexpr int L = 16;
@@ -787,19 +983,11 @@ template <bool Shading> VOS_AVX2 void profile_rays_avx2(const ProfileJob& j, std
   } pst = {};
   int pbits = 0;
   int idle = 0xffff;  // lanes whose ray is done (or that have none)
-  // How rays are handed out (see the kernel's comment): the mode, the lockstep slots of the
-  // rays handed out since the last decision and how many of them were used; the window of
-  // rays ordered by count: its first ray w0, wn rays, wi handed out, first samples, order.
-  enum { kLockstep, kSorted, kRefill } mode = kLockstep;
-  std::uint64_t slots = 0, filled = 0;
-  std::size_t window_rays = 0, w0 = 0, wn = 0, wi = 0;
-  std::uint32_t wstart[kProfileWindow], order[kProfileWindow], bucket[4][kProfileKeys];
   F act = zero;
   for (;;) {
-    // Once all lanes are idle (refill: any lane): resolve their rays (pack_group_avx2(), as
-    // resolve_ray() and to_rgba8()) and hand them the next rays.
-    if (((next < r_end || wi < wn) && __builtin_popcount(unsigned(idle)) >= (mode == kRefill ? 1 : L)) ||
-        idle == 0xffff) {
+    // Lanes that are done: resolve their rays (pack_group_avx2(), as resolve_ray() and
+    // to_rgba8()) and hand them the next rays.
+    if (idle && (next < r_end || idle == 0xffff)) {
       const I idle_m = vieq(viand(viset(idle), lane_bit), lane_bit);
       if (const int fin = idle & held) {
         const I fin_m = vieq(viand(viset(fin), lane_bit), lane_bit);
@@ -823,87 +1011,35 @@ template <bool Shading> VOS_AVX2 void profile_rays_avx2(const ProfileJob& j, std
       b = vandnot(reset, b);
       t = vblend(t, one, reset);
       iv = vtoi(vandnot(reset, vtof(iv)));
-      // The mode for the next rays, decided when all lanes are idle after ≥ kProfileWindow
-      // rays (see the kernel's comment).
-      if (mode != kRefill && idle == 0xffff && window_rays >= kProfileWindow && wi == wn) {
-        const std::uint64_t waste = slots - filled;
-        if (mode == kLockstep && waste > L * (window_rays / L)) mode = kSorted;
-        else if (mode == kSorted && 4 * waste > slots) mode = kRefill;
-        slots = filled = 0;
-        window_rays = 0;
-      }
-      if (mode == kSorted) {  // all lanes idle: the next 16 rays of the window, in count order
-        if (wi == wn) {
-          wn = std::min(kProfileWindow, r_end - next);
-          wi = 0;
-          w0 = next;
-          const std::uint16_t* counts = j.counts + next;
-          // The counting sort keeps its histogram and cursors 4 times (ray x uses copy
-          // x mod 4), so rays of equal count (most of them) do not wait on one counter.
-          std::fill(&bucket[0][0], &bucket[0][0] + 4 * kProfileKeys, 0u);
-          for (std::size_t x = 0; x < wn; ++x) {
-            wstart[x] = s_rel;
-            s_rel += counts[x];
-            ++bucket[x & 3][std::min<std::uint32_t>(counts[x], kProfileKeys - 1)];
-          }
-          for (std::uint32_t key = 0, at_key = 0; key < kProfileKeys; ++key)
-            for (int c = 0; c < 4; ++c) {
-              const std::uint32_t k = bucket[c][key];
-              bucket[c][key] = at_key;
-              at_key += k;
-            }
-          for (std::size_t x = 0; x < wn; ++x)
-            order[bucket[x & 3][std::min<std::uint32_t>(counts[x], kProfileKeys - 1)]++] = std::uint32_t(x);
-          next += wn;
-        }
-        held = 0;
-        for (int l = 0; l < L; ++l) {
-          if (wi < wn) {
-            const std::uint32_t x = order[wi++];
-            cnt[l] = j.counts[w0 + x];
-            excl[l] = std::int32_t(wstart[x]);
-            lane_ray[l] = std::int32_t(w0 + x - r0);
-            held |= 1 << l;
-          } else {
-            cnt[l] = excl[l] = lane_ray[l] = 0;  // idle: no knots at sample 0
-          }
-        }
-        window_rays += std::size_t(__builtin_popcount(unsigned(held)));
-        n = viload(cnt);
-        at = viload(excl);
-        ray = viload(lane_ray);
+      // Rays next … next + 15: counts and first samples; idle lane of rank k (idle lanes
+      // before it) takes ray next + k, if there is one; the others keep n = 0 at sample 0
+      // (the range's first two samples exist when any lane has a ray; else no step runs).
+      const int avail = int(std::min<std::size_t>(std::size_t(__builtin_popcount(unsigned(idle))), r_end - next));
+      if (next + L <= r_end) {
+        const __m256i c16 = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(j.counts + next));
+        _mm256_store_si256(reinterpret_cast<__m256i*>(cnt), _mm256_cvtepu16_epi32(_mm256_castsi256_si128(c16)));
+        _mm256_store_si256(reinterpret_cast<__m256i*>(cnt + 8),
+                           _mm256_cvtepu16_epi32(_mm256_extracti128_si256(c16, 1)));
       } else {
-        // Rays next … next + 15: counts and first samples; idle lane of rank k (idle lanes
-        // before it) takes ray next + k, if there is one; the others keep n = 0 at sample 0
-        // (the range's first two samples exist when any lane has a ray; else no step runs).
-        const int avail = int(std::min<std::size_t>(std::size_t(__builtin_popcount(unsigned(idle))), r_end - next));
-        if (next + L <= r_end) {
-          const __m256i c16 = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(j.counts + next));
-          _mm256_store_si256(reinterpret_cast<__m256i*>(cnt), _mm256_cvtepu16_epi32(_mm256_castsi256_si128(c16)));
-          _mm256_store_si256(reinterpret_cast<__m256i*>(cnt + 8),
-                             _mm256_cvtepu16_epi32(_mm256_extracti128_si256(c16, 1)));
-        } else {
-          for (int k = 0; k < L; ++k) cnt[k] = next + std::size_t(k) < r_end ? j.counts[next + std::size_t(k)] : 0;
-        }
-        const I c = viload(cnt);
-        const __m256i lo_incl = prefix_sum8_avx2(c.h[0]);
-        const __m256i hi_incl =
-            _mm256_add_epi32(prefix_sum8_avx2(c.h[1]), _mm256_permutevar8x32_epi32(lo_incl, _mm256_set1_epi32(7)));
-        const I ex = visub(I{{lo_incl, hi_incl}}, c);
-        vistore(excl, ex);
-        const I rank = {{_mm256_cvtepu8_epi32(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(kRank8.r[idle & 0xff]))),
-                         _mm256_add_epi32(_mm256_cvtepu8_epi32(
-                                              _mm_loadl_epi64(reinterpret_cast<const __m128i*>(kRank8.r[idle >> 8]))),
-                                          _mm256_set1_epi32(__builtin_popcount(unsigned(idle & 0xff))))}};
-        const I assign = viand(idle_m, vigt(viset(avail), rank));
-        n = viblend(n, viand(vpick(c, rank, seven_i), assign), idle_m);
-        at = viblend(at, viand(viadd(viset(int(s_rel)), vpick(ex, rank, seven_i)), assign), idle_m);
-        ray = viblend(ray, viadd(viset(int(next - r0)), rank), assign);
-        held = (held & ~idle) | vmask(vtof(assign));
-        if (avail > 0) s_rel += std::uint32_t(excl[avail - 1] + cnt[avail - 1]);
-        next += std::size_t(avail);
-        window_rays += std::size_t(avail);
+        for (int k = 0; k < L; ++k) cnt[k] = next + std::size_t(k) < r_end ? j.counts[next + std::size_t(k)] : 0;
       }
+      const I c = viload(cnt);
+      const __m256i lo_incl = prefix_sum8_avx2(c.h[0]);
+      const __m256i hi_incl =
+          _mm256_add_epi32(prefix_sum8_avx2(c.h[1]), _mm256_permutevar8x32_epi32(lo_incl, _mm256_set1_epi32(7)));
+      const I ex = visub(I{{lo_incl, hi_incl}}, c);
+      vistore(excl, ex);
+      const I rank = {{_mm256_cvtepu8_epi32(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(kRank8.r[idle & 0xff]))),
+                       _mm256_add_epi32(
+                           _mm256_cvtepu8_epi32(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(kRank8.r[idle >> 8]))),
+                           _mm256_set1_epi32(__builtin_popcount(unsigned(idle & 0xff))))}};
+      const I assign = viand(idle_m, vigt(viset(avail), rank));
+      n = viblend(n, viand(vpick(c, rank, seven_i), assign), idle_m);
+      at = viblend(at, viand(viadd(viset(int(s_rel)), vpick(ex, rank, seven_i)), assign), idle_m);
+      ray = viblend(ray, viadd(viset(int(next - r0)), rank), assign);
+      held = (held & ~idle) | vmask(vtof(assign));
+      if (avail > 0) s_rel += std::uint32_t(excl[avail - 1] + cnt[avail - 1]);
+      next += std::size_t(avail);
       vistore(reinterpret_cast<std::int32_t*>(pos), at);
       act = vand(vtof(vigt(n, iv)), vgt(t, stop));
       if (vnone(act)) {
@@ -1036,8 +1172,6 @@ template <bool Shading> VOS_AVX2 void profile_rays_avx2(const ProfileJob& j, std
     b = vadd(b, vmul(t, vand(cb, comp)));
     t = vmul(t, vsub(one, vand(ca, comp)));
     std::swap(pos, pos_next);
-    slots += L;
-    filled += unsigned(__builtin_popcount(unsigned(vmask(act))));
     act = vand(vor(vtof(vigt(n, iv)), pbits ? vload(pst.mode) : zero), vgt(t, stop));
     idle = ~vmask(act) & 0xffff;
   }
@@ -1098,8 +1232,10 @@ double ms_since(std::chrono::steady_clock::time_point t0) {
 }
 
 // Profile layout: checks the chunk's counts (chunk_counts_add_up()), then composes its rays
-// with the AVX2 kernel (Intensity mode) or through compose_profile_ray() (the definition, and
-// the position-opacity modes, whose per-sample pow has no lockstep form here).
+// with the AVX2 kernels (Intensity mode: profile_rays_avx2(), which hands the rest of the chunk
+// to profile_pieces_avx2() once thick segments are common) or through compose_profile_ray()
+// (the definition, and the position-opacity modes, whose per-sample pow has no lockstep form
+// here).
 ChunkStats compose_profile_chunk(const SampleStore& st, const ProfileJob& j, bool avx2, std::uint32_t v0,
                                  std::uint32_t v1) {
   ChunkStats cs;
@@ -1110,7 +1246,10 @@ ChunkStats compose_profile_chunk(const SampleStore& st, const ProfileJob& j, boo
 #if VOS_COMPOSE_X86
   const std::uint64_t s1 = st.vertex_offset[v1];
   if (avx2 && s1 - s0 < std::uint64_t(1) << 31 && r1 - r0 < std::size_t(1) << 31) {  // 32-bit lane offsets
-    j.tab->shading ? profile_rays_avx2<true>(j, r0, r1, s0, s1, cs) : profile_rays_avx2<false>(j, r0, r1, s0, s1, cs);
+    std::uint64_t s = s0;
+    const bool sh = j.tab->shading;
+    const std::size_t x = sh ? profile_rays_avx2<true>(j, r0, r1, s, cs) : profile_rays_avx2<false>(j, r0, r1, s, cs);
+    if (x < r1) sh ? profile_pieces_avx2<true>(j, x, r1, s, s1, cs) : profile_pieces_avx2<false>(j, x, r1, s, s1, cs);
     cs.rays = r1 - r0;
     return cs;
   }
