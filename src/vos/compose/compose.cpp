@@ -677,6 +677,76 @@ VOS_AVX2 __attribute__((always_inline)) inline Piece16 vpiece(const ProfileRow* 
   return {depth, vand(vmul(djr, rdi), own), vand(vmul(djg, rdi), own), vand(vmul(djb, rdi), own)};
 }
 
+// The per-call constants of the profile kernels, on 16 lanes.
+struct ProfileLaneConsts {
+  F16 one, zero, half, stop, code_a, code_b, step, inv_w, thick_depth;
+  I16 one_i, two_i, low16, last_entry;
+  VOS_AVX2 ProfileLaneConsts(const ProfileTables& tab, const Settings& set)
+      : one(vset(1.0f)),
+        zero(vset(0.0f)),
+        half(vset(0.5f)),
+        stop(vset(set.stop_t)),
+        code_a(vset(tab.code_a)),
+        code_b(vset(tab.code_b)),
+        step(vset(tab.step_mm)),
+        inv_w(vset(tab.inv_w)),
+        thick_depth(vset(kMaxPieceDepth)),
+        one_i(viset(1)),
+        two_i(viset(2)),
+        low16(viset(0xffff)),
+        last_entry(viset(tab.n - 1)) {}
+};
+
+// Knot iv[l] of each lane l, at sample idx[l] of q / steps / shade (n[l]: its ray's knots):
+// m = steps[i] (1 for a ray's last knot), the knot's and the next knot's codes (qq: knot i in
+// the low half, one 32-bit load, little-endian), the knot's value u in entry coordinates and
+// its point sample (premultiplied pr, pg, pb; opacity pa) — knot_contribution()'s step 1.
+struct KnotLanes {
+  I16 m, qq;
+  F16 u, pr, pg, pb, pa;
+};
+template <bool Shading> VOS_AVX2 __attribute__((always_inline)) inline KnotLanes knot_lanes(
+    const ProfileLaneConsts& c, const ProfileTables& tab, const std::uint16_t* q, const std::uint8_t* steps,
+    const std::uint8_t* shade, const std::uint32_t* idx, I16 iv, I16 n) {
+  KnotLanes k;
+  const I16 last = vigt(viadd(iv, c.one_i), visub(n, c.one_i));
+  k.m = viblend(vlanes8(steps, idx), c.one_i, last);
+  k.qq = vpairs(q, idx);
+  k.u = vadd(vmul(vcvt(viand(k.qq, c.low16)), c.code_a), c.code_b);
+  alignas(32) std::int32_t e_idx[16];
+  const float* pp[16];
+  vistore(e_idx, ventry(k.u, c.last_entry));
+  for (int l = 0; l < 16; ++l) pp[l] = &tab.point[std::size_t(e_idx[l])].pr;
+  vquads(pp, 0, k.pr, k.pg, k.pb, k.pa);
+  if constexpr (Shading) {
+    F16 cr, cg, cb, unused;
+    vquads(pp, 4, cr, cg, cb, unused);
+    const I16 code = vlanes8(shade, idx);
+    const F16 d = vtable(tab.shade.diffuse, code), sp = vtable(tab.shade.specular, code);
+    k.pr = vmul(vadd(vmul(cr, d), sp), k.pa);
+    k.pg = vmul(vadd(vmul(cg, d), sp), k.pa);
+    k.pb = vmul(vadd(vmul(cb, d), sp), k.pa);
+  }
+  return k;
+}
+
+// The segment of a knot's dropped samples (knot_contribution()'s step 2): its value range
+// [ua, ub], length len in mm and m as a float.
+struct SegmentLanes {
+  F16 mf, ua, ub, len;
+};
+VOS_AVX2 __attribute__((always_inline)) inline SegmentLanes segment_lanes(const ProfileLaneConsts& c,
+                                                                          const KnotLanes& k) {
+  SegmentLanes g;
+  g.mf = vcvt(k.m);
+  const F16 un = vadd(vmul(vcvt(vsrl16(k.qq)), c.code_a), c.code_b);
+  const F16 delta = vmul(vsub(un, k.u), vdiv(c.one, g.mf));
+  g.ua = vadd(k.u, vmul(c.half, delta));
+  g.ub = vsub(un, vmul(c.half, delta));
+  g.len = vmul(vsub(g.mf, c.one), c.step);
+  return g;
+}
+
 // Lane l: table entry idx[l] ∈ [0, 16) of the 16 lanes of `table`.
 VOS_AVX2 inline I16 vpick(I16 table, I16 idx, I16 seven) {
   I16 out;
@@ -720,29 +790,23 @@ constexpr std::uint32_t kProfileKeys = 64;
 // Lanes past their ray or terminated compose (0, 0, 0, α = 0), an exact no-op. Lanes read
 // knots beyond their own ray (masked), so a group whose reads could pass the store's end goes
 // through the portable kernel, as do the < 16 rays left at the end of a window.
+// The lane types of both profile kernels: 16 lanes, two AVX2 registers.
+using F = F16;
+using I = I16;
+constexpr int L = 16;
 constexpr std::uint64_t kProfileSortAbove = 8;
 constexpr std::uint64_t kThinShare = 50;
 
 template <bool Shading> VOS_AVX2 std::size_t profile_rays_avx2(const ProfileJob& j, std::size_t r0, std::size_t r1,
                                                                std::uint64_t& s, ChunkStats& cs) {
-  using F = F16;
-  using I = I16;
-  constexpr int L = 16;
   const ProfileTables& tab = *j.tab;
-  const ProfilePoint* point = tab.point.data();
   const ProfileRow* row = tab.row.data();
-  const F one = vset(1.0f), zero = vset(0.0f), half = vset(0.5f);
-  const F stop = vset(j.set.stop_t);
-  const F code_a = vset(tab.code_a), code_b = vset(tab.code_b);
-  const F step = vset(tab.step_mm), inv_w = vset(tab.inv_w);
-  const F thick_depth = vset(kMaxPieceDepth);
-  const I zero_i = viset(0), one_i = viset(1), two_i = viset(2), low16 = viset(0xffff);
-  const I last_entry = viset(tab.n - 1);
+  const ProfileLaneConsts c(tab, j.set);
+  const I zero_i = viset(0);
   GroupStats stats(cs);
   alignas(32) std::uint32_t first[L];
-  alignas(32) std::int32_t e_idx[L], counts_l[L];
+  alignas(32) std::int32_t counts_l[L];
   alignas(32) float lane_pr[L], lane_pg[L], lane_pb[L], lane_a[L];
-  const float* pp[L];
   std::uint32_t start[kProfileWindow], order[kProfileWindow], bucket[4][kProfileKeys];
   std::uint32_t lane_ray[L];
   bool sort = false;
@@ -773,9 +837,9 @@ template <bool Shading> VOS_AVX2 std::size_t profile_rays_avx2(const ProfileJob&
         ++bucket[x & 3][std::min<std::uint32_t>(counts[x], kProfileKeys - 1)];
       }
       for (std::uint32_t key = 0, at = 0; key < kProfileKeys; ++key)
-        for (int c = 0; c < 4; ++c) {
-          const std::uint32_t n = bucket[c][key];
-          bucket[c][key] = at;
+        for (int copy = 0; copy < 4; ++copy) {
+          const std::uint32_t n = bucket[copy][key];
+          bucket[copy][key] = at;
           at += n;
         }
       for (std::size_t x = 0; x < wn; ++x)
@@ -801,47 +865,26 @@ template <bool Shading> VOS_AVX2 std::size_t profile_rays_avx2(const ProfileJob&
         continue;
       }
       const I n = viload(counts_l);
-      F r = zero, g = zero, b = zero, t = one;
+      F r = c.zero, g = c.zero, b = c.zero, t = c.one;
       I composed = zero_i;
       for (int i = 0; i < int(max_n); ++i) {
         const I iv = viset(i);
-        const F act = vand(vtof(vigt(n, iv)), vgt(t, stop));
+        const F act = vand(vtof(vigt(n, iv)), vgt(t, c.stop));
         if (vnone(act)) break;
         slots += L;
         filled += unsigned(__builtin_popcount(unsigned(vmask(act))));
         const std::uint64_t base = sw + std::uint64_t(i);
-        const std::uint16_t* q = j.q + base;
-        const std::uint8_t* st = j.steps + base;
-        // m = steps[i], or 1 for a ray's last knot (i + 1 = n).
-        const I last = vigt(viadd(iv, one_i), visub(n, one_i));
-        const I m = viblend(vlanes8(st, first), one_i, last);
-        // Knot i and i + 1 of each lane in one 32-bit load (little-endian: knot i in the low half).
-        const I qq = vpairs(q, first);
-        const F u = vadd(vmul(vcvt(viand(qq, low16)), code_a), code_b);
-        vistore(e_idx, ventry(u, last_entry));
-        for (int l = 0; l < L; ++l) pp[l] = &point[e_idx[l]].pr;
         // 1. the knot's point sample
-        F pr, pg, pb, pa;
-        vquads(pp, 0, pr, pg, pb, pa);
-        if constexpr (Shading) {
-          F cr, cg, cb, unused;
-          vquads(pp, 4, cr, cg, cb, unused);
-          const I code = vlanes8(j.shade + base, first);
-          const F d = vtable(tab.shade.diffuse, code), sp = vtable(tab.shade.specular, code);
-          pr = vmul(vadd(vmul(cr, d), sp), pa);
-          pg = vmul(vadd(vmul(cg, d), sp), pa);
-          pb = vmul(vadd(vmul(cb, d), sp), pa);
-        }
+        const KnotLanes k =
+            knot_lanes<Shading>(c, tab, j.q + base, j.steps + base, Shading ? j.shade + base : nullptr, first, iv, n);
+        const I m = k.m;
+        F pr = k.pr, pg = k.pg, pb = k.pb, pa = k.pa;
         // 2. the segment of the dropped samples, where m ≥ 2 and the knot is not opaque
-        const F seg = vand(act, vand(vtof(vigt(m, one_i)), vlt(pa, one)));
+        const F seg = vand(act, vand(vtof(vigt(m, c.one_i)), vlt(pa, c.one)));
         if (!vnone(seg)) {
-          const F mf = vcvt(m);
-          const F un = vadd(vmul(vcvt(vsrl16(qq)), code_a), code_b);
-          const F delta = vmul(vsub(un, u), vdiv(one, mf));
-          const F ua = vadd(u, vmul(half, delta));
-          const F ub = vsub(un, vmul(half, delta));
-          const F len = vmul(vsub(mf, one), step);
-          const Piece16 pc = vpiece(row, ua, ub, vmul(len, inv_w), last_entry);
+          const SegmentLanes sgm = segment_lanes(c, k);
+          const F ua = sgm.ua, ub = sgm.ub, len = sgm.len;
+          const Piece16 pc = vpiece(row, ua, ub, vmul(len, c.inv_w), c.last_entry);
           const F depth = pc.depth;
           F sr = pc.r, sg = pc.g, sb = pc.b;
           if constexpr (Shading) {
@@ -852,14 +895,14 @@ template <bool Shading> VOS_AVX2 std::size_t profile_rays_avx2(const ProfileJob&
             sb = vadd(vmul(sb, d), sp);
           }
           const F as = vome(depth);
-          const F use = vand(seg, vgt(as, zero));
-          const F tp = vsub(one, pa);
+          const F use = vand(seg, vgt(as, c.zero));
+          const F tp = vsub(c.one, pa);
           pr = vblend(pr, vadd(pr, vmul(tp, vmul(sr, as))), use);
           pg = vblend(pg, vadd(pg, vmul(tp, vmul(sg, as))), use);
           pb = vblend(pb, vadd(pb, vmul(tp, vmul(sb, as))), use);
-          pa = vblend(pa, vsub(one, vmul(tp, vsub(one, as))), use);
+          pa = vblend(pa, vsub(c.one, vmul(tp, vsub(c.one, as))), use);
           // Thick segments (m ≥ 3): the definition cuts them into pieces; recompute those lanes.
-          const F thick = vand(vand(seg, vgt(depth, thick_depth)), vtof(vigt(m, two_i)));
+          const F thick = vand(vand(seg, vgt(depth, c.thick_depth)), vtof(vigt(m, c.two_i)));
           if (const int lanes = vmask(thick)) {
             thick_lanes += unsigned(__builtin_popcount(unsigned(lanes)));
             vstore(lane_pr, pr);
@@ -886,7 +929,7 @@ template <bool Shading> VOS_AVX2 std::size_t profile_rays_avx2(const ProfileJob&
         r = vadd(r, vmul(t, vand(pr, act)));
         g = vadd(g, vmul(t, vand(pg, act)));
         b = vadd(b, vmul(t, vand(pb, act)));
-        t = vmul(t, vsub(one, vand(pa, act)));
+        t = vmul(t, vsub(c.one, vand(pa, act)));
         composed = visub(composed, vtoi(act));  // active lanes are −1
       }
       for (int h = 0; h < 2; ++h) {  // resolve and store each register's 8 rays
@@ -933,19 +976,10 @@ template <bool Shading> VOS_AVX2 std::size_t profile_rays_avx2(const ProfileJob&
 // samples go through the portable kernel.
 template <bool Shading> VOS_AVX2 void profile_pieces_avx2(const ProfileJob& j, std::size_t r0, std::size_t r1,
                                                           std::uint64_t s, std::uint64_t s_end, ChunkStats& cs) {
-  using F = F16;
-  using I = I16;
-  constexpr int L = 16;
   const ProfileTables& tab = *j.tab;
-  const ProfilePoint* point = tab.point.data();
   const ProfileRow* row = tab.row.data();
-  const F one = vset(1.0f), zero = vset(0.0f), half = vset(0.5f);
-  const F stop = vset(j.set.stop_t);
-  const F code_a = vset(tab.code_a), code_b = vset(tab.code_b);
-  const F step = vset(tab.step_mm), inv_w = vset(tab.inv_w);
-  const F thick_depth = vset(kMaxPieceDepth);
-  const I one_i = viset(1), two_i = viset(2), low16 = viset(0xffff), seven_i = viset(7);
-  const I last_entry = viset(tab.n - 1);
+  const ProfileLaneConsts c(tab, j.set);
+  const I seven_i = viset(7);
   // Lane l's current knot is sample base + pos[l] (the range holds < 2^31 samples and rays:
   // compose_profile_chunk()); the vector `at` holds the same offsets, `ray` the lanes' rays
   // (relative to r0), `n` their knot counts and `iv` the knots composed so far.
@@ -962,16 +996,15 @@ template <bool Shading> VOS_AVX2 void profile_pieces_avx2(const ProfileJob& j, s
   alignas(32) std::uint32_t pos_buf[2][L];
   std::uint32_t* pos = pos_buf[0];       // this step's knots
   std::uint32_t* pos_next = pos_buf[1];  // the next step's
-  alignas(32) std::int32_t e_idx[L], lane_ray[L], cnt[L], excl[L];
+  alignas(32) std::int32_t lane_ray[L], cnt[L], excl[L];
   alignas(32) glm::u8vec4 lane_px[L];
-  const float* pp[L];
   std::size_t next = r0;  // the next ray to hand out, its knots from sample base + s_rel
   std::uint32_t s_rel = 0;
   int held = 0;  // lanes holding a ray not yet resolved
   GroupStats stats(cs);
   const I lane_bit = {{_mm256_setr_epi32(1, 2, 4, 8, 16, 32, 64, 128),
                        _mm256_setr_epi32(256, 512, 1024, 2048, 4096, 8192, 16384, 32768)}};
-  F r = zero, g = zero, b = zero, t = one;
+  F r = c.zero, g = c.zero, b = c.zero, t = c.one;
   I iv = viset(0), n = viset(0), at = viset(0), ray = viset(0);
   // Lanes cutting a thick segment into pieces (pmode): the knot's accumulation so far, the
   // next piece j of n, the segment's start value, a piece's value span and linv. Kept in
@@ -983,7 +1016,7 @@ template <bool Shading> VOS_AVX2 void profile_pieces_avx2(const ProfileJob& j, s
   } pst = {};
   int pbits = 0;
   int idle = 0xffff;  // lanes whose ray is done (or that have none)
-  F act = zero;
+  F act = c.zero;
   for (;;) {
     // Lanes that are done: resolve their rays (pack_group_avx2(), as resolve_ray() and
     // to_rgba8()) and hand them the next rays.
@@ -1009,7 +1042,7 @@ template <bool Shading> VOS_AVX2 void profile_pieces_avx2(const ProfileJob& j, s
       r = vandnot(reset, r);
       g = vandnot(reset, g);
       b = vandnot(reset, b);
-      t = vblend(t, one, reset);
+      t = vblend(t, c.one, reset);
       iv = vtoi(vandnot(reset, vtof(iv)));
       // Rays next … next + 15: counts and first samples; idle lane of rank k (idle lanes
       // before it) takes ray next + k, if there is one; the others keep n = 0 at sample 0
@@ -1023,25 +1056,25 @@ template <bool Shading> VOS_AVX2 void profile_pieces_avx2(const ProfileJob& j, s
       } else {
         for (int k = 0; k < L; ++k) cnt[k] = next + std::size_t(k) < r_end ? j.counts[next + std::size_t(k)] : 0;
       }
-      const I c = viload(cnt);
-      const __m256i lo_incl = prefix_sum8_avx2(c.h[0]);
+      const I cv = viload(cnt);
+      const __m256i lo_incl = prefix_sum8_avx2(cv.h[0]);
       const __m256i hi_incl =
-          _mm256_add_epi32(prefix_sum8_avx2(c.h[1]), _mm256_permutevar8x32_epi32(lo_incl, _mm256_set1_epi32(7)));
-      const I ex = visub(I{{lo_incl, hi_incl}}, c);
+          _mm256_add_epi32(prefix_sum8_avx2(cv.h[1]), _mm256_permutevar8x32_epi32(lo_incl, _mm256_set1_epi32(7)));
+      const I ex = visub(I{{lo_incl, hi_incl}}, cv);
       vistore(excl, ex);
       const I rank = {{_mm256_cvtepu8_epi32(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(kRank8.r[idle & 0xff]))),
                        _mm256_add_epi32(
                            _mm256_cvtepu8_epi32(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(kRank8.r[idle >> 8]))),
                            _mm256_set1_epi32(__builtin_popcount(unsigned(idle & 0xff))))}};
       const I assign = viand(idle_m, vigt(viset(avail), rank));
-      n = viblend(n, viand(vpick(c, rank, seven_i), assign), idle_m);
+      n = viblend(n, viand(vpick(cv, rank, seven_i), assign), idle_m);
       at = viblend(at, viand(viadd(viset(int(s_rel)), vpick(ex, rank, seven_i)), assign), idle_m);
       ray = viblend(ray, viadd(viset(int(next - r0)), rank), assign);
       held = (held & ~idle) | vmask(vtof(assign));
       if (avail > 0) s_rel += std::uint32_t(excl[avail - 1] + cnt[avail - 1]);
       next += std::size_t(avail);
       vistore(reinterpret_cast<std::int32_t*>(pos), at);
-      act = vand(vtof(vigt(n, iv)), vgt(t, stop));
+      act = vand(vtof(vigt(n, iv)), vgt(t, c.stop));
       if (vnone(act)) {
         if (held) {  // every ray handed out was empty: resolve them, hand out more
           idle = 0xffff;
@@ -1050,33 +1083,17 @@ template <bool Shading> VOS_AVX2 void profile_pieces_avx2(const ProfileJob& j, s
         break;  // no ray left
       }
     }
-    // m = steps[i], or 1 for a ray's last knot (i + 1 = n).
-    const I last = vigt(viadd(iv, one_i), visub(n, one_i));
-    const I m = viblend(vlanes8(steps, pos), one_i, last);
-    // Knot i and i + 1 of each lane in one 32-bit load (little-endian: knot i in the low half).
-    const I qq = vpairs(q, pos);
-    const F u = vadd(vmul(vcvt(viand(qq, low16)), code_a), code_b);
-    vistore(e_idx, ventry(u, last_entry));
-    for (int l = 0; l < L; ++l) pp[l] = &point[e_idx[l]].pr;
     // 1. the knot's point sample
-    F pr, pg, pb, pa;
-    vquads(pp, 0, pr, pg, pb, pa);
-    if constexpr (Shading) {
-      F cr, cg, cb, unused;
-      vquads(pp, 4, cr, cg, cb, unused);
-      const I code = vlanes8(shade, pos);
-      const F d = vtable(tab.shade.diffuse, code), sp = vtable(tab.shade.specular, code);
-      pr = vmul(vadd(vmul(cr, d), sp), pa);
-      pg = vmul(vadd(vmul(cg, d), sp), pa);
-      pb = vmul(vadd(vmul(cb, d), sp), pa);
-    }
+    const KnotLanes k = knot_lanes<Shading>(c, tab, q, steps, shade, pos, iv, n);
+    const I m = k.m;
+    const F pr = k.pr, pg = k.pg, pb = k.pb, pa = k.pa;
     // 2. the segment of the dropped samples, where m ≥ 2 and the knot is not opaque. A lane
     // at a new knot (not in pmode) composites its point sample and, unless the segment is
     // thick, the segment as one piece; a thick segment puts the lane in pmode: from the next
     // step on it adds one piece per step to its knot's own accumulation (kr, kg, kb, ka, from
     // the point sample on), as knot_contribution()'s loop does, and composites that when the
     // pieces are done or the knot is opaque. So a lane with many pieces holds up no other.
-    const F pmode = pbits ? vload(pst.mode) : zero;
+    const F pmode = pbits ? vload(pst.mode) : c.zero;
     const F fresh = vandnot(pmode, act);
     // Lanes at a new knot move on to the next (knots counted as they start: a thick one is
     // composited later, a terminating lane's position is not read again). This depends on
@@ -1084,25 +1101,21 @@ template <bool Shading> VOS_AVX2 void profile_pieces_avx2(const ProfileJob& j, s
     iv = visub(iv, vtoi(fresh));  // −1 per lane
     at = visub(at, vtoi(fresh));
     vistore(reinterpret_cast<std::int32_t*>(pos_next), at);
-    const F seg = vand(fresh, vand(vtof(vigt(m, one_i)), vlt(pa, one)));
+    const F seg = vand(fresh, vand(vtof(vigt(m, c.one_i)), vlt(pa, c.one)));
     F cr = pr, cg = pg, cb = pb, ca = pa;  // what the lanes composite this step …
     F comp = fresh;                        // … if their knot is done
     if (pbits || !vnone(seg)) {
-      const F mf = vcvt(m);
-      const F un = vadd(vmul(vcvt(vsrl16(qq)), code_a), code_b);
-      const F delta = vmul(vsub(un, u), vdiv(one, mf));
-      const F ua = vadd(u, vmul(half, delta));
-      const F ub = vsub(un, vmul(half, delta));
-      const F len = vmul(vsub(mf, one), step);
-      F lo = ua, hi = ub, linv = vmul(len, inv_w);
+      const SegmentLanes sgm = segment_lanes(c, k);
+      const F mf = sgm.mf, ua = sgm.ua, ub = sgm.ub, len = sgm.len;
+      F lo = ua, hi = ub, linv = vmul(len, c.inv_w);
       if (pbits) {  // piece j of [ua, ua + n·du]
         const F pua = vload(pst.ua), pdu = vload(pst.du);
         const I pj = viload(pst.j);
         lo = vblend(lo, vadd(pua, vmul(pdu, vcvt(pj))), pmode);
-        hi = vblend(hi, vadd(pua, vmul(pdu, vcvt(viadd(pj, one_i)))), pmode);
+        hi = vblend(hi, vadd(pua, vmul(pdu, vcvt(viadd(pj, c.one_i)))), pmode);
         linv = vblend(linv, vload(pst.linv), pmode);
       }
-      const Piece16 pc = vpiece(row, lo, hi, linv, last_entry);
+      const Piece16 pc = vpiece(row, lo, hi, linv, c.last_entry);
       F sr = pc.r, sg = pc.g, sb = pc.b;
       I mid_code = viset(0);  // the shade code of the dropped samples (pmode: saved, pos has moved on)
       if constexpr (Shading) {
@@ -1115,24 +1128,24 @@ template <bool Shading> VOS_AVX2 void profile_pieces_avx2(const ProfileJob& j, s
       }
       const F as = vome(pc.depth);
       // Thick segments (m ≥ 3) are cut into pieces.
-      const F thick = vand(vand(seg, vgt(pc.depth, thick_depth)), vtof(vigt(m, two_i)));
-      const F whole = vandnot(thick, vand(seg, vgt(as, zero)));
-      const F tp = vsub(one, pa);
+      const F thick = vand(vand(seg, vgt(pc.depth, c.thick_depth)), vtof(vigt(m, c.two_i)));
+      const F whole = vandnot(thick, vand(seg, vgt(as, c.zero)));
+      const F tp = vsub(c.one, pa);
       cr = vblend(cr, vadd(pr, vmul(tp, vmul(sr, as))), whole);
       cg = vblend(cg, vadd(pg, vmul(tp, vmul(sg, as))), whole);
       cb = vblend(cb, vadd(pb, vmul(tp, vmul(sb, as))), whole);
-      ca = vblend(ca, vsub(one, vmul(tp, vsub(one, as))), whole);
+      ca = vblend(ca, vsub(c.one, vmul(tp, vsub(c.one, as))), whole);
       F next_mode = pmode;
       if (pbits) {
-        const F use = vand(pmode, vgt(as, zero));
+        const F use = vand(pmode, vgt(as, c.zero));
         F kr = vload(pst.kr), kg = vload(pst.kg), kb = vload(pst.kb), ka = vload(pst.ka);
-        const F tk = vsub(one, ka);
+        const F tk = vsub(c.one, ka);
         kr = vblend(kr, vadd(kr, vmul(tk, vmul(sr, as))), use);
         kg = vblend(kg, vadd(kg, vmul(tk, vmul(sg, as))), use);
         kb = vblend(kb, vadd(kb, vmul(tk, vmul(sb, as))), use);
-        ka = vblend(ka, vsub(one, vmul(tk, vsub(one, as))), use);
+        ka = vblend(ka, vsub(c.one, vmul(tk, vsub(c.one, as))), use);
         const I pj = visub(viload(pst.j), vtoi(pmode));
-        const F fin = vandnot(vand(vtof(vigt(viload(pst.n), pj)), vlt(ka, one)), pmode);
+        const F fin = vandnot(vand(vtof(vigt(viload(pst.n), pj)), vlt(ka, c.one)), pmode);
         cr = vblend(cr, kr, fin);
         cg = vblend(cg, kg, fin);
         cb = vblend(cb, kb, fin);
@@ -1146,14 +1159,14 @@ template <bool Shading> VOS_AVX2 void profile_pieces_avx2(const ProfileJob& j, s
         vistore(pst.j, pj);
       }
       if (!vnone(thick)) {  // N = min(m − 1, ⌈D / kMaxPieceDepth⌉) pieces of equal value span
-        const F pf = vmin(vsub(mf, one), vceil(vdiv(pc.depth, thick_depth)));
+        const F pf = vmin(vsub(mf, c.one), vceil(vdiv(pc.depth, c.thick_depth)));
         const I th = vtoi(thick);
         vistore(pst.n, viblend(viload(pst.n), vcvtt(pf), th));
         vistore(pst.j, viblend(viload(pst.j), viset(0), th));
         if constexpr (Shading) vistore(pst.code, viblend(viload(pst.code), mid_code, th));
         vstore(pst.ua, vblend(vload(pst.ua), ua, thick));
         vstore(pst.du, vblend(vload(pst.du), vdiv(vsub(ub, ua), pf), thick));
-        vstore(pst.linv, vblend(vload(pst.linv), vmul(vdiv(len, pf), inv_w), thick));
+        vstore(pst.linv, vblend(vload(pst.linv), vmul(vdiv(len, pf), c.inv_w), thick));
         vstore(pst.kr, vblend(vload(pst.kr), pr, thick));
         vstore(pst.kg, vblend(vload(pst.kg), pg, thick));
         vstore(pst.kb, vblend(vload(pst.kb), pb, thick));
@@ -1170,9 +1183,9 @@ template <bool Shading> VOS_AVX2 void profile_pieces_avx2(const ProfileJob& j, s
     r = vadd(r, vmul(t, vand(cr, comp)));
     g = vadd(g, vmul(t, vand(cg, comp)));
     b = vadd(b, vmul(t, vand(cb, comp)));
-    t = vmul(t, vsub(one, vand(ca, comp)));
+    t = vmul(t, vsub(c.one, vand(ca, comp)));
     std::swap(pos, pos_next);
-    act = vand(vor(vtof(vigt(n, iv)), pbits ? vload(pst.mode) : zero), vgt(t, stop));
+    act = vand(vor(vtof(vigt(n, iv)), pbits ? vload(pst.mode) : c.zero), vgt(t, c.stop));
     idle = ~vmask(act) & 0xffff;
   }
   stats.flush();
