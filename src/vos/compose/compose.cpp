@@ -774,26 +774,26 @@ constexpr RankTable kRank8 = make_rank_table();
 constexpr std::size_t kProfileWindow = 512;
 constexpr std::uint32_t kProfileKeys = 64;
 
+// The lane types of both profile kernels: 16 lanes, two AVX2 registers.
+using F = F16;
+using I = I16;
+constexpr int L = 16;
+
 // Profile AVX2 kernel for thin segments (Intensity mode): 16 rays in lockstep (two AVX2
 // registers, F16/I16), one knot of every lane per step — knot_contribution() (profile_ray.h)
 // spelled out on the lanes with the same float operations in the same order, so every lane
-// gets the bits the portable kernel gets. Profile rays vary in length (on the stent 84k 8×8, 8 consecutive rays
-// fill 55 % of their lockstep slots), so the rays of a window of kProfileWindow may first be
-// ordered by knot count (a counting sort, keys capped at kProfileKeys − 1; see below when) and
-// the groups taken in that order; each lane's pixel is stored at its own ray. Table rows are
-// fetched as 16-byte quads and transposed (load_quads). An optically thick segment (cut into
-// pieces by the definition) is rare with soft-tissue TFs (0.9 % of the composed knots on the
-// stent 84k 8×8 with ct-soft-tissue); its lane is recomputed by knot_contribution() itself.
-// Once a window's thick lanes exceed 1/kThinShare of its composed knots (bone TFs: 67 % on
+// gets the bits the portable kernel gets. Profile rays vary in length (on the stent 84k 8×8,
+// 8 consecutive rays fill 55 % of their lockstep slots), so the rays of a window of
+// kProfileWindow may first be ordered by knot count (a counting sort, keys capped at kProfileKeys − 1; see below when)
+// and the groups taken in that order; each lane's pixel is stored at its own ray. Table rows are fetched as 16-byte
+// quads and transposed (load_quads). An optically thick segment (cut into pieces by the definition) is rare with
+// soft-tissue TFs (0.9 % of the composed knots on the stent 84k 8×8 with ct-soft-tissue); its lane is recomputed by
+// knot_contribution() itself. Once a window's thick lanes exceed 1/kThinShare of its composed knots (bone TFs: 67 % on
 // the tooth, 7 % on the chest with ct-soft-tissue) the kernel stops after that window and
 // returns the next ray: the rest of the range goes to profile_pieces_avx2().
 // Lanes past their ray or terminated compose (0, 0, 0, α = 0), an exact no-op. Lanes read
 // knots beyond their own ray (masked), so a group whose reads could pass the store's end goes
 // through the portable kernel, as do the < 16 rays left at the end of a window.
-// The lane types of both profile kernels: 16 lanes, two AVX2 registers.
-using F = F16;
-using I = I16;
-constexpr int L = 16;
 constexpr std::uint64_t kProfileSortAbove = 8;
 constexpr std::uint64_t kThinShare = 50;
 
@@ -982,7 +982,8 @@ template <bool Shading> VOS_AVX2 void profile_pieces_avx2(const ProfileJob& j, s
   const I seven_i = viset(7);
   // Lane l's current knot is sample base + pos[l] (the range holds < 2^31 samples and rays:
   // compose_profile_chunk()); the vector `at` holds the same offsets, `ray` the lanes' rays
-  // (relative to r0), `n` their knot counts and `iv` the knots composed so far.
+  // (relative to r0), `n` their knot counts and `iv` the knots begun so far (a thick knot
+  // counts from its first piece on).
   const std::uint64_t base = s;
   const std::uint16_t* q = j.q + base;
   const std::uint8_t* steps = j.steps + base;
@@ -1007,9 +1008,9 @@ template <bool Shading> VOS_AVX2 void profile_pieces_avx2(const ProfileJob& j, s
   F r = c.zero, g = c.zero, b = c.zero, t = c.one;
   I iv = viset(0), n = viset(0), at = viset(0), ray = viset(0);
   // Lanes cutting a thick segment into pieces (pmode): the knot's accumulation so far, the
-  // next piece j of n, the segment's start value, a piece's value span and linv. Kept in
-  // memory (lanes are rarely in pmode on thin TFs: no registers held for it), pmode also as
-  // the bit mask pbits.
+  // next piece j of n, the segment's start value, a piece's value span and linv, the shade
+  // code of the dropped samples. Kept in memory and read only while some lane is in pmode
+  // (pbits, the mode as a bit mask), so that the step holds no registers for it.
   struct alignas(32) {
     float mode[L], kr[L], kg[L], kb[L], ka[L], ua[L], du[L], linv[L];
     std::int32_t j[L], n[L], code[L];
@@ -1087,12 +1088,9 @@ template <bool Shading> VOS_AVX2 void profile_pieces_avx2(const ProfileJob& j, s
     const KnotLanes k = knot_lanes<Shading>(c, tab, q, steps, shade, pos, iv, n);
     const I m = k.m;
     const F pr = k.pr, pg = k.pg, pb = k.pb, pa = k.pa;
-    // 2. the segment of the dropped samples, where m ≥ 2 and the knot is not opaque. A lane
-    // at a new knot (not in pmode) composites its point sample and, unless the segment is
-    // thick, the segment as one piece; a thick segment puts the lane in pmode: from the next
-    // step on it adds one piece per step to its knot's own accumulation (kr, kg, kb, ka, from
-    // the point sample on), as knot_contribution()'s loop does, and composites that when the
-    // pieces are done or the knot is opaque. So a lane with many pieces holds up no other.
+    // 2. the segment of the dropped samples, where m ≥ 2 and the knot is not opaque: a lane at
+    // a new knot (fresh) composites its point sample and, unless the segment is thick, the
+    // segment as one piece; a thick segment puts the lane in pmode (see the kernel's comment).
     const F pmode = pbits ? vload(pst.mode) : c.zero;
     const F fresh = vandnot(pmode, act);
     // Lanes at a new knot move on to the next (knots counted as they start: a thick one is

@@ -111,7 +111,8 @@ TEST(ProfileRay, KernelsAgreeBitForBit) {
     expect_kernels_agree(m.samples, tf, std::string("fruit model, no termination, ") + preset);
   }
   for (std::uint32_t k : {1u, 3u, 8u, 13u}) {
-    // ≥ 1024 rays for k ≥ 8, so that the AVX2 kernel changes how it hands out rays in a chunk.
+    // ≥ 1024 rays for k ≥ 8, so that a chunk passes a window of 512 rays and the thin AVX2
+    // kernel can hand the rest over to the piece kernel.
     const SampleStore st = random_profile_store(40 + k, 150, k, 70);
     TransferFunction tf;
     tf.color = {{-1000, {0.1f, 0.3f, 0.9f}}, {0, {0.9f, 0.4f, 0.1f}}, {3000, {1.0f, 1.0f, 0.9f}}};
