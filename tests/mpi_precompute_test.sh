@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # CTest test (built with -DVOS_WITH_MPI=ON): `mpirun -np 2 vos precompute` writes a model
-# byte-identical to the single-process one, leaves no part files behind, and a failure on
+# byte-identical to the single-process one (paper and profile sampling), leaves no part files behind, and a failure on
 # the ranks (an iso value with no surface) ends every rank with exit status 1 and one
 # "vos: ..." line, writing nothing.
 #   mpi_precompute_test.sh MPIRUN VOS
@@ -13,7 +13,6 @@ trap 'rm -rf "$dir"' EXIT
 # test must pass on a 1-core machine too.
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 run_mpi() { "$mpirun" --oversubscribe -np 2 "$@"; }
-# MPI ranks cast paper samples (profile sampling, the default, is cast in one process).
 common=(precompute phantom:fruit --sampling paper --iso 60.5 --cones 4 --lines 4 --coarse 2000)
 
 "$vos" --quiet --threads 2 "${common[@]}" -o "$dir/single.vos" > "$dir/single.txt"
@@ -33,12 +32,11 @@ set -e
 if [[ $status -eq 0 ]]; then echo "a failing run exited 0"; cat "$dir/fail.txt"; exit 1; fi
 grep -q "^vos: " "$dir/fail.txt"
 if [[ -e "$dir/none.vos" ]] || ls "$dir" | grep -q part; then echo "output or parts left"; ls "$dir"; exit 1; fi
-# Profile sampling over ranks: refused by name on every rank, nothing written.
-set +e
-run_mpi "$vos" --quiet precompute phantom:fruit --iso 60.5 -o "$dir/profile.vos" > "$dir/profile.txt" 2>&1
-status=$?
-set -e
-if [[ $status -eq 0 ]]; then echo "profile sampling over MPI ranks exited 0"; exit 1; fi
-grep -q "^vos: --sampling: " "$dir/profile.txt"
-if [[ -e "$dir/profile.vos" ]]; then echo "output left"; exit 1; fi
+# Profile sampling (the default) over ranks, with a coarse level: the same bytes as one process.
+profile=(precompute phantom:fruit --iso 60.5 --cones 3 --lines 4 --coarse 2000)
+"$vos" --quiet --threads 2 "${profile[@]}" -o "$dir/psingle.vos" > /dev/null
+run_mpi "$vos" --quiet --threads 1 "${profile[@]}" -o "$dir/pmpi.vos" > /dev/null
+cmp "$dir/psingle.vos" "$dir/pmpi.vos"
+"$vos" --quiet info "$dir/pmpi.vos" | grep -q "sampling.*profile"
+if ls "$dir" | grep -q part; then echo "part files left behind"; ls "$dir"; exit 1; fi
 echo "mpi precompute: byte-identical to one process; failures end every rank"

@@ -23,6 +23,7 @@
 #include <unistd.h>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "cli_util.h"
@@ -69,10 +70,12 @@ double ms_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
-// Everything before the cast: the volume, its cast flags and the model's head.
+// Everything before the cast: the volume, its cast flags (paper sampling), what the blocks
+// are cast from and the model's head.
 struct Prepared {
   Volume volume;
   CastVolume cv;
+  std::optional<CastSource> source;  // refers to volume or cv: Prepared stays where it is
   VosModel head;
   PrecomputeTiming timing;
   double load_ms = 0;
@@ -92,28 +95,29 @@ std::unique_ptr<Prepared> prepare(const PrecomputeArgs& a) {
   }
   // The high-pass filter serves the paper's sampling only; profile sampling keeps every
   // lattice sample within its tolerance and needs no filter pass.
-  if (params.sampling == SamplingMode::Profile) {  // run_local() runs the whole pipeline
-    p->head.source_name = std::filesystem::path(a.input).filename().string();
-    if (p->head.source_name.empty()) p->head.source_name = a.input;
-    return p;
+  const bool paper = params.sampling == SamplingMode::Paper;
+  if (paper) {
+    t = clock::now();
+    {
+      const Activity step("filter");
+      p->cv = prepare_cast(p->volume, params);
+    }
+    p->timing.filter_ms = ms_since(t);
   }
-  t = clock::now();
-  {
-    const Activity step("filter");
-    p->cv = prepare_cast(p->volume, params);
-  }
-  p->timing.filter_ms = ms_since(t);
   try {
+    if (paper) p->source.emplace(p->cv);
+    else p->source.emplace(p->volume, params);
     p->head = precompute_head(p->volume, params, &p->timing);
   } catch (const Error& e) {
     // Name the input: "scan.nii: --iso: no surface at iso ..."
     throw Error(a.input, flag_message(e));
   }
   VosModel& head = p->head;
-  head.params.threshold_lo = p->cv.params.threshold_lo;  // resolved percentiles
-  head.params.threshold_hi = p->cv.params.threshold_hi;
-  head.samples.intensity_offset = p->cv.intensity_offset;
-  head.samples.intensity_scale = p->cv.intensity_scale;
+  if (paper) {
+    head.params.threshold_lo = p->cv.params.threshold_lo;  // resolved percentiles
+    head.params.threshold_hi = p->cv.params.threshold_hi;
+  }
+  p->source->store_header(head.samples);
   head.source_name = std::filesystem::path(a.input).filename().string();
   if (head.source_name.empty()) head.source_name = a.input;
   record_source(head, a.input, *a.raw);  // so reference/evaluate/dvr MODEL find the volume
@@ -183,7 +187,7 @@ void print_summary(const PrecomputeArgs& a, const Prepared& p, const StreamOptio
       "output      %s (%.2f MiB, %.2f of the store%s); %s\n", a.output.c_str(), double(file_size) / (1024.0 * 1024.0),
       store_bytes > 0 ? double(file_size) / store_bytes : 0.0,
       so.coarse_vertices ? (", coarse level of " + std::to_string(so.coarse_vertices) + " vertices").c_str() : "",
-      paper ? "the store was streamed, never whole in memory" : "profile store cast in memory, then written");
+      "the store was streamed, never whole in memory");
   if (!verbose()) return;  // timings with --verbose only (global_flags.h)
   const double cast_s = tm.cast_ms / 1000.0;
   if (ranks > 1) std::printf("timing ms   (rank 0 of %d MPI ranks, %d threads each)\n", ranks, active_threads());
@@ -214,30 +218,8 @@ void run_local(const PrecomputeArgs& a) {
   check_args(a);
   std::unique_ptr<Prepared> p = prepare(a);
   StreamOptions so;
-  if (a.params.sampling == SamplingMode::Profile) {
-    // Profile sampling is cast in memory (previs/profile_cast.h) and saved whole; no coarse
-    // level (the streamed, coarse-level writer casts paper samples only).
-    const auto t = clock::now();
-    VosModel m;
-    try {
-      m = precompute(p->volume, a.params, &p->timing);
-    } catch (const Error& e) {
-      throw Error(a.input, flag_message(e));
-    }
-    m.source_name = p->head.source_name;
-    record_source(m, a.input, *a.raw);  // so reference/evaluate/dvr MODEL find the volume
-    {
-      const Activity step("write " + a.output);
-      save_model(m, a.output);
-    }
-    p->timing.cast_ms = ms_since(t) - p->timing.surface_ms - p->timing.simplify_ms - p->timing.lines_ms;  // + write
-    const std::uint64_t samples = m.samples.sample_total();
-    p->head = std::move(m);
-    print_summary(a, *p, so, samples, ms_since(t_all), 1);
-    return;
-  }
   so.coarse_vertices = coarse_vertices(a.coarse, p->head.mesh.vertex_count());
-  const std::uint64_t samples = precompute_to_file(p->cv, p->head, a.output, so, &p->timing);
+  const std::uint64_t samples = precompute_to_file(*p->source, p->head, a.output, so, &p->timing);
   print_summary(a, *p, so, samples, ms_since(t_all), 1);
 }
 
@@ -249,8 +231,6 @@ void run_local(const PrecomputeArgs& a) {
 void run_distributed(const PrecomputeArgs& a, const MpiWorld& w) {
   using clock = std::chrono::steady_clock;
   const auto t_all = clock::now();
-  if (a.params.sampling == SamplingMode::Profile)  // every rank sees the same flags: all stop here
-    throw Error("--sampling", "MPI ranks cast paper samples only; give --sampling paper or run one process");
   if (w.rank() != 0) set_progress_enabled(false);
   const std::uint64_t job = w.broadcast(std::uint64_t(::getpid()));
   auto part = [&](int r) {
@@ -268,8 +248,8 @@ void run_distributed(const PrecomputeArgs& a, const MpiWorld& w) {
     const auto b0 = std::uint32_t(std::uint64_t(nb) * std::uint64_t(w.rank()) / std::uint64_t(w.size()));
     const auto b1 = std::uint32_t(std::uint64_t(nb) * std::uint64_t(w.rank() + 1) / std::uint64_t(w.size()));
     const auto t = clock::now();
-    cast_part(p->cv, p->head, b0, b1, part(w.rank()), so, &p->timing.cast);
-    if (w.rank() == 0 && so.coarse_vertices) coarse = cast_coarse_level(p->cv, p->head, so.coarse_vertices);
+    cast_part(*p->source, p->head, b0, b1, part(w.rank()), so, &p->timing.cast);
+    if (w.rank() == 0 && so.coarse_vertices) coarse = cast_coarse_level(*p->source, p->head, so.coarse_vertices);
     p->timing.cast_ms = ms_since(t);
   } catch (...) {
     failure = std::current_exception();

@@ -80,6 +80,20 @@ std::vector<const StoreArray*> present_arrays(const SampleStore& s) {
   return out;
 }
 
+std::vector<const StoreArray*> layout_arrays(SampleLayout layout, bool shading) {
+  std::vector<const StoreArray*> out;
+  const bool profile = layout == SampleLayout::Profile;
+  for (const StoreArray& a : table()) {
+    const std::uint32_t t = a.tag;
+    const bool present =
+        t == section_tag("RCNT") || t == section_tag("SINT") ||
+        (profile ? t == section_tag("SSTP") || (shading && (t == section_tag("SSHD") || t == section_tag("SSHM")))
+                 : t == section_tag("RLEN") || t == section_tag("SPOS"));
+    if (present) out.push_back(&a);
+  }
+  return out;
+}
+
 std::vector<std::byte> encode_block(const SampleStore& s, const std::vector<const StoreArray*>& arrays,
                                     std::uint32_t v0, std::uint32_t v1, CodecWorkspace* workspace) {
   const std::uint64_t k = s.lines_per_vertex;

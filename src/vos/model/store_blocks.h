@@ -59,6 +59,11 @@ const StoreArray* find_store_array(std::uint32_t tag);
 // one element per ray; a per-sample array when it has one element per sample, or — for a
 // store without samples, where sizes cannot tell — when it is in the default layout.
 std::vector<const StoreArray*> present_arrays(const SampleStore& s);
+// The arrays every store of `layout` holds (present_arrays() of such a store with samples):
+// ray counts, and ray lengths, intensities and positions (Voxels) or intensities and steps
+// (Profile, plus the two shade arrays when `shading`). What a writer of blocks that are cast
+// one by one uses, since a block without samples cannot tell its layout.
+std::vector<const StoreArray*> layout_arrays(SampleLayout layout, bool shading);
 
 struct BlockIndexEntry {
   std::uint64_t offset = 0, size = 0, samples = 0, checksum = 0;

@@ -11,7 +11,6 @@
 #include <tbb/parallel_pipeline.h>
 #include <tbb/task_group.h>
 
-#include "vos/core/check.h"
 #include "vos/core/error.h"
 #include "vos/core/parallel.h"
 #include "vos/core/progress.h"
@@ -51,16 +50,18 @@ struct Token {
   std::uint32_t block = 0;
   Mesh mesh;
   SampleStore store;
-  CastWorkspace cast;
+  CastSource::Workspace cast;
   CastStats stats;
   std::vector<std::byte> record;
   std::uint64_t samples = 0;
 };
 
-// Casts blocks [b0, b1) of `head` and hands each record, in block order, to
-// sink(block, record, samples, arrays of the block store).
-template <class Sink> void cast_blocks(const CastVolume& cv, const VosModel& head, std::uint32_t block_vertices,
+// Casts blocks [b0, b1) of `head` and hands each record (of the source's arrays), in block
+// order, to sink(block, record, samples).
+template <class Sink> void cast_blocks(const CastSource& source, const VosModel& head, std::uint32_t block_vertices,
                                        std::uint32_t b0, std::uint32_t b1, CastStats& stats, Sink&& sink) {
+  if (head.params.sampling != source.sampling())
+    throw Error("precompute", "internal: the model's sampling is not the cast source's");
   const std::uint32_t nv = std::uint32_t(head.mesh.vertex_count());
   const std::size_t tokens = std::size_t(std::max(1, active_threads())) + 1;
   std::vector<std::unique_ptr<Token>> pool;
@@ -70,6 +71,7 @@ template <class Sink> void cast_blocks(const CastVolume& cv, const VosModel& hea
     free.push(pool.back().get());
   }
   CodecWorkspace codec;
+  const std::vector<const StoreArray*> arrays = source.arrays();
   std::uint32_t next = b0;
   const std::uint32_t total_vertices = std::min<std::uint64_t>(nv, std::uint64_t(b1) * block_vertices) -
                                        std::min<std::uint64_t>(nv, std::uint64_t(b0) * block_vertices);
@@ -88,19 +90,17 @@ template <class Sink> void cast_blocks(const CastVolume& cv, const VosModel& hea
                 const std::uint32_t v0 = t->block * block_vertices, v1 = std::min(nv, v0 + block_vertices);
                 t->mesh.positions.assign(head.mesh.positions.begin() + v0, head.mesh.positions.begin() + v1);
                 t->mesh.normals.assign(head.mesh.normals.begin() + v0, head.mesh.normals.begin() + v1);
-                cast_rays(cv, t->mesh, head.lines, t->store, &t->stats, &t->cast);
+                source.cast(t->mesh, head.lines, t->store, &t->stats, &t->cast);
                 t->samples = t->store.sample_total();
-                t->record = encode_block(t->store, present_arrays(t->store), 0, v1 - v0, &codec);
+                t->record = encode_block(t->store, arrays, 0, v1 - v0, &codec);
                 return t;
               }) & tbb::make_filter<Token*, void>(tbb::filter_mode::serial_in_order, [&](Token* t) {
-                sink(t->block, std::span<const std::byte>(t->record), t->samples, present_arrays(t->store));
+                sink(t->block, std::span<const std::byte>(t->record), t->samples);
                 add_stats(stats, t->stats);
                 progress.advance(t->store.vertex_count);
                 free.push(t);
               }));
 }
-
-bool same_arrays(const std::vector<const StoreArray*>& a, const std::vector<const StoreArray*>& b) { return a == b; }
 
 std::vector<std::byte> part_header(const VosModel& head, std::uint32_t b0, std::uint32_t b1,
                                    std::uint32_t block_vertices, const std::vector<const StoreArray*>& arrays) {
@@ -120,6 +120,40 @@ std::vector<std::byte> part_header(const VosModel& head, std::uint32_t b0, std::
 
 }  // namespace
 
+CastSource::CastSource(const CastVolume& cv) : cv_(&cv), volume_(cv.volume), params_(cv.params) {}
+
+CastSource::CastSource(const Volume& v, const PrecomputeParams& params)
+    : volume_(&v), params_(params), march_(prepare_march(v, params)) {
+  if (params.sampling != SamplingMode::Profile)
+    throw Error("precompute", "internal: paper sampling casts from a CastVolume (prepare_cast)");
+  (void)profile_tolerance_units(v, params);  // checks --profile-tolerance before any work
+}
+
+void CastSource::store_header(SampleStore& store) const {
+  if (cv_) {
+    store.layout = SampleLayout::Voxels;
+    store.intensity_offset = cv_->intensity_offset;
+    store.intensity_scale = cv_->intensity_scale;
+  } else {
+    (void)prepare_profile_store(*volume_, march_, params_, store);
+  }
+}
+
+std::vector<const StoreArray*> CastSource::arrays() const {
+  return cv_ ? layout_arrays(SampleLayout::Voxels, false)
+             : layout_arrays(SampleLayout::Profile, params_.record_shading);
+}
+
+void CastSource::cast(const Mesh& mesh, const ObservationLines& lines, SampleStore& out, CastStats* stats,
+                      Workspace* workspace) const {
+  if (cv_) {
+    cast_rays(*cv_, mesh, lines, out, stats, workspace ? &workspace->paper : nullptr);
+  } else {
+    cast_profiles(*volume_, march_, params_, mesh, lines, out, stats, nullptr,
+                  workspace ? &workspace->profile : nullptr);
+  }
+}
+
 std::uint32_t coarse_target(std::uint64_t vertices, const StreamOptions& o) {
   return o.coarse_vertices > 0 && o.coarse_vertices < vertices ? o.coarse_vertices : 0;
 }
@@ -129,7 +163,7 @@ std::uint32_t model_block_count(const VosModel& head, const StreamOptions& o) {
   return std::uint32_t((head.mesh.vertex_count() + o.block_vertices - 1) / o.block_vertices);
 }
 
-VosModel cast_coarse_level(const CastVolume& cv, const VosModel& head, std::uint32_t vertices) {
+VosModel cast_coarse_level(const CastSource& source, const VosModel& head, std::uint32_t vertices) {
   VosModel c;
   c.params = head.params;
   c.lines = head.lines;
@@ -137,20 +171,18 @@ VosModel cast_coarse_level(const CastVolume& cv, const VosModel& head, std::uint
   SimplifyOptions so;
   so.target_vertices = vertices;
   simplify(c.mesh, so);
-  cast_rays(cv, c.mesh, c.lines, c.samples);
+  source.cast(c.mesh, c.lines, c.samples, nullptr, nullptr);
   return c;
 }
 
-std::uint64_t precompute_to_file(const CastVolume& cv, const VosModel& head, const std::string& path,
+std::uint64_t precompute_to_file(const CastSource& source, const VosModel& head, const std::string& path,
                                  const StreamOptions& options, PrecomputeTiming* timing) {
-  VOS_CHECK(head.params.sampling == SamplingMode::Paper, "the streamed writer casts paper samples only");
   const auto t0 = Clock::now();
   const std::uint32_t nb = model_block_count(head, options);
   const std::uint32_t coarse = coarse_target(head.mesh.vertex_count(), options);
   ModelWriteOptions wo;
   wo.block_vertices = options.block_vertices;
-  std::optional<ModelStreamWriter> writer;
-  std::vector<const StoreArray*> arrays;
+  ModelStreamWriter writer(path, head, source.arrays(), wo, coarse > 0);
   CastStats stats;
   std::uint64_t samples = 0;
   // The coarse surface is simplified while the fine blocks are cast (meshopt is serial).
@@ -167,16 +199,9 @@ std::uint64_t precompute_to_file(const CastVolume& cv, const VosModel& head, con
     });
   }
   try {
-    cast_blocks(cv, head, options.block_vertices, 0, nb, stats,
-                [&](std::uint32_t, std::span<const std::byte> record, std::uint64_t n,
-                    const std::vector<const StoreArray*>& a) {
-                  if (!writer) {
-                    arrays = a;
-                    writer.emplace(path, head, arrays, wo, coarse > 0);
-                  } else if (!same_arrays(arrays, a)) {
-                    throw Error(path, "internal: blocks of the store hold different arrays");
-                  }
-                  writer->add_block(record, n);
+    cast_blocks(source, head, options.block_vertices, 0, nb, stats,
+                [&](std::uint32_t, std::span<const std::byte> record, std::uint64_t n) {
+                  writer.add_block(record, n);
                   samples += n;
                 });
   } catch (...) {
@@ -185,10 +210,10 @@ std::uint64_t precompute_to_file(const CastVolume& cv, const VosModel& head, con
   }
   simplify_task.wait();
   if (coarse) {
-    cast_rays(cv, coarse_model.mesh, coarse_model.lines, coarse_model.samples);
-    writer->add_coarse(coarse_model);
+    source.cast(coarse_model.mesh, coarse_model.lines, coarse_model.samples, nullptr, nullptr);
+    writer.add_coarse(coarse_model);
   }
-  writer->commit();
+  writer.commit();
   if (timing) {
     timing->cast = stats;
     timing->cast_ms = ms_since(t0);
@@ -197,44 +222,28 @@ std::uint64_t precompute_to_file(const CastVolume& cv, const VosModel& head, con
   return samples;
 }
 
-void cast_part(const CastVolume& cv, const VosModel& head, std::uint32_t b0, std::uint32_t b1,
+void cast_part(const CastSource& source, const VosModel& head, std::uint32_t b0, std::uint32_t b1,
                const std::string& part_path, const StreamOptions& options, CastStats* stats) {
-  VOS_CHECK(head.params.sampling == SamplingMode::Paper, "the streamed writer casts paper samples only");
   const std::uint32_t nb = model_block_count(head, options);
   if (b0 > b1 || b1 > nb)
     throw Error(part_path, "blocks " + std::to_string(b0) + ".." + std::to_string(b1) + " outside the model's " +
                                std::to_string(nb));
   SectionStreamWriter w(part_path, kPartKind, 1, 3);
-  std::vector<const StoreArray*> arrays;
+  const std::vector<std::byte> h = part_header(head, b0, b1, options.block_vertices, source.arrays());
+  w.add(kPhdr, h.data(), h.size());
+  w.begin(kPrec);
   std::vector<BlockIndexEntry> index;
-  bool begun = false;
   CastStats s;
-  cast_blocks(
-      cv, head, options.block_vertices, b0, b1, s,
-      [&](std::uint32_t, std::span<const std::byte> record, std::uint64_t n, const std::vector<const StoreArray*>& a) {
-        if (!begun) {
-          arrays = a;
-          const std::vector<std::byte> h = part_header(head, b0, b1, options.block_vertices, arrays);
-          w.add(kPhdr, h.data(), h.size());
-          w.begin(kPrec);
-          begun = true;
-        } else if (!same_arrays(arrays, a)) {
-          throw Error(part_path, "internal: blocks of the store hold different arrays");
-        }
-        BlockIndexEntry e;
-        e.offset = w.section_size();
-        e.size = record.size();
-        e.samples = n;
-        e.checksum = payload_checksum(record.data(), record.size(), true);
-        w.append(record.data(), record.size());
-        index.push_back(e);
-      });
-  if (!begun) {  // an empty range: the arrays of an empty store
-    arrays = present_arrays(SampleStore{});
-    const std::vector<std::byte> h = part_header(head, b0, b1, options.block_vertices, arrays);
-    w.add(kPhdr, h.data(), h.size());
-    w.begin(kPrec);
-  }
+  cast_blocks(source, head, options.block_vertices, b0, b1, s,
+              [&](std::uint32_t, std::span<const std::byte> record, std::uint64_t n) {
+                BlockIndexEntry e;
+                e.offset = w.section_size();
+                e.size = record.size();
+                e.samples = n;
+                e.checksum = payload_checksum(record.data(), record.size(), true);
+                w.append(record.data(), record.size());
+                index.push_back(e);
+              });
   w.end();
   std::vector<std::byte> idx;
   for (const BlockIndexEntry& e : index) {
@@ -279,7 +288,7 @@ void join_parts(const VosModel& head, const std::vector<std::string>& part_paths
     if (!writer) {
       arrays = a;
       writer.emplace(path, head, arrays, wo, coarse != nullptr);
-    } else if (!same_arrays(arrays, a)) {
+    } else if (arrays != a) {
       r.fail("holds other store arrays than the previous parts");
     }
     const std::vector<std::byte> idx = r.read_bytes(r.need(kPidx));

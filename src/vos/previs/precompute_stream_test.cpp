@@ -10,6 +10,7 @@
 #include "vos/core/error.h"
 #include "vos/core/parallel.h"
 #include "vos/model/model_file.h"
+#include "vos/model/store_blocks.h"
 #include "vos/phantom/phantom.h"
 
 namespace vos {
@@ -75,6 +76,107 @@ TEST(PrecomputeStream, StreamedFileEqualsTheSavedInMemoryModelForAnyThreadCount)
   }
   const ModelReader r(saved);
   EXPECT_EQ(r.level_count(), 2);
+}
+
+// Profile sampling (the default) streams too: the same bytes as the in-memory model saved
+// whole, for any thread count, with a coarse level and across parts.
+struct ProfileFixture {
+  Volume v = make_fruit(Fruit{48, 3, 8});
+  PrecomputeParams p;
+  ProfileFixture() {
+    p.iso = 60.5;
+    p.cones = 3;
+    p.lines_per_cone = 4;
+  }
+  VosModel head(const CastSource& source) const {
+    VosModel h = precompute_head(v, p);
+    source.store_header(h.samples);
+    h.source_name = "fruit";
+    return h;
+  }
+};
+
+TEST(PrecomputeStream, ProfileModelsStreamToTheBytesOfTheSavedInMemoryModel) {
+  const fs::path dir = testing::temp_dir();
+  ProfileFixture f;
+  ASSERT_EQ(f.p.sampling, SamplingMode::Profile);
+  VosModel m = precompute(f.v, f.p);
+  m.source_name = "fruit";
+  ASSERT_GT(m.mesh.vertex_count(), 3000u);
+  const CastSource source(f.v, f.p);
+  EXPECT_EQ(source.arrays(), present_arrays(m.samples));
+  StreamOptions so;
+  so.block_vertices = 1000;
+  so.coarse_vertices = 500;
+  const VosModel head = f.head(source);
+  const VosModel coarse = cast_coarse_level(source, head, so.coarse_vertices);
+  EXPECT_TRUE(coarse.samples.profile());
+  EXPECT_GT(coarse.samples.sample_total(), 0u);
+  ModelWriteOptions wo;
+  wo.block_vertices = so.block_vertices;
+  wo.coarse = &coarse;
+  const std::string saved = (dir / "saved.vos").string();
+  save_model(m, saved, nullptr, nullptr, wo);
+  for (int threads : {1, 2, 3}) {
+    ThreadLimit limit(threads);
+    const std::string streamed = (dir / ("streamed" + std::to_string(threads) + ".vos")).string();
+    PrecomputeTiming t;
+    const std::uint64_t samples = precompute_to_file(source, head, streamed, so, &t);
+    EXPECT_EQ(samples, m.samples.sample_total());
+    EXPECT_EQ(t.cast.rays, m.samples.ray_total());
+    EXPECT_EQ(file_bytes(streamed), file_bytes(saved)) << threads << " threads";
+  }
+  const VosModel back = load_model(saved);
+  EXPECT_TRUE(back.samples.profile());
+  EXPECT_EQ(back.samples.intensity, m.samples.intensity);
+  EXPECT_EQ(back.samples.steps, m.samples.steps);
+
+  // Parts (MPI ranks) of a profile model join to the same file.
+  StreamOptions po;
+  po.block_vertices = 700;
+  const std::string whole = (dir / "whole.vos").string();
+  precompute_to_file(source, head, whole, po);
+  const std::uint32_t nb = model_block_count(head, po);
+  std::vector<std::string> parts;
+  for (std::uint32_t r = 0; r < 3; ++r) {
+    parts.push_back((dir / ("ppart" + std::to_string(r))).string());
+    cast_part(source, head, nb * r / 3, nb * (r + 1) / 3, parts.back(), po);
+  }
+  const std::string joined = (dir / "joined.vos").string();
+  join_parts(head, parts, joined, po);
+  EXPECT_EQ(file_bytes(joined), file_bytes(whole));
+
+  // A head of the other sampling is refused, nothing written.
+  VosModel paper_head = head;
+  paper_head.params.sampling = SamplingMode::Paper;
+  const std::string bad = (dir / "bad.vos").string();
+  EXPECT_THROW(precompute_to_file(source, paper_head, bad, so), Error);
+  EXPECT_FALSE(fs::exists(bad));
+}
+
+// A block whose rays all miss the volume has no samples, so its own arrays cannot tell its
+// layout; the writer uses the source's arrays, and the model loads with those rays empty.
+TEST(PrecomputeStream, AProfileBlockWithoutSamplesKeepsTheModelsArrays) {
+  const fs::path dir = testing::temp_dir();
+  ProfileFixture f;
+  f.p.record_shading = true;  // the two shade arrays too
+  const CastSource source(f.v, f.p);
+  VosModel head = f.head(source);
+  StreamOptions so;
+  so.block_vertices = 500;
+  for (std::uint32_t i = 0; i < so.block_vertices; ++i) head.mesh.positions[i] += glm::vec3(1e4f);  // block 0
+  const std::string path = (dir / "empty_block.vos").string();
+  const std::uint64_t samples = precompute_to_file(source, head, path, so);
+  EXPECT_GT(samples, 0u);
+  const VosModel back = load_model(path);
+  ASSERT_TRUE(back.samples.profile());
+  EXPECT_EQ(back.samples.vertex_offset[so.block_vertices], 0u);
+  EXPECT_EQ(back.samples.sample_total(), samples);
+  EXPECT_EQ(back.samples.shade.size(), samples);
+  SampleStore direct;
+  source.cast(head.mesh, head.lines, direct, nullptr, nullptr);
+  EXPECT_EQ(back.samples.intensity, direct.intensity);
+  EXPECT_EQ(back.samples.shade_mid, direct.shade_mid);
 }
 
 TEST(PrecomputeStream, PartsOfAnySplitJoinToTheSameFile) {
