@@ -12,6 +12,16 @@
 #include "vos/core/error.h"
 
 namespace vos {
+namespace {
+
+// The voxels uninitialised (callers overwrite them all), then the zeroed slack.
+std::unique_ptr<std::byte[]> allocate_voxels(std::size_t bytes) {
+  auto p = std::make_unique_for_overwrite<std::byte[]>(bytes + kVolumeSlackBytes);
+  std::memset(p.get() + bytes, 0, kVolumeSlackBytes);
+  return p;
+}
+
+}  // namespace
 
 std::size_t voxel_size(VoxelType t) {
   switch (t) {
@@ -61,7 +71,7 @@ Volume::Volume(glm::ivec3 dims, VoxelType type, glm::dvec3 spacing, glm::dvec3 o
       throw Error(what, "spacing must be finite and > 0, got " + std::to_string(spacing[i]));
   spacing_ = spacing;
   count_ = static_cast<std::size_t>(n);
-  data_ = std::make_unique_for_overwrite<std::byte[]>(byte_size());
+  data_ = allocate_voxels(byte_size());
 }
 
 Volume Volume::clone() const {
@@ -81,7 +91,7 @@ Volume Volume::clone() const {
   v.modality = modality;
   v.unit = unit;
   if (count_) {
-    v.data_ = std::make_unique_for_overwrite<std::byte[]>(byte_size());
+    v.data_ = allocate_voxels(byte_size());
     std::memcpy(v.data_.get(), data_.get(), byte_size());
   }
   return v;

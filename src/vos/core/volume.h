@@ -51,6 +51,11 @@ struct ValueRange {
   double max = 0.0;
 };
 
+// Every volume's voxel buffer is followed by this many zero bytes, so that vector loads may
+// read a few bytes past the last voxel (previs/ray_march.h's AVX2 march gathers 4 bytes at the
+// cell corner of an 8-bit volume, of which it uses 2).
+inline constexpr std::size_t kVolumeSlackBytes = 16;
+
 class Volume {
 public:
   Volume() = default;
@@ -123,6 +128,7 @@ private:
   double intercept_ = 0.0;
   std::size_t count_ = 0;
   // unique_ptr<byte[]> rather than vector<byte>: no zero-fill, so a reader touches each page once.
+  // Followed by kVolumeSlackBytes zero bytes (allocate_voxels()).
   std::unique_ptr<std::byte[]> data_;
   // The cached range. Behind a pointer so that Volume stays movable (a mutex is not).
   struct RangeCache {

@@ -1,4 +1,4 @@
-// Profile casting (see profile_cast.h) and the march's preparation (ray_march.h).
+// Profile casting (see profile_cast.h).
 #include "vos/previs/profile_cast.h"
 
 #include <algorithm>
@@ -15,35 +15,6 @@
 #include "vos/core/progress.h"
 
 namespace vos {
-
-MarchVolume prepare_march(const Volume& v, const PrecomputeParams& p) {
-  if (v.empty()) throw Error("volume", "is empty");
-  const glm::ivec3 d = v.dims();
-  if (d.x < 2 || d.y < 2 || d.z < 2)
-    throw Error("volume", "needs at least 2 voxels along each axis for trilinear sampling");
-  if (!std::isfinite(p.iso)) throw Error("--iso", "must be a finite number");
-  if (!(p.step > 0.0 && p.step <= 16.0)) throw Error("--step", "must be in (0, 16] voxels");
-  if (!(p.outside_tolerance >= 0.0 && p.outside_tolerance <= 16.0))
-    throw Error("--outside-tolerance", "must be in 0..16 voxel diagonals");
-  MarchVolume m;
-  m.volume = &v;
-  m.dims = d;
-  // The same float values quality/dvr.cpp derives from the volume.
-  const glm::vec3 spacing(v.spacing());
-  m.origin = glm::vec3(v.origin());
-  m.inv_spacing = 1.0f / spacing;
-  m.box_hi = glm::vec3(d - 1) - kTrilinearInset;
-  m.unit_mm = std::min({spacing.x, spacing.y, spacing.z});
-  m.step_mm = float(p.step) * m.unit_mm;
-  m.tolerance_mm = float(p.outside_tolerance * glm::length(v.spacing()));
-  // inside ⇔ slope·raw + intercept ≥ iso (above) ⇔ raw ≥ (iso − intercept)/slope for slope > 0.
-  m.iso_raw = float((p.iso - v.intercept()) / v.slope());
-  m.inside_above_raw = p.inside_above == (v.slope() > 0.0);
-  m.first_exit = p.ray_end == RayEnd::FirstExit;
-  const double diag_mm = glm::length(glm::dvec3(d) * v.spacing());
-  m.max_samples = static_cast<std::uint32_t>(std::ceil(diag_mm / double(m.step_mm))) + 4;
-  return m;
-}
 
 double profile_tolerance_units(const Volume& v, const PrecomputeParams& p) {
   if (!(p.profile_tolerance >= 0.0 && p.profile_tolerance <= 1.0))
@@ -157,7 +128,7 @@ void cast_profiles(const Volume& vol, const MarchVolume& mv, const PrecomputePar
   }
   out.vertex_count = nv;
   out.lines_per_vertex = k;
-  detail::resize_huge(out.ray_count, rays);
+  detail::resize_for_overwrite(out.ray_count, rays);
 
   {
     Progress progress("cast", nv);
@@ -183,13 +154,13 @@ void cast_profiles(const Volume& vol, const MarchVolume& mv, const PrecomputePar
   std::vector<std::uint64_t> base(nchunks + 1, 0);
   for (std::size_t c = 0; c < nchunks; ++c) base[c + 1] = base[c] + ws.chunks[c].items;
   const std::uint64_t total = base[nchunks];
-  detail::resize_huge(out.intensity, total);
-  detail::resize_huge(out.steps, total);
+  detail::resize_for_overwrite(out.intensity, total);
+  detail::resize_for_overwrite(out.steps, total);
   if (with_shade) {
-    detail::resize_huge(out.shade, total);
-    detail::resize_huge(out.shade_mid, total);
+    detail::resize_for_overwrite(out.shade, total);
+    detail::resize_for_overwrite(out.shade_mid, total);
   }
-  detail::resize_huge(out.vertex_offset, std::size_t(nv) + 1);
+  detail::resize_for_overwrite(out.vertex_offset, std::size_t(nv) + 1);
   tbb::parallel_for(std::size_t(0), nchunks, [&](std::size_t c) {
     const ProfileChunk& ch = ws.chunks[c];
     if (ch.items) {

@@ -51,9 +51,14 @@ struct ProfileEncoder {
   float eps_raw = 0.0f;
   bool shade = true;
   double granularity = 1.0;  // codes are multiples of this (a power of two, 1 … 256)
+  // round(y/g)·g clamped to [0, 65535], y the code of `raw`: std::round's result (halves away
+  // from zero; x − ⌊x⌋ is exact for x ≥ 0), without the libm call.
   std::uint16_t code(float raw) const {
-    const double q = std::round((slope * double(raw) + intercept - offset) * inv_scale / granularity) * granularity;
-    return static_cast<std::uint16_t>(std::clamp(q, 0.0, 65535.0));
+    const double x =
+        std::clamp((slope * double(raw) + intercept - offset) * inv_scale / granularity, 0.0, 65535.0 / granularity);
+    const auto i = static_cast<std::int64_t>(x);
+    const double q = double(i + (x - double(i) >= 0.5)) * granularity;
+    return static_cast<std::uint16_t>(std::min(q, 65535.0));
   }
 };
 // The granularity for a tolerance of `tolerance` (a fraction of the value range): the

@@ -33,7 +33,10 @@
 // position t = (k + ½)/K along it refers to.
 //
 // Cost: one trilinear interpolation (8 voxel reads) per sample over the whole first-exit
-// segment (the end is only known once the exit run is seen); nothing is allocated.
+// segment (the end is only known once the exit run is seen); nothing is allocated. On x86-64
+// CPUs with AVX2 the samples are interpolated eight at a time (gathers; previs/ray_march.cpp),
+// with the same float operations per sample, so the values are the same bits; the
+// start/end rule still looks at them one by one, in order.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -62,6 +65,9 @@ struct MarchVolume {
   bool inside_above_raw = true;  // inside ⇔ raw ≥ iso_raw (false: raw ≤ iso_raw); slope sign folded in
   bool first_exit = true;
   std::uint32_t max_samples = 0;  // bound on K_box for any ray (buffer size)
+  // march_ray() may take eight samples at a time (the CPU has AVX2 and every voxel offset
+  // fits the gathers' 32-bit lanes). Off: the portable loop; the same result either way.
+  bool avx2 = false;
 };
 
 // Throws vos::Error("--step", …) for a step outside (0, 16] voxels, "--outside-tolerance" as
@@ -76,19 +82,17 @@ struct MarchResult {
   glm::vec3 d{0.0f};          // direction in index units per mm
 };
 
-// Marches o + t·dir (world, |dir| = 1) from `origin`; writes raw trilinear values into
-// values[0 … max_samples) (the caller's buffer) and returns K. Position of sample k in index
-// space: r.o + (r.t0 + (k + ½)·step)·r.d (sample_position()).
-template <class T> inline MarchResult march_ray(const MarchVolume& mv, const TrilinearSampler<T>& sampler,
-                                                glm::vec3 origin, glm::vec3 dir, float* values) {
-  MarchResult r;
+namespace detail {
+
+// The slab clip against [0, box_hi], as quality/dvr.cpp clip_ray(): fills r.o, r.d and (for a
+// ray that meets the box) r.t0; returns K_box, or −1 when the ray misses the box.
+inline int march_clip(const MarchVolume& mv, glm::vec3 origin, glm::vec3 dir, MarchResult& r) {
   r.o = (origin - mv.origin) * mv.inv_spacing;
   r.d = dir * mv.inv_spacing;
-  // Slab clip against [0, box_hi], as quality/dvr.cpp clip_ray().
   float t0 = 0.0f, t1 = std::numeric_limits<float>::infinity();
   for (int a = 0; a < 3; ++a) {
     if (r.d[a] == 0.0f) {
-      if (r.o[a] < 0.0f || r.o[a] > mv.box_hi[a]) return r;
+      if (r.o[a] < 0.0f || r.o[a] > mv.box_hi[a]) return -1;
       continue;
     }
     const float inv = 1.0f / r.d[a];
@@ -97,30 +101,74 @@ template <class T> inline MarchResult march_ray(const MarchVolume& mv, const Tri
     t0 = std::max(t0, ta);
     t1 = std::min(t1, tb);
   }
-  if (!(t0 < t1)) return r;
+  if (!(t0 < t1)) return -1;
   r.t0 = t0;
-  const float dt = mv.step_mm;
-  const int kbox = std::min<int>(int(std::ceil((t1 - t0) / dt - 0.5f)), int(mv.max_samples));
-  const float iso = mv.iso_raw, tol = mv.tolerance_mm;
-  const bool above = mv.inside_above_raw, first_exit = mv.first_exit;
+  return std::min<int>(int(std::ceil((t1 - t0) / mv.step_mm - 0.5f)), int(mv.max_samples));
+}
+
+// The start and end rules (header comment), fed one sample at a time in order.
+struct MarchRule {
+  float dt = 0.0f, tol = 0.0f;
+  bool first_exit = true;
   int last_inside = -1, run = 0;
-  int k = 0;
-  for (; k < kbox; ++k) {
-    const float t = t0 + (float(k) + 0.5f) * dt;
-    const float v = sampler.inside(r.o.x + t * r.d.x, r.o.y + t * r.d.y, r.o.z + t * r.d.z);
-    values[k] = v;
-    const bool in = above ? v >= iso : v <= iso;
+  bool ended = false;
+  // Sample k is inside (or not); true when the ray ends after it (then `ended` is set).
+  bool ends_after(int k, bool in) {
     // Branch-light: the only data-dependent branch is the (rare) stop.
     run = in ? 0 : run + 1;
     last_inside = in ? k : last_inside;
     const float reach = last_inside < 0 ? (float(k) + 0.5f) * dt : (first_exit ? float(run) * dt : 0.0f);
-    if (reach > tol) {  // not entered within the tolerance (empty ray), or the exit run
+    ended = reach > tol;  // not entered within the tolerance (empty ray), or the exit run
+    return ended;
+  }
+};
+
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#define VOS_MARCH_AVX2 1
+// The march's samples k = 0, 8, 16, … eight at a time with AVX2 (previs/ray_march.cpp):
+// the same float operations per sample as TrilinearSampler::inside(), so the same bits;
+// the rule is fed in sample order. Returns the next k: where the rule ended (one past its
+// sample, `rule.ended` set) or the first k with fewer than 8 samples left before kbox.
+// Needs the volume's slack (core/volume.h kVolumeSlackBytes) behind sampler.v.
+template <class T> int march_avx2(const MarchVolume& mv, const TrilinearSampler<T>& sampler, const MarchResult& r,
+                                  int kbox, MarchRule& rule, float* values);
+bool march_avx2_available();  // the CPU has AVX2
+#endif
+
+}  // namespace detail
+
+// Marches o + t·dir (world, |dir| = 1) from `origin`; writes raw trilinear values into
+// values[0 … max_samples) (the caller's buffer) and returns K. Position of sample k in index
+// space: r.o + (r.t0 + (k + ½)·step)·r.d (sample_position()). With mv.avx2 (and a sampler
+// over mv's volume) eight samples at a time, bit for bit the same result.
+template <class T> inline MarchResult march_ray(const MarchVolume& mv, const TrilinearSampler<T>& sampler,
+                                                glm::vec3 origin, glm::vec3 dir, float* values) {
+  MarchResult r;
+  const int kbox = detail::march_clip(mv, origin, dir, r);
+  if (kbox < 0) return r;
+  const float dt = mv.step_mm, t0 = r.t0, iso = mv.iso_raw;
+  const bool above = mv.inside_above_raw;
+  detail::MarchRule rule;
+  rule.dt = dt;
+  rule.tol = mv.tolerance_mm;
+  rule.first_exit = mv.first_exit;
+  int k = 0;
+#ifdef VOS_MARCH_AVX2
+  if (mv.avx2 && kbox >= 8 &&
+      static_cast<const void*>(sampler.v) == static_cast<const void*>(mv.volume->bytes().data()))
+    k = detail::march_avx2(mv, sampler, r, kbox, rule, values);
+#endif
+  for (; !rule.ended && k < kbox; ++k) {
+    const float t = t0 + (float(k) + 0.5f) * dt;
+    const float v = sampler.inside(r.o.x + t * r.d.x, r.o.y + t * r.d.y, r.o.z + t * r.d.z);
+    values[k] = v;
+    if (rule.ends_after(k, above ? v >= iso : v <= iso)) {
       ++k;
       break;
     }
   }
   r.marched = std::uint32_t(k);
-  r.samples = std::uint32_t(last_inside + 1);
+  r.samples = std::uint32_t(rule.last_inside + 1);
   return r;
 }
 

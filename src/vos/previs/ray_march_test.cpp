@@ -1,6 +1,9 @@
 #include "vos/previs/ray_march.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstring>
+#include <type_traits>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -200,6 +203,79 @@ TEST(ProfileCast, ToleranceZeroKeepsTheLatticeAndTheEncodingIsTheReferences) {
     }
   }
   EXPECT_GT(checked, 20);
+}
+
+// The AVX2 loop (eight samples at a time) gives the portable loop's result bit for bit, for
+// every voxel type, both ray ends and rays through the volume's last cells (where the 8-bit
+// gathers read into the slack).
+template <class T> void expect_avx2_march_is_portable(double iso, T lo, T hi) {
+  const glm::ivec3 d(37, 29, 41);
+  VoxelType type = VoxelType::UInt8;
+  if constexpr (std::is_same_v<T, std::int16_t>) type = VoxelType::Int16;
+  if constexpr (std::is_same_v<T, std::uint16_t>) type = VoxelType::UInt16;
+  if constexpr (std::is_same_v<T, float>) type = VoxelType::Float32;
+  Volume v(d, type, glm::dvec3(0.7, 1.0, 1.3));
+  std::uint32_t seed = 12345;
+  auto rnd = [&] {
+    seed = seed * 1664525u + 1013904223u;
+    return float(seed >> 8) / float(1u << 24);
+  };
+  T* vox = v.data<T>();
+  for (int z = 0; z < d.z; ++z)
+    for (int y = 0; y < d.y; ++y)
+      for (int x = 0; x < d.x; ++x) {
+        // Blobs and noise: rays enter, leave and re-enter S.
+        const float f = 0.5f + 0.35f * std::sin(0.45f * float(x)) * std::cos(0.3f * float(y) + 0.2f * float(z)) +
+                        0.15f * (rnd() - 0.5f);
+        const double val = double(lo) + (double(hi) - double(lo)) * std::clamp(f, 0.0f, 1.0f);
+        vox[v.index(x, y, z)] = std::is_same_v<T, float> ? T(val) : T(std::lround(val));
+      }
+  const glm::vec3 extent(glm::dvec3(d - 1) * v.spacing());
+  for (const RayEnd end : {RayEnd::FirstExit, RayEnd::LastExit}) {
+    PrecomputeParams p = sphere_params(iso);
+    p.ray_end = end;
+    MarchVolume fast = prepare_march(v, p);
+    ASSERT_TRUE(fast.avx2);
+    MarchVolume slow = fast;
+    slow.avx2 = false;
+    std::vector<float> a(fast.max_samples), b(fast.max_samples);
+    const TrilinearSampler<T> s(vox, d.x, d.y, d.z);
+    int long_rays = 0, ended_inside_loop = 0;
+    for (int i = 0; i < 3000; ++i) {
+      // Every fourth ray starts near the far corner, so that cells at the volume's end are read.
+      const glm::vec3 u(rnd(), rnd(), rnd());
+      const glm::vec3 origin = i % 4 == 0 ? extent * (0.9f + 0.1f * u) : extent * (1.2f * u - 0.1f);
+      glm::vec3 dir(rnd() - 0.5f, rnd() - 0.5f, rnd() - 0.5f);
+      if (i % 4 == 0) dir = -glm::abs(dir);
+      if (glm::length(dir) < 1e-3f) continue;
+      dir = glm::normalize(dir);
+      std::fill(a.begin(), a.end(), -1.0f);
+      std::fill(b.begin(), b.end(), -1.0f);
+      const MarchResult ra = march_ray(fast, s, origin, dir, a.data());
+      const MarchResult rb = march_ray(slow, s, origin, dir, b.data());
+      ASSERT_EQ(ra.samples, rb.samples) << i;
+      ASSERT_EQ(ra.marched, rb.marched) << i;
+      ASSERT_EQ(ra.t0, rb.t0) << i;
+      // Values up to the stop; the AVX2 loop may have written the rest of its last group.
+      ASSERT_EQ(std::memcmp(a.data(), b.data(), ra.marched * sizeof(float)), 0) << i;
+      long_rays += ra.marched >= 16;
+      ended_inside_loop += ra.marched >= 9 && ra.marched % 8 != 0;
+    }
+    EXPECT_GT(long_rays, 300);
+    EXPECT_GT(ended_inside_loop, 100);
+  }
+}
+
+TEST(RayMarch, Avx2LoopEqualsThePortableLoopBitForBit) {
+#ifdef VOS_MARCH_AVX2
+  if (!detail::march_avx2_available()) GTEST_SKIP() << "no AVX2 on this CPU";
+  expect_avx2_march_is_portable<std::uint8_t>(128.5, 0, 255);
+  expect_avx2_march_is_portable<std::int16_t>(-200.5, -1024, 1500);
+  expect_avx2_march_is_portable<std::uint16_t>(30000.5, 0, 65535);
+  expect_avx2_march_is_portable<float>(0.25, -1.0f, 1.5f);
+#else
+  GTEST_SKIP() << "the AVX2 march is x86-64 only";
+#endif
 }
 
 TEST(RayMarch, RejectsBadParameters) {
