@@ -196,6 +196,14 @@ void invert_filter(std::span<const std::byte> in, std::span<std::byte> out, Byte
 
 std::vector<std::byte> encode_payload(std::span<const std::byte> bytes, const SectionEncoding& enc, bool parallel,
                                       CodecWorkspace* workspace) {
+  EncodeScratch scratch;
+  std::vector<std::byte> p;
+  encode_payload_to(bytes, enc, parallel, workspace, scratch, p);
+  return p;
+}
+
+void encode_payload_to(std::span<const std::byte> bytes, const SectionEncoding& enc, bool parallel,
+                       CodecWorkspace* workspace, EncodeScratch& scratch, std::vector<std::byte>& dst) {
   if (!enc.compress) throw Error("encode", "encoding without compression");
   if (!valid_word(enc.word) || enc.stride < 1 || unsigned(enc.filter) > 3)
     throw Error("encode", "bad filter word size or stride");
@@ -207,8 +215,10 @@ std::vector<std::byte> encode_payload(std::span<const std::byte> bytes, const Se
   CodecWorkspace local;
   CodecWorkspace& ws = workspace ? *workspace : local;
   const bool identity = is_identity(enc.filter, enc.word);
-  std::vector<std::vector<std::byte>> out(n);
-  std::vector<std::uint64_t> stored(n);
+  if (scratch.chunks.size() < n) scratch.chunks.resize(n);
+  scratch.stored.assign(n, 0);
+  std::vector<std::vector<std::byte>>& out = scratch.chunks;
+  std::vector<std::uint64_t>& stored = scratch.stored;
   auto encode_chunk = [&](std::size_t c) {
     ThreadContexts& t = ws.impl().contexts.local();
     ZSTD_CCtx* z = t.encoder();
@@ -241,22 +251,24 @@ std::vector<std::byte> encode_payload(std::span<const std::byte> bytes, const Se
     for (std::size_t c = 0; c < n; ++c) encode_chunk(c);
   }
   std::uint64_t total = kHeader + 8 * n;
-  for (const auto& o : out) total += o.size();
-  std::vector<std::byte> p(total);
+  for (std::uint64_t c = 0; c < n; ++c) total += out[c].size();
+  const std::size_t base = dst.size();
+  dst.resize(base + total);
+  std::byte* p = dst.data() + base;
   p[0] = std::byte{1};
   p[1] = std::byte(enc.filter);
   p[2] = std::byte(enc.word);
   p[3] = std::byte(enc.stride);
-  put(p.data() + 4, std::uint32_t(n));
-  put(p.data() + 8, raw);
-  put(p.data() + 16, chunk);
+  put(p + 4, std::uint32_t(n));
+  put(p + 8, raw);
+  put(p + 16, chunk);
   std::size_t at = kHeader;
-  for (std::uint64_t c = 0; c < n; ++c, at += 8) put(p.data() + at, stored[c]);
-  for (const auto& o : out) {
-    if (!o.empty()) std::memcpy(p.data() + at, o.data(), o.size());
+  for (std::uint64_t c = 0; c < n; ++c, at += 8) put(p + at, stored[c]);
+  for (std::uint64_t c = 0; c < n; ++c) {
+    const std::vector<std::byte>& o = out[c];
+    if (!o.empty()) std::memcpy(p + at, o.data(), o.size());
     at += o.size();
   }
-  return p;
 }
 
 std::uint64_t encoded_raw_size(std::span<const std::byte> p, const std::string& what, std::uint64_t stored) {

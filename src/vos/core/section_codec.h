@@ -82,6 +82,16 @@ private:
 // Parallel over chunks when `parallel` (TBB); the result does not depend on it.
 std::vector<std::byte> encode_payload(std::span<const std::byte> bytes, const SectionEncoding& enc,
                                       bool parallel = true, CodecWorkspace* workspace = nullptr);
+// The same bytes appended to `out`, with the chunks' compressed outputs kept in `scratch`:
+// a caller that encodes block after block (the streamed writer) reuses both, so no encode
+// touches fresh memory once they have grown (fresh pages cost ~10 µs per 4 KiB here). A
+// scratch serves one call at a time.
+struct EncodeScratch {
+  std::vector<std::vector<std::byte>> chunks;
+  std::vector<std::uint64_t> stored;
+};
+void encode_payload_to(std::span<const std::byte> bytes, const SectionEncoding& enc, bool parallel,
+                       CodecWorkspace* workspace, EncodeScratch& scratch, std::vector<std::byte>& out);
 
 // The raw size recorded in an encoded payload (throws vos::Error(what, …) if the header is
 // malformed, or if it claims more than a payload of `stored` bytes can expand to — 65536× —

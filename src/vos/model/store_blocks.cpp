@@ -10,12 +10,6 @@
 namespace vos {
 namespace {
 
-// resize + memcpy (vector::insert of a few bytes trips a GCC 12 -Wstringop-overflow false positive).
-template <class T> void put(std::vector<std::byte>& b, T v) {
-  const std::size_t n = b.size();
-  b.resize(n + sizeof(T));
-  std::memcpy(b.data() + n, &v, sizeof(T));
-}
 template <class T> T get(const std::byte* p) {
   T v;
   std::memcpy(&v, p, sizeof(T));
@@ -96,38 +90,43 @@ std::vector<const StoreArray*> layout_arrays(SampleLayout layout, bool shading) 
 
 std::vector<std::byte> encode_block(const SampleStore& s, const std::vector<const StoreArray*>& arrays,
                                     std::uint32_t v0, std::uint32_t v1, CodecWorkspace* workspace) {
+  std::vector<std::byte> r;
+  EncodeScratch scratch;
+  encode_block_to(s, arrays, v0, v1, r, scratch, workspace);
+  return r;
+}
+
+void encode_block_to(const SampleStore& s, const std::vector<const StoreArray*>& arrays, std::uint32_t v0,
+                     std::uint32_t v1, std::vector<std::byte>& r, EncodeScratch& scratch, CodecWorkspace* workspace) {
   const std::uint64_t k = s.lines_per_vertex;
   const std::uint64_t r0 = v0 * k, r1 = v1 * k;
   const std::uint64_t s0 = s.vertex_offset[v0], s1 = s.vertex_offset[v1];
-  std::vector<std::vector<std::byte>> payloads(arrays.size());
-  std::vector<std::uint32_t> encodings(arrays.size(), 0);
+  // The header with the arrays' sizes filled in as their payloads are appended.
+  r.clear();
+  r.resize(8 + 16 * arrays.size());
+  std::byte* h = r.data();
+  const auto na = std::uint32_t(arrays.size()), zero = std::uint32_t(0);
+  std::memcpy(h, &na, 4);
+  std::memcpy(h + 4, &zero, 4);
   for (std::size_t i = 0; i < arrays.size(); ++i) {
     const StoreArray& a = *arrays[i];
     const std::uint64_t b = a.per_sample ? s0 : r0, e = a.per_sample ? s1 : r1;
     const std::span<const std::byte> bytes(a.cdata(s) + b * a.elem, std::size_t((e - b) * a.elem));
+    const std::size_t at = r.size();
+    std::uint32_t encoding = 0;
     if (a.encoding.compress && !bytes.empty()) {
-      payloads[i] = encode_payload(bytes, a.encoding, true, workspace);
-      encodings[i] = 1;
+      encode_payload_to(bytes, a.encoding, true, workspace, scratch, r);
+      encoding = 1;
     } else {
-      payloads[i].assign(bytes.begin(), bytes.end());
+      r.insert(r.end(), bytes.begin(), bytes.end());
     }
-  }
-  std::vector<std::byte> r;
-  std::uint64_t total = 8 + 16 * arrays.size();
-  for (const auto& p : payloads) total += align8(p.size());
-  r.reserve(total);
-  put(r, std::uint32_t(arrays.size()));
-  put(r, std::uint32_t(0));
-  for (std::size_t i = 0; i < arrays.size(); ++i) {
-    put(r, arrays[i]->tag);
-    put(r, encodings[i]);
-    put(r, std::uint64_t(payloads[i].size()));
-  }
-  for (const auto& p : payloads) {
-    r.insert(r.end(), p.begin(), p.end());
+    const std::uint64_t stored = r.size() - at;
+    std::byte* e8 = r.data() + 8 + 16 * i;
+    std::memcpy(e8, &a.tag, 4);
+    std::memcpy(e8 + 4, &encoding, 4);
+    std::memcpy(e8 + 8, &stored, 8);
     r.resize(align8(r.size()), std::byte{0});
   }
-  return r;
 }
 
 void decode_block(std::span<const std::byte> rec, const std::vector<const StoreArray*>& arrays, SampleStore& out,

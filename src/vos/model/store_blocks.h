@@ -73,6 +73,11 @@ struct BlockIndexEntry {
 // Pure and thread-safe: blocks encode in parallel.
 std::vector<std::byte> encode_block(const SampleStore& s, const std::vector<const StoreArray*>& arrays,
                                     std::uint32_t v0, std::uint32_t v1, CodecWorkspace* workspace = nullptr);
+// The same record into `record` (its contents replaced, its capacity reused) with `scratch`
+// (core/section_codec.h): what a writer of block after block calls.
+void encode_block_to(const SampleStore& s, const std::vector<const StoreArray*>& arrays, std::uint32_t v0,
+                     std::uint32_t v1, std::vector<std::byte>& record, EncodeScratch& scratch,
+                     CodecWorkspace* workspace = nullptr);
 
 // Decodes one record (its bytes already verified against the index checksum) into `out`,
 // whose rays [ray0, ray0 + rays) and samples [sample0, sample0 + samples) it fills; `out`'s

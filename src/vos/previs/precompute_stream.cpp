@@ -53,6 +53,7 @@ struct Token {
   CastSource::Workspace cast;
   CastStats stats;
   std::vector<std::byte> record;
+  EncodeScratch scratch;
   std::uint64_t samples = 0;
 };
 
@@ -92,7 +93,7 @@ template <class Sink> void cast_blocks(const CastSource& source, const VosModel&
                 t->mesh.normals.assign(head.mesh.normals.begin() + v0, head.mesh.normals.begin() + v1);
                 source.cast(t->mesh, head.lines, t->store, &t->stats, &t->cast);
                 t->samples = t->store.sample_total();
-                t->record = encode_block(t->store, arrays, 0, v1 - v0, &codec);
+                encode_block_to(t->store, arrays, 0, v1 - v0, t->record, t->scratch, &codec);
                 return t;
               }) & tbb::make_filter<Token*, void>(tbb::filter_mode::serial_in_order, [&](Token* t) {
                 sink(t->block, std::span<const std::byte>(t->record), t->samples);

@@ -54,8 +54,9 @@ struct ProfileEncoder {
   // round(y/g)·g clamped to [0, 65535], y the code of `raw`: std::round's result (halves away
   // from zero; x − ⌊x⌋ is exact for x ≥ 0), without the libm call.
   std::uint16_t code(float raw) const {
-    const double x =
-        std::clamp((slope * double(raw) + intercept - offset) * inv_scale / granularity, 0.0, 65535.0 / granularity);
+    // ·(1/g) and 65535·(1/g) are exact (g is a power of two): the division's bits, without it.
+    const double inv_g = 1.0 / granularity;
+    const double x = std::clamp((slope * double(raw) + intercept - offset) * inv_scale * inv_g, 0.0, 65535.0 * inv_g);
     const auto i = static_cast<std::int64_t>(x);
     const double q = double(i + (x - double(i) >= 0.5)) * granularity;
     return static_cast<std::uint16_t>(std::min(q, 65535.0));

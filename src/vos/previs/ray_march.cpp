@@ -118,8 +118,7 @@ template <class T> VOS_AVX2 int march8(const MarchVolume& mv, const TrilinearSam
     const __m256 fx = _mm256_sub_ps(x, _mm256_cvtepi32_ps(ix));
     const __m256 fy = _mm256_sub_ps(y, _mm256_cvtepi32_ps(iy));
     const __m256 fz = _mm256_sub_ps(z, _mm256_cvtepi32_ps(iz));
-    const __m256i off =
-        _mm256_add_epi32(ix, _mm256_add_epi32(_mm256_mullo_epi32(sy, iy), _mm256_mullo_epi32(sz, iz)));
+    const __m256i off = _mm256_add_epi32(ix, _mm256_add_epi32(_mm256_mullo_epi32(sy, iy), _mm256_mullo_epi32(sz, iz)));
     __m256 c000, c100, c010, c110, c001, c101, c011, c111;
     RowPair<T>::load(s.v, off, c000, c100);
     RowPair<T>::load(s.v, _mm256_add_epi32(off, sy), c010, c110);
@@ -149,12 +148,12 @@ template <class T> int march_avx2(const MarchVolume& mv, const TrilinearSampler<
                                   int kbox, MarchRule& rule, float* values) {
   return march8(mv, sampler, r, kbox, rule, values);
 }
-template int march_avx2(const MarchVolume&, const TrilinearSampler<std::uint8_t>&, const MarchResult&, int,
-                        MarchRule&, float*);
-template int march_avx2(const MarchVolume&, const TrilinearSampler<std::int16_t>&, const MarchResult&, int,
-                        MarchRule&, float*);
-template int march_avx2(const MarchVolume&, const TrilinearSampler<std::uint16_t>&, const MarchResult&, int,
-                        MarchRule&, float*);
+template int march_avx2(const MarchVolume&, const TrilinearSampler<std::uint8_t>&, const MarchResult&, int, MarchRule&,
+                        float*);
+template int march_avx2(const MarchVolume&, const TrilinearSampler<std::int16_t>&, const MarchResult&, int, MarchRule&,
+                        float*);
+template int march_avx2(const MarchVolume&, const TrilinearSampler<std::uint16_t>&, const MarchResult&, int, MarchRule&,
+                        float*);
 template int march_avx2(const MarchVolume&, const TrilinearSampler<float>&, const MarchResult&, int, MarchRule&,
                         float*);
 

@@ -52,19 +52,21 @@ inline std::uint32_t fit_profile(const float* values, std::uint32_t count, float
   std::uint32_t s = 0;
   knots[n++] = {0, values[0]};
   while (s + 1 < count) {
-    const float vs = values[s];
+    // Offsets d = j − s from the segment's start (values of the segment at seg[d]).
+    const float* seg = values + s;
+    const float vs = seg[0];
     float lo = -kInf, hi = kInf;
-    std::uint32_t best = s + 1;  // a one-step segment is always feasible
-    const std::uint32_t last = std::min(count - 1, s + max_steps);
-    for (std::uint32_t j = s + 1; j <= last; ++j) {
-      const float rd = rcp[j - s];
-      const float chord = (values[j] - vs) * rd;
-      if (chord >= lo && chord <= hi) best = j;  // every sample in between is within ε of this chord
-      lo = std::max(lo, (values[j] - epsilon - vs) * rd);
-      hi = std::min(hi, (values[j] + epsilon - vs) * rd);
+    std::uint32_t best = 1;  // a one-step segment is always feasible
+    const std::uint32_t dmax = std::min(count - 1 - s, max_steps);
+    for (std::uint32_t d = 1; d <= dmax; ++d) {
+      const float rd = rcp[d], v = seg[d];
+      const float chord = (v - vs) * rd;
+      if (chord >= lo && chord <= hi) best = d;  // every sample in between is within ε of this chord
+      lo = std::max(lo, (v - epsilon - vs) * rd);
+      hi = std::min(hi, (v + epsilon - vs) * rd);
       if (lo > hi) break;  // no later chord can pass near all of them
     }
-    s = best;
+    s += best;
     knots[n++] = {s, values[s]};
   }
   return n;
