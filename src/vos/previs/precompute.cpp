@@ -142,15 +142,13 @@ VosModel precompute_impl(const Volume& v, const CastVolume* cv, const Precompute
 
   if (control && control->on_surface) control->on_surface(m.mesh, m.lines, true);
   stage(control, "cast");
+  CastControl cast_control;
+  if (control) cast_control = {control->cancel, control->cast_vertices_done};
   if (params.sampling == SamplingMode::Profile) {
-    // Profile casts report no per-chunk progress; cancellation is checked between stages.
     const MarchVolume mv = prepare_march(v, params);
-    cast_profiles(v, mv, params, m.mesh, m.lines, m.samples, &t.cast, &t.lattice_samples);
-    if (control && control->cast_vertices_done) control->cast_vertices_done->store(m.mesh.vertex_count());
-    stage(control, "store");
+    cast_profiles(v, mv, params, m.mesh, m.lines, m.samples, &t.cast, &t.lattice_samples, nullptr,
+                  control ? &cast_control : nullptr);
   } else {
-    CastControl cast_control;
-    if (control) cast_control = {control->cancel, control->cast_vertices_done};
     cast_rays(*cv, m.mesh, m.lines, m.samples, &t.cast, workspace, control ? &cast_control : nullptr);
   }
   t.cast_ms = t.cast.cast_ms;

@@ -14,6 +14,7 @@
 #include "vos/io/read_volume.h"
 #include "vos/model/model_file.h"
 #include "vos/phantom/phantom.h"
+#include "vos/previs/profile_cast.h"
 #include "vos/surface/iso_surface.h"
 
 namespace vos {
@@ -335,6 +336,21 @@ TEST(Precompute, CancelStopsWithCancelled) {
   SampleStore store;
   EXPECT_THROW(cast_rays(cv, mesh, make_observation_lines(3, 8), store, nullptr, nullptr, &cc), Cancelled);
   EXPECT_EQ(cast_done.load(), 0u);
+  // Profile sampling (the default) reports and honours the control the same way.
+  PrecomputeParams pp = p;
+  pp.sampling = SamplingMode::Profile;
+  const MarchVolume mv = prepare_march(v, pp);
+  EXPECT_THROW(cast_profiles(v, mv, pp, mesh, make_observation_lines(3, 8), store, nullptr, nullptr, nullptr, &cc),
+               Cancelled);
+  EXPECT_EQ(cast_done.load(), 0u);
+  cancel = false;
+  PrecomputeControl progress;
+  std::atomic<std::uint64_t> profile_done{0};
+  progress.cancel = &cancel;
+  progress.cast_vertices_done = &profile_done;
+  const VosModel m = precompute(v, pp, nullptr, &progress);
+  EXPECT_EQ(profile_done.load(), m.mesh.vertex_count());                // advanced chunk by chunk, to the end
+  EXPECT_EQ(m.samples.intensity, precompute(v, pp).samples.intensity);  // the same model as without a control
   // A cancelled error reads "<what>: cancelled" and is a vos::Error.
   try {
     throw Cancelled("precompute");

@@ -100,7 +100,7 @@ template <class T> void cast_chunk(const MarchVolume& mv, const TrilinearSampler
 
 void cast_profiles(const Volume& vol, const MarchVolume& mv, const PrecomputeParams& params, const Mesh& mesh,
                    const ObservationLines& lines, SampleStore& out, CastStats* stats, std::uint64_t* lattice_samples,
-                   ProfileWorkspace* workspace) {
+                   ProfileWorkspace* workspace, const CastControl* control) {
   const auto t0 = std::chrono::steady_clock::now();
   if (mv.volume != &vol) throw Error("cast", "MarchVolume was prepared for another volume");
   if (mesh.normals.size() != mesh.positions.size())
@@ -130,6 +130,8 @@ void cast_profiles(const Volume& vol, const MarchVolume& mv, const PrecomputePar
   out.lines_per_vertex = k;
   detail::resize_for_overwrite(out.ray_count, rays);
 
+  const std::atomic<bool>* cancel = control ? control->cancel : nullptr;
+  std::atomic<std::uint64_t>* done = control ? control->vertices_done : nullptr;
   {
     Progress progress("cast", nv);
     vol.visit([&](const auto* vox) {
@@ -139,15 +141,18 @@ void cast_profiles(const Volume& vol, const MarchVolume& mv, const PrecomputePar
           tbb::blocked_range<std::size_t>(0, nchunks, 1),
           [&](const tbb::blocked_range<std::size_t>& r) {
             for (std::size_t c = r.begin(); c < r.end(); ++c) {
+              if (cancel && cancel->load(std::memory_order_relaxed)) return;
               const auto v0 = static_cast<std::uint32_t>(c * kCastChunkVertices);
               const auto v1 = std::min<std::uint32_t>(nv, v0 + kCastChunkVertices);
               cast_chunk(mv, sampler, enc, mesh, lines, v0, v1, ws.chunks[c], out);
               progress.advance(v1 - v0);
+              if (done) done->fetch_add(v1 - v0, std::memory_order_relaxed);
             }
           },
           tbb::simple_partitioner());
     });
   }
+  if (cancel && cancel->load()) throw Cancelled("cast");
   const double cast_ms = ms_since(t0);
   const auto t1 = std::chrono::steady_clock::now();
 

@@ -113,9 +113,12 @@ struct ProfileWorkspace {
 
 // Casts every (vertex, line) ray of `mesh` into `out` (Profile layout; its vectors are
 // reused). `stats`: rays, samples = knots, voxel_steps = trilinear samples marched,
-// empty_rays; lattice_samples receives Σ K (the DVR samples the profiles stand for).
+// empty_rays; lattice_samples receives Σ K (the DVR samples the profiles stand for). A
+// control (previs/ray_cast.h) is looked at once per chunk, as by cast_rays(): progress, and a
+// set cancel flag stops the cast after the running chunks with vos::Cancelled("cast").
 void cast_profiles(const Volume& v, const MarchVolume& mv, const PrecomputeParams& params, const Mesh& mesh,
                    const ObservationLines& lines, SampleStore& out, CastStats* stats = nullptr,
-                   std::uint64_t* lattice_samples = nullptr, ProfileWorkspace* workspace = nullptr);
+                   std::uint64_t* lattice_samples = nullptr, ProfileWorkspace* workspace = nullptr,
+                   const CastControl* control = nullptr);
 
 }  // namespace vos
