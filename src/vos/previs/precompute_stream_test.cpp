@@ -47,6 +47,27 @@ VosModel head_of(const Volume& v, const CastVolume& cv, const PrecomputeParams& 
   return h;
 }
 
+// Saves the in-memory model `m` (with `coarse`) and streams `head` from `source` with 1, 2 and 3
+// threads: every streamed file must be the saved file's bytes. Returns the saved file's path.
+std::string expect_streamed_equals_saved(const CastSource& source, const VosModel& head, const VosModel& m,
+                                         const VosModel& coarse, const StreamOptions& so, const fs::path& dir) {
+  ModelWriteOptions wo;
+  wo.block_vertices = so.block_vertices;
+  wo.coarse = &coarse;
+  const std::string saved = (dir / "saved.vos").string();
+  save_model(m, saved, nullptr, nullptr, wo);
+  for (int threads : {1, 2, 3}) {
+    ThreadLimit limit(threads);
+    const std::string streamed = (dir / ("streamed" + std::to_string(threads) + ".vos")).string();
+    PrecomputeTiming t;
+    const std::uint64_t samples = precompute_to_file(source, head, streamed, so, &t);
+    EXPECT_EQ(samples, m.samples.sample_total());
+    EXPECT_EQ(t.cast.rays, m.samples.ray_total());
+    EXPECT_EQ(file_bytes(streamed), file_bytes(saved)) << threads << " threads";
+  }
+  return saved;
+}
+
 TEST(PrecomputeStream, StreamedFileEqualsTheSavedInMemoryModelForAnyThreadCount) {
   const fs::path dir = testing::temp_dir();
   Fixture f;
@@ -60,20 +81,7 @@ TEST(PrecomputeStream, StreamedFileEqualsTheSavedInMemoryModelForAnyThreadCount)
   const VosModel head = head_of(f.v, cv, f.p);
   const VosModel coarse = cast_coarse_level(cv, head, so.coarse_vertices);
   EXPECT_LE(coarse.mesh.vertex_count(), 520u);
-  ModelWriteOptions wo;
-  wo.block_vertices = so.block_vertices;
-  wo.coarse = &coarse;
-  const std::string saved = (dir / "saved.vos").string();
-  save_model(m, saved, nullptr, nullptr, wo);
-  for (int threads : {1, 2, 3}) {
-    ThreadLimit limit(threads);
-    const std::string streamed = (dir / ("streamed" + std::to_string(threads) + ".vos")).string();
-    PrecomputeTiming t;
-    const std::uint64_t samples = precompute_to_file(cv, head, streamed, so, &t);
-    EXPECT_EQ(samples, m.samples.sample_total());
-    EXPECT_EQ(t.cast.rays, m.samples.ray_total());
-    EXPECT_EQ(file_bytes(streamed), file_bytes(saved)) << threads << " threads";
-  }
+  const std::string saved = expect_streamed_equals_saved(cv, head, m, coarse, so, dir);
   const ModelReader r(saved);
   EXPECT_EQ(r.level_count(), 2);
 }
@@ -112,20 +120,7 @@ TEST(PrecomputeStream, ProfileModelsStreamToTheBytesOfTheSavedInMemoryModel) {
   const VosModel coarse = cast_coarse_level(source, head, so.coarse_vertices);
   EXPECT_TRUE(coarse.samples.profile());
   EXPECT_GT(coarse.samples.sample_total(), 0u);
-  ModelWriteOptions wo;
-  wo.block_vertices = so.block_vertices;
-  wo.coarse = &coarse;
-  const std::string saved = (dir / "saved.vos").string();
-  save_model(m, saved, nullptr, nullptr, wo);
-  for (int threads : {1, 2, 3}) {
-    ThreadLimit limit(threads);
-    const std::string streamed = (dir / ("streamed" + std::to_string(threads) + ".vos")).string();
-    PrecomputeTiming t;
-    const std::uint64_t samples = precompute_to_file(source, head, streamed, so, &t);
-    EXPECT_EQ(samples, m.samples.sample_total());
-    EXPECT_EQ(t.cast.rays, m.samples.ray_total());
-    EXPECT_EQ(file_bytes(streamed), file_bytes(saved)) << threads << " threads";
-  }
+  const std::string saved = expect_streamed_equals_saved(source, head, m, coarse, so, dir);
   const VosModel back = load_model(saved);
   EXPECT_TRUE(back.samples.profile());
   EXPECT_EQ(back.samples.intensity, m.samples.intensity);
