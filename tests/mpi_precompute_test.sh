@@ -37,6 +37,7 @@ profile=(precompute phantom:fruit --iso 60.5 --cones 3 --lines 4 --coarse 2000)
 "$vos" --quiet --threads 2 "${profile[@]}" -o "$dir/psingle.vos" > /dev/null
 run_mpi "$vos" --quiet --threads 1 "${profile[@]}" -o "$dir/pmpi.vos" > /dev/null
 cmp "$dir/psingle.vos" "$dir/pmpi.vos"
-"$vos" --quiet info "$dir/pmpi.vos" | grep -q "sampling.*profile"
+"$vos" info "$dir/pmpi.vos" > "$dir/pinfo.txt"  # (not piped into grep -q: pipefail and SIGPIPE)
+grep -q "^sampling *profile" "$dir/pinfo.txt"
 if ls "$dir" | grep -q part; then echo "part files left behind"; ls "$dir"; exit 1; fi
 echo "mpi precompute: byte-identical to one process; failures end every rank"
