@@ -19,7 +19,7 @@ constexpr std::uint64_t align8(std::uint64_t x) { return (x + 7) & ~std::uint64_
 
 // Accessors of one SampleStore vector member as bytes.
 template <auto Member>
-StoreArray make_array(const char (&tag)[5], bool per_sample, SectionEncoding enc, bool in_default_layout = true) {
+StoreArray make_array(const char (&tag)[5], bool per_sample, SectionEncoding enc, std::uint8_t layouts) {
   using V = std::remove_reference_t<decltype(std::declval<SampleStore&>().*Member)>;
   using T = typename V::value_type;
   StoreArray a{};
@@ -27,7 +27,7 @@ StoreArray make_array(const char (&tag)[5], bool per_sample, SectionEncoding enc
   a.per_sample = per_sample;
   a.elem = sizeof(T);
   a.encoding = enc;
-  a.in_default_layout = in_default_layout;
+  a.layouts = layouts;
   a.data = [](SampleStore& s) { return reinterpret_cast<std::byte*>((s.*Member).data()); };
   a.cdata = [](const SampleStore& s) { return reinterpret_cast<const std::byte*>((s.*Member).data()); };
   a.size = [](const SampleStore& s) { return (s.*Member).size(); };
@@ -40,14 +40,16 @@ StoreArray make_array(const char (&tag)[5], bool per_sample, SectionEncoding enc
 // positions as differences to the previous sample (t grows along a ray).
 const std::vector<StoreArray>& table() {
   static const std::vector<StoreArray> t = {
-      make_array<&SampleStore::ray_count>("RCNT", false, SectionEncoding::zstd(ByteFilter::Shuffle, 2)),
-      make_array<&SampleStore::ray_length>("RLEN", false, SectionEncoding::zstd(ByteFilter::Shuffle, 2)),
-      make_array<&SampleStore::intensity>("SINT", true, SectionEncoding::zstd(ByteFilter::Shuffle, 2)),
-      make_array<&SampleStore::position>("SPOS", true, SectionEncoding::zstd(ByteFilter::Delta, 1)),
+      make_array<&SampleStore::ray_count>("RCNT", false, SectionEncoding::zstd(ByteFilter::Shuffle, 2),
+                                          kInVoxels | kInProfile),
+      make_array<&SampleStore::ray_length>("RLEN", false, SectionEncoding::zstd(ByteFilter::Shuffle, 2), kInVoxels),
+      make_array<&SampleStore::intensity>("SINT", true, SectionEncoding::zstd(ByteFilter::Shuffle, 2),
+                                          kInVoxels | kInProfile),
+      make_array<&SampleStore::position>("SPOS", true, SectionEncoding::zstd(ByteFilter::Delta, 1), kInVoxels),
       // Profile stores (format version 3, sampling=profile): knot steps and head-light codes.
-      make_array<&SampleStore::steps>("SSTP", true, SectionEncoding::zstd(ByteFilter::None), false),
-      make_array<&SampleStore::shade>("SSHD", true, SectionEncoding::zstd(ByteFilter::None), false),
-      make_array<&SampleStore::shade_mid>("SSHM", true, SectionEncoding::zstd(ByteFilter::None), false),
+      make_array<&SampleStore::steps>("SSTP", true, SectionEncoding::zstd(ByteFilter::None), kInProfile),
+      make_array<&SampleStore::shade>("SSHD", true, SectionEncoding::zstd(ByteFilter::None), kInShadedProfile),
+      make_array<&SampleStore::shade_mid>("SSHM", true, SectionEncoding::zstd(ByteFilter::None), kInShadedProfile),
   };
   return t;
 }
@@ -67,8 +69,9 @@ std::vector<const StoreArray*> present_arrays(const SampleStore& s) {
   const std::uint64_t rays = s.ray_total(), samples = s.sample_total();
   for (const StoreArray& a : table()) {
     const std::size_t n = a.size(s);
-    const bool present = a.tag == section_tag("RCNT") ||
-                         (a.per_sample ? (samples > 0 ? n == samples : a.in_default_layout) : (rays > 0 && n == rays));
+    const bool present =
+        a.tag == section_tag("RCNT") ||
+        (a.per_sample ? (samples > 0 ? n == samples : a.in_layout(s.layout, false)) : (rays > 0 && n == rays));
     if (present) out.push_back(&a);
   }
   return out;
@@ -76,15 +79,8 @@ std::vector<const StoreArray*> present_arrays(const SampleStore& s) {
 
 std::vector<const StoreArray*> layout_arrays(SampleLayout layout, bool shading) {
   std::vector<const StoreArray*> out;
-  const bool profile = layout == SampleLayout::Profile;
-  for (const StoreArray& a : table()) {
-    const std::uint32_t t = a.tag;
-    const bool present =
-        t == section_tag("RCNT") || t == section_tag("SINT") ||
-        (profile ? t == section_tag("SSTP") || (shading && (t == section_tag("SSHD") || t == section_tag("SSHM")))
-                 : t == section_tag("RLEN") || t == section_tag("SPOS"));
-    if (present) out.push_back(&a);
-  }
+  for (const StoreArray& a : table())
+    if (a.in_layout(layout, shading)) out.push_back(&a);
   return out;
 }
 

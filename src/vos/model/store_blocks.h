@@ -36,14 +36,21 @@ namespace vos {
 
 inline constexpr std::uint32_t kDefaultBlockVertices = 16384;
 
+// Which stores hold an array (StoreArray::layouts): Voxels-layout stores, Profile-layout
+// stores, Profile-layout stores cast with shading information.
+inline constexpr std::uint8_t kInVoxels = 1, kInProfile = 2, kInShadedProfile = 4;
+
 // One array of the SampleStore.
 struct StoreArray {
   std::uint32_t tag;   // four characters, as the flat (version-1) section of this array
   bool per_sample;     // else per ray
   std::uint32_t elem;  // bytes per element
   SectionEncoding encoding;
-  // Part of the store's layout even when the store has no samples at all (present_arrays()).
-  bool in_default_layout;
+  std::uint8_t layouts;  // kInVoxels | kInProfile | kInShadedProfile
+  bool in_layout(SampleLayout layout, bool shading) const {
+    return layout == SampleLayout::Voxels ? (layouts & kInVoxels) != 0
+                                          : (layouts & kInProfile) != 0 || (shading && (layouts & kInShadedProfile));
+  }
   // Access to the store's vector of this array (bytes, element count, resize).
   std::byte* (*data)(SampleStore&);
   const std::byte* (*cdata)(const SampleStore&);
@@ -57,12 +64,13 @@ const StoreArray* find_store_array(std::uint32_t tag);
 
 // The arrays of `s` that are present: the ray counts always; a per-ray array when it has
 // one element per ray; a per-sample array when it has one element per sample, or — for a
-// store without samples, where sizes cannot tell — when it is in the default layout.
+// store without samples, where sizes cannot tell — when its layout holds it (without the
+// shade arrays, which such a store cannot show it was cast with).
 std::vector<const StoreArray*> present_arrays(const SampleStore& s);
 // The arrays every store of `layout` holds (present_arrays() of such a store with samples):
 // ray counts, and ray lengths, intensities and positions (Voxels) or intensities and steps
 // (Profile, plus the two shade arrays when `shading`). What a writer of blocks that are cast
-// one by one uses, since a block without samples cannot tell its layout.
+// one by one uses, since a block without samples cannot tell whether it has shade arrays.
 std::vector<const StoreArray*> layout_arrays(SampleLayout layout, bool shading);
 
 struct BlockIndexEntry {

@@ -168,6 +168,10 @@ TEST(PrecomputeStream, AProfileBlockWithoutSamplesKeepsTheModelsArrays) {
   EXPECT_EQ(back.samples.vertex_offset[so.block_vertices], 0u);
   EXPECT_EQ(back.samples.sample_total(), samples);
   EXPECT_EQ(back.samples.shade.size(), samples);
+  // A whole store without samples names its layout's arrays too (save_model() writes those).
+  SampleStore empty;
+  source.store_header(empty);
+  EXPECT_EQ(present_arrays(empty), layout_arrays(SampleLayout::Profile, false));
   SampleStore direct;
   source.cast(head.mesh, head.lines, direct, nullptr, nullptr);
   EXPECT_EQ(back.samples.intensity, direct.intensity);
