@@ -6,13 +6,10 @@
 #include <cmath>
 #include <cstring>
 
-#include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
-#include <tbb/partitioner.h>
 
 #include "vos/core/error.h"
 #include "vos/core/huge_pages.h"
-#include "vos/core/progress.h"
 
 namespace vos {
 
@@ -130,29 +127,13 @@ void cast_profiles(const Volume& vol, const MarchVolume& mv, const PrecomputePar
   out.lines_per_vertex = k;
   detail::resize_for_overwrite(out.ray_count, rays);
 
-  const std::atomic<bool>* cancel = control ? control->cancel : nullptr;
-  std::atomic<std::uint64_t>* done = control ? control->vertices_done : nullptr;
-  {
-    Progress progress("cast", nv);
-    vol.visit([&](const auto* vox) {
-      using T = std::remove_cv_t<std::remove_pointer_t<decltype(vox)>>;
-      const TrilinearSampler<T> sampler(vox, mv.dims.x, mv.dims.y, mv.dims.z);
-      tbb::parallel_for(
-          tbb::blocked_range<std::size_t>(0, nchunks, 1),
-          [&](const tbb::blocked_range<std::size_t>& r) {
-            for (std::size_t c = r.begin(); c < r.end(); ++c) {
-              if (cancel && cancel->load(std::memory_order_relaxed)) return;
-              const auto v0 = static_cast<std::uint32_t>(c * kCastChunkVertices);
-              const auto v1 = std::min<std::uint32_t>(nv, v0 + kCastChunkVertices);
-              cast_chunk(mv, sampler, enc, mesh, lines, v0, v1, ws.chunks[c], out);
-              progress.advance(v1 - v0);
-              if (done) done->fetch_add(v1 - v0, std::memory_order_relaxed);
-            }
-          },
-          tbb::simple_partitioner());
+  vol.visit([&](const auto* vox) {
+    using T = std::remove_cv_t<std::remove_pointer_t<decltype(vox)>>;
+    const TrilinearSampler<T> sampler(vox, mv.dims.x, mv.dims.y, mv.dims.z);
+    for_each_cast_chunk(nv, control, [&](std::size_t c, std::uint32_t v0, std::uint32_t v1) {
+      cast_chunk(mv, sampler, enc, mesh, lines, v0, v1, ws.chunks[c], out);
     });
-  }
-  if (cancel && cancel->load()) throw Cancelled("cast");
+  });
   const double cast_ms = ms_since(t0);
   const auto t1 = std::chrono::steady_clock::now();
 

@@ -193,6 +193,30 @@ template <class T> void cast_chunk(const CastVolume& cv, const T* vox, const Mes
 
 }  // namespace
 
+void for_each_cast_chunk(std::uint32_t nv, const CastControl* control,
+                         const std::function<void(std::size_t, std::uint32_t, std::uint32_t)>& cast_chunk) {
+  const std::size_t nchunks = (nv + kCastChunkVertices - 1) / kCastChunkVertices;
+  const std::atomic<bool>* cancel = control ? control->cancel : nullptr;
+  std::atomic<std::uint64_t>* done = control ? control->vertices_done : nullptr;
+  {
+    Progress progress("cast", nv);
+    tbb::parallel_for(
+        tbb::blocked_range<std::size_t>(0, nchunks, 1),
+        [&](const tbb::blocked_range<std::size_t>& r) {
+          for (std::size_t c = r.begin(); c < r.end(); ++c) {
+            if (cancel && cancel->load(std::memory_order_relaxed)) return;
+            const auto v0 = static_cast<std::uint32_t>(c * kCastChunkVertices);
+            const auto v1 = std::min<std::uint32_t>(nv, v0 + kCastChunkVertices);
+            cast_chunk(c, v0, v1);
+            progress.advance(v1 - v0);
+            if (done) done->fetch_add(v1 - v0, std::memory_order_relaxed);
+          }
+        },
+        tbb::simple_partitioner());
+  }
+  if (cancel && cancel->load()) throw Cancelled("cast");
+}
+
 void cast_rays(const CastVolume& cv, const Mesh& mesh, const ObservationLines& lines, SampleStore& out,
                CastStats* stats, CastWorkspace* workspace, const CastControl* control) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -219,27 +243,11 @@ void cast_rays(const CastVolume& cv, const Mesh& mesh, const ObservationLines& l
   detail::resize_huge(out.ray_count, rays);
   detail::resize_huge(out.ray_length, rays);
 
-  const std::atomic<bool>* cancel = control ? control->cancel : nullptr;
-  std::atomic<std::uint64_t>* done = control ? control->vertices_done : nullptr;
-  {
-    Progress progress("cast", nv);
-    cv.volume->visit([&](const auto* vox) {
-      tbb::parallel_for(
-          tbb::blocked_range<std::size_t>(0, nchunks, 1),
-          [&](const tbb::blocked_range<std::size_t>& r) {
-            for (std::size_t c = r.begin(); c < r.end(); ++c) {
-              if (cancel && cancel->load(std::memory_order_relaxed)) return;
-              const auto v0 = static_cast<std::uint32_t>(c * kCastChunkVertices);
-              const auto v1 = std::min<std::uint32_t>(nv, v0 + kCastChunkVertices);
-              cast_chunk(cv, vox, mesh, lines, v0, v1, ws.chunks[c], out);
-              progress.advance(v1 - v0);
-              if (done) done->fetch_add(v1 - v0, std::memory_order_relaxed);
-            }
-          },
-          tbb::simple_partitioner());
+  cv.volume->visit([&](const auto* vox) {
+    for_each_cast_chunk(nv, control, [&](std::size_t c, std::uint32_t v0, std::uint32_t v1) {
+      cast_chunk(cv, vox, mesh, lines, v0, v1, ws.chunks[c], out);
     });
-  }
-  if (cancel && cancel->load()) throw Cancelled("cast");
+  });
   const double cast_ms = ms_since(t0);
   const auto t1 = std::chrono::steady_clock::now();
 

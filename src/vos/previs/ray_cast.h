@@ -64,6 +64,7 @@
 #include <atomic>
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <span>
 #include <utility>
@@ -335,6 +336,13 @@ struct CastControl {
   const std::atomic<bool>* cancel = nullptr;            // true: skip the remaining chunks
   std::atomic<std::uint64_t>* vertices_done = nullptr;  // advanced by each finished chunk
 };
+
+// The parallel loop of a cast (cast_rays(), cast_profiles()): cast_chunk(c, v0, v1) for every
+// chunk c of kCastChunkVertices of the nv vertices [v0, v1), spread over the threads, with a
+// vos::Progress "cast" on a terminal and the control's progress and cancel flag looked at per
+// chunk. Throws vos::Cancelled("cast") when the flag was set.
+void for_each_cast_chunk(std::uint32_t nv, const CastControl* control,
+                         const std::function<void(std::size_t, std::uint32_t, std::uint32_t)>& cast_chunk);
 
 // Casts every (vertex, line) ray of `mesh` into `out` (its vectors are reused). Line
 // directions are tangent_frame(normal)·local, rays go along their negation. Shows a
