@@ -26,6 +26,7 @@
 
 #include "vos/compose/composite.h"
 #include "vos/compose/profile_ray.h"
+#include "vos/core/cpu_features.h"
 #include "vos/core/error.h"
 
 namespace vos {
@@ -1282,8 +1283,7 @@ DvrTable profile_dvr_table(const SampleStore& store, const TransferFunction& tf)
 
 bool compose_avx2_available() {
 #if VOS_COMPOSE_X86
-  static const bool ok = __builtin_cpu_supports("avx2");
-  return ok;
+  return cpu_has_avx2();
 #else
   return false;
 #endif

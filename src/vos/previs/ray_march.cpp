@@ -3,6 +3,7 @@
 
 #include <cstdint>
 
+#include "vos/core/cpu_features.h"
 #include "vos/core/error.h"
 #include "vos/model/precompute_params.h"
 
@@ -40,7 +41,7 @@ MarchVolume prepare_march(const Volume& v, const PrecomputeParams& p) {
   m.max_samples = static_cast<std::uint32_t>(std::ceil(diag_mm / double(m.step_mm))) + 4;
 #ifdef VOS_MARCH_AVX2
   // Gather lanes hold voxel offsets (elements, or bytes for 8-bit data) as int32.
-  m.avx2 = detail::march_avx2_available() && v.voxel_count() < (std::size_t(1) << 31) - 8;
+  m.avx2 = cpu_has_avx2() && v.voxel_count() < (std::size_t(1) << 31) - 8;
 #endif
   return m;
 }
@@ -49,12 +50,6 @@ MarchVolume prepare_march(const Volume& v, const PrecomputeParams& p) {
 namespace detail {
 
 #define VOS_AVX2 __attribute__((target("avx2")))
-
-bool march_avx2_available() {
-  __builtin_cpu_init();
-  static const bool ok = __builtin_cpu_supports("avx2");
-  return ok;
-}
 
 namespace {
 

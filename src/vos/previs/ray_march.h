@@ -132,7 +132,6 @@ struct MarchRule {
 // Needs the volume's slack (core/volume.h kVolumeSlackBytes) behind sampler.v.
 template <class T> int march_avx2(const MarchVolume& mv, const TrilinearSampler<T>& sampler, const MarchResult& r,
                                   int kbox, MarchRule& rule, float* values);
-bool march_avx2_available();  // the CPU has AVX2
 #endif
 
 }  // namespace detail

@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include "vos/core/cpu_features.h"
 #include "vos/core/parallel.h"
 #include "vos/phantom/phantom.h"
 #include "vos/previs/precompute.h"
@@ -268,7 +269,7 @@ template <class T> void expect_avx2_march_is_portable(double iso, T lo, T hi) {
 
 TEST(RayMarch, Avx2LoopEqualsThePortableLoopBitForBit) {
 #ifdef VOS_MARCH_AVX2
-  if (!detail::march_avx2_available()) GTEST_SKIP() << "no AVX2 on this CPU";
+  if (!cpu_has_avx2()) GTEST_SKIP() << "no AVX2 on this CPU";
   expect_avx2_march_is_portable<std::uint8_t>(128.5, 0, 255);
   expect_avx2_march_is_portable<std::int16_t>(-200.5, -1024, 1500);
   expect_avx2_march_is_portable<std::uint16_t>(30000.5, 0, 65535);
