@@ -54,6 +54,9 @@ std::string describe_model(const VosModel& m) {
   if (p.sampling == SamplingMode::Profile) {
     o << "sampling    profile: trilinear every " << fmt(p.step) << " voxel (" << fmt(s.step_mm) << " mm, opacity unit "
       << fmt(s.unit_mm) << " mm), tolerance " << fmt(p.profile_tolerance) << " of the value range"
+      << (p.profile_noise > 0.0
+              ? ", raised on noisy rays to " + fmt(p.profile_noise) + " sigma of their noise (x16 at most)"
+              : std::string(", the same for every ray"))
       << (s.shade.empty() ? ", no shading data" : ", head-light cosines") << "\n";
   } else {
     o << "sampling    paper: voxel DDA + high-pass threshold\n";

@@ -20,6 +20,8 @@
 //      opacity unit follow from PARM (unit = smallest source spacing, step = step·unit).
 //   4  the PARM record has normals (sobel or central: the gradient of the vertex normals,
 //      surface/iso_surface.h); absent before, and such models were made with central.
+//   5  the PARM record has profile_noise (the noise-adaptive ray tolerance of profile
+//      sampling, previs/ray_profile.h); absent before, and such models were made with 0.
 //
 // Sections (tag: contents; "zstd F" = encoded with filter F, core/section_codec.h):
 //   PARM  source information and every PrecomputeParams field as UTF-8 "key=value" lines
@@ -74,7 +76,7 @@
 
 namespace vos {
 
-inline constexpr std::uint32_t kModelFormatVersion = 4;
+inline constexpr std::uint32_t kModelFormatVersion = 5;
 
 struct ModelWriteOptions {
   bool compress = true;  // false: the flat, uncompressed store sections (for tests and tools)

@@ -220,6 +220,8 @@ void read_model_record(std::string_view text, std::uint32_t format_version, cons
   }
   // Before version 4 every model's normals were central differences (surface/iso_surface.h).
   if (format_version <= 3) kv.try_emplace("normals", "central");
+  // Before version 5 every profile model used its tolerance for every ray.
+  if (format_version <= 4) kv.try_emplace("profile_noise", "0");
   // Every recorded parameter must be present: a model explains itself completely.
   for (const Param<PrecomputeParams>& p : table.params)
     if (p.recorded) (void)r.str(p.name.c_str());

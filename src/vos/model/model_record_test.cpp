@@ -89,6 +89,31 @@ TEST(ModelRecord, RecordsWithoutTheSourceKeysStillRead) {
 
 // Version ≤ 3 models had no normals key: their normals were central differences. From
 // version 4 the key is required like every other parameter, and round-trips.
+// Version ≤ 4 models had no profile_noise key: every ray was fitted at the tolerance. From
+// version 5 the key is required like every other parameter, and round-trips.
+TEST(ModelRecord, ProfileNoiseKeyIsZeroBeforeVersion5) {
+  VosModel m = with_source();
+  m.params.profile_noise = 2.5;
+  std::string text = model_record(m);
+  {
+    VosModel back;
+    read_model_record(text, kModelFormatVersion, "m.vos", back);
+    EXPECT_EQ(back.params.profile_noise, 2.5);
+  }
+  const std::size_t a = text.find("profile_noise=2.5\n");
+  ASSERT_NE(a, std::string::npos) << text;
+  text.erase(a, std::string("profile_noise=2.5\n").size());
+  VosModel back;
+  read_model_record(text, 4, "old.vos", back);
+  EXPECT_EQ(back.params.profile_noise, 0.0);
+  try {
+    read_model_record(text, 5, "new.vos", back);
+    ADD_FAILURE() << "a version-5 record without profile_noise was accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("profile_noise"), std::string::npos) << e.what();
+  }
+}
+
 TEST(ModelRecord, NormalsKeyIsCentralBeforeVersion4) {
   VosModel m = with_source();
   m.params.normals = NormalGradient::Central;

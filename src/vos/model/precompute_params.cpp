@@ -123,6 +123,10 @@ ParamTable<P> make_table() {
                               "Profile sampling: drop samples within this fraction of the value range of the linear "
                               "interpolation of their knots, [0, 1] (0: lossless)",
                               &P::profile_tolerance, 0.0, 1.0, "F"));
+  v.push_back(number_param<P>("profile_noise",
+                              "Profile sampling: a ray's tolerance rises (x2, x4, .. x16) to K times the noise its "
+                              "samples show, [0, 16] (0: the tolerance for every ray)",
+                              &P::profile_noise, 0.0, 16.0, "K"));
   v.push_back(switch_param<P>("record_shading",
                               "Profile sampling: store each knot's head-light cosine (shading at composition time)",
                               &P::record_shading));
@@ -169,6 +173,8 @@ void validate_precompute_params(const PrecomputeParams& p) {
   if (!(p.step > 0.0 && p.step <= 16.0)) throw ParamError("step", "must be in (0, 16] voxels");
   if (!(p.profile_tolerance >= 0.0 && p.profile_tolerance <= 1.0))
     throw ParamError("profile_tolerance", "must be a fraction of the value range in [0, 1]");
+  if (!(p.profile_noise >= 0.0 && p.profile_noise <= 16.0))
+    throw ParamError("profile_noise", "must be in [0, 16] (times the noise)");
   if (p.smooth_iterations < 0 || p.smooth_iterations > 1000)
     throw ParamError("smooth_iterations", "must be in 0..1000");
 }

@@ -62,6 +62,11 @@ struct PrecomputeParams {
   // known when the model is made, and the same number then means the same on 8-bit, 12-bit
   // and float scans (profile_cast.h gives the measurements behind the default).
   double profile_tolerance = 0.01;
+  // A ray's tolerance rises, in powers of two of profile_tolerance (at most 16×), to this many
+  // times the noise σ its own samples show (previs/ray_profile.h profile_ray_tolerance(): the
+  // median of their second differences); 0: profile_tolerance for every ray. 3: a ±3σ band
+  // holds 99.7 % of Gaussian noise. Since format version 5; older models were made with 0.
+  double profile_noise = 3.0;
   // Store head-light cosines with the knots, so composition can shade every sample like
   // `vos dvr --shading`. Off by default: shading is off by default in VoS as in `vos dvr`
   // (docs/results.md shows why), and the cosines cost 2 bytes per knot and a gradient

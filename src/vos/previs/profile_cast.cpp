@@ -40,6 +40,7 @@ ProfileEncoder prepare_profile_store(const Volume& v, const MarchVolume& mv, con
   e.offset = store.intensity_offset;
   e.inv_scale = 1.0 / store.intensity_scale;
   e.eps_raw = static_cast<float>(profile_tolerance_units(v, params) / std::abs(v.slope()));
+  e.noise_k = static_cast<float>(params.profile_noise);
   e.shade = params.record_shading;
   e.granularity = profile_code_granularity(params.profile_tolerance);
   return e;

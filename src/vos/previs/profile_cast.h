@@ -49,6 +49,7 @@ double profile_tolerance_units(const Volume& v, const PrecomputeParams& params);
 struct ProfileEncoder {
   double slope = 1.0, intercept = 0.0, offset = 0.0, inv_scale = 1.0;
   float eps_raw = 0.0f;
+  float noise_k = 0.0f;  // profile_ray_tolerance()'s k (PrecomputeParams::profile_noise; 0: ε for every ray)
   bool shade = true;
   double granularity = 1.0;  // codes are multiples of this (a power of two, 1 … 256)
   // round(y/g)·g clamped to [0, 65535], y the code of `raw`: std::round's result (halves away
@@ -83,7 +84,8 @@ template <class T> inline std::uint32_t encode_profile_ray(const ProfileEncoder&
                                                            const float* values, glm::vec3 light, ProfileKnot* scratch,
                                                            std::uint16_t* q, std::uint8_t* steps, std::uint8_t* shade,
                                                            std::uint8_t* shade_mid) {
-  const std::uint32_t kn = fit_profile(values, m.samples, enc.eps_raw, 255, scratch);
+  const float eps = profile_ray_tolerance(values, m.samples, enc.eps_raw, enc.noise_k);
+  const std::uint32_t kn = fit_profile(values, m.samples, eps, 255, scratch);
   for (std::uint32_t i = 0; i < kn; ++i) {
     q[i] = enc.code(scratch[i].value);
     steps[i] = static_cast<std::uint8_t>(i + 1 < kn ? scratch[i + 1].index - scratch[i].index : 1);

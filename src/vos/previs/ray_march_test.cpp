@@ -159,6 +159,41 @@ TEST(ProfileCast, KnotCodesLieOnTheToleranceGrid) {
   }
 }
 
+// The noise-adaptive tolerance (previs/ray_profile.h profile_ray_tolerance(), on by default):
+// the fruit's noisy pulp needs fewer knots with it; the surface and lines are the same, and
+// profile_noise 0 fits every ray at the tolerance itself (format ≤ 4 models).
+TEST(ProfileCast, NoisyRaysFitWithinTheirNoiseWithFewerKnots) {
+  const Volume v = make_fruit({48, 2, 6});
+  PrecomputeParams p;
+  EXPECT_EQ(p.profile_noise, 3.0);
+  p.iso = 60.5;
+  p.cones = 2;
+  p.lines_per_cone = 4;
+  const VosModel adaptive = precompute(v, p);
+  p.profile_noise = 0.0;
+  const VosModel fixed = precompute(v, p);
+  EXPECT_EQ(adaptive.mesh.vertex_count(), fixed.mesh.vertex_count());
+  EXPECT_EQ(adaptive.samples.ray_total(), fixed.samples.ray_total());
+  EXPECT_LT(adaptive.samples.sample_total() * 10, fixed.samples.sample_total() * 9)
+      << adaptive.samples.sample_total() << " knots adaptive, " << fixed.samples.sample_total() << " fixed";
+  // profile_noise 0: each ray is the fit at ε (the encoder's tolerance before version 5).
+  const MarchVolume mv = prepare_march(v, p);
+  SampleStore header;
+  const ProfileEncoder enc = prepare_profile_store(v, mv, p, header);
+  EXPECT_EQ(enc.noise_k, 0.0f);
+  const TrilinearSampler<std::uint8_t> s(v.data<std::uint8_t>(), 48, 48, 48);
+  std::vector<float> values(mv.max_samples);
+  std::vector<ProfileKnot> knots(mv.max_samples);
+  const SampleStore& store = fixed.samples;
+  for (std::uint32_t vtx = 0; vtx < fixed.mesh.vertex_count(); vtx += 53)
+    for (int l = 0; l < fixed.lines.count(); ++l) {
+      const glm::vec3 r = tangent_frame(fixed.mesh.normals[vtx]) * fixed.lines.local[std::size_t(l)];
+      const MarchResult m = march_ray(mv, s, fixed.mesh.positions[vtx], -r, values.data());
+      ASSERT_EQ(fit_profile(values.data(), m.samples, enc.eps_raw, 255, knots.data()),
+                store.ray_count[std::size_t(vtx) * fixed.lines.count() + std::size_t(l)]);
+    }
+}
+
 TEST(ProfileCast, ToleranceZeroKeepsTheLatticeAndTheEncodingIsTheReferences) {
   const Volume v = make_fruit({48, 2, 6});
   PrecomputeParams p;

@@ -20,6 +20,7 @@
 // knots lies within ε of every sample; ε = 0 keeps every sample not exactly collinear with its
 // neighbours (lossless).
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <limits>
 
@@ -70,6 +71,43 @@ inline std::uint32_t fit_profile(const float* values, std::uint32_t count, float
     knots[n++] = {s, values[s]};
   }
   return n;
+}
+
+// Noise-adaptive tolerance. On a noisy scan (MRI above all: the flesh of a fruit, brain
+// tissue) the samples of a ray through homogeneous tissue wiggle by the noise; a tolerance
+// below that keeps nearly every cell's wiggle as knots (43 knots per ray on the kiwi at
+// 0.01, against 4.7 on the stent), which the transfer function then averages away again
+// along the ray: the model and the recompose pay for noise the picture does not show. So a
+// ray's tolerance may rise to what its own samples show:
+//   σ̂ = median_i |v_{i+1} − 2·v_i + v_{i−1}| / 1.652,
+// the noise σ that independent Gaussian samples would have (a second difference of them is
+// N(0, 6σ²), whose absolute value has median 0.6745·√6·σ = 1.652·σ), measured on the ray
+// itself because noise varies across a scan (MRI: quiet air, noisy tissue) and structure
+// varies more (a whole-volume estimate mistakes edges or empty space for noise). The median
+// ignores the few large differences of edges: a ray gets a larger tolerance only where most
+// of its differences are large. The tolerance is then ε·2^j for the largest j ≤ 4 with
+// ε·2^j ≤ k·σ̂ — a band of ±kσ̂ around the chords (k = 3 holds 99.7 % of Gaussian noise), in
+// powers of two of ε so that a ray's tolerance takes one of five values, never below ε.
+// Rays of fewer than kNoiseMinSamples samples keep ε (too few differences for a median;
+// short rays have few knots anyway). k = 0, or ε = 0 (lossless), keeps ε.
+// Counting, per level, the differences at or above it gives the same j as a median
+// (at least half of them reach the level) in one pass without sorting.
+inline constexpr std::uint32_t kNoiseMinSamples = 16;
+inline constexpr int kNoiseMaxDoublings = 4;
+
+inline float profile_ray_tolerance(const float* values, std::uint32_t count, float epsilon, float noise_k) {
+  if (!(noise_k > 0.0f) || !(epsilon > 0.0f) || count < kNoiseMinSamples) return epsilon;
+  // Level j is reached by a difference d when k·d/1.652 ≥ ε·2^j, i.e. d ≥ 2^j·unit.
+  const float unit = epsilon * 1.652f / noise_k;
+  std::uint32_t reach[kNoiseMaxDoublings] = {};
+  for (std::uint32_t i = 1; i + 1 < count; ++i) {
+    const float d = std::abs(values[i + 1] - 2.0f * values[i] + values[i - 1]);
+    for (int j = 0; j < kNoiseMaxDoublings; ++j) reach[j] += d >= float(2 << j) * unit;
+  }
+  const std::uint32_t half = (count - 2 + 1) / 2;  // at least half of the count − 2 differences
+  for (int j = kNoiseMaxDoublings - 1; j >= 0; --j)
+    if (reach[j] >= half) return epsilon * float(2 << j);
+  return epsilon;
 }
 
 }  // namespace vos

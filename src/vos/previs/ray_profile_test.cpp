@@ -92,5 +92,70 @@ TEST(RayProfile, LosslessKeepsEveryNonCollinearSampleExactly) {
   EXPECT_EQ(fit_profile(v.data(), 0, 0.0f, 255, knots.data()), 0u);
 }
 
+// Gaussian noise of standard deviation sigma around a smooth base (Box–Muller on a fixed LCG).
+std::vector<float> gaussian_ray(std::uint32_t count, float sigma, std::uint32_t seed, float slope = 0.0f) {
+  std::vector<float> v(count);
+  std::uint32_t x = seed;
+  auto uniform = [&] {
+    x = x * 1664525u + 1013904223u;
+    return (float(x >> 8) + 0.5f) / float(1 << 24);
+  };
+  for (std::uint32_t i = 0; i < count; i += 2) {
+    const float r = std::sqrt(-2.0f * std::log(uniform())), a = 6.2831853f * uniform();
+    v[i] = 100.0f + slope * float(i) + sigma * r * std::cos(a);
+    if (i + 1 < count) v[i + 1] = 100.0f + slope * float(i + 1) + sigma * r * std::sin(a);
+  }
+  return v;
+}
+
+// The tolerance follows k·σ of the ray's own noise, rounded down to ε·2^j (j ≤ 4).
+TEST(RayProfileTolerance, RisesToKSigmaOfTheRaysNoiseInPowersOfTwo) {
+  const float eps = 1.0f;
+  struct Case {
+    float sigma, k, expected;
+  };
+  // k·σ = 0.6 → ε; 2.4 → 2ε; 4.8 → 4ε; 9 → 8ε; 30 → 16ε (the cap); k = 1.5, σ = 2: 3 → 2ε.
+  for (const Case c : {Case{0.2f, 3, 1}, Case{0.8f, 3, 2}, Case{1.6f, 3, 4}, Case{3.0f, 3, 8}, Case{10.0f, 3, 16},
+                       Case{2.0f, 1.5f, 2}}) {
+    for (std::uint32_t seed : {3u, 11u}) {
+      const std::vector<float> v = gaussian_ray(4000, c.sigma, seed, 0.05f);
+      EXPECT_EQ(profile_ray_tolerance(v.data(), std::uint32_t(v.size()), eps, c.k), c.expected * eps)
+          << "sigma " << c.sigma << " k " << c.k << " seed " << seed;
+    }
+  }
+}
+
+// Structure is not noise: ramps and curves (second differences ~0) and a few edges (large
+// differences at a minority of the samples) keep ε; so do k = 0, ε = 0 and short rays.
+TEST(RayProfileTolerance, EdgesSmoothRaysShortRaysAndOffKeepTheTolerance) {
+  std::vector<float> v(200);
+  for (std::uint32_t i = 0; i < v.size(); ++i)
+    v[i] = 50.0f * std::tanh((float(i) - 60.0f) / 3.0f) + 0.02f * float(i * i) + (i > 140 ? 80.0f : 0.0f);
+  EXPECT_EQ(profile_ray_tolerance(v.data(), std::uint32_t(v.size()), 1.0f, 3.0f), 1.0f);
+  // Steps every other sample (a square wave) are edges everywhere: that is indistinguishable
+  // from noise and rises, the opposite of the minority of edges above.
+  std::vector<float> sq(200);
+  for (std::uint32_t i = 0; i < sq.size(); ++i) sq[i] = i % 2 ? 10.0f : 0.0f;
+  EXPECT_EQ(profile_ray_tolerance(sq.data(), std::uint32_t(sq.size()), 1.0f, 3.0f), 16.0f);
+  const std::vector<float> noisy = gaussian_ray(200, 5.0f, 5);
+  EXPECT_EQ(profile_ray_tolerance(noisy.data(), 200, 1.0f, 0.0f), 1.0f);
+  EXPECT_EQ(profile_ray_tolerance(noisy.data(), 200, 0.0f, 3.0f), 0.0f);
+  EXPECT_EQ(profile_ray_tolerance(noisy.data(), kNoiseMinSamples - 1, 1.0f, 3.0f), 1.0f);
+  EXPECT_GT(profile_ray_tolerance(noisy.data(), kNoiseMinSamples, 1.0f, 3.0f), 1.0f);
+}
+
+// The point of it: on a noisy homogeneous ray the fit at the raised tolerance needs far fewer
+// knots, and every sample stays within that tolerance of the interpolation.
+TEST(RayProfileTolerance, ANoisyPlateauNeedsFewerKnotsWithinTheRaisedTolerance) {
+  const std::vector<float> v = gaussian_ray(400, 2.0f, 17);
+  std::vector<ProfileKnot> knots(v.size());
+  const std::uint32_t fixed = fit_profile(v.data(), 400, 1.0f, 255, knots.data());
+  const float eps = profile_ray_tolerance(v.data(), 400, 1.0f, 3.0f);
+  EXPECT_EQ(eps, 4.0f);
+  const std::uint32_t n = fit_profile(v.data(), 400, eps, 255, knots.data());
+  EXPECT_LT(n * 4, fixed) << n << " knots at " << eps << ", " << fixed << " at 1";
+  for (std::uint32_t j = 0; j < v.size(); ++j) ASSERT_LE(std::abs(interpolate(knots, n, j) - v[j]), eps * 1.0001f);
+}
+
 }  // namespace
 }  // namespace vos
