@@ -487,6 +487,9 @@ VOS_AVX2 inline __m256 one_minus_exp_neg_avx2(__m256 x) {
   const __m256 p45 = VOS_SUB(VOS_F(1.0f / 120.0f), VOS_MUL(VOS_F(1.0f / 720.0f), x));
   const __m256 a = VOS_MUL(
       x, VOS_ADD(VOS_ADD(p01, VOS_MUL(p23, x2)), VOS_MUL(VOS_ADD(p45, VOS_MUL(VOS_F(1.0f / 5040.0f), x2)), x4)));
+  // Thin segments (every lane below ½, the common case with translucent TFs) need only that.
+  if (_mm256_movemask_ps(_mm256_cmp_ps(x, VOS_F(0.5f), _CMP_LT_OQ)) == 0xff)
+    return _mm256_and_ps(a, _mm256_cmp_ps(x, zero, _CMP_GT_OQ));
   // otherwise 1 − 2^t, t = −x·log2 e = i + f/ln 2
   const __m256 t = VOS_MUL(VOS_SUB(zero, x), VOS_F(1.4426950408889634f));
   const __m256i i = _mm256_cvttps_epi32(VOS_SUB(t, VOS_F(0.5f)));

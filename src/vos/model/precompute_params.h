@@ -58,9 +58,10 @@ struct PrecomputeParams {
   double step = 0.5;
   // Profile tolerance as a fraction of the volume's value range (max − min): samples within
   // it of the linear interpolation of their neighbouring knots are dropped (previs/
-  // ray_profile.h). A fraction of the range, not of the noise or of a TF, because neither is
-  // known when the model is made, and the same number then means the same on 8-bit, 12-bit
-  // and float scans (profile_cast.h gives the measurements behind the default).
+  // ray_profile.h). A fraction of the range, not of the scan's noise or of a TF, because neither
+  // is known when the model is made, and the same number then means the same on 8-bit, 12-bit
+  // and float scans (profile_cast.h gives the measurements behind the default); the noise a
+  // ray's own samples show may raise it for that ray (profile_noise).
   double profile_tolerance = 0.01;
   // A ray's tolerance rises, in powers of two of profile_tolerance (at most 16×), to this many
   // times the noise σ its own samples show (previs/ray_profile.h profile_ray_tolerance(): the
