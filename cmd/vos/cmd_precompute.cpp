@@ -146,10 +146,10 @@ void print_summary(const PrecomputeArgs& a, const Prepared& p, const StreamOptio
                                   : params.filter == FilterKind::GradientMagnitude ? "gradient magnitude"
                                                                                    : "|LoG|");
     if (!paper) {
-      std::printf(
-          "\nsampling    profile, step %g voxels, tolerance %g of the value range (noisy rays: up to %g sigma)%s\n",
-          params.step, params.profile_tolerance, params.profile_noise,
-          params.record_shading ? ", head-light cosines recorded" : "");
+      const std::string noise = describe_profile_noise(params.profile_noise);
+      std::printf("\nsampling    profile, step %g voxels, tolerance %g of the value range%s%s\n", params.step,
+                  params.profile_tolerance, noise.c_str(),
+                  params.record_shading ? ", head-light cosines recorded" : "");
     } else if (!params.all_voxels) {
       std::printf(", keep [%g, %s]", cv.params.threshold_lo,
                   cv.params.threshold_hi >= 1e300 ? "inf" : std::to_string(cv.params.threshold_hi).c_str());

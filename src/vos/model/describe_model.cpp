@@ -11,6 +11,11 @@ namespace {
 std::string fmt(double x) { return format_number(x); }
 }  // namespace
 
+std::string describe_profile_noise(double profile_noise) {
+  return profile_noise > 0.0 ? ", raised on noisy rays to " + fmt(profile_noise) + " sigma of their noise (x16 at most)"
+                             : std::string(", the same for every ray");
+}
+
 std::string describe_model(const VosModel& m) {
   const PrecomputeParams& p = m.params;
   const SampleStore& s = m.samples;
@@ -54,10 +59,8 @@ std::string describe_model(const VosModel& m) {
   if (p.sampling == SamplingMode::Profile) {
     o << "sampling    profile: trilinear every " << fmt(p.step) << " voxel (" << fmt(s.step_mm) << " mm, opacity unit "
       << fmt(s.unit_mm) << " mm), tolerance " << fmt(p.profile_tolerance) << " of the value range"
-      << (p.profile_noise > 0.0
-              ? ", raised on noisy rays to " + fmt(p.profile_noise) + " sigma of their noise (x16 at most)"
-              : std::string(", the same for every ray"))
-      << (s.shade.empty() ? ", no shading data" : ", head-light cosines") << "\n";
+      << describe_profile_noise(p.profile_noise) << (s.shade.empty() ? ", no shading data" : ", head-light cosines")
+      << "\n";
   } else {
     o << "sampling    paper: voxel DDA + high-pass threshold\n";
   }

@@ -9,4 +9,9 @@ namespace vos {
 
 std::string describe_model(const VosModel& model);
 
+// How a profile model's tolerance treats noisy rays (PrecomputeParams::profile_noise), as the
+// clause both descriptions append: ", raised on noisy rays to K sigma …" or ", the same for
+// every ray".
+std::string describe_profile_noise(double profile_noise);
+
 }  // namespace vos
