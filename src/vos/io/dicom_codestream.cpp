@@ -10,11 +10,15 @@ namespace {
 std::uint32_t be16(const std::uint8_t* p) { return std::uint32_t(p[0]) << 8 | p[1]; }
 std::uint32_t be32(const std::uint8_t* p) { return be16(p) << 16 | be16(p + 2); }
 
+// `sized_by_precision`: the codec writes one byte per sample for precisions up to 8 and two
+// above, whatever BitsAllocated says (GDCM's JPEG-LS and JPEG 2000 codecs), so 8-bit samples
+// in 16 bits allocated would fill half the buffer (JPEG-LS asserts on it and aborts).
 std::string agree(const char* what, std::uint32_t precision, std::uint32_t lines, std::uint32_t columns,
-                  std::uint32_t components, int rows, int cols, int bits_allocated) {
+                  std::uint32_t components, int rows, int cols, int bits_allocated, bool sized_by_precision) {
   const std::string w = std::string("its ") + what + " header says ";
   if (components != 1) return w + std::to_string(components) + " components: only grey-scale images are volumes";
-  if (precision < 2 || precision > 16 || int(precision) > bits_allocated)
+  if (precision < 2 || precision > 16 || int(precision) > bits_allocated ||
+      (sized_by_precision && precision <= 8 && bits_allocated > 8))
     return w + std::to_string(precision) + "-bit samples, the DICOM header " + std::to_string(bits_allocated) +
            " bits allocated";
   if (int(lines) != rows || int(columns) != cols)
@@ -60,7 +64,7 @@ std::string check_jpeg(std::span<const std::uint8_t> f, bool ls, int rows, int c
     if (sof && !have_frame) {
       if (len < 8) return std::string("its ") + what + " header is too short";
       have_frame = true;
-      frame = agree(what, f[i + 2], be16(&f[i + 3]), be16(&f[i + 5]), f[i + 7], rows, cols, bits_allocated);
+      frame = agree(what, f[i + 2], be16(&f[i + 3]), be16(&f[i + 5]), f[i + 7], rows, cols, bits_allocated, ls);
       if (!frame.empty()) return frame;
     }
     i += len;
@@ -84,7 +88,7 @@ std::string check_j2k(std::span<const std::uint8_t> f, int rows, int cols, int b
   const std::uint32_t components = be16(s + 36);
   const std::uint32_t depth = (s[38] & 0x7Fu) + 1u;
   if (x0 > x || y0 > y) return "its JPEG 2000 image offset lies outside the image";
-  return agree("JPEG 2000 SIZ", depth, y - y0, x - x0, components, rows, cols, bits_allocated);
+  return agree("JPEG 2000 SIZ", depth, y - y0, x - x0, components, rows, cols, bits_allocated, true);
 }
 
 }  // namespace

@@ -9,10 +9,14 @@
 //                                        CD–CF) before any scan: precision 2 … 16 and at most
 //                                        BitsAllocated, lines = Rows (not 0: no DNL), samples per
 //                                        line = Columns, one component;
-//   JPEG-LS (A.4.3, ISO 14495-1)         SOI, then SOF55 (F7), the same fields;
+//   JPEG-LS (A.4.3, ISO 14495-1)         SOI, then SOF55 (F7), the same fields, and samples
+//                                        of more than 8 bits when BitsAllocated is 16 (GDCM
+//                                        writes ≤ 8-bit samples one byte each: half the buffer,
+//                                        and an assertion that aborts);
 //   JPEG 2000 (A.4.4, ISO 15444-1)       the SIZ segment after SOC (also inside a JP2 file's
 //                                        codestream box): one component of at most
-//                                        BitsAllocated bits, Xsiz − XOsiz = Columns,
+//                                        BitsAllocated bits, more than 8 when BitsAllocated is
+//                                        16 (as JPEG-LS), Xsiz − XOsiz = Columns,
 //                                        Ysiz − YOsiz = Rows.
 // Only the headers are read (segment lengths followed, never past the bytes given); the
 // entropy-coded data are the codec's to judge, and its own errors are messages.

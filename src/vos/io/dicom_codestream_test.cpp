@@ -54,6 +54,10 @@ TEST(DicomCodestream, AgreeingHeadersPass) {
   EXPECT_EQ(check_codestream(jpeg(0xF7, 12), kLs, 5, 6, 16), "");
   EXPECT_EQ(check_codestream(j2k(16), kJ2k, 5, 6, 16), "");
   EXPECT_EQ(check_codestream(bytes({1, 2, 3}), "1.2.840.10008.1.2.5", 5, 6, 16), "");  // not a JPEG syntax
+  // 8-bit samples: in 8 bits allocated for every codec, in 16 for JPEG (whose codec widens them).
+  EXPECT_EQ(check_codestream(jpeg(0xF7, 8), kLs, 5, 6, 8), "");
+  EXPECT_EQ(check_codestream(j2k(8), kJ2k, 5, 6, 8), "");
+  EXPECT_EQ(check_codestream(jpeg(0xC3, 8), kLossless, 5, 6, 16), "");
 }
 
 TEST(DicomCodestream, DisagreeingOrBrokenHeadersAreRefused) {
@@ -89,6 +93,10 @@ TEST(DicomCodestream, DisagreeingOrBrokenHeadersAreRefused) {
   jfif[11] = 1;
   EXPECT_EQ(check_codestream(jfif, "1.2.840.10008.1.2.4.50", 5, 6, 8), "");
   EXPECT_TRUE(has(check_codestream(j2k(20), kJ2k, 5, 6, 16), "20-bit samples"));
+  // JPEG-LS and JPEG 2000 decode 8-bit samples one byte each: 16 bits allocated would be half
+  // filled (GDCM's JPEG-LS codec asserted and aborted on it).
+  EXPECT_TRUE(has(check_codestream(jpeg(0xF7, 8), kLs, 5, 6, 16), "8-bit samples, the DICOM header 16 bits"));
+  EXPECT_TRUE(has(check_codestream(j2k(8), kJ2k, 5, 6, 16), "8-bit samples, the DICOM header 16 bits"));
   EXPECT_TRUE(has(check_codestream(j2k(16, 3), kJ2k, 5, 6, 16), "3 components"));
   EXPECT_TRUE(has(check_codestream(j2k(16, 1, 9), kJ2k, 5, 6, 16), "9x5 pixels"));
   EXPECT_TRUE(has(check_codestream(bytes({0, 1, 2, 3, 4}), kJ2k, 5, 6, 16), "no SOC"));

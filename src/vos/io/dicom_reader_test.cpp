@@ -703,6 +703,24 @@ TEST(DicomReader, BadSeriesNameTheFileAndTheProblem) {
     VOS_EXPECT_ERROR(read_volume(dir.string()), p.string(),
                      "inconsistent pixel format: BitsAllocated 16, BitsStored 17, HighBit 15");
   }
+  {  // 8-bit JPEG-LS samples in 16 bits allocated (GDCM's JPEG-LS codec aborted on them)
+    const auto dir = root / "ls8";
+    DicomSlice base;
+    base.syntax = gdcm::TransferSyntax::JPEGLSLossless;
+    base.eight_bit = true;
+    base.intercept = 0;
+    fs::create_directories(dir);
+    for (int k = 0; k < 2; ++k) {
+      DicomSlice s = base;
+      s.position.z = k;
+      s.pixels.assign(48, std::int16_t(100 + k));
+      testing::write_dicom(dir / numbered("s", k), s);
+    }
+    for (const char* name : {"s0", "s1"})  // BitsAllocated 8 -> 16
+      patch_file(dir / name, std::string("\x28\x00\x00\x01US\x02\x00\x08\x00", 10),
+                 std::string("\x28\x00\x00\x01US\x02\x00\x10\x00", 10));
+    VOS_EXPECT_ERROR(read_volume(dir.string()), "/ls8/s", "8-bit samples, the DICOM header 16 bits allocated");
+  }
   {  // two slices at one position (two acquisitions in one series)
     const auto dir = root / "dup";
     write_series(dir, {0.0, 1.0, 1.0, 2.0});
@@ -823,6 +841,57 @@ TEST(SharedData, DicomPhantom5mmMatchesDcm2niix) {
 TEST(SharedData, DicomPhantom1mmMatchesDcm2niix) {
   VOS_REQUIRE_SHARED_DATA(dir, "dicom/ct_head_phantom_philips_1mm");
   compare_with_dcm2niix(dir);
+}
+
+// Compressed frames decode to the pixel cells a native file holds (PS3.5 8.2), so HighBit and
+// BitsStored mean the same there: the stored bits end at HighBit, the bits above and below
+// them are not the pixel's. GDCM's clean-up asserted HighBit < BitsStored and aborted the
+// process on HighBit 13 (fuzz_dicom); the bits above were kept by JPEG-LS and RLE, cleared and
+// sign-extended by JPEG. Now every syntax gives the 12-bit value, sign-extended when signed.
+TEST(DicomReader, CompressedPixelsHonourHighBitAndBitsStoredAsNativeOnesDo) {
+  const auto dir = temp_dir() / "encapsulated-bits";
+  fs::create_directories(dir);
+  const std::pair<gdcm::TransferSyntax::TSType, const char*> syntaxes[] = {
+      {gdcm::TransferSyntax::ExplicitVRLittleEndian, "native"},
+      {gdcm::TransferSyntax::JPEGLosslessProcess14_1, "jpeg"},
+      {gdcm::TransferSyntax::JPEGLSLossless, "jpegls"},
+      {gdcm::TransferSyntax::RLELossless, "rle"}};
+  for (const auto& [ts, name] : syntaxes)
+    for (const int high_bit : {11, 13, 15})
+      for (const int sign : {0, 1}) {
+        const int shift = high_bit - 11;
+        DicomSlice s;
+        s.syntax = ts;
+        s.unsigned_pixels = sign == 0;
+        s.pixels.resize(48);
+        // The 12 stored bits at shift, a set bit above them (where there is room) and below them.
+        for (int i = 0; i < 48; ++i) {
+          std::uint32_t cell = std::uint32_t((i * 389) & 0x0fff) << shift;
+          if (high_bit < 15) cell |= 0x8000u;
+          if (shift > 0) cell |= 1u;
+          s.pixels[std::size_t(i)] = std::int16_t(std::uint16_t(cell));
+        }
+        const auto p = dir / (std::string(name) + "-" + std::to_string(high_bit) + "-" + std::to_string(sign));
+        testing::write_dicom(p, s);
+        patch_file(p, std::string("\x28\x00\x01\x01US\x02\x00\x10\x00", 10),
+                   std::string("\x28\x00\x01\x01US\x02\x00\x0c\x00", 10));  // BitsStored 16 -> 12
+        patch_file(p, std::string("\x28\x00\x02\x01US\x02\x00\x0f\x00", 10),
+                   std::string("\x28\x00\x02\x01US\x02\x00", 8) + char(high_bit) + '\0');  // HighBit 15 ->
+        const io::DicomScan scan = io::scan_dicom(p.string());
+        const io::DicomHeader* h = nullptr;
+        for (const io::DicomHeader& im : scan.images)
+          if (im.path == p.string()) h = &im;
+        ASSERT_NE(h, nullptr) << p;
+        ASSERT_EQ(h->bits_stored, 12);
+        ASSERT_EQ(h->high_bit, high_bit);
+        std::vector<std::uint16_t> a(48);
+        ASSERT_EQ(io::decode_pixels(*h, reinterpret_cast<std::byte*>(a.data()), 96), "") << p;
+        for (int i = 0; i < 48; ++i) {
+          const int v12 = (i * 389) & 0x0fff;
+          const int want = sign && (v12 & 0x800) ? v12 - 4096 : v12;
+          ASSERT_EQ(sign ? int(std::int16_t(a[std::size_t(i)])) : int(a[std::size_t(i)]), want) << p << " pixel " << i;
+        }
+      }
 }
 
 }  // namespace

@@ -447,7 +447,12 @@ std::string decode_encapsulated(const DicomHeader& h, std::byte* dst, std::size_
     im.SetDimension(0, unsigned(h.columns));
     im.SetDimension(1, unsigned(h.rows));
     if (h.frames > 1) im.SetDimension(2, unsigned(h.frames));
-    im.SetPixelFormat(gdcm::PixelFormat(1, std::uint16_t(h.bits_allocated), std::uint16_t(h.bits_stored),
+    // GDCM is told that the bits up to HighBit are stored (BitsStored' = HighBit + 1): its
+    // clean-up of unused bits asserts HighBit < BitsStored and shifts by BitsStored − HighBit − 1,
+    // so a file with the stored bits above the bottom (HighBit > BitsStored − 1, legal in
+    // PS3.5 8.1.1) aborted the process (fuzz_dicom). What GDCM hands back is then moved and
+    // masked to BitsStored by decode_pixels, as native data are.
+    im.SetPixelFormat(gdcm::PixelFormat(1, std::uint16_t(h.bits_allocated), std::uint16_t(h.high_bit + 1),
                                         std::uint16_t(h.high_bit), std::uint16_t(h.pixel_representation)));
     im.SetPhotometricInterpretation(h.photometric == "MONOCHROME1" ? gdcm::PhotometricInterpretation::MONOCHROME1
                                                                    : gdcm::PhotometricInterpretation::MONOCHROME2);
@@ -503,28 +508,32 @@ std::string decode_pixels(const DicomHeader& h, std::byte* dst, std::size_t byte
     return h.path + ": its pixel data are " + (encapsulated_syntax ? "native" : "encapsulated") + ", but " +
            transfer_syntax_name(h.transfer_syntax) + " stores them " +
            (encapsulated_syntax ? "encapsulated" : "native");
-  if (h.pixel_data_length == kDicomUndefined) return decode_encapsulated(h, dst, bytes);
-  if (h.pixel_data_length < bytes)
-    return h.path + ": truncated: the pixel data holds " + std::to_string(h.pixel_data_length) + " bytes, " +
-           std::to_string(bytes) + " are needed";
-  try {
-    if (h.deflated) {  // the pixels are in the inflated data set: parse it again to get them
-      DicomDataSet ds;
-      if (std::string bad = parse_file(h.path, h.part10, ds); !bad.empty()) return bad;
-      if (!ds.has_pixel_data || ds.encapsulated || ds.pixel_offset > ds.inflated.size() ||
-          ds.inflated.size() - ds.pixel_offset < bytes)
-        return h.path + ": truncated: the inflated pixel data is shorter than " + std::to_string(bytes) + " bytes";
-      std::memcpy(dst, ds.inflated.data() + ds.pixel_offset, bytes);
-    } else {
-      const RegularFile f = open_regular_file(h.path);
-      const FdCloser closer{f.fd};
-      std::size_t done = 0;
-      if (!pread_all(f.fd, dst, bytes, h.pixel_data_offset, done))
-        return h.path + ": truncated: the pixel data needs " + std::to_string(bytes) + " bytes from byte " +
-               std::to_string(h.pixel_data_offset) + ", the file has " + std::to_string(h.pixel_data_offset + done);
+  if (h.pixel_data_length == kDicomUndefined) {
+    // Decoded frames hold the pixel cells a native file would (PS3.5 8.2): the same clean-up follows.
+    if (std::string bad = decode_encapsulated(h, dst, bytes); !bad.empty()) return bad;
+  } else {
+    if (h.pixel_data_length < bytes)
+      return h.path + ": truncated: the pixel data holds " + std::to_string(h.pixel_data_length) + " bytes, " +
+             std::to_string(bytes) + " are needed";
+    try {
+      if (h.deflated) {  // the pixels are in the inflated data set: parse it again to get them
+        DicomDataSet ds;
+        if (std::string bad = parse_file(h.path, h.part10, ds); !bad.empty()) return bad;
+        if (!ds.has_pixel_data || ds.encapsulated || ds.pixel_offset > ds.inflated.size() ||
+            ds.inflated.size() - ds.pixel_offset < bytes)
+          return h.path + ": truncated: the inflated pixel data is shorter than " + std::to_string(bytes) + " bytes";
+        std::memcpy(dst, ds.inflated.data() + ds.pixel_offset, bytes);
+      } else {
+        const RegularFile f = open_regular_file(h.path);
+        const FdCloser closer{f.fd};
+        std::size_t done = 0;
+        if (!pread_all(f.fd, dst, bytes, h.pixel_data_offset, done))
+          return h.path + ": truncated: the pixel data needs " + std::to_string(bytes) + " bytes from byte " +
+                 std::to_string(h.pixel_data_offset) + ", the file has " + std::to_string(h.pixel_data_offset + done);
+      }
+    } catch (const Error& e) {
+      return e.what();
     }
-  } catch (const Error& e) {
-    return e.what();
   }
   switch (h.bits_allocated) {
     case 8: native_to_host(reinterpret_cast<std::uint8_t*>(dst), bytes, h); break;

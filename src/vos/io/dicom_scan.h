@@ -80,7 +80,8 @@ std::string pixel_format_problem(const DicomHeader& h);
 // more than the read on these machines (fresh pages fault at ~10 µs each) — then byte-swapped
 // (big endian), shifted down when HighBit > BitsStored − 1, and the bits above BitsStored are
 // cleared (unsigned) or sign-extended (signed), as GDCM and DCMTK do. Encapsulated data
-// (JPEG, JPEG-LS, JPEG 2000, RLE) is decoded by GDCM's codecs from the fragments read here.
+// (JPEG, JPEG-LS, JPEG 2000 by GDCM's codecs, RLE by vos) is decoded from the fragments read
+// here into the same pixel cells, then shifted, cleared or sign-extended the same way.
 // Returns "" or a one-line error naming the file.
 std::string decode_pixels(const DicomHeader& h, std::byte* dst, std::size_t bytes);
 
