@@ -51,7 +51,10 @@ struct PrecomputeParams {
   // running close to the surface, crosses single outside voxels that are artefacts of the
   // voxel grid, not exits. A ray may skip at most this much (in voxel diagonals, |spacing|)
   // outside S before it enters, and (FirstExit) outside runs up to this long do not end it.
-  double outside_tolerance = 1.0;
+  // Two diagonals (since 2026-12-17; one before): noise dips a few voxels long below the iso
+  // value inside tissue (MRI) ended rays early, drawing black specks where `vos dvr` shows
+  // tissue (docs/fidelity.md, "Ray ends"). Recorded in every model, so old ones keep theirs.
+  double outside_tolerance = 2.0;
   // Profile sampling (SamplingMode::Profile).
   // Lattice step in voxels of the smallest spacing: `vos dvr`'s default step, so the stored
   // samples are the ones the DVR takes along the same line.

@@ -23,11 +23,13 @@
 // Tolerance. A voxelised surface is a staircase: a ray leaving a vertex at a grazing angle
 // (the 75° cone) or running close to the surface crosses single outside voxels that are
 // artefacts of the grid, not exits. outside_tolerance_mm = params.outside_tolerance (voxel
-// diagonals, default 1) · |spacing| bounds how much outside S a ray may cross without
+// diagonals, default 2) · |spacing| bounds how much outside S a ray may cross without
 // consequence. (Measured on nested spheres, R = 20 and 40 voxels: with no tolerance 60 %
 // of the 75° rays end more than 2 voxels short of the analytic chord; with one diagonal
 // ~10 %, the same as when following the ray to its last exit; 15° and 45° rays are within
-// 2 voxels either way once the tolerance is ≥ 0.5.)
+// 2 voxels either way once the tolerance is ≥ 0.5. The default is 2 because on real scans the
+// other outside runs that matter are noise: tissue whose values dip below iso for a few
+// voxels, which `vos dvr` shows through; docs/fidelity.md "Ray ends" has the measurements.)
 //
 // Start. The vertex lies between grid points, so the voxel containing it may be on either
 // side. The ray starts at the vertex (s = 0) and skips outside voxels until it enters the

@@ -242,11 +242,17 @@ TEST(CastRay, FirstAndLastExitAcrossAGap) {
   const Volume v = block_volume({18, 6, 6}, glm::dvec3(1.0),
                                 [](int x, int, int) { return (x >= 3 && x <= 6) || (x >= 10 && x <= 13); });
   std::vector<RaySample> s;
-  const CastVolume first = prepare_cast(v, all_voxels(RayEnd::FirstExit));
+  PrecomputeParams one = all_voxels(RayEnd::FirstExit);
+  one.outside_tolerance = 1.0;
+  const CastVolume first = prepare_cast(v, one);
   RayResult r = cast_ray_samples(first, {2.5f, 3, 3}, {1, 0, 0}, s);
   EXPECT_FLOAT_EQ(r.length, 4.0f);
   EXPECT_EQ(s.size(), 4u);
   EXPECT_EQ(r.steps, 4u + 2u);  // the gap is 3 mm > one diagonal (1.73): ends in its 2nd voxel
+  // The default, two diagonals (3.46 mm), crosses the 3 mm gap: the same samples as LastExit.
+  r = cast_ray_samples(prepare_cast(v, all_voxels(RayEnd::FirstExit)), {2.5f, 3, 3}, {1, 0, 0}, s);
+  EXPECT_FLOAT_EQ(r.length, 11.0f);
+  EXPECT_EQ(s.size(), 8u);
   const CastVolume last = prepare_cast(v, all_voxels(RayEnd::LastExit));
   r = cast_ray_samples(last, {2.5f, 3, 3}, {1, 0, 0}, s);
   EXPECT_FLOAT_EQ(r.length, 11.0f);  // to x = 13.5
