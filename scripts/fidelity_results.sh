@@ -36,16 +36,10 @@ VOS="$BUILD/vos"
 command -v convert > /dev/null || { echo "fidelity_results: ImageMagick's convert not found (apt install imagemagick)" >&2; exit 1; }
 mkdir -p "$OUT/models" "$OUT/save" "$IMG"
 
-# name | file | read flags | iso | TF | precompute flags
-# Surfaces above ~84k vertices are simplified to the paper's mesh size (its chest had 83,949).
-SCANS=(
-  "stent|stent_128x128x256_uint8.raw.gz||16.5|ct-soft-tissue|--target-vertices 84000"
-  "chest|lidc2chest_256x256x133_uint8.raw.gz|--spacing 1.40625,1.40625,2.5|59.5|ct-soft-tissue|--target-vertices 84000"
-  "kiwi|kiwi_128x128x128_uint8.raw|--spacing 0.46875,0.46875,0.5|40.5|mri|--target-vertices 84000"
-  "tooth|tooth_103x94x161_uint8.raw||100.5|ct-bone|"
-  "headsq|headsq_64x64x93_int16.raw|--spacing 3.2,3.2,1.5|644.5|ct-bone|"
-  "colin27|colin27_ch2_181x217x181_uint8.nii.gz||40.5|mri|--target-vertices 84000"
-)
+# The scans (name | file | read flags | iso | TF | precompute flags): scripts/fidelity_scans.sh.
+# shellcheck source=scripts/fidelity_scans.sh
+source scripts/fidelity_scans.sh
+SCANS=("${FIDELITY_SCANS[@]}")
 
 for row in "${SCANS[@]}"; do
   IFS='|' read -r name file read iso tf extra <<< "$row"

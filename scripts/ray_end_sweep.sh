@@ -26,20 +26,14 @@ VARIANTS=("$@")
 ((${#VARIANTS[@]})) || VARIANTS=(first:1 first:2 first:3 last:2)
 mkdir -p "$OUT"
 
-# name | file | read flags | iso | TF | precompute flags (as scripts/fidelity_results.sh)
-ALL=(
-  "stent|stent_128x128x256_uint8.raw.gz||16.5|ct-soft-tissue|--target-vertices 84000"
-  "chest|lidc2chest_256x256x133_uint8.raw.gz|--spacing 1.40625,1.40625,2.5|59.5|ct-soft-tissue|--target-vertices 84000"
-  "kiwi|kiwi_128x128x128_uint8.raw|--spacing 0.46875,0.46875,0.5|40.5|mri|--target-vertices 84000"
-  "tooth|tooth_103x94x161_uint8.raw||100.5|ct-bone|"
-  "headsq|headsq_64x64x93_int16.raw|--spacing 3.2,3.2,1.5|644.5|ct-bone|"
-  "colin27|colin27_ch2_181x217x181_uint8.nii.gz||40.5|mri|--target-vertices 84000"
-)
+# The scans of scripts/fidelity_results.sh (name | file | read flags | iso | TF | precompute flags).
+# shellcheck source=scripts/fidelity_scans.sh
+source scripts/fidelity_scans.sh
 SCANS=${SCANS:-"stent chest kiwi tooth headsq colin27"}
 
 echo "| scan | rays end | PSNR dB vs vos dvr | SSIM | knots | file MiB |"
 echo "|---|---|---|---|---|---|"
-for row in "${ALL[@]}"; do
+for row in "${FIDELITY_SCANS[@]}"; do
   IFS='|' read -r name file read iso tf extra <<< "$row"
   [[ " $SCANS " == *" $name "* ]] || continue
   src="$DATA/$file"
