@@ -4,7 +4,8 @@
 // Lists the connected components of the whole surface (the ten largest: id, vertices,
 // triangles, closed or not, bounding box in voxels and in mm, the volume each encloses and
 // its share of the volume's box), numbered as --component N (here and in vos precompute)
-// takes them.
+// takes them, and a component that looks like a patient table or holder with the --crop that
+// leaves it out (surface/component_stats.h find_support_sheets).
 // Extracts the iso-surface and reports what it is — vertices, triangles, connected
 // components, whether it is a closed 2-manifold, its Euler characteristic — and where the time
 // went (load, the extraction passes, components, topology, mesh write; the output format
@@ -157,6 +158,14 @@ void run_surface(const SurfaceArgs& a) {
       std::printf("  ... and %zu smaller components (%zu triangles in all)\n", order.size() - shown, tri);
     }
   }
+  // A table or holder beside the object (surface/component_stats.h says how it is recognised):
+  // named with the crop that leaves it out, unless a component choice already does.
+  if (!a.largest && a.component < 0)
+    for (const SupportSheet& h : find_support_sheets(summary))
+      std::printf(
+          "support     component %u looks like a table or holder: a %.1f mm sheet %s component %u along %c;"
+          " --crop %s leaves it out\n",
+          h.id, h.thickness_mm, h.below ? "below" : "above", h.beside, "xyz"[h.axis], crop_leaving_out(h).c_str());
   std::printf("closed      %s (boundary edges %zu, non-manifold edges %zu)\n", closed ? "yes" : "no",
               count_boundary_edges(topo), count_nonmanifold_edges(topo));
   std::printf("euler       %lld\n", euler_characteristic(m, topo));

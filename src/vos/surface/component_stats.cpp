@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 namespace vos {
@@ -58,6 +59,52 @@ std::vector<ComponentSummary> summarize_components(const Mesh& m, const MeshComp
       s.max_voxel[a] = std::clamp(int(std::ceil(hi)), 0, v.dims()[a] - 1);
     }
   }
+  return out;
+}
+
+std::vector<SupportSheet> find_support_sheets(const std::vector<ComponentSummary>& s) {
+  std::vector<SupportSheet> out;
+  const ComponentSummary* big = nullptr;
+  for (const ComponentSummary& c : s)
+    if (c.vertices > 0 && (!big || c.triangles > big->triangles)) big = &c;
+  if (!big) return out;
+  const glm::dvec3 big_ext = big->max_mm - big->min_mm;
+  for (const ComponentSummary& c : s) {
+    if (&c == big || c.vertices == 0 || double(c.triangles) < 0.01 * double(big->triangles)) continue;
+    const glm::dvec3 ext = c.max_mm - c.min_mm;
+    const double longest = std::max({ext.x, ext.y, ext.z});
+    for (int a = 0; a < 3; ++a) {
+      const bool below = c.max_mm[a]<big->min_mm[a], above = c.min_mm[a]> big->max_mm[a];
+      if (!below && !above) continue;
+      if (ext[a] > 0.25 * longest || ext[a] > 0.125 * big_ext[a]) continue;
+      bool long_enough = false;
+      for (int b = 0; b < 3; ++b)
+        if (b != a && ext[b] >= 0.8 * big_ext[b]) long_enough = true;
+      if (!long_enough) continue;
+      SupportSheet h;
+      h.id = c.id;
+      h.beside = big->id;
+      h.axis = a;
+      h.below = below;
+      h.thickness_mm = ext[a];
+      h.cut_mm = below ? 0.5 * (c.max_mm[a] + big->min_mm[a]) : 0.5 * (c.min_mm[a] + big->max_mm[a]);
+      out.push_back(h);
+      break;
+    }
+  }
+  return out;
+}
+
+std::string crop_leaving_out(const SupportSheet& h) {
+  // Built with snprintf and append: GCC 12's -Wrestrict misfires on chains of std::string +.
+  char cut[64];
+  std::snprintf(cut, sizeof cut, h.below ? "%.2f:" : ":%.2f", h.cut_mm);
+  std::string out;
+  for (int a = 0; a < 3; ++a) {
+    if (a) out.append(",");
+    out.append(a == h.axis ? cut : ":");
+  }
+  out.append("mm");
   return out;
 }
 

@@ -16,6 +16,7 @@
 //                                   its triangles.
 // Deterministic (sums in triangle order, doubles).
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -39,5 +40,31 @@ struct ComponentSummary {
 // One summary per component of `c` (labels of `m`), in id order. `v` is the volume the mesh
 // was extracted from (for voxel indices and the box).
 std::vector<ComponentSummary> summarize_components(const Mesh& m, const MeshComponents& c, const Volume& v);
+
+// A component that looks like a patient table or a specimen holder rather than the object: a
+// sheet beside the largest component. CT scans nearly always hold the table; its surface is
+// opaque in VoS (its own short rays carry little colour) and hides what lies behind it, where
+// `vos dvr` shows it faint (docs/fidelity.md, "Ray ends": the LIDC chest). Found, never
+// removed: the listing names it and the crop that leaves it out.
+// A component S (not the largest, L) is such a sheet when, along some axis a,
+//   - S and L do not overlap (S lies wholly below or above L's bounds along a),
+//   - S is thin: its extent along a is at most 1/4 of its largest extent and at most 1/8 of
+//     L's extent along a,
+//   - S is long: along another axis its extent is at least 4/5 of L's,
+//   - S is not a speck: at least 1 % of L's triangles.
+// Bounds are the mm bounds of ComponentSummary (world LPS, axis-aligned like the volume).
+struct SupportSheet {
+  std::uint32_t id = 0;       // the sheet's component
+  std::uint32_t beside = 0;   // the largest component
+  int axis = 0;               // across the sheet (0 x, 1 y, 2 z)
+  bool below = true;          // the sheet lies at lower coordinates than `beside` along axis
+  double thickness_mm = 0.0;  // its extent along axis
+  double cut_mm = 0.0;        // the middle of the gap between the two along axis
+};
+std::vector<SupportSheet> find_support_sheets(const std::vector<ComponentSummary>& s);
+
+// The --crop value (patient millimetres) that keeps the side of `h.cut_mm` where the largest
+// component lies, e.g. ":,52.75:,:mm" (io/crop.h syntax).
+std::string crop_leaving_out(const SupportSheet& h);
 
 }  // namespace vos

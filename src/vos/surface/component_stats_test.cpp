@@ -5,7 +5,10 @@
 
 #include <gtest/gtest.h>
 
+#include "test_data.h"
 #include "vos/core/error.h"
+#include "vos/io/crop.h"
+#include "vos/io/read_volume.h"
 #include "vos/surface/iso_surface.h"
 
 namespace vos {
@@ -97,6 +100,78 @@ TEST(ComponentStats, OpenComponentsAreMarked) {
   EXPECT_TRUE(s[0].closed);
   // z 0..4 inside plus the cap 1/128 outside and the crossing near 4.5: about half the box.
   EXPECT_NEAR(s[0].fraction, 4.5 / 9.0, 0.02);
+}
+
+// A body (a box) and, 9 mm below it along y, a 3 mm sheet as long as the scan: a patient table.
+Volume body_on_table(int table_x1, int table_z1) {
+  Volume v(glm::ivec3(40, 48, 40), VoxelType::Float32, glm::dvec3(1.0), glm::dvec3(0.0));
+  for (int z = 0; z < 40; ++z)
+    for (int y = 0; y < 48; ++y)
+      for (int x = 0; x < 40; ++x) {
+        const bool body = x >= 8 && x <= 31 && y >= 16 && y <= 43;
+        const bool table = x >= 4 && x <= table_x1 && y >= 4 && y <= 6 && z <= table_z1;
+        v.data<float>()[v.index(x, y, z)] = body || table ? 1.0f : 0.0f;
+      }
+  v.invalidate_range();
+  return v;
+}
+
+std::vector<SupportSheet> sheets_of(const Volume& v) {
+  IsoSurfaceOptions o;
+  o.iso = 0.5;
+  const Mesh m = iso_surface(v, o);
+  return find_support_sheets(summarize_components(m, label_components(m), v));
+}
+
+TEST(ComponentStats, ATableBesideTheBodyIsNamedWithTheCropThatLeavesItOut) {
+  const Volume v = body_on_table(35, 39);
+  const auto h = sheets_of(v);
+  ASSERT_EQ(h.size(), 1u);
+  EXPECT_EQ(h[0].axis, 1);
+  EXPECT_TRUE(h[0].below);
+  EXPECT_NEAR(h[0].thickness_mm, 3.0, 1e-6);  // iso crossings at y = 3.5 and 6.5
+  EXPECT_NEAR(h[0].cut_mm, 11.0, 1e-6);       // the middle of 6.5 .. 15.5
+  const std::string crop_text = crop_leaving_out(h[0]);
+  EXPECT_EQ(crop_text, ":,11.00:,:mm");
+  // The crop it names leaves the body alone on the surface.
+  const Volume body = crop(v, crop_box(v, parse_crop(crop_text), "test"));
+  IsoSurfaceOptions o;
+  o.iso = 0.5;
+  const Mesh m = iso_surface(body, o);
+  EXPECT_EQ(label_components(m).count, 1u);
+  EXPECT_TRUE(find_support_sheets(summarize_components(m, label_components(m), body)).empty());
+}
+
+TEST(ComponentStats, ShortSheetsBallsAndSinglesAreNotTables) {
+  EXPECT_TRUE(sheets_of(body_on_table(14, 19)).empty());  // a small plate: not as long as the body
+  EXPECT_TRUE(sheets_of(two_balls()).empty());            // a ball beside a ball: not a sheet
+  Volume alone = body_on_table(35, 39);
+  for (int z = 0; z < 40; ++z)
+    for (int y = 4; y <= 6; ++y)
+      for (int x = 4; x <= 35; ++x) alone.data<float>()[alone.index(x, y, z)] = 0.0f;
+  alone.invalidate_range();
+  EXPECT_TRUE(sheets_of(alone).empty());
+}
+
+// The LIDC chest's iso-59.5 surface includes the patient table (docs/fidelity.md "Ray ends").
+TEST(SharedData, TheChestScansTableIsFoundAndNothingElseIs) {
+  VOS_REQUIRE_SHARED_DATA(path, "lidc2chest_256x256x133_uint8.raw.gz");
+  ReadOptions r;
+  r.raw.spacing = glm::dvec3(1.40625, 1.40625, 2.5);
+  const Volume v = read_volume(path, r);
+  IsoSurfaceOptions o;
+  o.iso = 59.5;
+  const Mesh m = iso_surface(v, o);
+  const MeshComponents c = label_components(m);
+  const auto s = summarize_components(m, c, v);
+  const auto h = find_support_sheets(s);
+  ASSERT_EQ(h.size(), 1u);
+  EXPECT_EQ(h[0].axis, 1);  // y: the table lies behind the patient in this scan's grid
+  EXPECT_TRUE(h[0].below);
+  EXPECT_GT(s[h[0].id].vertices, 30000u);
+  EXPECT_NEAR(h[0].thickness_mm, 12.6, 0.5);
+  EXPECT_GT(h[0].cut_mm, s[h[0].id].max_mm.y);
+  EXPECT_LT(h[0].cut_mm, s[h[0].beside].min_mm.y);
 }
 
 }  // namespace
