@@ -42,6 +42,8 @@
 #include "vos/model/model_file.h"
 #include "vos/previs/precompute.h"
 #include "vos/previs/precompute_stream.h"
+#include "vos/surface/component_stats.h"
+#include "vos/surface/components.h"
 
 namespace vos::cmd {
 namespace {
@@ -169,6 +171,11 @@ void print_summary(const PrecomputeArgs& a, const Prepared& p, const StreamOptio
   if (m.mesh.vertex_count() != tm.surface_vertices || params.smooth_iterations)
     std::printf(" -> %zu vertices, %zu triangles", m.mesh.vertex_count(), m.mesh.triangle_count());
   std::printf("\n");
+  // A table or holder in the surface (surface/component_stats.h), named with the crop that
+  // leaves it out; of the model's (maybe simplified) mesh, so without component numbers.
+  if (!quiet() && !params.largest_component && params.component < 0)
+    for (const SupportSheet& h : find_support_sheets(summarize_components(m.mesh, label_components(m.mesh), v)))
+      std::printf("support     %s (vos surface lists the components)\n", describe_support_sheet(h, false).c_str());
   std::printf("lines       %d cones x %d lines = %d per vertex%s\n", m.lines.cones, m.lines.lines_per_cone,
               m.lines.count(), m.lines.staggered ? ", staggered" : "");
   if (verbose())

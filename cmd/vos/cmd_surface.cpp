@@ -162,10 +162,7 @@ void run_surface(const SurfaceArgs& a) {
   // named with the crop that leaves it out, unless a component choice already does.
   if (!a.largest && a.component < 0)
     for (const SupportSheet& h : find_support_sheets(summary))
-      std::printf(
-          "support     component %u looks like a table or holder: a %.1f mm sheet %s component %u along %c;"
-          " --crop %s leaves it out\n",
-          h.id, h.thickness_mm, h.below ? "below" : "above", h.beside, "xyz"[h.axis], crop_leaving_out(h).c_str());
+      std::printf("support     %s\n", describe_support_sheet(h, true).c_str());
   std::printf("closed      %s (boundary edges %zu, non-manifold edges %zu)\n", closed ? "yes" : "no",
               count_boundary_edges(topo), count_nonmanifold_edges(topo));
   std::printf("euler       %lld\n", euler_characteristic(m, topo));

@@ -32,6 +32,7 @@ ParamTable<G> make_table() {
 
 std::FILE* g_errors = nullptr;
 bool g_verbose = false;
+bool g_quiet = false;
 
 std::string after(const std::string& s, const std::string& prefix) {
   return s.compare(0, prefix.size(), prefix) == 0 ? s.substr(prefix.size()) : std::string();
@@ -57,6 +58,7 @@ void add_global_flags(CLI::App& app, GlobalOptions& options) {
 
 void apply_output_options(const GlobalOptions& options) {
   g_verbose = options.verbose;
+  g_quiet = options.quiet;
   if (!options.quiet) return;
   set_progress_enabled(false);
   std::fflush(stdout);
@@ -77,6 +79,7 @@ void apply_output_options(const GlobalOptions& options) {
 std::FILE* error_stream() { return g_errors ? g_errors : stderr; }
 
 bool verbose() { return g_verbose; }
+bool quiet() { return g_quiet; }
 
 std::string parse_error_message(const CLI::ParseError& e, const CLI::App& app, const std::vector<std::string>& args) {
   // The sub-command the line names (the first argument that is one), for "see vos X --help".

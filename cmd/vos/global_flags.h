@@ -49,6 +49,8 @@ std::FILE* error_stream();
 
 // True with --verbose: commands print their timing tables.
 bool verbose();
+// True with --quiet: output is discarded, so work done only to print it can be skipped.
+bool quiet();
 
 // One line "<what>: <problem>" (without the "vos: " prefix) for a CLI11 parse error.
 // `args` is the command line as parsed (normalize_args(..., false)), used to name the

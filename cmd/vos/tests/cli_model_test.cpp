@@ -38,6 +38,46 @@ TEST(CliSurface, WritesPlyAndLeavesNothingOnFailure) {
   EXPECT_NE(slurp((dir / "c.ply").string()), slurp((dir / "s.ply").string()));
 }
 
+// A box "body" and, below it along y, a 3-voxel sheet as long as the scan: a patient table.
+// `vos surface` and `vos precompute` name it with the crop that leaves it out; the crop does.
+TEST(CliSurface, ATableIsNamedWithTheCropThatLeavesItOut) {
+  const auto dir = testing::temp_dir();
+  const fs::path raw = dir / "table_40x48x40_uint8.raw";
+  {
+    std::ofstream f(raw, std::ios::binary);
+    for (int z = 0; z < 40; ++z)
+      for (int y = 0; y < 48; ++y)
+        for (int x = 0; x < 40; ++x) {
+          const bool body = x >= 8 && x <= 31 && y >= 16 && y <= 43, table = x >= 4 && x <= 35 && y >= 4 && y <= 6;
+          f.put(char(body || table ? 200 : 0));
+        }
+  }
+  const std::string hint = "--crop :,11.00:,:mm leaves it out";
+  const Result s = vos({"surface", raw.string(), "--iso", "100"});
+  expect_ok(s);
+  EXPECT_NE(
+      s.out.find("support     component 0 looks like a table or holder: a 3.0 mm sheet below component 1 along y; " +
+                 hint),
+      std::string::npos)
+      << show(s);
+  const Result p =
+      vos({"precompute", raw.string(), "--iso", "100", "--cones", "1", "--lines", "2", "-o", (dir / "m.vos").string()});
+  expect_ok(p);
+  EXPECT_NE(p.out.find("support     a 3.0 mm sheet below the largest component along y looks like a table or holder; " +
+                       hint),
+            std::string::npos)
+      << show(p);
+  // The crop it names leaves the body alone: no such line; nor with the largest component kept.
+  const Result c = vos({"surface", raw.string(), "--iso", "100", "--crop", ":,11:,:mm"});
+  expect_ok(c);
+  EXPECT_EQ(c.out.find("support"), std::string::npos) << show(c);
+  EXPECT_NE(c.out.find("components  1"), std::string::npos) << show(c);
+  const Result l = vos({"surface", raw.string(), "--iso", "100", "--largest-component"});
+  expect_ok(l);
+  EXPECT_EQ(l.out.find("support"), std::string::npos) << show(l);
+  EXPECT_EQ(vos({"surface", "phantom:spheres:24", "--iso", "150"}).out.find("support"), std::string::npos);
+}
+
 TEST(CliPrecompute, NormalsAreRecordedAndShown) {
   const auto dir = testing::temp_dir();
   for (const char* n : {"sobel", "central"}) {

@@ -108,4 +108,22 @@ std::string crop_leaving_out(const SupportSheet& h) {
   return out;
 }
 
+std::string describe_support_sheet(const SupportSheet& h, bool ids) {
+  char sheet[160];
+  std::snprintf(sheet, sizeof sheet, "a %.1f mm sheet %s ", h.thickness_mm, h.below ? "below" : "above");
+  char beside[64];
+  if (ids) std::snprintf(beside, sizeof beside, "component %u along %c", h.beside, "xyz"[h.axis]);
+  else std::snprintf(beside, sizeof beside, "the largest component along %c", "xyz"[h.axis]);
+  std::string out;
+  if (ids) {
+    char head[64];
+    std::snprintf(head, sizeof head, "component %u looks like a table or holder: ", h.id);
+    out.append(head).append(sheet).append(beside);
+  } else {
+    out.append(sheet).append(beside).append(" looks like a table or holder");
+  }
+  out.append("; --crop ").append(crop_leaving_out(h)).append(" leaves it out");
+  return out;
+}
+
 }  // namespace vos

@@ -67,4 +67,10 @@ std::vector<SupportSheet> find_support_sheets(const std::vector<ComponentSummary
 // component lies, e.g. ":,52.75:,:mm" (io/crop.h syntax).
 std::string crop_leaving_out(const SupportSheet& h);
 
+// One line for a listing: "component 0 looks like a table or holder: a 12.6 mm sheet below
+// component 8 along y; --crop :,54.66:,:mm leaves it out". Without `ids` (the components of a
+// simplified mesh, whose numbers are not the ones --component takes) the components are
+// not numbered: "a 12.6 mm sheet below the largest component along y looks like ...".
+std::string describe_support_sheet(const SupportSheet& h, bool ids);
+
 }  // namespace vos
