@@ -74,7 +74,8 @@ std::vector<SupportSheet> find_support_sheets(const std::vector<ComponentSummary
     const glm::dvec3 ext = c.max_mm - c.min_mm;
     const double longest = std::max({ext.x, ext.y, ext.z});
     for (int a = 0; a < 3; ++a) {
-      const bool below = c.max_mm[a]<big->min_mm[a], above = c.min_mm[a]> big->max_mm[a];
+      const bool below = c.max_mm[a] < big->min_mm[a];
+      const bool above = c.min_mm[a] > big->max_mm[a];
       if (!below && !above) continue;
       if (ext[a] > 0.25 * longest || ext[a] > 0.125 * big_ext[a]) continue;
       bool long_enough = false;
