@@ -174,7 +174,8 @@ void print_summary(const PrecomputeArgs& a, const Prepared& p, const StreamOptio
   // A table or holder in the surface (surface/component_stats.h), named with the crop that
   // leaves it out; of the model's (maybe simplified) mesh, so without component numbers.
   if (!quiet() && !params.largest_component && params.component < 0)
-    for (const SupportSheet& h : find_support_sheets(summarize_components(m.mesh, label_components(m.mesh), v)))
+    for (const SupportSheet& h :
+         find_support_sheets(summarize_components(m.mesh, label_components(m.mesh), v, ComponentDetail::Bounds)))
       std::printf("support     %s (vos surface lists the components)\n", describe_support_sheet(h, false).c_str());
   std::printf("lines       %d cones x %d lines = %d per vertex%s\n", m.lines.cones, m.lines.lines_per_cone,
               m.lines.count(), m.lines.staggered ? ", staggered" : "");

@@ -7,7 +7,8 @@
 
 namespace vos {
 
-std::vector<ComponentSummary> summarize_components(const Mesh& m, const MeshComponents& c, const Volume& v) {
+std::vector<ComponentSummary> summarize_components(const Mesh& m, const MeshComponents& c, const Volume& v,
+                                                   ComponentDetail detail) {
   std::vector<ComponentSummary> out(c.count);
   const double inf = std::numeric_limits<double>::infinity();
   for (std::uint32_t i = 0; i < c.count; ++i) {
@@ -23,34 +24,38 @@ std::vector<ComponentSummary> summarize_components(const Mesh& m, const MeshComp
     s.min_mm = glm::min(s.min_mm, p);
     s.max_mm = glm::max(s.max_mm, p);
   }
-  // Signed volumes, and edge use counts for closedness: every undirected edge as a 64-bit key.
-  std::vector<double> vol(c.count, 0.0);
-  std::vector<std::uint64_t> edges;
-  edges.reserve(m.triangles.size() * 3);
-  for (const glm::uvec3& t : m.triangles) {
-    const glm::dvec3 a(m.positions[t.x]), b(m.positions[t.y]), d(m.positions[t.z]);
-    vol[c.vertex_component[t.x]] += glm::dot(a, glm::cross(b, d)) / 6.0;
-    const std::uint32_t idx[3] = {t.x, t.y, t.z};
-    for (int e = 0; e < 3; ++e) {
-      const std::uint64_t p = idx[e], q = idx[(e + 1) % 3];
-      edges.push_back(std::min(p, q) << 32 | std::max(p, q));
+  if (detail == ComponentDetail::Full) {
+    // Signed volumes, and edge use counts for closedness: every undirected edge as a 64-bit key.
+    std::vector<double> vol(c.count, 0.0);
+    std::vector<std::uint64_t> edges;
+    edges.reserve(m.triangles.size() * 3);
+    for (const glm::uvec3& t : m.triangles) {
+      const glm::dvec3 a(m.positions[t.x]), b(m.positions[t.y]), d(m.positions[t.z]);
+      vol[c.vertex_component[t.x]] += glm::dot(a, glm::cross(b, d)) / 6.0;
+      const std::uint32_t idx[3] = {t.x, t.y, t.z};
+      for (int e = 0; e < 3; ++e) {
+        const std::uint64_t p = idx[e], q = idx[(e + 1) % 3];
+        edges.push_back(std::min(p, q) << 32 | std::max(p, q));
+      }
+    }
+    std::sort(edges.begin(), edges.end());
+    std::vector<bool> open(c.count, false);
+    for (std::size_t i = 0; i < edges.size();) {
+      std::size_t j = i;
+      while (j < edges.size() && edges[j] == edges[i]) ++j;
+      if (j - i != 2) open[c.vertex_component[std::uint32_t(edges[i] >> 32)]] = true;
+      i = j;
+    }
+    const glm::dvec3 box = glm::dvec3(glm::max(v.dims() - 1, glm::ivec3(1))) * v.spacing();
+    const double box_mm3 = box.x * box.y * box.z;
+    for (std::uint32_t i = 0; i < c.count; ++i) {
+      out[i].enclosed_mm3 = vol[i];
+      out[i].fraction = box_mm3 > 0 ? vol[i] / box_mm3 : 0.0;
+      out[i].closed = out[i].triangles > 0 && !open[i];
     }
   }
-  std::sort(edges.begin(), edges.end());
-  std::vector<bool> open(c.count, false);
-  for (std::size_t i = 0; i < edges.size();) {
-    std::size_t j = i;
-    while (j < edges.size() && edges[j] == edges[i]) ++j;
-    if (j - i != 2) open[c.vertex_component[std::uint32_t(edges[i] >> 32)]] = true;
-    i = j;
-  }
-  const glm::dvec3 box = glm::dvec3(glm::max(v.dims() - 1, glm::ivec3(1))) * v.spacing();
-  const double box_mm3 = box.x * box.y * box.z;
   for (std::uint32_t i = 0; i < c.count; ++i) {
     ComponentSummary& s = out[i];
-    s.enclosed_mm3 = vol[i];
-    s.fraction = box_mm3 > 0 ? vol[i] / box_mm3 : 0.0;
-    s.closed = s.triangles > 0 && !open[i];
     if (s.vertices == 0) continue;
     for (int a = 0; a < 3; ++a) {
       const double lo = (s.min_mm[a] - v.origin()[a]) / v.spacing()[a];
@@ -110,19 +115,17 @@ std::string crop_leaving_out(const SupportSheet& h) {
 }
 
 std::string describe_support_sheet(const SupportSheet& h, bool ids) {
-  char sheet[160];
-  std::snprintf(sheet, sizeof sheet, "a %.1f mm sheet %s ", h.thickness_mm, h.below ? "below" : "above");
-  char beside[64];
-  if (ids) std::snprintf(beside, sizeof beside, "component %u along %c", h.beside, "xyz"[h.axis]);
-  else std::snprintf(beside, sizeof beside, "the largest component along %c", "xyz"[h.axis]);
-  std::string out;
-  if (ids) {
-    char head[64];
-    std::snprintf(head, sizeof head, "component %u looks like a table or holder: ", h.id);
-    out.append(head).append(sheet).append(beside);
-  } else {
-    out.append(sheet).append(beside).append(" looks like a table or holder");
-  }
+  const char* side = h.below ? "below" : "above";
+  const char axis = "xyz"[h.axis];
+  char line[192];
+  if (ids)
+    std::snprintf(line, sizeof line,
+                  "component %u looks like a table or holder: a %.1f mm sheet %s component %u along %c", h.id,
+                  h.thickness_mm, side, h.beside, axis);
+  else
+    std::snprintf(line, sizeof line, "a %.1f mm sheet %s the largest component along %c looks like a table or holder",
+                  h.thickness_mm, side, axis);
+  std::string out(line);
   out.append("; --crop ").append(crop_leaving_out(h)).append(" leaves it out");
   return out;
 }

@@ -32,14 +32,21 @@ struct ComponentSummary {
   std::size_t vertices = 0, triangles = 0;
   glm::dvec3 min_mm{0.0}, max_mm{0.0};
   glm::ivec3 min_voxel{0}, max_voxel{0};  // inclusive
-  double enclosed_mm3 = 0.0;
-  double fraction = 0.0;  // of the volume's box
-  bool closed = false;
+  double enclosed_mm3 = 0.0;              // (ComponentDetail::Full only; else 0)
+  double fraction = 0.0;                  // of the volume's box (Full only)
+  bool closed = false;                    // (Full only)
 };
+
+// What summarize_components() computes: everything (`vos surface`'s listing), or only the
+// counts and bounds (what find_support_sheets() reads). Closedness needs every edge sorted —
+// 3 keys per triangle, most of the cost (LIDC chest, 428k vertices: ~110–170 ms of ~125–185
+// with the labelling, idle VM) — which `vos precompute`'s table hint has no use for.
+enum class ComponentDetail : std::uint8_t { Full, Bounds };
 
 // One summary per component of `c` (labels of `m`), in id order. `v` is the volume the mesh
 // was extracted from (for voxel indices and the box).
-std::vector<ComponentSummary> summarize_components(const Mesh& m, const MeshComponents& c, const Volume& v);
+std::vector<ComponentSummary> summarize_components(const Mesh& m, const MeshComponents& c, const Volume& v,
+                                                   ComponentDetail detail = ComponentDetail::Full);
 
 // A component that looks like a patient table or a specimen holder rather than the object: a
 // sheet beside the largest component. CT scans nearly always hold the table; its surface is

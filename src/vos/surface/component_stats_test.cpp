@@ -1,5 +1,6 @@
 #include "vos/surface/component_stats.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -55,6 +56,19 @@ TEST(ComponentStats, SizesBoundsAndEnclosedVolumes) {
   const double box = 63 * 0.5 * 39 * 0.5 * 39 * 0.5;
   EXPECT_NEAR(big.fraction, big.enclosed_mm3 / box, 1e-12);
   EXPECT_EQ(big.vertices + small.vertices, m.vertex_count());
+  // Bounds only: the same counts and bounds, no volumes and no closedness (not computed).
+  const auto b = summarize_components(m, c, v, ComponentDetail::Bounds);
+  ASSERT_EQ(b.size(), s.size());
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    EXPECT_EQ(b[i].vertices, s[i].vertices);
+    EXPECT_EQ(b[i].triangles, s[i].triangles);
+    EXPECT_EQ(b[i].min_mm, s[i].min_mm);
+    EXPECT_EQ(b[i].max_mm, s[i].max_mm);
+    EXPECT_EQ(b[i].min_voxel, s[i].min_voxel);
+    EXPECT_EQ(b[i].max_voxel, s[i].max_voxel);
+    EXPECT_EQ(b[i].enclosed_mm3, 0.0);
+    EXPECT_FALSE(b[i].closed);
+  }
 }
 
 TEST(ComponentStats, ComponentNumberKeepsThatComponentOnly) {
@@ -120,7 +134,17 @@ std::vector<SupportSheet> sheets_of(const Volume& v) {
   IsoSurfaceOptions o;
   o.iso = 0.5;
   const Mesh m = iso_surface(v, o);
-  return find_support_sheets(summarize_components(m, label_components(m), v));
+  const MeshComponents c = label_components(m);
+  const auto full = find_support_sheets(summarize_components(m, c, v));
+  // What precompute asks for (bounds only) finds the same sheets.
+  const auto bounds = find_support_sheets(summarize_components(m, c, v, ComponentDetail::Bounds));
+  EXPECT_EQ(bounds.size(), full.size());
+  for (std::size_t i = 0; i < std::min(full.size(), bounds.size()); ++i) {
+    EXPECT_EQ(bounds[i].id, full[i].id);
+    EXPECT_EQ(bounds[i].axis, full[i].axis);
+    EXPECT_EQ(bounds[i].cut_mm, full[i].cut_mm);
+  }
+  return full;
 }
 
 TEST(ComponentStats, ATableBesideTheBodyIsNamedWithTheCropThatLeavesItOut) {
