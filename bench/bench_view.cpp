@@ -12,7 +12,9 @@
 //              each), the first 2 frames after a switch dropped; median of the block medians.
 //   tf edit    E scripted opacity edits (alternating values, a real change each time), frames
 //              running between them: edit → first swap showing it (FrameRecord::tf_latency_ms):
-//              composition on the worker + upload + one frame; median and max.
+//              composition on the worker (of the view's rays first, view/recompose_worker.h) +
+//              upload + one frame; median and max; and edit → first swap with every line
+//              composed (tf_complete_ms: the settle time and the full composition on top).
 //   precompute (with --scan) the scan precomputed once, then re-run while the view keeps
 //              orbiting: frame rate during the run vs the frame rate just before it (medians),
 //              and the worst 1-second window during the run.
@@ -181,28 +183,34 @@ int main(int argc, char** argv) {
     }
 
     // 2. TF edit to visible picture.
-    double lat_med = 0, lat_max = 0;
-    std::vector<double> lat, compose;
+    double lat_med = 0, lat_max = 0, complete_med = 0;
+    std::vector<double> lat, compose, complete;
     if (a.part("tf")) {
       script = "samples 1\nwait-frames 10\n";
       for (int e = 0; e < a.edits + 1; ++e)
-        script += std::string("tf-point opacity 100 ") + (e % 2 ? "0.05" : "0.6") + "\nwait-frames 12\n";
+        script += std::string("tf-point opacity 100 ") + (e % 2 ? "0.05" : "0.6") + "\nwait-settled\nwait-frames 4\n";
       script += "quit\n";
       frames.clear();
       c.script = parse_script(script, "bench");
       run_viewer(c);
-      for (const auto& r : frames)
+      for (const auto& r : frames) {
         if (r.tf_latency_ms >= 0.0 && r.shown_revision > 1) {
           lat.push_back(r.tf_latency_ms);
-          compose.push_back(r.compose_ms);
+          compose.push_back(r.view_compose_ms > 0.0 ? r.view_compose_ms : r.compose_ms);
         }
-      if (!lat.empty()) lat.erase(lat.begin());  // the first edit warms the buffers
-      if (!compose.empty()) compose.erase(compose.begin());
+        if (r.tf_complete_ms >= 0.0 && r.complete_revision > 1) complete.push_back(r.tf_complete_ms);
+      }
+      for (auto* v : {&lat, &compose, &complete})
+        if (!v->empty()) v->erase(v->begin());  // the first edit warms the buffers
       lat_med = median(lat);
       lat_max = lat.empty() ? 0.0 : *std::max_element(lat.begin(), lat.end());
+      complete_med = median(complete);
       std::printf(
-          "\nTF edit to visible picture (%zu edits after one warm-up): median %.1f ms, max %.1f ms; compose %.1f ms\n",
-          lat.size(), lat_med, lat_max, median(compose));
+          "\nTF edit to visible picture (%zu edits after one warm-up): median %.1f ms, max %.1f ms; compose (of what "
+          "it "
+          "shows) %.1f ms\n"
+          "TF edit to every line composed (%zu edits): median %.1f ms\n",
+          lat.size(), lat_med, lat_max, median(compose), complete.size(), complete_med);
     }
 
     // 3. Frame rate during a background precompute.
@@ -268,12 +276,12 @@ int main(int argc, char** argv) {
         "{\"bench\":\"view\",\"model\":\"%s\",\"vertices\":%zu,\"window\":\"%dx%d\",\"view\":\"%dx%d\","
         "\"vos_ms\":%.2f,\"surface_ms\":%.2f,\"vos_over_surface\":%.3f,\"vos_fps\":%.1f,"
         "\"vos_msaa4_ms\":%.2f,\"surface_msaa4_ms\":%.2f,\"tf_latency_median_ms\":%.1f,"
-        "\"tf_latency_max_ms\":%.1f,\"compose_ms\":%.1f,\"precompute_fps_before\":%.1f,"
+        "\"tf_latency_max_ms\":%.1f,\"tf_complete_median_ms\":%.1f,\"compose_ms\":%.1f,\"precompute_fps_before\":%.1f,"
         "\"precompute_fps_during\":%.1f,\"precompute_fps_worst_1s\":%.1f,\"precompute_s\":%.1f,"
         "\"load_start\":\"%s\",\"load_end\":\"%s\"}\n",
         a.model.c_str(), model->mesh.vertex_count(), a.width, a.height, view.x, view.y, vos1, surf1, vos1 / surf1,
-        1000.0 / vos1, vos4, surf4, lat_med, lat_max, median(compose), before_fps, during_fps, worst_fps, run_s,
-        load_start.c_str(), load_end.c_str());
+        1000.0 / vos1, vos4, surf4, lat_med, lat_max, complete_med, median(compose), before_fps, during_fps, worst_fps,
+        run_s, load_start.c_str(), load_end.c_str());
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bench_view: %s\n", e.what());
     return 1;

@@ -6,6 +6,7 @@
 #include "vos/compose/compose.h"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -1292,6 +1293,10 @@ bool compose_avx2_available() {
 #endif
 }
 
+namespace {
+bool cancelled(const ComposeOptions& o) { return o.cancel && o.cancel->load(std::memory_order_relaxed); }
+}  // namespace
+
 void compose_into(const SampleStore& store, const TransferFunction& tf, LineColors& out, const ComposeOptions& options,
                   ComposeStats* stats) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -1320,7 +1325,7 @@ void compose_into(const SampleStore& store, const TransferFunction& tf, LineColo
     const ChunkStats cs = tbb::parallel_reduce(
         tbb::blocked_range<std::uint32_t>(0, store.vertex_count, chunk), ChunkStats{},
         [&](const tbb::blocked_range<std::uint32_t>& r, ChunkStats acc) {
-          acc.add(compose_profile_chunk(store, job, avx2, r.begin(), r.end()));
+          if (!cancelled(options)) acc.add(compose_profile_chunk(store, job, avx2, r.begin(), r.end()));
           return acc;
         },
         [](ChunkStats a, const ChunkStats& b) {
@@ -1363,7 +1368,7 @@ void compose_into(const SampleStore& store, const TransferFunction& tf, LineColo
   const ChunkStats cs = tbb::parallel_reduce(
       tbb::blocked_range<std::uint32_t>(0, store.vertex_count, chunk), ChunkStats{},
       [&](const tbb::blocked_range<std::uint32_t>& r, ChunkStats acc) {
-        acc.add(compose_chunk(store, job, with_t, avx2, r.begin(), r.end()));
+        if (!cancelled(options)) acc.add(compose_chunk(store, job, with_t, avx2, r.begin(), r.end()));
         return acc;
       },
       [](ChunkStats a, const ChunkStats& b) {

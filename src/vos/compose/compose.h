@@ -53,6 +53,7 @@
 // termination t the result is within 1 − t of full composition per channel.
 // A store whose ray counts do not add up to its vertex offsets is refused with vos::Error
 // naming the first bad vertex (nothing is read out of bounds).
+#include <atomic>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -107,6 +108,10 @@ struct ComposeOptions {
   ComposeKernel kernel = ComposeKernel::Auto;
   // Table memory to reuse (nullptr: this call allocates its own).
   ComposeWorkspace* workspace = nullptr;
+  // Set to true (by another thread) to cut a call short: chunks not yet started are skipped,
+  // so `out` is incomplete — the caller who set it must discard it. A viewer's worker aborts a
+  // composition that a newer edit superseded this way (view/recompose_worker.h).
+  const std::atomic<bool>* cancel = nullptr;
 };
 
 // The DVR table a profile store is composed with: the TF over the store's value range

@@ -2,6 +2,7 @@
 // thread-count independence, and agreement with the straightforward reference.
 #include "vos/compose/compose.h"
 
+#include <atomic>
 #include <cstdlib>
 #include <random>
 
@@ -414,6 +415,29 @@ TEST(Compose, PrecomputedFruitModel) {
   }
   EXPECT_GT(dark, 0u);
   EXPECT_GT(orange, a.rgba.size() / 100);
+}
+
+// ComposeOptions::cancel: set before the call, no chunk runs (the output is to be discarded);
+// clear, the call composes everything.
+TEST(Compose, ACancelledCallComposesNothing) {
+  for (const SamplingMode sampling : {SamplingMode::Profile, SamplingMode::Paper}) {
+    Fruit spec;
+    spec.size = 40;
+    PrecomputeParams p;
+    p.sampling = sampling;
+    p.iso = 60.5;
+    const VosModel m = precompute(make_fruit(spec), p);
+    const TransferFunction tf = builtin_preset("fruit", preset_range_for(m.source_min, m.source_max));
+    std::atomic<bool> cancel{true};
+    ComposeOptions o;
+    o.cancel = &cancel;
+    ComposeStats s;
+    (void)compose(m.samples, tf, o, &s);
+    EXPECT_EQ(s.rays, 0u);
+    cancel = false;
+    EXPECT_EQ(compose(m.samples, tf, o, &s).rgba, compose(m.samples, tf).rgba);
+    EXPECT_EQ(s.rays, m.samples.ray_total());
+  }
 }
 
 TEST(Compose, RefusesInconsistentStoresAndBadInput) {

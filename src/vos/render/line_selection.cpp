@@ -7,6 +7,11 @@
 #include <cmath>
 #include <numbers>
 
+#include <string>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include "vos/core/error.h"
 
 namespace vos {
@@ -142,6 +147,46 @@ glm::u8vec4 vertex_color(const LineColors& colors, std::uint32_t v, const Observ
   for (int i = 0; i < k; ++i)
     if (w[i] > 0.0f) acc += w[i] * unpack(colors.at(v, std::uint32_t(i)));
   return pack(acc);
+}
+
+std::vector<std::uint64_t> rays_in_view(const Mesh& mesh, const ObservationLines& lines, const Camera& c,
+                                        LineSelection selection, float sharpness) {
+  const int k = lines.count();
+  if (k <= 0 || k > 256) throw Error("rays_in_view", "the line table has " + std::to_string(k) + " lines");
+  if (mesh.normals.size() != mesh.positions.size()) throw Error("rays_in_view", "the mesh has no normal per vertex");
+  const ConeGrid grid = selection == LineSelection::Blend ? cone_grid(lines) : ConeGrid{};
+  const std::size_t nv = mesh.vertex_count();
+  constexpr std::size_t kChunk = 4096;  // vertices per task; fixed, so the order is too
+  std::vector<std::vector<std::uint64_t>> parts((nv + kChunk - 1) / kChunk);
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, parts.size()), [&](const tbb::blocked_range<std::size_t>& r) {
+    float w[256];
+    for (std::size_t p = r.begin(); p != r.end(); ++p) {
+      std::vector<std::uint64_t>& out = parts[p];
+      for (std::size_t v = p * kChunk; v < std::min(nv, (p + 1) * kChunk); ++v) {
+        const glm::vec3 n = mesh.normals[v], to = direction_to_viewer(c, mesh.positions[v]);
+        const std::uint64_t first = std::uint64_t(v) * std::uint64_t(k);
+        if (selection == LineSelection::Nearest) {
+          const glm::vec3 o = local_view_direction(n, to);
+          float best = -2.0f;
+          for (int i = 0; i < k; ++i) best = std::max(best, glm::dot(lines.local[std::size_t(i)], o));
+          for (int i = 0; i < k; ++i)
+            if (glm::dot(lines.local[std::size_t(i)], o) >= best - 1e-4f) out.push_back(first + std::uint64_t(i));
+          continue;
+        }
+        const std::span<float> ws(w, std::size_t(k));
+        if (grid.valid) interpolate_line_weights(lines, grid, n, to, ws);
+        else soft_line_weights(lines, n, to, sharpness, ws);
+        for (int i = 0; i < k; ++i)
+          if (w[i] > 0.0f) out.push_back(first + std::uint64_t(i));
+      }
+    }
+  });
+  std::size_t total = 0;
+  for (const auto& p : parts) total += p.size();
+  std::vector<std::uint64_t> rays;
+  rays.reserve(total);
+  for (const auto& p : parts) rays.insert(rays.end(), p.begin(), p.end());
+  return rays;
 }
 
 glm::vec3 shade(glm::vec3 base, glm::vec3 normal, glm::vec3 to_viewer, const ShadingParams& p) {

@@ -38,6 +38,7 @@
 #include "vos/model/observation_lines.h"
 #include "vos/render/camera.h"
 #include "vos/render/render_options.h"
+#include "vos/surface/mesh.h"
 
 namespace vos {
 
@@ -79,6 +80,18 @@ void interpolate_line_weights(const ObservationLines& lines, const ConeGrid& gri
 // default). `normal` is the mesh normal of v.
 glm::u8vec4 vertex_color(const LineColors& colors, std::uint32_t v, const ObservationLines& lines, glm::vec3 normal,
                          glm::vec3 to_viewer, LineSelection selection, float sharpness = 0.0f);
+
+// The rays (vertex·k + line, ascending) whose colours a picture taken with camera `c` reads:
+// for every vertex of `mesh`, the lines with a nonzero weight under `selection` (Nearest:
+// the chosen line and any line within 1e-4 of its dot product, since the shader may settle a
+// near tie the other way; Blend and Soft: their weights are continuous in r_o, so a line the
+// GPU's rounding adds carries a weight near 0). Colours of only these rays, the others
+// anything, give the same picture as a full composition (test: LineSelection.
+// RaysInViewAreAllThePictureReads): what a viewer composes first after a transfer-function
+// edit (compose/compose_rays.h). Parallel over vertices; the result does not depend on the
+// thread count.
+std::vector<std::uint64_t> rays_in_view(const Mesh& mesh, const ObservationLines& lines, const Camera& c,
+                                        LineSelection selection, float sharpness = 0.0f);
 
 // Head-light shading of a base colour (render_options.h formula); to_viewer = r_o.
 glm::vec3 shade(glm::vec3 base, glm::vec3 normal, glm::vec3 to_viewer, const ShadingParams& p);

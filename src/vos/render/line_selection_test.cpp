@@ -1,8 +1,11 @@
 #include "vos/render/line_selection.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <random>
 #include <tuple>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -215,6 +218,63 @@ TEST(LineSelection, ShadingIsHeadLightBlinnPhong) {
   EXPECT_NEAR(head_on.x, 0.5f * (p.ambient + p.diffuse) + p.specular, 1e-6f);
   const glm::vec3 grazing = shade(base, {0, 0, 1}, {1, 0, 0}, p);
   EXPECT_NEAR(grazing.y, 0.2f * p.ambient, 1e-6f);
+}
+
+// A picture reads only the rays rays_in_view() lists: every vertex's colour (each selection,
+// perspective and orthographic, 3×8 and 8×8 lines) is the same when all other rays hold
+// garbage; and a view needs few of a vertex's lines.
+TEST(LineSelection, RaysInViewAreAllThePictureReads) {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+  Mesh mesh;
+  for (int i = 0; i < 3000; ++i) {  // points on a bumpy sphere, normals tilted off the radius
+    glm::vec3 p(u(rng), u(rng), u(rng));
+    if (glm::length(p) < 0.1f) continue;
+    p = glm::normalize(p);
+    mesh.positions.push_back(p * (1.0f + 0.1f * u(rng)));
+    mesh.normals.push_back(glm::normalize(p + 0.4f * glm::vec3(u(rng), u(rng), u(rng))));
+  }
+  const auto nv = std::uint32_t(mesh.vertex_count());
+  for (const auto& [cones, per_cone] : {std::pair{3, 8}, std::pair{8, 8}}) {
+    const ObservationLines lines = make_observation_lines(cones, per_cone);
+    const auto k = std::uint32_t(lines.count());
+    LineColors full;
+    full.vertex_count = nv;
+    full.lines_per_vertex = k;
+    std::uniform_int_distribution<int> byte(0, 255);
+    for (std::size_t i = 0; i < std::size_t(nv) * k; ++i)
+      full.rgba.emplace_back(byte(rng), byte(rng), byte(rng), byte(rng));
+    for (const bool ortho : {false, true}) {
+      Camera c = orbit_camera({0, 0, 0}, 1.1f, 40.0f, 25.0f, 1.0f, 64, 64);
+      c.orthographic = ortho;
+      for (const LineSelection sel : {LineSelection::Nearest, LineSelection::Blend, LineSelection::Soft}) {
+        const std::vector<std::uint64_t> rays = rays_in_view(mesh, lines, c, sel);
+        ASSERT_TRUE(std::is_sorted(rays.begin(), rays.end()));
+        ASSERT_TRUE(std::adjacent_find(rays.begin(), rays.end()) == rays.end());
+        LineColors partial = full;
+        std::vector<char> listed(full.rgba.size(), 0);
+        for (const std::uint64_t r : rays) listed[r] = 1;
+        for (std::size_t i = 0; i < listed.size(); ++i)
+          if (!listed[i]) partial.rgba[i] = glm::u8vec4(255) - full.rgba[i];
+        std::size_t differ = 0;
+        for (std::uint32_t v = 0; v < nv; ++v) {
+          const glm::vec3 to = direction_to_viewer(c, mesh.positions[v]);
+          differ += vertex_color(full, v, lines, mesh.normals[v], to, sel) !=
+                    vertex_color(partial, v, lines, mesh.normals[v], to, sel);
+        }
+        EXPECT_EQ(differ, 0u) << cones << "x" << per_cone << " ortho " << ortho << " selection " << int(sel);
+        const double per_vertex = double(rays.size()) / nv;
+        EXPECT_GE(per_vertex, 1.0);
+        if (sel == LineSelection::Nearest) {
+          EXPECT_LT(per_vertex, 1.1);
+        }
+        if (sel == LineSelection::Blend) {
+          EXPECT_LE(per_vertex, double(per_cone + 2));
+        }
+        EXPECT_LT(per_vertex, 0.5 * k) << int(sel);
+      }
+    }
+  }
 }
 
 }  // namespace

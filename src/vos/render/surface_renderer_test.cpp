@@ -326,6 +326,54 @@ TEST_F(Render, TurningTheCameraChangesTheSelectedLine) {
   }
 }
 
+// The GPU reads only the rays rays_in_view() lists (what a viewer composes first after a TF
+// edit): with every other ray's colour replaced by garbage, the per-vertex colours and the
+// picture stay the same, for each selection, perspective and orthographic. (A line the
+// shader's rounding adds beside the CPU's carries a weight near 0: at most 1/255 apart.)
+TEST_F(Render, ThePictureReadsOnlyTheRaysInView) {
+  Mesh mesh = icosphere({0, 0, 0}, 10.0f, 4);
+  for (std::size_t v = 0; v < mesh.vertex_count(); ++v)  // bumpy: normals off the radius
+    mesh.positions[v] *= 1.0f + 0.05f * std::sin(7.0f * mesh.positions[v].x) * std::cos(5.0f * mesh.positions[v].z);
+  const ObservationLines lines = make_observation_lines(8, 8);
+  LineColors full;
+  full.vertex_count = std::uint32_t(mesh.vertex_count());
+  full.lines_per_vertex = std::uint32_t(lines.count());
+  std::uint32_t x = 12345;
+  for (std::size_t i = 0; i < mesh.vertex_count() * std::size_t(lines.count()); ++i) {
+    x = x * 1664525u + 1013904223u;
+    full.rgba.emplace_back(x >> 24, (x >> 16) & 255, (x >> 8) & 255, 128 + ((x >> 1) & 127));
+  }
+  SurfaceRenderer r;
+  r.set_mesh(mesh, lines);
+  for (const bool ortho : {false, true})
+    for (const LineSelection sel : {LineSelection::Nearest, LineSelection::Blend, LineSelection::Soft}) {
+      Camera cam = orbit_camera({0, 0, 0}, 10.0f, 35.0f, 25.0f, 1.0f, 128, 128);
+      cam.orthographic = ortho;
+      RenderOptions o;
+      o.selection = sel;
+      o.samples = 1;
+      LineColors partial = full;
+      std::vector<char> listed(full.rgba.size(), 0);
+      for (const std::uint64_t ray : rays_in_view(mesh, lines, cam, sel)) listed[ray] = 1;
+      for (std::size_t i = 0; i < listed.size(); ++i)
+        if (!listed[i]) partial.rgba[i] = glm::u8vec4(255) - full.rgba[i];
+      r.set_colors(full);
+      const std::vector<glm::u8vec4> vf = r.vertex_colors(cam, o);
+      const Image imf = r.render(cam, o);
+      r.set_colors(partial);
+      const std::vector<glm::u8vec4> vp = r.vertex_colors(cam, o);
+      const Image imp = r.render(cam, o);
+      int worst = 0;
+      for (std::size_t v = 0; v < vf.size(); ++v)
+        for (int c = 0; c < 4; ++c) worst = std::max(worst, std::abs(int(vf[v][c]) - int(vp[v][c])));
+      EXPECT_LE(worst, 1) << "ortho " << ortho << " selection " << int(sel);
+      int worst_px = 0;
+      for (std::size_t i = 0; i < imf.rgba.size(); ++i)
+        for (int c = 0; c < 4; ++c) worst_px = std::max(worst_px, std::abs(int(imf.rgba[i][c]) - int(imp.rgba[i][c])));
+      EXPECT_LE(worst_px, 1) << "ortho " << ortho << " selection " << int(sel);
+    }
+}
+
 TEST_F(Render, SurfaceModeDiffersFromVoSMode) {
   const Mesh mesh = icosphere({0, 0, 0}, 10.0f, 4);
   const ObservationLines lines = make_observation_lines(3, 8);

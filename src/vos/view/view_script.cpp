@@ -19,15 +19,25 @@ struct Entry {
   Kind kind;
 };
 const Entry kCommands[] = {
-    {"camera", Kind::Camera},          {"tf", Kind::Tf},
-    {"tf-point", Kind::TfPoint},       {"tf-mode", Kind::TfMode},
-    {"select", Kind::Select},          {"face", Kind::Face},
-    {"shading", Kind::Shading},        {"mode", Kind::Mode},
-    {"samples", Kind::Samples},        {"dvr", Kind::Dvr},
-    {"precompute", Kind::Precompute},  {"wait-precompute", Kind::WaitPrecompute},
-    {"wait-frames", Kind::WaitFrames}, {"orbit", Kind::Orbit},
-    {"screenshot", Kind::Screenshot},  {"window-shot", Kind::WindowShot},
-    {"save-tf", Kind::SaveTf},         {"quit", Kind::Quit},
+    {"camera", Kind::Camera},
+    {"tf", Kind::Tf},
+    {"tf-point", Kind::TfPoint},
+    {"tf-mode", Kind::TfMode},
+    {"select", Kind::Select},
+    {"face", Kind::Face},
+    {"shading", Kind::Shading},
+    {"mode", Kind::Mode},
+    {"samples", Kind::Samples},
+    {"dvr", Kind::Dvr},
+    {"precompute", Kind::Precompute},
+    {"wait-precompute", Kind::WaitPrecompute},
+    {"wait-frames", Kind::WaitFrames},
+    {"wait-settled", Kind::WaitSettled},
+    {"orbit", Kind::Orbit},
+    {"screenshot", Kind::Screenshot},
+    {"window-shot", Kind::WindowShot},
+    {"save-tf", Kind::SaveTf},
+    {"quit", Kind::Quit},
 };
 
 std::string joined_names() {
@@ -197,6 +207,7 @@ ScriptCommand parse_line(const std::string& where, std::vector<std::string> w) {
       c.word = p.arg(0);
       break;
     case Kind::WaitPrecompute:
+    case Kind::WaitSettled:
     case Kind::Quit: p.expect_args(0, "no arguments"); break;
   }
   return c;

@@ -52,6 +52,7 @@ struct ScriptCommand {
     Precompute,
     WaitPrecompute,
     WaitFrames,
+    WaitSettled,
     Orbit,
     Screenshot,
     WindowShot,

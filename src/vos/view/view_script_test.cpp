@@ -42,9 +42,10 @@ TEST(ViewScript, ParsesEveryCommand) {
       "screenshot out/a.png\n"
       "window-shot w.png\n"
       "save-tf tf.json\n"
+      "wait-settled\n"
       "quit\n",
       "demo.txt");
-  ASSERT_EQ(s.commands.size(), 20u);
+  ASSERT_EQ(s.commands.size(), 21u);
   const auto& c = s.commands;
   EXPECT_EQ(c[0].kind, Kind::Camera);
   EXPECT_EQ(c[0].where, "demo.txt:2");
@@ -78,7 +79,8 @@ TEST(ViewScript, ParsesEveryCommand) {
   EXPECT_EQ(c[17].kind, Kind::WindowShot);
   EXPECT_EQ(c[17].word, "w.png");
   EXPECT_EQ(c[18].kind, Kind::SaveTf);
-  EXPECT_EQ(c[19].kind, Kind::Quit);
+  EXPECT_EQ(c[19].kind, Kind::WaitSettled);
+  EXPECT_EQ(c[20].kind, Kind::Quit);
 }
 
 TEST(ViewScript, UnknownCommandNamesTheLine) {
@@ -101,6 +103,7 @@ TEST(ViewScript, BadArgumentsNameTheLineAndTheProblem) {
   EXPECT_EQ(error_of("wait-frames -1\n"), "s.txt:1: wait-frames: N must be in 0..1000000");
   EXPECT_EQ(error_of("wait-frames 2.5\n"), "s.txt:1: wait-frames: N '2.5' is not a whole number");
   EXPECT_EQ(error_of("quit now\n"), "s.txt:1: quit: expected no arguments");
+  EXPECT_EQ(error_of("wait-settled 3\n"), "s.txt:1: wait-settled: expected no arguments");
   EXPECT_EQ(error_of("precompute --cones 300\n"), "s.txt:1: precompute: --cones must be in 1..256");
   EXPECT_EQ(error_of("camera --az nan\n"), "s.txt:1: camera: --az 'nan' is not a number");
 }

@@ -200,19 +200,27 @@ void State::install_model(std::shared_ptr<const VosModel> m) {
   model = std::move(m);
   recompose.set_model(model);
   shown_revision = 0;
+  complete_revision = 0;
   submitted_revision = 0;  // submit_tf_if_changed() composes the current TF for the new model
   edit_times.clear();      // ... and its latency counts from now
+  complete_times.clear();
 }
 
 void State::submit_tf_if_changed() {
   if (!model || editor.revision() == submitted_revision) return;
   submitted_revision = editor.revision();
-  recompose.submit(editor.tf(), submitted_revision);
+  // The picture on screen first (recompose_worker.h); plain-surface mode shows no line colours.
+  std::optional<ViewHint> view;
+  if (render.mode == RenderMode::VoS) view = ViewHint{view_camera(), render.selection, render.blend_sharpness};
+  recompose.submit(editor.tf(), submitted_revision, {}, view);
   // The edit counts from the start of the frame that saw the input (its events were polled
   // just before), so the latency includes this frame's UI and drawing.
-  if (edit_times.empty() || edit_times.back().first != submitted_revision)
+  if (edit_times.empty() || edit_times.back().first != submitted_revision) {
     edit_times.emplace_back(submitted_revision, frame_started);
+    complete_times.emplace_back(submitted_revision, frame_started);
+  }
   while (edit_times.size() > 256) edit_times.pop_front();
+  while (complete_times.size() > 256) complete_times.pop_front();
   update_histogram();  // the editor's axis may have changed (a new preset)
 }
 
@@ -270,7 +278,8 @@ void State::take_worker_results() {
       ++content_serial;
       colors_uploaded = true;
       shown_revision = r->revision;
-      last_compose = r->stats;
+      if (!r->partial) complete_revision = r->revision;
+      (r->partial ? last_view_compose : last_compose) = r->stats;
       compose_error.clear();
     }
     redraw_frames = 2;
@@ -426,7 +435,9 @@ bool State::settled() const {
   if (!have_mesh) return false;
   if (job && (preview || !model)) return false;  // a scan whose rays are not cast yet
   if (render.mode == RenderMode::Surface) return true;
-  return model && colors_uploaded && shown_revision == editor.revision();
+  // The full composition, not just the view's rays: a screenshot or a camera move must not
+  // meet a line still coloured by the previous TF.
+  return model && colors_uploaded && complete_revision == editor.revision();
 }
 
 Image State::screenshot() {
@@ -506,6 +517,7 @@ void State::frame_once() {
   r.tf_revision = editor.revision();
   r.shown_revision = shown_revision;
   r.compose_ms = last_compose.total_ms;
+  r.view_compose_ms = last_view_compose.total_ms;
   r.view_size = {vos_view.w, vos_view.h};
   r.rays = model ? model->samples.ray_total() : 0;
   r.vertices = have_mesh ? vertices : 0;
@@ -518,6 +530,12 @@ void State::frame_once() {
     last_latency_ms = r.tf_latency_ms;
     edit_times.pop_front();
   }
+  while (!complete_times.empty() && complete_times.front().first < complete_revision) complete_times.pop_front();
+  if (!complete_times.empty() && complete_times.front().first == complete_revision && colors_uploaded) {
+    r.tf_complete_ms = ms_between(complete_times.front().second, t1);
+    complete_times.pop_front();
+  }
+  r.complete_revision = complete_revision;
   if (job) {
     const auto st = job->status();
     if (st.state == PrecomputeJob::State::Running) r.precompute = st.stage;
@@ -526,11 +544,12 @@ void State::frame_once() {
   if (log) {
     std::fprintf(log,
                  "{\"frame\":%llu,\"t_ms\":%.3f,\"frame_ms\":%.3f,\"vos\":%s,\"dvr\":%s,\"tf_revision\":%llu,"
-                 "\"shown_revision\":%llu,\"tf_latency_ms\":%.3f,\"compose_ms\":%.3f,\"precompute\":\"%s\","
-                 "\"width\":%d,\"height\":%d}\n",
+                 "\"shown_revision\":%llu,\"complete_revision\":%llu,\"tf_latency_ms\":%.3f,\"tf_complete_ms\":%.3f,"
+                 "\"compose_ms\":%.3f,\"view_compose_ms\":%.3f,\"precompute\":\"%s\",\"width\":%d,\"height\":%d}\n",
                  (unsigned long long)r.frame, r.t_ms, r.frame_ms, r.vos_mode ? "true" : "false",
                  r.dvr ? "true" : "false", (unsigned long long)r.tf_revision, (unsigned long long)r.shown_revision,
-                 r.tf_latency_ms, r.compose_ms, json_escape(r.precompute).c_str(), r.view_size.x, r.view_size.y);
+                 (unsigned long long)r.complete_revision, r.tf_latency_ms, r.tf_complete_ms, r.compose_ms,
+                 r.view_compose_ms, json_escape(r.precompute).c_str(), r.view_size.x, r.view_size.y);
   }
   if (cfg.on_frame) cfg.on_frame(r);
   if (!script_error.empty()) throw Error(script_error);

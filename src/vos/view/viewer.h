@@ -44,6 +44,7 @@
 #include "vos/model/vos_model.h"
 #include "vos/render/camera.h"
 #include "vos/render/render_options.h"
+#include "vos/view/recompose_worker.h"
 #include "vos/view/view_script.h"
 
 namespace vos {
@@ -51,20 +52,23 @@ namespace vos {
 // One line of the frame log (benchmarks and tests).
 struct FrameRecord {
   std::uint64_t frame = 0;
-  double t_ms = 0.0;                 // end of this frame, since the window opened
-  double frame_ms = 0.0;             // this frame's work: events, UI, drawing, swap (not idle sleep)
-  bool vos_mode = false;             // drew VoS colours (false: plain surface, or nothing yet)
-  bool dvr = false;                  // the DVR view is on
-  std::uint64_t tf_revision = 0;     // the editor's
-  std::uint64_t shown_revision = 0;  // the colours on screen
-  double tf_latency_ms = -1.0;       // ≥ 0 in the first frame showing a revision: edit → this swap
-  double compose_ms = 0.0;           // the last composition's compose() time
-  std::string precompute;            // the background precompute's stage ("" when none runs)
-  glm::ivec2 view_size{0};           // the VoS view in pixels
-  std::uint64_t rays = 0;            // of the model shown (0: none yet, a scan's plain surface)
-  std::size_t vertices = 0;          // of the mesh shown
-  int samples = 1;                   // MSAA samples of the view
-  bool rendered = false;             // the 3D view was drawn (false: unchanged, the last picture blitted)
+  double t_ms = 0.0;                    // end of this frame, since the window opened
+  double frame_ms = 0.0;                // this frame's work: events, UI, drawing, swap (not idle sleep)
+  bool vos_mode = false;                // drew VoS colours (false: plain surface, or nothing yet)
+  bool dvr = false;                     // the DVR view is on
+  std::uint64_t tf_revision = 0;        // the editor's
+  std::uint64_t shown_revision = 0;     // the colours on screen (the view's lines at least)
+  std::uint64_t complete_revision = 0;  // the colours of every line (RecomposeWorker's full result)
+  double tf_latency_ms = -1.0;          // ≥ 0 in the first frame showing a revision: edit → this swap
+  double tf_complete_ms = -1.0;         // ≥ 0 in the first frame with its every line: edit → this swap
+  double compose_ms = 0.0;              // the last full composition's compose() time
+  double view_compose_ms = 0.0;         // the last composition of only the view's rays (0: none yet)
+  std::string precompute;               // the background precompute's stage ("" when none runs)
+  glm::ivec2 view_size{0};              // the VoS view in pixels
+  std::uint64_t rays = 0;               // of the model shown (0: none yet, a scan's plain surface)
+  std::size_t vertices = 0;             // of the mesh shown
+  int samples = 1;                      // MSAA samples of the view
+  bool rendered = false;                // the 3D view was drawn (false: unchanged, the last picture blitted)
 };
 
 struct ViewerConfig {
@@ -90,6 +94,7 @@ struct ViewerConfig {
   int background_nice = 10;                      // nice increment of the precompute worker (the DVR worker: half of it)
   std::string screenshot_path = "vos-view.png";  // default of the P key / button
   std::string tf_save_path = "vos-view-tf.json";
+  RecomposeSettings recompose;  // when a TF edit composes the view's lines first (tests: from 0 rays)
 };
 
 // Opens the window, runs until it is closed (window button, Esc) or the script quits, and

@@ -76,7 +76,7 @@ struct State {
   TfPanelState tf_panel;
   ValueHistogram histogram;
   IntensityRange histogram_domain{0.0, 0.0};
-  RecomposeWorker recompose;
+  RecomposeWorker recompose{cfg.recompose};
   std::unique_ptr<PrecomputeJob> job;
   std::unique_ptr<DvrWorker> dvr;
   RenderOptions render;
@@ -88,11 +88,14 @@ struct State {
   std::size_t vertices = 0, triangles = 0;
   LineColors colors;  // the last colours taken (storage reused)
   bool colors_uploaded = false;
-  std::uint64_t shown_revision = 0;  // TF revision of the colours on the GPU
+  std::uint64_t shown_revision = 0;     // TF revision of the colours on the GPU (of the view, at least)
+  std::uint64_t complete_revision = 0;  // ... of all of them (the worker's full composition)
   std::uint64_t submitted_revision = 0;
-  std::deque<std::pair<std::uint64_t, Clock::time_point>> edit_times;  // revision → when edited
+  std::deque<std::pair<std::uint64_t, Clock::time_point>> edit_times;      // revision → when edited
+  std::deque<std::pair<std::uint64_t, Clock::time_point>> complete_times;  // the same, until complete
   double last_latency_ms = -1.0;
-  ComposeStats last_compose;
+  ComposeStats last_compose;       // the last full composition
+  ComposeStats last_view_compose;  // the last of only the view's rays (RecomposeWorker's partial result)
   std::string compose_error;
 
   // DVR view.

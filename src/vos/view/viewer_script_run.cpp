@@ -1,5 +1,6 @@
 // Running a viewer script (view_script.h) inside the frame loop: commands execute at the
-// start of a frame until one has to wait (wait-frames, orbit, screenshot, wait-precompute);
+// start of a frame until one has to wait (wait-frames, orbit, screenshot, wait-precompute,
+// wait-settled);
 // frames keep being drawn while it waits. Errors name the script line.
 #include "vos/core/error.h"
 #include "vos/view/viewer_impl.h"
@@ -32,6 +33,15 @@ void State::step_script() {
         wait_started = Clock::now();
       }
       return std::chrono::duration<double>(Clock::now() - wait_started).count() > cfg.script_timeout_s;
+    };
+    // True while the picture has not settled (the command looks again next frame); fails the
+    // script once that has taken longer than the timeout.
+    auto unsettled = [&](const char* command) {
+      if (settled()) return false;
+      if (timed_out())
+        fail(c, std::string(command) + ": the picture did not settle within " +
+                    std::to_string(int(cfg.script_timeout_s)) + " s");
+      return true;
     };
     try {
       switch (c.kind) {
@@ -91,6 +101,9 @@ void State::step_script() {
           wait_frames = c.count;
           if (wait_frames > 0) return;
           continue;
+        case Kind::WaitSettled:
+          if (unsettled("wait-settled")) return;
+          break;
         case Kind::Orbit: {
           ++script_pc;
           OrbitPose p = orbit.pose();
@@ -102,21 +115,11 @@ void State::step_script() {
           return;
         }
         case Kind::Screenshot:
-          if (!settled()) {
-            if (timed_out())
-              fail(c,
-                   "screenshot: the picture did not settle within " + std::to_string(int(cfg.script_timeout_s)) + " s");
-            return;
-          }
+          if (unsettled("screenshot")) return;
           save_screenshot(c.word);
           break;
         case Kind::WindowShot:
-          if (!settled()) {
-            if (timed_out())
-              fail(c, "window-shot: the picture did not settle within " + std::to_string(int(cfg.script_timeout_s)) +
-                          " s");
-            return;
-          }
+          if (unsettled("window-shot")) return;
           window_shot_path = c.word;  // written at the end of this frame
           window_shot_where = c.where;
           break;

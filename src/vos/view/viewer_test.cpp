@@ -118,6 +118,46 @@ TEST(ViewerWindow, ScriptedTfEditShowsWithinBoundedFrames) {
   EXPECT_GE(psnr(b, render_reference(*fruit_model(), e.tf(), {}, 30.0f, 20.0f, 1.0f, b.width, b.height)), 40.0);
 }
 
+// A TF edit shows the view's lines first (RecomposeWorker's partial result, forced here for
+// the small test model), then every line; the settled picture is the one `vos render` draws.
+// (That the partial colours already draw that picture: SurfaceRenderer.
+// ThePictureReadsOnlyTheRaysInView.)
+TEST(ViewerWindow, ATfEditShowsTheViewsLinesFirstAndTheSamePicture) {
+  VOS_REQUIRE_VIEW_DISPLAY();
+  const auto dir = testing::temp_dir();
+  const std::string settled = (dir / "settled.png").string();
+  std::vector<FrameRecord> frames;
+  ViewerConfig c = config(
+      "wait-frames 3\n"
+      "tf-point opacity 100 1\n"
+      "tf-point color 100 0 0.4 1\n"
+      "screenshot " +
+          settled + "\nquit\n",
+      &frames);
+  c.recompose.view_first_min_rays = 0;
+  c.recompose.settle = std::chrono::milliseconds(400);
+  run_viewer(c);
+  std::size_t edit = 0;
+  for (std::size_t i = 1; i < frames.size(); ++i)
+    if (!edit && frames[i].tf_revision != frames[i - 1].tf_revision) edit = i;
+  ASSERT_GT(edit, 0u);
+  // Some frame shows the edited revision before every line has it.
+  bool partial_shown = false;
+  for (std::size_t i = edit; i < frames.size(); ++i)
+    partial_shown |=
+        frames[i].shown_revision == frames[edit].tf_revision && frames[i].complete_revision < frames[edit].tf_revision;
+  EXPECT_TRUE(partial_shown) << "no frame showed the view's lines before the rest";
+  bool complete = false;
+  for (const FrameRecord& r : frames)
+    complete |= r.complete_revision == frames[edit].tf_revision && r.tf_complete_ms >= 0;
+  EXPECT_TRUE(complete);
+  TfEditor e(builtin_preset("fruit", {0.0, 255.0}), {fruit_model()->source_min, fruit_model()->source_max});
+  e.set_opacity_at(TfCurve::Opacity, 100.0, 1.0f);
+  e.set_color_at(100.0, {0.0f, 0.4f, 1.0f});
+  const Image b = read_png(settled);
+  EXPECT_GE(psnr(b, render_reference(*fruit_model(), e.tf(), {}, 30.0f, 20.0f, 1.0f, b.width, b.height)), 40.0);
+}
+
 TEST(ViewerWindow, SavedTfLoadsAndRendersTheSameImage) {
   VOS_REQUIRE_VIEW_DISPLAY();
   const auto dir = testing::temp_dir();

@@ -343,7 +343,10 @@ void State::draw_ui() {
   if (ImGui::CollapsingHeader("Stats", ImGuiTreeNodeFlags_DefaultOpen)) {
     ImGui::Text("%.1f fps, frame %.1f ms (median), view %dx%d", stats.fps(), stats.median_frame_ms(), vos_view.w,
                 vos_view.h);
-    ImGui::Text("compose %.1f ms, edit to picture %.0f ms", last_compose.total_ms, last_latency_ms);
+    if (last_view_compose.rays)
+      ImGui::Text("compose: the view %.1f ms, every line %.1f ms; edit to picture %.0f ms", last_view_compose.total_ms,
+                  last_compose.total_ms, last_latency_ms);
+    else ImGui::Text("compose %.1f ms, edit to picture %.0f ms", last_compose.total_ms, last_latency_ms);
     ImGui::Text("%zu vertices, %zu triangles", vertices, triangles);
     if (model) {
       const SampleStore& s = model->samples;
