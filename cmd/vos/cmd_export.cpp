@@ -6,8 +6,9 @@
 //              [--az A --el E --zoom Z --up AXIS --ortho --fov F] [--select blend|nearest|soft]
 //              [--sharpness K]
 //
-// Colours: as `vos render` (with --tf the stored samples are recomposed; without it the model's
-// stored colours, else its stored transfer function, else ct-soft-tissue), then each vertex takes
+// Colours: as `vos render` (with --tf the stored samples are recomposed, only the lines the view
+// reads; without it the model's stored colours, else its stored transfer function, else
+// ct-soft-tissue), then each vertex takes
 // the colour of the observation line(s) the renderer would select for the camera
 // (exchange/view_colors.h). The format follows the extension (exchange/mesh_format.h); any other
 // extension is refused before anything is read or written. Written atomically.
@@ -22,6 +23,7 @@
 #include "commands.h"
 #include "tf_flags.h"
 #include "vos/compose/compose.h"
+#include "vos/compose/compose_rays.h"
 #include "vos/core/error.h"
 #include "vos/core/progress.h"
 #include "vos/exchange/view_colors.h"
@@ -87,7 +89,16 @@ Command add_export_command(CLI::App& app) {
             } else {
               const ResolvedTf r = resolve_tf(o->tf, tf_context(model, tf_json, o->model));
               const Activity step("compose");
-              compose_into(model.samples, r.tf, colors);
+              // Only the lines this view reads (compose/compose_rays.h; the rest stay unused).
+              const std::vector<std::uint64_t> rays =
+                  rays_in_view(model.mesh, model.lines, camera, selection, o->sharpness);
+              std::vector<glm::u8vec4> rgba;
+              RayScratch scratch;
+              compose_rays(model.samples, r.tf, rays, rgba, scratch);
+              colors.vertex_count = model.samples.vertex_count;
+              colors.lines_per_vertex = model.samples.lines_per_vertex;
+              colors.rgba.assign(model.samples.ray_total(), glm::u8vec4(0));
+              for (std::size_t i = 0; i < rays.size(); ++i) colors.rgba[rays[i]] = rgba[i];
               colour_source = r.source + (r.placement.empty() ? "" : ", " + r.placement);
             }
             const auto colours = view_vertex_colors(model.mesh, model.lines, colors, camera, selection, o->sharpness);

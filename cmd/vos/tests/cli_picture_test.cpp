@@ -42,6 +42,78 @@ TEST(CliRender, PicturesOrbitsAndFailures) {
   EXPECT_EQ(listing(dir), before);
 }
 
+// vos render --tf composes only the lines its views read (render/line_selection.h): the same
+// pictures as from colours composed for every line (vos recolor stores those; render without
+// --tf draws them), for one view and several, each selection (at most 1/255 apart: a line the
+// GPU's rounding adds carries a weight near 0).
+TEST(CliRender, ComposingOnlyTheLinesInViewDrawsTheSamePictures) {
+  const auto dir = testing::temp_dir();
+  const std::string m = (dir / "m.vos").string(), all = (dir / "all.vos").string();
+  expect_ok(vos({"precompute", "phantom:spheres:24", "--iso", "150", "--cones", "8", "--lines", "8", "-o", m}));
+  expect_ok(vos({"recolor", m, "--tf", "ct-bone", "-o", all}));
+  for (const char* select : {"blend", "nearest", "soft"}) {
+    for (const char* views : {"1", "3"}) {
+      const std::string a = (dir / "a.png").string(), b = (dir / "b.png").string();
+      std::vector<std::string> common{"--select", select, "--el", "25", "--size", "64"};
+      if (std::string(views) != "1") common.insert(common.end(), {"--views", views});
+      std::vector<std::string> args_a{"render", m, "--tf", "ct-bone", "-o", a}, args_b{"render", all, "-o", b};
+      args_a.insert(args_a.end(), common.begin(), common.end());
+      args_b.insert(args_b.end(), common.begin(), common.end());
+      const Result some = vos(args_a);
+      expect_ok(some);
+      EXPECT_NE(some.out.find("of the lines the views read"), std::string::npos) << show(some);
+      const Result stored = vos(args_b);
+      expect_ok(stored);
+      EXPECT_NE(stored.out.find("stored in the model"), std::string::npos) << show(stored);
+      const int n = std::stoi(views);
+      for (int i = 0; i < n; ++i) {
+        const std::string suffix = n > 1 ? "_00" + std::to_string(i) + ".png" : ".png";
+        const std::string pa = (dir / ("a" + suffix)).string(), pb = (dir / ("b" + suffix)).string();
+        const Result c = vos({"compare", pa, pb, "--json"});
+        expect_ok(c);
+        EXPECT_TRUE(c.out.find("\"max_abs\":0,") != std::string::npos ||
+                    c.out.find("\"max_abs\":1,") != std::string::npos)
+            << select << " views " << views << ": " << c.out;
+      }
+    }
+  }
+}
+
+// vos export --tf composes only the lines of its view too: the same vertex colours as from
+// colours composed for every line (the PLY files agree byte for byte but for the comment
+// naming the colours' source); its errors are one line and leave nothing behind.
+TEST(CliExport, ComposingOnlyTheLinesInViewGivesTheSameColours) {
+  const auto dir = testing::temp_dir();
+  const std::string m = (dir / "m.vos").string(), all = (dir / "all.vos").string();
+  expect_ok(vos({"precompute", "phantom:spheres:24", "--iso", "150", "--cones", "8", "--lines", "8", "-o", m}));
+  expect_ok(vos({"recolor", m, "--tf", "ct-bone", "-o", all}));
+  auto without_comments = [](const std::string& ply) {
+    std::string out;
+    std::size_t at = 0;
+    const std::size_t body = ply.find("end_header\n");
+    while (at < body) {
+      const std::size_t eol = ply.find('\n', at);
+      if (ply.compare(at, 8, "comment ") != 0) out += ply.substr(at, eol + 1 - at);
+      at = eol + 1;
+    }
+    return out + ply.substr(at);
+  };
+  for (const char* select : {"blend", "nearest", "soft"}) {
+    const std::string a = (dir / "a.ply").string(), b = (dir / "b.ply").string();
+    expect_ok(vos({"export", m, "--tf", "ct-bone", "--select", select, "--az", "70", "-o", a}));
+    expect_ok(vos({"export", all, "--select", select, "--az", "70", "-o", b}));
+    const std::string pa = slurp(a), pb = slurp(b);
+    EXPECT_NE(pa, pb);  // the comments name the colours' source
+    EXPECT_EQ(without_comments(pa), without_comments(pb)) << select;
+  }
+  expect_ok(vos({"export", m, "--tf", "ct-bone", "-o", (dir / "m.glb").string()}));
+  const auto before = listing(dir);
+  expect_error(vos({"export", m, "-o", (dir / "m.stl").string()}), (dir / "m.stl").string() + ":");
+  expect_error(vos({"export", m, "--tf", "no-such-tf", "-o", (dir / "x.ply").string()}), "no-such-tf:");
+  expect_error(vos({"export", m, "-o", (dir / "nope/x.ply").string()}), (dir / "nope/x.ply").string() + ":");
+  EXPECT_EQ(listing(dir), before);
+}
+
 TEST(CliReference, ModelAndVolumeInputs) {
   const auto dir = testing::temp_dir();
   const std::string m = spheres_model().string();

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cstring>
 #include <memory>
+#include <string>
 
 #include <tbb/concurrent_queue.h>
 #include <tbb/parallel_pipeline.h>
@@ -23,17 +24,30 @@ struct Token {
   ComposeWorkspace compose;
   LineColors colors;
   ComposeStats stats;
+  // compose_model_rays(): the block's share of the rays (block-local) and their colours.
+  std::vector<std::uint64_t> rays;
+  std::vector<glm::u8vec4> rgba;
+  RayScratch scratch;
 };
 
-}  // namespace
-
-void compose_model(const ModelReader& reader, int level, const TransferFunction& tf, LineColors& out,
-                   const ComposeOptions& options, ComposeStats* stats) {
+// Both entries: every ray (`rays` null) or only those.
+void compose_blocks(const ModelReader& reader, int level, const TransferFunction& tf,
+                    const std::span<const std::uint64_t>* rays, LineColors& out, const ComposeOptions& options,
+                    ComposeStats* stats) {
   const auto t0 = std::chrono::steady_clock::now();
   const std::uint32_t k = reader.lines_per_vertex();
   out.vertex_count = reader.vertex_count(level);
   out.lines_per_vertex = k;
-  detail::resize_for_overwrite(out.rgba, std::size_t(out.vertex_count) * k);
+  const std::uint64_t ray_total = std::uint64_t(out.vertex_count) * k;
+  if (rays) {
+    for (std::size_t i = 0; i < rays->size(); ++i)
+      if ((*rays)[i] >= ray_total || (i > 0 && (*rays)[i] <= (*rays)[i - 1]))
+        throw Error("compose", "the rays to compose are not ascending rays of the model (" +
+                                   std::to_string((*rays)[i]) + " at " + std::to_string(i) + ")");
+    out.rgba.assign(ray_total, glm::u8vec4(0));
+  } else {
+    detail::resize_for_overwrite(out.rgba, ray_total);
+  }
   const std::uint32_t nb = reader.block_count(level);
   const std::size_t tokens = std::size_t(std::max(1, active_threads())) + 1;
   std::vector<std::unique_ptr<Token>> pool;
@@ -64,8 +78,19 @@ void compose_model(const ModelReader& reader, int level, const TransferFunction&
         reader.read_block(level, t->block, t->store, &t->read, skip);
         ComposeOptions o = options;
         o.workspace = &t->compose;
+        const auto [v0, v1] = reader.block_range(level, t->block);
+        if (rays) {
+          // The block's rays: [v0·k, v1·k) of the ascending list, made block-local.
+          const std::uint64_t r0 = std::uint64_t(v0) * k, r1 = std::uint64_t(v1) * k;
+          const auto a = std::lower_bound(rays->begin(), rays->end(), r0);
+          const auto b = std::lower_bound(a, rays->end(), r1);
+          t->rays.resize(std::size_t(b - a));
+          std::transform(a, b, t->rays.begin(), [r0](std::uint64_t r) { return r - r0; });
+          compose_rays(t->store, tf, t->rays, t->rgba, t->scratch, o, &t->stats);
+          for (std::size_t i = 0; i < t->rays.size(); ++i) out.rgba[r0 + t->rays[i]] = t->rgba[i];
+          return t;
+        }
         compose_into(t->store, tf, t->colors, o, &t->stats);
-        const std::uint32_t v0 = reader.block_range(level, t->block).first;
         if (!t->colors.rgba.empty())
           std::memcpy(out.rgba.data() + std::size_t(v0) * k, t->colors.rgba.data(),
                       t->colors.rgba.size() * sizeof(glm::u8vec4));
@@ -84,6 +109,19 @@ void compose_model(const ModelReader& reader, int level, const TransferFunction&
       }));
   total.total_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   if (stats) *stats = total;
+}
+
+}  // namespace
+
+void compose_model(const ModelReader& reader, int level, const TransferFunction& tf, LineColors& out,
+                   const ComposeOptions& options, ComposeStats* stats) {
+  compose_blocks(reader, level, tf, nullptr, out, options, stats);
+}
+
+void compose_model_rays(const ModelReader& reader, int level, const TransferFunction& tf,
+                        std::span<const std::uint64_t> rays, LineColors& out, const ComposeOptions& options,
+                        ComposeStats* stats) {
+  compose_blocks(reader, level, tf, &rays, out, options, stats);
 }
 
 }  // namespace vos

@@ -10,7 +10,11 @@
 // another block's task). Every ray's colour depends on its own samples only, so the result
 // equals compose() of the whole store bit for bit, for any thread count; the statistics are
 // integer sums (timings are the whole call's).
+#include <cstdint>
+#include <span>
+
 #include "vos/compose/compose.h"
+#include "vos/compose/compose_rays.h"
 #include "vos/compose/transfer_function.h"
 #include "vos/model/line_colors.h"
 #include "vos/model/model_file.h"
@@ -21,5 +25,15 @@ namespace vos {
 // ModelReader::read_block() throw (a bad transfer function, a corrupted block).
 void compose_model(const ModelReader& reader, int level, const TransferFunction& tf, LineColors& out,
                    const ComposeOptions& options = {}, ComposeStats* stats = nullptr);
+
+// Only the rays `rays` (ascending, no repeats; ray = vertex·k + line of the level): their
+// colours exactly as compose_model() gives them, every other ray transparent black — what
+// pictures of known cameras need (render/line_selection.h rays_in_view; `vos render`, `vos
+// export`). Each block composes its share with compose_rays() (compose_rays.h); blocks are
+// still read whole. Throws vos::Error for rays that are not ascending or outside the level,
+// and what compose_model() throws.
+void compose_model_rays(const ModelReader& reader, int level, const TransferFunction& tf,
+                        std::span<const std::uint64_t> rays, LineColors& out, const ComposeOptions& options = {},
+                        ComposeStats* stats = nullptr);
 
 }  // namespace vos

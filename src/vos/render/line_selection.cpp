@@ -4,6 +4,7 @@
 #include "vos/render/line_selection.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <numbers>
 
@@ -186,6 +187,21 @@ std::vector<std::uint64_t> rays_in_view(const Mesh& mesh, const ObservationLines
   std::vector<std::uint64_t> rays;
   rays.reserve(total);
   for (const auto& p : parts) rays.insert(rays.end(), p.begin(), p.end());
+  return rays;
+}
+
+std::vector<std::uint64_t> rays_in_views(const Mesh& mesh, const ObservationLines& lines,
+                                         std::span<const Camera> cameras, LineSelection selection, float sharpness) {
+  if (cameras.size() == 1) return rays_in_view(mesh, lines, cameras[0], selection, sharpness);
+  // One bit per ray (a view lists ~5 % of them, many views overlap): marked, then listed.
+  const std::uint64_t total = std::uint64_t(mesh.vertex_count()) * std::uint64_t(std::max(lines.count(), 0));
+  std::vector<std::uint64_t> bits((total + 63) / 64, 0);
+  for (const Camera& c : cameras)
+    for (const std::uint64_t r : rays_in_view(mesh, lines, c, selection, sharpness)) bits[r >> 6] |= 1ull << (r & 63);
+  std::vector<std::uint64_t> rays;
+  for (std::size_t w = 0; w < bits.size(); ++w)
+    for (std::uint64_t b = bits[w]; b; b &= b - 1)
+      rays.push_back(std::uint64_t(w) * 64 + std::uint64_t(std::countr_zero(b)));
   return rays;
 }
 

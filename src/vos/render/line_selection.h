@@ -93,6 +93,11 @@ glm::u8vec4 vertex_color(const LineColors& colors, std::uint32_t v, const Observ
 std::vector<std::uint64_t> rays_in_view(const Mesh& mesh, const ObservationLines& lines, const Camera& c,
                                         LineSelection selection, float sharpness = 0.0f);
 
+// The same for several cameras: the union, ascending, without repeats.
+std::vector<std::uint64_t> rays_in_views(const Mesh& mesh, const ObservationLines& lines,
+                                         std::span<const Camera> cameras, LineSelection selection,
+                                         float sharpness = 0.0f);
+
 // Head-light shading of a base colour (render_options.h formula); to_viewer = r_o.
 glm::vec3 shade(glm::vec3 base, glm::vec3 normal, glm::vec3 to_viewer, const ShadingParams& p);
 

@@ -272,6 +272,15 @@ TEST(LineSelection, RaysInViewAreAllThePictureReads) {
           EXPECT_LE(per_vertex, double(per_cone + 2));
         }
         EXPECT_LT(per_vertex, 0.5 * k) << int(sel);
+        // Several cameras: the union of their lists, ascending.
+        Camera other = c;
+        other.azimuth_deg += 70.0f;
+        const std::vector<Camera> both{c, other};
+        std::vector<std::uint64_t> want = rays, more = rays_in_view(mesh, lines, other, sel);
+        want.insert(want.end(), more.begin(), more.end());
+        std::sort(want.begin(), want.end());
+        want.erase(std::unique(want.begin(), want.end()), want.end());
+        EXPECT_EQ(rays_in_views(mesh, lines, both, sel), want);
       }
     }
   }
