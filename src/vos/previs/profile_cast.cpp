@@ -22,7 +22,7 @@ double profile_tolerance_units(const Volume& v, const PrecomputeParams& p) {
 
 double profile_code_granularity(double tolerance) {
   double g = 1.0;
-  while (g < 256.0 && 2.0 * g <= 65535.0 * tolerance / 8.0) g *= 2.0;
+  while (g < 256.0 && 2.0 * g <= 65535.0 * tolerance / 2.0) g *= 2.0;
   return g;
 }
 

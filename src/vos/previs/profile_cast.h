@@ -64,10 +64,16 @@ struct ProfileEncoder {
   }
 };
 // The granularity for a tolerance of `tolerance` (a fraction of the value range): the
-// largest power of two g ≤ 65535·tolerance/8, at most 256, so that rounding a code to a
-// multiple of g moves a knot by at most g/2 codes ≤ tolerance/16 of the range (at the default
-// 0.01: g = 64, i.e. 1024 levels over the range, an error of at most 1/20 of the tolerance);
-// 1 (every code) for tolerance 0.
+// largest power of two g ≤ 65535·tolerance/2, at most 256, so that rounding a code to a
+// multiple of g moves a knot by at most g/2 codes ≤ tolerance/4 of the range (at the default
+// 0.01: g = 256, the cap, i.e. 256 levels over the range — one level per value of 8-bit data
+// — and an error of at most 1/5 of the tolerance); 1 (every code) for tolerance 0.
+// Measured (2026-12-17, scripts/ray_end_sweep.sh on the six shared scans at 8×8, 4 views at
+// 256², against `vos dvr` and the DVR reference): g = 256 instead of the earlier
+// 65535·tolerance/8 bound's 64 leaves every score the same to 0.01 dB (SSIM within 0.001) and
+// the files 22–25 % smaller (stent 84k 42.2 → 31.7 MiB, kiwi 224.5 → 174.6 MiB); a 12-bit head
+// CT (HU, 7 HU levels): the same scores to 0.01 dB, 9 of 20k pixels more than 6 % apart. The
+// store in memory is the same size (codes stay 16-bit).
 double profile_code_granularity(double tolerance);
 // Sets `store`'s Profile-layout header (layout, value quantization over the volume's range,
 // step, unit; arrays untouched) and returns the matching encoder.

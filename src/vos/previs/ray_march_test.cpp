@@ -130,13 +130,17 @@ TEST(ProfileCast, StoreIsConsistentAndThreadCountInvariant) {
 }
 
 // Knot codes lie on the tolerance's power-of-two grid (profile_code_granularity): at most
-// tolerance/16 of the range from the fitted value, and every code at tolerance 0.
+// tolerance/4 of the range from the fitted value, and every code at tolerance 0.
 TEST(ProfileCast, KnotCodesLieOnTheToleranceGrid) {
   EXPECT_EQ(profile_code_granularity(0.0), 1.0);
-  EXPECT_EQ(profile_code_granularity(0.0001), 1.0);  // 65535·1e-4/8 = 0.8
-  EXPECT_EQ(profile_code_granularity(0.01), 64.0);   // 81.9
-  EXPECT_EQ(profile_code_granularity(0.02), 128.0);
-  EXPECT_EQ(profile_code_granularity(1.0), 256.0);  // capped
+  EXPECT_EQ(profile_code_granularity(0.00002), 1.0);    // 65535·2e-5/2 = 0.66
+  EXPECT_EQ(profile_code_granularity(0.0001), 2.0);     // 3.3
+  EXPECT_EQ(profile_code_granularity(0.001), 32.0);     // 32.8
+  EXPECT_EQ(profile_code_granularity(0.005), 128.0);    // 163.8
+  EXPECT_EQ(profile_code_granularity(0.01), 256.0);     // 327.7, capped
+  EXPECT_EQ(profile_code_granularity(1.0), 256.0);      // capped
+  for (double tol : {0.0001, 0.001, 0.003, 0.01, 0.1})  // rounding moves a code by ≤ g/2 ≤ tolerance/4
+    EXPECT_LE(profile_code_granularity(tol) / 2.0, 65535.0 * tol / 4.0) << tol;
   const Volume v = make_fruit({48, 2, 6});
   PrecomputeParams p;
   p.iso = 60.5;
