@@ -13,7 +13,8 @@
 // stored by `vos recolor` are used; a model without stored colours is composed with the
 // transfer function stored in it, or else the ct-soft-tissue preset (a note says so).
 // Composition covers only the lines the views read (render/line_selection.h rays_in_views:
-// ~5 % of them for one view at 8×8; every line once that would be half of them): the same
+// ~5 % of them for one view at 8×8; every line for more than 8 views or once they read a
+// quarter of the lines): the same
 // pictures as composing every line, within 1/255 where the GPU's rounding adds a line of weight
 // near 0 (test CliRender.ComposingOnlyTheLinesInViewDrawsTheSamePictures).
 // --views N (alias --orbit N) renders N views, azimuth advanced by 360°/N each, into
@@ -48,6 +49,8 @@
 namespace vos::cmd {
 
 namespace {
+constexpr int kMaxViewsComposedAlone = 8;  // more views: every line is composed
+
 const char* word(LineSelection s) {
   return s == LineSelection::Blend ? "blend" : s == LineSelection::Soft ? "soft" : "nearest";
 }
@@ -134,15 +137,19 @@ Command add_render_command(CLI::App& app) {
             ComposeStats stats;
             ComposeOptions co;
             co.shading = sample_shading;
-            // Only the lines the pictures read (render/line_selection.h; the same pictures, bit for
-            // bit): one view reads ~3 of 64 lines per vertex at 8×8. Many views may read most of
-            // them: then every line, which is cheaper than gathering.
-            std::vector<Camera> cameras;
-            for (int i = 0; i < views; ++i) cameras.push_back(orbit_view(o->camera.params, box, i, views));
-            const std::vector<std::uint64_t> rays =
-                rays_in_views(model.mesh, model.lines, cameras, ro.selection, ro.blend_sharpness);
+            // Only the lines the pictures read (render/line_selection.h): one view reads ~3 of 64
+            // lines per vertex at 8×8. Gathering them costs ~1.7× composing them in place and
+            // listing them ~10 ms per view (stent 84k), so every line is composed instead for
+            // more than 8 views or once they read a quarter of the lines (36 views of the kiwi
+            // read 40 %: 3.6 s whole process composing all, 4.2 s gathering).
+            std::vector<std::uint64_t> rays;
+            if (views <= kMaxViewsComposedAlone) {
+              std::vector<Camera> cameras;
+              for (int i = 0; i < views; ++i) cameras.push_back(orbit_view(o->camera.params, box, i, views));
+              rays = rays_in_views(model.mesh, model.lines, cameras, ro.selection, ro.blend_sharpness);
+            }
             const std::uint64_t total = model.samples.ray_total();
-            const bool some = rays.size() * 2 < total;
+            const bool some = !rays.empty() && rays.size() * 4 < total;
             if (some) compose_model_rays(reader, level, r.tf, rays, colors, co, &stats);
             else compose_model(reader, level, r.tf, colors, co, &stats);
             std::printf("colours: composed with %s%s in %.1f ms (%llu samples", r.source.c_str(),
