@@ -26,8 +26,9 @@
 // a slider drag — a stream of edits — gets each edit's view and only the last one's rest.
 // Models under `view_first_min_rays` rays compose in full at once (they are fast anyway).
 //
-// Models: set_model() switches to another model (a finished background precompute); a
-// composition still running for the old model is finished but never delivered.
+// Models: set_model() switches to another model (a finished background precompute); a full
+// composition still running for the old model is cancelled, a partial one finished, and
+// neither is delivered.
 // Errors (an invalid TF, an inconsistent store) are delivered as a Result with `error` set.
 #include <atomic>
 #include <chrono>
