@@ -19,11 +19,15 @@
 // the voxels whose gradient magnitude is above the P-th percentile (default 75) as samples.
 //
 // Each timing: one cold run, then the median of R (default 7) steady runs, the output buffer
-// reused (compose_into), bake included. The last line is one JSON object.
+// reused (compose_into), bake included. Real stores also time what a viewer composes first
+// after an edit (view/recompose_worker.h): listing the rays one view reads (`select`, vos
+// render's default camera az 30 el 20, blend) and composing only those with the worst-case TF
+// (`view`, compose/compose_rays.h). The last line is one JSON object.
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -31,11 +35,13 @@
 
 #include "bench_util.h"
 #include "vos/compose/compose.h"
+#include "vos/compose/compose_rays.h"
 #include "vos/compose/tf_json.h"
 #include "vos/core/error.h"
 #include "vos/core/parallel.h"
 #include "vos/io/read_volume.h"
 #include "vos/previs/precompute.h"
+#include "vos/render/line_selection.h"
 
 namespace {
 
@@ -103,6 +109,7 @@ struct Config {
   std::string surface;  // "full" / "84k" / "synthetic"
   SampleStore store;
   double precompute_ms = 0.0;
+  std::shared_ptr<const VosModel> model;  // real stores: for the view's rays (none for synthetic ones)
 };
 
 struct Result {
@@ -111,6 +118,11 @@ struct Result {
   std::uint64_t rays = 0, samples = 0, best_composed = 0, typical_composed = 0, bone_composed = 0;
   bench::Timing best, worst, typical, bone;
   double bake_ms = 0.0, precompute_ms = 0.0;
+  // What a viewer composes first after an edit: the rays one view reads (render/
+  // line_selection.h rays_in_view, vos render's default camera, blend), listed and composed
+  // with the worst-case TF (compose/compose_rays.h).
+  std::uint64_t view_rays = 0;
+  bench::Timing view_select, view_worst;
 };
 
 ComposeWorkspace g_workspace;  // reused across calls, as an editor would
@@ -146,6 +158,17 @@ Result run(const Config& c, int runs, double source_max) {
   r.typical_composed = s.samples_composed;
   r.bone = bench::time_runs([&] { compose_into(c.store, bone, out, g_options, &s); }, runs);
   r.bone_composed = s.samples_composed;
+  if (c.model) {
+    const Camera cam =
+        orbit_camera(bounds(c.model->mesh).center(), bounds(c.model->mesh).radius(), 30.0f, 20.0f, 1.0f, 512, 512);
+    std::vector<std::uint64_t> rays;
+    r.view_select =
+        bench::time_runs([&] { rays = rays_in_view(c.model->mesh, c.model->lines, cam, LineSelection::Blend); }, runs);
+    r.view_rays = rays.size();
+    RayScratch scratch;
+    std::vector<glm::u8vec4> rgba;
+    r.view_worst = bench::time_runs([&] { compose_rays(c.store, worst, rays, rgba, scratch, g_options, &s); }, runs);
+  }
   return r;
 }
 
@@ -201,7 +224,7 @@ int main(int argc, char** argv) {
     if (synthetic) {
       for (int cones : cone_counts) {
         Config c{std::to_string(cones) + "x8", "synthetic",
-                 synthetic_store(vertices, std::uint32_t(cones * 8), mean_samples)};
+                 synthetic_store(vertices, std::uint32_t(cones * 8), mean_samples), 0.0, nullptr};
         results.push_back(run(c, runs, source_max));
       }
     } else {
@@ -220,9 +243,11 @@ int main(int argc, char** argv) {
           p.cones = cones;
           p.lines_per_cone = 8;
           PrecomputeTiming pt;
-          Config c{std::to_string(cones) + "x8", surface, {}};
+          Config c{std::to_string(cones) + "x8", surface, {}, 0.0, nullptr};
           try {
-            c.store = precompute(v, p, &pt).samples;
+            auto m = std::make_shared<VosModel>(precompute(v, p, &pt));
+            c.store = m->samples;
+            c.model = std::move(m);
           } catch (const Error& e) {  // e.g. a build without mesh simplification
             skipped += std::string(skipped.empty() ? "" : "; ") + surface + " " + c.name + ": " + e.what();
             std::fprintf(stderr, "  %s %s skipped: %s\n", surface, c.name.c_str(), e.what());
@@ -244,16 +269,18 @@ int main(int argc, char** argv) {
   const bool avx2 = g_options.kernel != ComposeKernel::Portable && compose_avx2_available();
   std::printf("compose (recolour) on %d threads, %s kernel, %s; median of %d runs after a cold run\n", active_threads(),
               avx2 ? "avx2" : "portable", synthetic ? "synthetic stores" : data.c_str(), runs);
-  std::printf("%-6s %-9s %9s %10s %11s %8s | %9s %9s %9s | %9s %9s %9s %8s | %10s %9s %8s\n", "lines", "surface",
-              "vertices", "rays", "samples", "smp/ray", "best ms", "min", "cold", "worst ms", "min", "cold", "Gsmp/s",
-              "typical ms", "bone ms", "bake ms");
+  std::printf("%-6s %-9s %9s %10s %11s %8s | %9s %9s %9s | %9s %9s %9s %8s | %10s %9s %8s | %9s %9s %9s\n", "lines",
+              "surface", "vertices", "rays", "samples", "smp/ray", "best ms", "min", "cold", "worst ms", "min", "cold",
+              "Gsmp/s", "typical ms", "bone ms", "bake ms", "view rays", "select ms", "view ms");
   for (const Result& r : results)
     std::printf(
-        "%-6s %-9s %9u %10llu %11llu %8.2f | %9.3f %9.3f %9.3f | %9.3f %9.3f %9.3f %8.3f | %10.3f %9.3f %8.3f\n",
+        "%-6s %-9s %9u %10llu %11llu %8.2f | %9.3f %9.3f %9.3f | %9.3f %9.3f %9.3f %8.3f | %10.3f %9.3f %8.3f | %9llu "
+        "%9.3f %9.3f\n",
         r.name.c_str(), r.surface.c_str(), r.vertices, (unsigned long long)r.rays, (unsigned long long)r.samples,
         double(r.samples) / double(std::max<std::uint64_t>(1, r.rays)), r.best.median_ms, r.best.min_ms,
         r.best.first_ms, r.worst.median_ms, r.worst.min_ms, r.worst.first_ms,
-        double(r.samples) / (r.worst.median_ms * 1e6), r.typical.median_ms, r.bone.median_ms, r.bake_ms);
+        double(r.samples) / (r.worst.median_ms * 1e6), r.typical.median_ms, r.bone.median_ms, r.bake_ms,
+        (unsigned long long)r.view_rays, r.view_select.median_ms, r.view_worst.median_ms);
 
   // Headline: the ~84k-vertex 8×8 model (the synthetic 8×8; the full 8×8 if 84k was skipped).
   const Result* head = nullptr;
@@ -280,12 +307,14 @@ int main(int argc, char** argv) {
                   "\"compose_best_ms\":%.4f,\"compose_best_cold_ms\":%.4f,\"compose_worst_ms\":%.4f,"
                   "\"compose_worst_cold_ms\":%.4f,\"worst_samples_per_s\":%.4g,\"compose_typical_ms\":%.4f,"
                   "\"typical_samples_composed\":%llu,\"compose_bone_ms\":%.4f,\"bone_samples_composed\":%llu,"
-                  "\"bake_ms\":%.4f,\"precompute_ms\":%.1f}",
+                  "\"bake_ms\":%.4f,\"precompute_ms\":%.1f,\"view_rays\":%llu,\"view_select_ms\":%.4f,"
+                  "\"view_worst_ms\":%.4f}",
                   i ? "," : "", r.name.c_str(), r.surface.c_str(), r.vertices, (unsigned long long)r.rays,
                   (unsigned long long)r.samples, r.best.median_ms, r.best.first_ms, r.worst.median_ms, r.worst.first_ms,
                   double(r.samples) / (r.worst.median_ms * 1e-3), r.typical.median_ms,
                   (unsigned long long)r.typical_composed, r.bone.median_ms, (unsigned long long)r.bone_composed,
-                  r.bake_ms, r.precompute_ms);
+                  r.bake_ms, r.precompute_ms, (unsigned long long)r.view_rays, r.view_select.median_ms,
+                  r.view_worst.median_ms);
     json += buf;
   }
   json += "]";
