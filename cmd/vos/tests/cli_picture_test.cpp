@@ -114,6 +114,40 @@ TEST(CliExport, ComposingOnlyTheLinesInViewGivesTheSameColours) {
   EXPECT_EQ(listing(dir), before);
 }
 
+// vos reference --kind dvr (default) and --kind vos are the pictures vos evaluate scores
+// against (--against dvr / vos; its --save writes view 0 of them, on a transparent background),
+// byte for byte, for a profile (default) and a paper model; an unknown kind is one line.
+TEST(CliReference, KindsAreTheReferencesEvaluateScoresAgainst) {
+  const auto dir = testing::temp_dir();
+  const std::string profile = (dir / "p.vos").string(), paper = (dir / "q.vos").string();
+  expect_ok(vos({"precompute", "phantom:spheres:24", "--iso", "150", "--cones", "2", "--lines", "4", "-o", profile}));
+  expect_ok(vos({"precompute", "phantom:spheres:24", "--iso", "150", "--cones", "2", "--lines", "4", "--sampling",
+                 "paper", "-o", paper}));
+  for (const std::string& m : {profile, paper}) {
+    for (const char* kind : {"dvr", "vos"}) {
+      const std::string ref = (dir / "ref.png").string(), saved = (dir / "ev").string();
+      std::vector<std::string> args{"reference", m, "--size", "48", "--background", "0,0,0,0", "-o", ref};
+      if (std::string(kind) == "vos") args.insert(args.end(), {"--kind", "vos"});
+      const Result r = vos(args);
+      expect_ok(r);
+      EXPECT_NE(r.out.find(std::string(kind) == "dvr" ? "volume rendering inside the surface" : "exact VoS"),
+                std::string::npos)
+          << show(r);
+      fs::remove_all(saved);
+      expect_ok(vos(
+          {"evaluate", m, "--views", "1", "--size", "48", "--select", "blend", "--against", kind, "--save", saved}));
+      EXPECT_EQ(slurp(ref), slurp(fs::path(saved) / "reference.png")) << m << " " << kind;
+    }
+  }
+  // The default is dvr.
+  expect_ok(vos({"reference", profile, "--size", "48", "-o", (dir / "a.png").string()}));
+  expect_ok(vos({"reference", profile, "--size", "48", "--kind", "dvr", "-o", (dir / "b.png").string()}));
+  EXPECT_EQ(slurp(dir / "a.png"), slurp(dir / "b.png"));
+  const auto before = listing(dir);
+  expect_error(vos({"reference", profile, "--kind", "exact", "-o", (dir / "c.png").string()}), "--kind:");
+  EXPECT_EQ(listing(dir), before);
+}
+
 TEST(CliReference, ModelAndVolumeInputs) {
   const auto dir = testing::temp_dir();
   const std::string m = spheres_model().string();
