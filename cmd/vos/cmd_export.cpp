@@ -95,10 +95,7 @@ Command add_export_command(CLI::App& app) {
               std::vector<glm::u8vec4> rgba;
               RayScratch scratch;
               compose_rays(model.samples, r.tf, rays, rgba, scratch);
-              colors.vertex_count = model.samples.vertex_count;
-              colors.lines_per_vertex = model.samples.lines_per_vertex;
-              colors.rgba.assign(model.samples.ray_total(), glm::u8vec4(0));
-              for (std::size_t i = 0; i < rays.size(); ++i) colors.rgba[rays[i]] = rgba[i];
+              put_ray_colors(rays, rgba, model.samples.vertex_count, model.samples.lines_per_vertex, colors);
               colour_source = r.source + (r.placement.empty() ? "" : ", " + r.placement);
             }
             const auto colours = view_vertex_colors(model.mesh, model.lines, colors, camera, selection, o->sharpness);

@@ -138,8 +138,9 @@ Command add_render_command(CLI::App& app) {
             ComposeOptions co;
             co.shading = sample_shading;
             // Only the lines the pictures read (render/line_selection.h): one view reads ~3 of 64
-            // lines per vertex at 8×8. Gathering them costs ~1.7× composing them in place and
-            // listing them ~10 ms per view (stent 84k), so every line is composed instead for
+            // lines per vertex at 8×8. Gathering them costs 2–3× composing them in place and
+            // listing them ~10 ms per view (stent 84k, bench_compose's view and select columns),
+            // so every line is composed instead for
             // more than 8 views or once they read a quarter of the lines (36 views of the kiwi
             // read 40 %: 3.6 s whole process composing all, 4.2 s gathering).
             std::vector<std::uint64_t> rays;

@@ -56,31 +56,6 @@ Settings settings_for(const TransferFunction& tf, const ComposeOptions& o) {
           s,           o.shading.value_or(kDefaultSampleShading), o.light};
 }
 
-void check_store(const SampleStore& st) {
-  const char* what = "sample store";
-  if (!std::isfinite(st.intensity_offset) || !std::isfinite(st.intensity_scale) || !(st.intensity_scale > 0.0))
-    throw Error(what, "intensity scale must be finite and > 0 (offset finite)");
-  if (st.vertex_count > 0 && st.lines_per_vertex == 0) throw Error(what, "has vertices but 0 lines per vertex");
-  if (st.vertex_offset.size() != std::size_t(st.vertex_count) + 1)
-    throw Error(what, "vertex_offset has " + std::to_string(st.vertex_offset.size()) + " entries, expected " +
-                          std::to_string(std::size_t(st.vertex_count) + 1));
-  if (st.ray_count.size() != st.ray_total())
-    throw Error(what, "ray_count has " + std::to_string(st.ray_count.size()) + " entries, expected " +
-                          std::to_string(st.ray_total()));
-  if (st.profile()) {
-    if (st.steps.size() != st.intensity.size()) throw Error(what, "intensity and steps arrays differ in length");
-    if (!st.shade.empty() && st.shade.size() != st.intensity.size())
-      throw Error(what, "intensity and shade arrays differ in length");
-    if (st.shade_mid.size() != st.shade.size()) throw Error(what, "shade and shade_mid arrays differ in length");
-    if (!(st.step_mm > 0.0f) || !std::isfinite(st.step_mm) || !(st.unit_mm > 0.0f) || !std::isfinite(st.unit_mm))
-      throw Error(what, "profile step and opacity unit must be positive lengths");
-  } else if (st.position.size() != st.intensity.size()) {
-    throw Error(what, "intensity and position arrays differ in length");
-  }
-  if (st.vertex_offset.front() != 0 || st.vertex_offset.back() != st.intensity.size())
-    throw Error(what, "vertex offsets do not span the sample arrays");
-}
-
 [[noreturn]] void bad_vertex(std::uint32_t v) {
   throw Error("sample store", "vertex " + std::to_string(v) + ": ray counts do not add up to its sample offsets");
 }
@@ -1293,6 +1268,31 @@ bool compose_avx2_available() {
 #endif
 }
 
+void check_composable(const SampleStore& st) {
+  const char* what = "sample store";
+  if (!std::isfinite(st.intensity_offset) || !std::isfinite(st.intensity_scale) || !(st.intensity_scale > 0.0))
+    throw Error(what, "intensity scale must be finite and > 0 (offset finite)");
+  if (st.vertex_count > 0 && st.lines_per_vertex == 0) throw Error(what, "has vertices but 0 lines per vertex");
+  if (st.vertex_offset.size() != std::size_t(st.vertex_count) + 1)
+    throw Error(what, "vertex_offset has " + std::to_string(st.vertex_offset.size()) + " entries, expected " +
+                          std::to_string(std::size_t(st.vertex_count) + 1));
+  if (st.ray_count.size() != st.ray_total())
+    throw Error(what, "ray_count has " + std::to_string(st.ray_count.size()) + " entries, expected " +
+                          std::to_string(st.ray_total()));
+  if (st.profile()) {
+    if (st.steps.size() != st.intensity.size()) throw Error(what, "intensity and steps arrays differ in length");
+    if (!st.shade.empty() && st.shade.size() != st.intensity.size())
+      throw Error(what, "intensity and shade arrays differ in length");
+    if (st.shade_mid.size() != st.shade.size()) throw Error(what, "shade and shade_mid arrays differ in length");
+    if (!(st.step_mm > 0.0f) || !std::isfinite(st.step_mm) || !(st.unit_mm > 0.0f) || !std::isfinite(st.unit_mm))
+      throw Error(what, "profile step and opacity unit must be positive lengths");
+  } else if (st.position.size() != st.intensity.size()) {
+    throw Error(what, "intensity and position arrays differ in length");
+  }
+  if (st.vertex_offset.front() != 0 || st.vertex_offset.back() != st.intensity.size())
+    throw Error(what, "vertex offsets do not span the sample arrays");
+}
+
 namespace {
 bool cancelled(const ComposeOptions& o) { return o.cancel && o.cancel->load(std::memory_order_relaxed); }
 }  // namespace
@@ -1301,7 +1301,7 @@ void compose_into(const SampleStore& store, const TransferFunction& tf, LineColo
                   ComposeStats* stats) {
   const auto t0 = std::chrono::steady_clock::now();
   tf.validate();
-  check_store(store);
+  check_composable(store);
   const Settings set = settings_for(tf, options);
   if (store.profile()) {
     const DvrTable dvr = profile_dvr_table(store, tf);
@@ -1402,7 +1402,7 @@ LineColors compose_reference(const SampleStore& store, const TransferFunction& t
                              ComposeStats* stats) {
   const auto t0 = std::chrono::steady_clock::now();
   tf.validate();
-  check_store(store);
+  check_composable(store);
   const Settings set = settings_for(tf, options);
   LineColors out;
   out.vertex_count = store.vertex_count;

@@ -137,6 +137,12 @@ struct ComposeStats {
   double samples_per_second() const { return total_ms > 0 ? double(samples_composed) / (total_ms * 1e-3) : 0.0; }
 };
 
+// What compose_into() checks of a store before composing (vos::Error otherwise): the
+// quantization finite, offsets and ray counts sized for its vertices and lines, the item
+// arrays of its layout of one length, the offsets spanning them. (That each vertex's ray
+// counts add up to its offsets is checked per chunk while composing.)
+void check_composable(const SampleStore& store);
+
 // Throws vos::Error if the TF is invalid (TransferFunction::validate), the store is
 // inconsistent, or intensity_scale is not finite and > 0.
 LineColors compose(const SampleStore& store, const TransferFunction& tf, const ComposeOptions& options = {},

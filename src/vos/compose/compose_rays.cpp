@@ -28,16 +28,12 @@ void compose_rays(const SampleStore& store, const TransferFunction& tf, std::spa
                   std::vector<glm::u8vec4>& out, RayScratch& scratch, const ComposeOptions& options,
                   ComposeStats* stats) {
   const std::uint64_t k = store.lines_per_vertex, total = store.ray_total(), items = store.sample_total();
-  if (store.vertex_offset.size() != std::uint64_t(store.vertex_count) + 1 || store.ray_count.size() != total)
-    throw Error("sample store", "its offsets and ray counts do not match its vertices and lines");
+  check_composable(store);
+  // compose() never reads the ray lengths; the gather copies them by ray.
+  if (!store.ray_length.empty() && store.ray_length.size() != total)
+    throw Error("sample store", "ray_length has " + std::to_string(store.ray_length.size()) + " entries, expected " +
+                                    std::to_string(total));
   if (rays.size() > std::uint64_t(UINT32_MAX) - 1) throw Error("compose_rays", "too many rays in one call");
-
-  const bool profile = store.profile();
-  if ((!store.position.empty() && store.position.size() != items) ||
-      (!store.steps.empty() && store.steps.size() != items) || (!store.shade.empty() && store.shade.size() != items) ||
-      (!store.shade_mid.empty() && store.shade_mid.size() != items) ||
-      (!store.ray_length.empty() && store.ray_length.size() != total) || (profile && store.steps.size() != items))
-    throw Error("sample store", "its arrays disagree in length");
 
   SampleStore& g = scratch.store;
   g.layout = store.layout;
@@ -121,6 +117,22 @@ void compose_rays(const SampleStore& store, const TransferFunction& tf, std::spa
 
   compose_into(g, tf, scratch.colors, options, stats);
   out.assign(scratch.colors.rgba.begin(), scratch.colors.rgba.end());
+}
+
+void put_ray_colors(std::span<const std::uint64_t> rays, std::span<const glm::u8vec4> rgba, std::uint32_t vertex_count,
+                    std::uint32_t lines_per_vertex, LineColors& colors) {
+  if (rays.size() != rgba.size()) throw Error("put_ray_colors", "as many colours as rays are needed");
+  const std::size_t total = std::size_t(vertex_count) * lines_per_vertex;
+  if (colors.vertex_count != vertex_count || colors.lines_per_vertex != lines_per_vertex ||
+      colors.rgba.size() != total) {
+    colors.vertex_count = vertex_count;
+    colors.lines_per_vertex = lines_per_vertex;
+    colors.rgba.assign(total, glm::u8vec4(0));
+  }
+  for (std::size_t i = 0; i < rays.size(); ++i) {
+    if (rays[i] >= total) throw Error("put_ray_colors", "ray " + std::to_string(rays[i]) + " is outside the colours");
+    colors.rgba[rays[i]] = rgba[i];
+  }
 }
 
 }  // namespace vos

@@ -41,4 +41,10 @@ void compose_rays(const SampleStore& store, const TransferFunction& tf, std::spa
                   std::vector<glm::u8vec4>& out, RayScratch& scratch, const ComposeOptions& options = {},
                   ComposeStats* stats = nullptr);
 
+// Puts colour rgba[i] of ray rays[i] into `colors` (rays.size() == rgba.size()), after
+// sizing it for vertex_count × lines_per_vertex rays, all transparent black, when it is not:
+// a partial result laid over the colours a caller already has (or over none).
+void put_ray_colors(std::span<const std::uint64_t> rays, std::span<const glm::u8vec4> rgba, std::uint32_t vertex_count,
+                    std::uint32_t lines_per_vertex, LineColors& colors);
+
 }  // namespace vos

@@ -91,5 +91,27 @@ TEST(ComposeRays, RefusesRaysOutsideTheStoreAndInconsistentStores) {
   EXPECT_THROW(compose_rays(short_counts, tf, last, out, scratch), Error);
 }
 
+// put_ray_colors: over colours of the right size only the given rays change; colours of
+// another size are first made transparent black; a ray outside or a count mismatch is refused.
+TEST(ComposeRays, PutRayColorsLaysAPartialResultOverTheColours) {
+  LineColors c;
+  const std::vector<std::uint64_t> rays{1, 5};
+  const std::vector<glm::u8vec4> rgba{glm::u8vec4(10), glm::u8vec4(20)};
+  put_ray_colors(rays, rgba, 2, 3, c);
+  ASSERT_EQ(c.rgba.size(), 6u);
+  EXPECT_EQ(c.vertex_count, 2u);
+  EXPECT_EQ(c.lines_per_vertex, 3u);
+  EXPECT_EQ(c.rgba, (std::vector<glm::u8vec4>{glm::u8vec4(0), glm::u8vec4(10), glm::u8vec4(0), glm::u8vec4(0),
+                                              glm::u8vec4(0), glm::u8vec4(20)}));
+  const std::vector<std::uint64_t> one{0};
+  const std::vector<glm::u8vec4> seven{glm::u8vec4(7)};
+  put_ray_colors(one, seven, 2, 3, c);
+  EXPECT_EQ(c.rgba[0], glm::u8vec4(7));
+  EXPECT_EQ(c.rgba[1], glm::u8vec4(10));  // kept
+  const std::vector<std::uint64_t> outside{6};
+  EXPECT_THROW(put_ray_colors(outside, seven, 2, 3, c), Error);
+  EXPECT_THROW(put_ray_colors(rays, seven, 2, 3, c), Error);
+}
+
 }  // namespace
 }  // namespace vos

@@ -53,13 +53,7 @@ std::optional<RecomposeWorker::Result> RecomposeWorker::take(LineColors& colors)
   }
   if (ready_patch_) {
     const Patch& p = patch_ready_;
-    if (colors.vertex_count != p.vertex_count || colors.lines_per_vertex != p.lines_per_vertex ||
-        colors.rgba.size() != std::size_t(p.vertex_count) * p.lines_per_vertex) {
-      colors.vertex_count = p.vertex_count;
-      colors.lines_per_vertex = p.lines_per_vertex;
-      colors.rgba.assign(std::size_t(p.vertex_count) * p.lines_per_vertex, glm::u8vec4(0));
-    }
-    for (std::size_t i = 0; i < p.rays.size(); ++i) colors.rgba[p.rays[i]] = p.rgba[i];
+    put_ray_colors(p.rays, p.rgba, p.vertex_count, p.lines_per_vertex, colors);
     r = std::move(*ready_patch_);
     ready_patch_.reset();
   }

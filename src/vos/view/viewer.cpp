@@ -192,6 +192,19 @@ void State::install_mesh(const Mesh& mesh, const ObservationLines& lines) {
   orbit.set_frame(b.center(), b.radius());
 }
 
+void EditTimes::edited(std::uint64_t revision, Clock::time_point t) {
+  if (times.empty() || times.back().first != revision) times.emplace_back(revision, t);
+  while (times.size() > 256) times.pop_front();
+}
+
+double EditTimes::shown(std::uint64_t revision, Clock::time_point now, bool on_screen) {
+  while (!times.empty() && times.front().first < revision) times.pop_front();
+  if (times.empty() || times.front().first != revision || !on_screen) return -1.0;
+  const double ms = ms_between(times.front().second, now);
+  times.pop_front();
+  return ms;
+}
+
 void State::install_model(std::shared_ptr<const VosModel> m) {
   if (m->samples.vertex_count != m->mesh.vertex_count() ||
       m->samples.lines_per_vertex != std::uint32_t(m->lines.count()))
@@ -215,12 +228,8 @@ void State::submit_tf_if_changed() {
   recompose.submit(editor.tf(), submitted_revision, {}, view);
   // The edit counts from the start of the frame that saw the input (its events were polled
   // just before), so the latency includes this frame's UI and drawing.
-  if (edit_times.empty() || edit_times.back().first != submitted_revision) {
-    edit_times.emplace_back(submitted_revision, frame_started);
-    complete_times.emplace_back(submitted_revision, frame_started);
-  }
-  while (edit_times.size() > 256) edit_times.pop_front();
-  while (complete_times.size() > 256) complete_times.pop_front();
+  edit_times.edited(submitted_revision, frame_started);
+  complete_times.edited(submitted_revision, frame_started);
   update_histogram();  // the editor's axis may have changed (a new preset)
 }
 
@@ -524,17 +533,9 @@ void State::frame_once() {
   r.samples = render.samples;
   r.rendered = views_rendered != rendered_before;
   // Latency of the revision that appeared on screen in this frame.
-  while (!edit_times.empty() && edit_times.front().first < shown_revision) edit_times.pop_front();
-  if (!edit_times.empty() && edit_times.front().first == shown_revision && colors_uploaded) {
-    r.tf_latency_ms = ms_between(edit_times.front().second, t1);
-    last_latency_ms = r.tf_latency_ms;
-    edit_times.pop_front();
-  }
-  while (!complete_times.empty() && complete_times.front().first < complete_revision) complete_times.pop_front();
-  if (!complete_times.empty() && complete_times.front().first == complete_revision && colors_uploaded) {
-    r.tf_complete_ms = ms_between(complete_times.front().second, t1);
-    complete_times.pop_front();
-  }
+  r.tf_latency_ms = edit_times.shown(shown_revision, t1, colors_uploaded);
+  if (r.tf_latency_ms >= 0.0) last_latency_ms = r.tf_latency_ms;
+  r.tf_complete_ms = complete_times.shown(complete_revision, t1, colors_uploaded);
   r.complete_revision = complete_revision;
   if (job) {
     const auto st = job->status();

@@ -60,6 +60,17 @@ struct Rect {
   bool contains(glm::vec2 p) const { return p.x >= x && p.y >= y && p.x < x + w && p.y < y + h; }
 };
 
+// When each TF revision was edited, kept until the frame that shows it: the edit-to-screen
+// latency. At most 256 revisions wait; superseded ones are dropped.
+struct EditTimes {
+  std::deque<std::pair<std::uint64_t, Clock::time_point>> times;
+  void edited(std::uint64_t revision, Clock::time_point t);  // once per revision
+  // Drops the revisions older than `revision`; if `revision` waits and `on_screen`, returns the
+  // ms from its edit to `now` (and forgets it), else −1.
+  double shown(std::uint64_t revision, Clock::time_point now, bool on_screen);
+  void clear() { times.clear(); }
+};
+
 struct State {
   explicit State(ViewerConfig c);
   ~State();
@@ -91,8 +102,8 @@ struct State {
   std::uint64_t shown_revision = 0;     // TF revision of the colours on the GPU (of the view, at least)
   std::uint64_t complete_revision = 0;  // ... of all of them (the worker's full composition)
   std::uint64_t submitted_revision = 0;
-  std::deque<std::pair<std::uint64_t, Clock::time_point>> edit_times;      // revision → when edited
-  std::deque<std::pair<std::uint64_t, Clock::time_point>> complete_times;  // the same, until complete
+  EditTimes edit_times;      // until the view shows a revision
+  EditTimes complete_times;  // until every line has it
   double last_latency_ms = -1.0;
   ComposeStats last_compose;       // the last full composition
   ComposeStats last_view_compose;  // the last of only the view's rays (RecomposeWorker's partial result)
