@@ -12,6 +12,7 @@
 #include <cstring>
 #include <limits>
 #include <string>
+#include <type_traits>
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -394,10 +395,11 @@ VOS_AVX2 std::uint64_t rays_avx2(const Job& j, std::size_t r0, std::size_t r1, s
 #undef VOS_AVX2
 #endif
 
-// The profile rays of a chunk (SampleLayout::Profile), what the profile kernels read.
-struct ProfileJob {
+// The profile rays of a chunk (SampleLayout::Profile), what the profile kernels read; Code
+// is the store's code type (std::uint16_t, or std::uint8_t for 8-bit codes).
+template <class Code> struct ProfileJob {
   const std::uint16_t* counts;
-  const std::uint16_t* q;
+  const Code* q;
   const std::uint8_t* steps;
   const std::uint8_t* shade;      // null: no shade codes
   const std::uint8_t* shade_mid;  // null with shade
@@ -409,7 +411,8 @@ struct ProfileJob {
 
 // One profile ray through compose_profile_ray() (profile_ray.h, the definition): ray `ray`,
 // whose knots start at sample s.
-void profile_ray_portable(const ProfileJob& j, std::size_t ray, std::uint64_t s, ChunkStats& cs) {
+template <class Code>
+void profile_ray_portable(const ProfileJob<Code>& j, std::size_t ray, std::uint64_t s, ChunkStats& cs) {
   const int n = j.counts[ray];
   RayAccumulator acc;
   const int used = compose_profile_ray(*j.tab, j.q + s, j.steps + s, j.shade ? j.shade + s : nullptr,
@@ -422,7 +425,8 @@ void profile_ray_portable(const ProfileJob& j, std::size_t ray, std::uint64_t s,
 }
 
 // Portable profile kernel: rays [r0, r1), whose samples start at s.
-void profile_rays_portable(const ProfileJob& j, std::size_t r0, std::size_t r1, std::uint64_t s, ChunkStats& cs) {
+template <class Code>
+void profile_rays_portable(const ProfileJob<Code>& j, std::size_t r0, std::size_t r1, std::uint64_t s, ChunkStats& cs) {
   for (std::size_t ray = r0; ray < r1; ++ray) {
     profile_ray_portable(j, ray, s, cs);
     s += j.counts[ray];
@@ -486,13 +490,16 @@ VOS_AVX2 inline __m256 one_minus_exp_neg_avx2(__m256 x) {
   return _mm256_and_ps(r, _mm256_cmp_ps(x, zero, _CMP_GT_OQ));
 }
 
-// Lane l of the result: the value at first[l] (lanes_pair16: the 16-bit pair there), or the
-// table entry of code lane l (lanes_table) — the profile kernel's per-lane loads.
-VOS_AVX2 inline __m256i lanes_pair16(const std::uint16_t* v, const std::uint32_t* first) {
+// Lane l of the result: the value at first[l] (lanes_pair: the pair of codes there, the first
+// in the low half — one 32-bit load for 16-bit codes, one 16-bit load for 8-bit ones,
+// little-endian), or the table entry of code lane l (lanes_table) — the profile kernel's
+// per-lane loads.
+template <class Code> VOS_AVX2 inline __m256i lanes_pair(const Code* v, const std::uint32_t* first) {
+  using Pair = std::conditional_t<sizeof(Code) == 1, std::uint16_t, std::int32_t>;
   auto at = [&](int l) {
-    std::int32_t x;
-    std::memcpy(&x, v + first[l], 4);
-    return x;
+    Pair x;
+    std::memcpy(&x, v + first[l], sizeof(Pair));
+    return std::int32_t(x);
   };
   return _mm256_setr_epi32(at(0), at(1), at(2), at(3), at(4), at(5), at(6), at(7));
 }
@@ -556,7 +563,9 @@ VOS_AVX2 inline I16 viblend(I16 a, I16 b, I16 m) {
 VOS_AVX2 inline F16 vtof(I16 a) { return {{_mm256_castsi256_ps(a.h[0]), _mm256_castsi256_ps(a.h[1])}}; }
 VOS_AVX2 inline I16 vtoi(F16 a) { return {{_mm256_castps_si256(a.h[0]), _mm256_castps_si256(a.h[1])}}; }
 VOS_AVX2 inline F16 vcvt(I16 a) { return {{_mm256_cvtepi32_ps(a.h[0]), _mm256_cvtepi32_ps(a.h[1])}}; }
-VOS_AVX2 inline I16 vsrl16(I16 a) { return {{_mm256_srli_epi32(a.h[0], 16), _mm256_srli_epi32(a.h[1], 16)}}; }
+template <int Bits> VOS_AVX2 inline I16 vsrl(I16 a) {
+  return {{_mm256_srli_epi32(a.h[0], Bits), _mm256_srli_epi32(a.h[1], Bits)}};
+}
 VOS_AVX2 inline bool vnone(F16 a) {
   const __m256 any = _mm256_or_ps(a.h[0], a.h[1]);
   return _mm256_testz_ps(any, any);
@@ -581,8 +590,8 @@ VOS_AVX2 inline I16 viset(int x) { return {{_mm256_set1_epi32(x), _mm256_set1_ep
 VOS_AVX2 inline I16 vlanes8(const std::uint8_t* v, const std::uint32_t* first) {
   return {{lanes8(v, first), lanes8(v, first + 8)}};
 }
-VOS_AVX2 inline I16 vpairs(const std::uint16_t* v, const std::uint32_t* first) {
-  return {{lanes_pair16(v, first), lanes_pair16(v, first + 8)}};
+template <class Code> VOS_AVX2 inline I16 vpairs(const Code* v, const std::uint32_t* first) {
+  return {{lanes_pair(v, first), lanes_pair(v, first + 8)}};
 }
 VOS_AVX2 inline F16 vtable(const float* table, I16 code) {
   return {{lanes_table(table, code.h[0]), lanes_table(table, code.h[1])}};
@@ -660,7 +669,7 @@ VOS_AVX2 __attribute__((always_inline)) inline Piece16 vpiece(const ProfileRow* 
 // The per-call constants of the profile kernels, on 16 lanes.
 struct ProfileLaneConsts {
   F16 one, zero, half, stop, code_a, code_b, step, inv_w, thick_depth;
-  I16 one_i, two_i, low16, last_entry;
+  I16 one_i, two_i, last_entry;
   VOS_AVX2 ProfileLaneConsts(const ProfileTables& tab, const Settings& set)
       : one(vset(1.0f)),
         zero(vset(0.0f)),
@@ -673,26 +682,25 @@ struct ProfileLaneConsts {
         thick_depth(vset(kMaxPieceDepth)),
         one_i(viset(1)),
         two_i(viset(2)),
-        low16(viset(0xffff)),
         last_entry(viset(tab.n - 1)) {}
 };
 
 // Knot iv[l] of each lane l, at sample idx[l] of q / steps / shade (n[l]: its ray's knots):
 // m = steps[i] (1 for a ray's last knot), the knot's and the next knot's codes (qq: knot i in
-// the low half, one 32-bit load, little-endian), the knot's value u in entry coordinates and
-// its point sample (premultiplied pr, pg, pb; opacity pa) — knot_contribution()'s step 1.
+// the low bits, lanes_pair), the knot's value u in entry coordinates and its point sample
+// (premultiplied pr, pg, pb; opacity pa) — knot_contribution()'s step 1.
 struct KnotLanes {
   I16 m, qq;
   F16 u, pr, pg, pb, pa;
 };
-template <bool Shading> VOS_AVX2 __attribute__((always_inline)) inline KnotLanes knot_lanes(
-    const ProfileLaneConsts& c, const ProfileTables& tab, const std::uint16_t* q, const std::uint8_t* steps,
+template <bool Shading, class Code> VOS_AVX2 __attribute__((always_inline)) inline KnotLanes knot_lanes(
+    const ProfileLaneConsts& c, const ProfileTables& tab, const Code* q, const std::uint8_t* steps,
     const std::uint8_t* shade, const std::uint32_t* idx, I16 iv, I16 n) {
   KnotLanes k;
   const I16 last = vigt(viadd(iv, c.one_i), visub(n, c.one_i));
   k.m = viblend(vlanes8(steps, idx), c.one_i, last);
   k.qq = vpairs(q, idx);
-  k.u = vadd(vmul(vcvt(viand(k.qq, c.low16)), c.code_a), c.code_b);
+  k.u = vadd(vmul(vcvt(viand(k.qq, viset(int(std::numeric_limits<Code>::max())))), c.code_a), c.code_b);
   alignas(32) std::int32_t e_idx[16];
   const float* pp[16];
   vistore(e_idx, ventry(k.u, c.last_entry));
@@ -715,11 +723,12 @@ template <bool Shading> VOS_AVX2 __attribute__((always_inline)) inline KnotLanes
 struct SegmentLanes {
   F16 mf, ua, ub, len;
 };
+template <class Code>
 VOS_AVX2 __attribute__((always_inline)) inline SegmentLanes segment_lanes(const ProfileLaneConsts& c,
                                                                           const KnotLanes& k) {
   SegmentLanes g;
   g.mf = vcvt(k.m);
-  const F16 un = vadd(vmul(vcvt(vsrl16(k.qq)), c.code_a), c.code_b);
+  const F16 un = vadd(vmul(vcvt(vsrl<8 * int(sizeof(Code))>(k.qq)), c.code_a), c.code_b);
   const F16 delta = vmul(vsub(un, k.u), vdiv(c.one, g.mf));
   g.ua = vadd(k.u, vmul(c.half, delta));
   g.ub = vsub(un, vmul(c.half, delta));
@@ -777,8 +786,9 @@ constexpr int L = 16;
 constexpr std::uint64_t kProfileSortAbove = 8;
 constexpr std::uint64_t kThinShare = 50;
 
-template <bool Shading> VOS_AVX2 std::size_t profile_rays_avx2(const ProfileJob& j, std::size_t r0, std::size_t r1,
-                                                               std::uint64_t& s, ChunkStats& cs) {
+template <bool Shading, class Code> VOS_AVX2 std::size_t profile_rays_avx2(const ProfileJob<Code>& j, std::size_t r0,
+                                                                           std::size_t r1, std::uint64_t& s,
+                                                                           ChunkStats& cs) {
   const ProfileTables& tab = *j.tab;
   const ProfileRow* row = tab.row.data();
   const ProfileLaneConsts c(tab, j.set);
@@ -862,7 +872,7 @@ template <bool Shading> VOS_AVX2 std::size_t profile_rays_avx2(const ProfileJob&
         // 2. the segment of the dropped samples, where m ≥ 2 and the knot is not opaque
         const F seg = vand(act, vand(vtof(vigt(m, c.one_i)), vlt(pa, c.one)));
         if (!vnone(seg)) {
-          const SegmentLanes sgm = segment_lanes(c, k);
+          const SegmentLanes sgm = segment_lanes<Code>(c, k);
           const F ua = sgm.ua, ub = sgm.ub, len = sgm.len;
           const Piece16 pc = vpiece(row, ua, ub, vmul(len, c.inv_w), c.last_entry);
           const F depth = pc.depth;
@@ -954,8 +964,9 @@ template <bool Shading> VOS_AVX2 std::size_t profile_rays_avx2(const ProfileJob&
 // Lanes without a ray compose nothing and read the range's first two samples. A lane reads
 // the knot after its own (the segment's far end), so rays ending within the store's last two
 // samples go through the portable kernel.
-template <bool Shading> VOS_AVX2 void profile_pieces_avx2(const ProfileJob& j, std::size_t r0, std::size_t r1,
-                                                          std::uint64_t s, std::uint64_t s_end, ChunkStats& cs) {
+template <bool Shading, class Code> VOS_AVX2 void profile_pieces_avx2(const ProfileJob<Code>& j, std::size_t r0,
+                                                                      std::size_t r1, std::uint64_t s,
+                                                                      std::uint64_t s_end, ChunkStats& cs) {
   const ProfileTables& tab = *j.tab;
   const ProfileRow* row = tab.row.data();
   const ProfileLaneConsts c(tab, j.set);
@@ -965,7 +976,7 @@ template <bool Shading> VOS_AVX2 void profile_pieces_avx2(const ProfileJob& j, s
   // (relative to r0), `n` their knot counts and `iv` the knots begun so far (a thick knot
   // counts from its first piece on).
   const std::uint64_t base = s;
-  const std::uint16_t* q = j.q + base;
+  const Code* q = j.q + base;
   const std::uint8_t* steps = j.steps + base;
   const std::uint8_t* shade = Shading ? j.shade + base : nullptr;
   const std::uint8_t* shade_mid = Shading ? j.shade_mid + base : nullptr;
@@ -1083,7 +1094,7 @@ template <bool Shading> VOS_AVX2 void profile_pieces_avx2(const ProfileJob& j, s
     F cr = pr, cg = pg, cb = pb, ca = pa;  // what the lanes composite this step …
     F comp = fresh;                        // … if their knot is done
     if (pbits || !vnone(seg)) {
-      const SegmentLanes sgm = segment_lanes(c, k);
+      const SegmentLanes sgm = segment_lanes<Code>(c, k);
       const F mf = sgm.mf, ua = sgm.ua, ub = sgm.ub, len = sgm.len;
       F lo = ua, hi = ub, linv = vmul(len, c.inv_w);
       if (pbits) {  // piece j of [ua, ua + n·du]
@@ -1189,7 +1200,7 @@ bool chunk_counts_add_up(const SampleStore& st, std::uint32_t v0, std::uint32_t 
       return false;
     }
   }
-  if (st.vertex_offset[v1] > st.intensity.size()) {  // offsets decrease somewhere after this chunk
+  if (st.vertex_offset[v1] > st.sample_total()) {  // offsets decrease somewhere after this chunk
     cs.bad_vertex = v1;
     return false;
   }
@@ -1227,8 +1238,8 @@ double ms_since(std::chrono::steady_clock::time_point t0) {
 // to profile_pieces_avx2() once thick segments are common) or through compose_profile_ray()
 // (the definition, and the position-opacity modes, whose per-sample pow has no lockstep form
 // here).
-ChunkStats compose_profile_chunk(const SampleStore& st, const ProfileJob& j, bool avx2, std::uint32_t v0,
-                                 std::uint32_t v1) {
+template <class Code> ChunkStats compose_profile_chunk(const SampleStore& st, const ProfileJob<Code>& j, bool avx2,
+                                                       std::uint32_t v0, std::uint32_t v1) {
   ChunkStats cs;
   const std::uint32_t k = st.lines_per_vertex;
   if (!chunk_counts_add_up(st, v0, v1, cs)) return cs;
@@ -1239,8 +1250,10 @@ ChunkStats compose_profile_chunk(const SampleStore& st, const ProfileJob& j, boo
   if (avx2 && s1 - s0 < std::uint64_t(1) << 31 && r1 - r0 < std::size_t(1) << 31) {  // 32-bit lane offsets
     std::uint64_t s = s0;
     const bool sh = j.tab->shading;
-    const std::size_t x = sh ? profile_rays_avx2<true>(j, r0, r1, s, cs) : profile_rays_avx2<false>(j, r0, r1, s, cs);
-    if (x < r1) sh ? profile_pieces_avx2<true>(j, x, r1, s, s1, cs) : profile_pieces_avx2<false>(j, x, r1, s, s1, cs);
+    const std::size_t x =
+        sh ? profile_rays_avx2<true, Code>(j, r0, r1, s, cs) : profile_rays_avx2<false, Code>(j, r0, r1, s, cs);
+    if (x < r1)
+      sh ? profile_pieces_avx2<true, Code>(j, x, r1, s, s1, cs) : profile_pieces_avx2<false, Code>(j, x, r1, s, s1, cs);
     cs.rays = r1 - r0;
     return cs;
   }
@@ -1255,7 +1268,8 @@ ChunkStats compose_profile_chunk(const SampleStore& st, const ProfileJob& j, boo
 }  // namespace
 
 DvrTable profile_dvr_table(const SampleStore& store, const TransferFunction& tf) {
-  const double lo = store.intensity_offset, hi = store.intensity_offset + 65535.0 * store.intensity_scale;
+  const double lo = store.intensity_offset,
+               hi = store.intensity_offset + double(store.max_code()) * store.intensity_scale;
   return make_dvr_table(tf, lo, hi, kDvrTableEntries, double(store.step_mm) / double(store.unit_mm),
                         double(store.unit_mm));
 }
@@ -1279,9 +1293,12 @@ void check_composable(const SampleStore& st) {
   if (st.ray_count.size() != st.ray_total())
     throw Error(what, "ray_count has " + std::to_string(st.ray_count.size()) + " entries, expected " +
                           std::to_string(st.ray_total()));
+  if (st.code_bytes != 1 && st.code_bytes != 2) throw Error(what, "codes must be 1 or 2 bytes");
+  if (st.narrow_codes() ? !st.profile() || !st.intensity.empty() : !st.intensity8.empty())
+    throw Error(what, "has codes of the other width");
   if (st.profile()) {
-    if (st.steps.size() != st.intensity.size()) throw Error(what, "intensity and steps arrays differ in length");
-    if (!st.shade.empty() && st.shade.size() != st.intensity.size())
+    if (st.steps.size() != st.sample_total()) throw Error(what, "intensity and steps arrays differ in length");
+    if (!st.shade.empty() && st.shade.size() != st.sample_total())
       throw Error(what, "intensity and shade arrays differ in length");
     if (st.shade_mid.size() != st.shade.size()) throw Error(what, "shade and shade_mid arrays differ in length");
     if (!(st.step_mm > 0.0f) || !std::isfinite(st.step_mm) || !(st.unit_mm > 0.0f) || !std::isfinite(st.unit_mm))
@@ -1289,7 +1306,7 @@ void check_composable(const SampleStore& st) {
   } else if (st.position.size() != st.intensity.size()) {
     throw Error(what, "intensity and position arrays differ in length");
   }
-  if (st.vertex_offset.front() != 0 || st.vertex_offset.back() != st.intensity.size())
+  if (st.vertex_offset.front() != 0 || st.vertex_offset.back() != st.sample_total())
     throw Error(what, "vertex offsets do not span the sample arrays");
 }
 
@@ -1313,26 +1330,30 @@ void compose_into(const SampleStore& store, const TransferFunction& tf, LineColo
     const std::uint32_t chunk = std::max<std::uint32_t>(1, options.chunk_vertices);
     const bool avx2 =
         options.kernel != ComposeKernel::Portable && compose_avx2_available() && tf.mode == OpacityMode::Intensity;
-    const ProfileJob job{store.ray_count.data(),
-                         store.intensity.data(),
-                         store.steps.data(),
-                         tab.shading ? store.shade.data() : nullptr,
-                         tab.shading ? store.shade_mid.data() : nullptr,
-                         store.intensity.size(),
-                         &tab,
-                         set,
-                         out.rgba.data()};
-    const ChunkStats cs = tbb::parallel_reduce(
-        tbb::blocked_range<std::uint32_t>(0, store.vertex_count, chunk), ChunkStats{},
-        [&](const tbb::blocked_range<std::uint32_t>& r, ChunkStats acc) {
-          if (!cancelled(options)) acc.add(compose_profile_chunk(store, job, avx2, r.begin(), r.end()));
-          return acc;
-        },
-        [](ChunkStats a, const ChunkStats& b) {
-          a.add(b);
-          return a;
-        },
-        tbb::simple_partitioner());
+    auto run = [&](const auto* codes) {
+      using Code = std::remove_cv_t<std::remove_pointer_t<decltype(codes)>>;
+      const ProfileJob<Code> job{store.ray_count.data(),
+                                 codes,
+                                 store.steps.data(),
+                                 tab.shading ? store.shade.data() : nullptr,
+                                 tab.shading ? store.shade_mid.data() : nullptr,
+                                 store.sample_total(),
+                                 &tab,
+                                 set,
+                                 out.rgba.data()};
+      return tbb::parallel_reduce(
+          tbb::blocked_range<std::uint32_t>(0, store.vertex_count, chunk), ChunkStats{},
+          [&](const tbb::blocked_range<std::uint32_t>& r, ChunkStats acc) {
+            if (!cancelled(options)) acc.add(compose_profile_chunk(store, job, avx2, r.begin(), r.end()));
+            return acc;
+          },
+          [](ChunkStats a, const ChunkStats& b) {
+            a.add(b);
+            return a;
+          },
+          tbb::simple_partitioner());
+    };
+    const ChunkStats cs = store.narrow_codes() ? run(store.intensity8.data()) : run(store.intensity.data());
     if (cs.bad_vertex != kNoBadVertex) bad_vertex(cs.bad_vertex);
     if (stats) {
       stats->rays = cs.rays;
@@ -1420,7 +1441,7 @@ LineColors compose_reference(const SampleStore& store, const TransferFunction& t
     for (std::uint32_t v = 0; v < store.vertex_count; ++v) {
       std::uint64_t s = store.vertex_offset[v];
       const std::uint64_t s_end = store.vertex_offset[v + 1];
-      if (s_end < s || s_end > store.intensity.size()) bad_vertex(v);
+      if (s_end < s || s_end > store.sample_total()) bad_vertex(v);
       for (std::uint32_t l = 0; l < store.lines_per_vertex; ++l) {
         const std::size_t ray = std::size_t(v) * store.lines_per_vertex + l;
         const int n = store.ray_count[ray];
@@ -1433,7 +1454,7 @@ LineColors compose_reference(const SampleStore& store, const TransferFunction& t
         int used = 0;
         for (int i = 0; i < n && !done; ++i) {
           const int m = store.steps[s + i];
-          const double q0 = store.intensity[s + i], q1 = i + 1 < n ? store.intensity[s + i + 1] : q0;
+          const double q0 = store.code(s + i), q1 = i + 1 < n ? store.code(s + i + 1) : q0;
           const int c0 = store.shade.empty() ? kShadeNone : store.shade[s + i];
           const int c1 = store.shade_mid.empty() ? kShadeNone : store.shade_mid[s + i];
           for (int j = 0; j < m && !done; ++j, ++k) {

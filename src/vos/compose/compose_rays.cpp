@@ -41,6 +41,7 @@ void compose_rays(const SampleStore& store, const TransferFunction& tf, std::spa
   g.lines_per_vertex = 1;
   g.intensity_offset = store.intensity_offset;
   g.intensity_scale = store.intensity_scale;
+  g.code_bytes = store.code_bytes;
   g.step_mm = store.step_mm;
   g.unit_mm = store.unit_mm;
   const std::size_t n = rays.size();
@@ -91,7 +92,8 @@ void compose_rays(const SampleStore& store, const TransferFunction& tf, std::spa
   for (std::size_t c = 0; c < chunks; ++c) scratch.chunk_items[c + 1] += scratch.chunk_items[c];
   const std::uint64_t sum = scratch.chunk_items[chunks];
 
-  g.intensity.resize(sum);
+  g.intensity.resize(store.intensity.empty() ? 0 : sum);
+  g.intensity8.resize(store.intensity8.empty() ? 0 : sum);
   g.position.resize(store.position.empty() ? 0 : sum);
   g.steps.resize(store.steps.empty() ? 0 : sum);
   g.shade.resize(store.shade.empty() ? 0 : sum);
@@ -105,6 +107,7 @@ void compose_rays(const SampleStore& store, const TransferFunction& tf, std::spa
       const std::uint64_t s = scratch.source_start[i], m = g.ray_count[i];
       g.vertex_offset[i] = at;
       copy_items(store.intensity, s, m, g.intensity, at);
+      copy_items(store.intensity8, s, m, g.intensity8, at);
       copy_items(store.position, s, m, g.position, at);
       copy_items(store.steps, s, m, g.steps, at);
       copy_items(store.shade, s, m, g.shade, at);

@@ -81,7 +81,8 @@ TEST(ComposeRays, RefusesRaysOutsideTheStoreAndInconsistentStores) {
   const std::vector<std::uint64_t> outside{0, m.samples.ray_total()};
   EXPECT_THROW(compose_rays(m.samples, tf, outside, out, scratch), Error);
   SampleStore cut = m.samples;
-  cut.intensity.resize(cut.intensity.size() / 2);  // the last rays reach past the items
+  ASSERT_TRUE(cut.narrow_codes());
+  cut.intensity8.resize(cut.intensity8.size() / 2);  // the last rays reach past the items
   const std::vector<std::uint64_t> last{cut.ray_total() - 1};
   std::uint64_t nonempty = cut.ray_total() - 1;
   while (cut.ray_count[nonempty] == 0) --nonempty;

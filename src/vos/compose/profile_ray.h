@@ -247,9 +247,10 @@ inline KnotContribution knot_contribution(const ProfileTables& t, std::uint16_t 
 
 // Composites knots [0, n) of one ray into `acc`; returns the number of knots composed (< n
 // when the ray terminated early). `shade`/`shade_mid` may be null (no shading information:
-// unshaded).
-inline int compose_profile_ray(const ProfileTables& t, const std::uint16_t* q, const std::uint8_t* steps,
-                               const std::uint8_t* shade, const std::uint8_t* shade_mid, int n, RayAccumulator& acc) {
+// unshaded). Codes `q` of either width (SampleStore::code_bytes).
+template <class Code> inline int compose_profile_ray(const ProfileTables& t, const Code* q, const std::uint8_t* steps,
+                                                     const std::uint8_t* shade, const std::uint8_t* shade_mid, int n,
+                                                     RayAccumulator& acc) {
   const bool with_t = t.mode != OpacityMode::Intensity;
   std::uint32_t K = 0, k = 0;
   if (with_t)

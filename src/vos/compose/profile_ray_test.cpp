@@ -1,5 +1,6 @@
 #include "vos/compose/profile_ray.h"
 
+#include <array>
 #include <cmath>
 #include <random>
 #include <string>
@@ -36,15 +37,18 @@ VosModel fruit_model(double tolerance) {
 
 // A random profile store: n knots per ray (0 … max_n, many short, some long), values over the
 // whole code range or a narrow band (same-entry segments), steps 1 … 255, shade codes including
-// kShadeNone.
-SampleStore random_profile_store(std::uint32_t seed, std::uint32_t vertices, std::uint32_t k, int max_n) {
+// kShadeNone; 16-bit codes, or 8-bit ones (`eight_bit`: the same draws, codes q >> 8 over a
+// range split into 255 steps).
+SampleStore random_profile_store(std::uint32_t seed, std::uint32_t vertices, std::uint32_t k, int max_n,
+                                 bool eight_bit = false) {
   std::mt19937 rng(seed);
   SampleStore st;
   st.layout = SampleLayout::Profile;
   st.vertex_count = vertices;
   st.lines_per_vertex = k;
   st.intensity_offset = -1000.0;
-  st.intensity_scale = 4000.0 / 65535.0;
+  st.intensity_scale = 4000.0 / (eight_bit ? 255.0 : 65535.0);
+  st.code_bytes = eight_bit ? 1 : 2;
   st.step_mm = 0.4f;
   st.unit_mm = 0.7f;
   st.vertex_offset.push_back(0);
@@ -56,17 +60,19 @@ SampleStore random_profile_store(std::uint32_t seed, std::uint32_t vertices, std
       const std::uint32_t centre = rng() % 65536;
       for (int i = 0; i < n; ++i) {
         const std::uint32_t q = narrow ? std::min<std::uint32_t>(65535, centre + rng() % 8) : rng() % 65536;
-        st.intensity.push_back(static_cast<std::uint16_t>(q));
+        if (eight_bit) st.intensity8.push_back(static_cast<std::uint8_t>(q >> 8));
+        else st.intensity.push_back(static_cast<std::uint16_t>(q));
         st.steps.push_back(i + 1 == n ? 1 : static_cast<std::uint8_t>(1 + (rng() % 3 == 0 ? rng() % 255 : rng() % 6)));
         st.shade.push_back(static_cast<std::uint8_t>(rng() % 8 == 0 ? kShadeNone : rng() % 255));
         st.shade_mid.push_back(static_cast<std::uint8_t>(rng() % 8 == 0 ? kShadeNone : rng() % 255));
       }
     }
-    st.vertex_offset.push_back(st.intensity.size());
+    st.vertex_offset.push_back(st.sample_total());
   }
   // No slack after the last sample: a read past the store's end is outside the allocation
   // (which AddressSanitizer builds report).
   st.intensity.shrink_to_fit();
+  st.intensity8.shrink_to_fit();
   st.steps.shrink_to_fit();
   st.shade.shrink_to_fit();
   st.shade_mid.shrink_to_fit();
@@ -102,29 +108,75 @@ TEST(ProfileRay, KernelsAgreeBitForBit) {
   // ones that reach every branch (same-entry and thick segments, opaque knots, last knots,
   // lanes of 0 knots, early termination mid-group, groups across vertices and chunk ends).
   if (!compose_avx2_available()) GTEST_SKIP() << "this CPU has no AVX2";
-  const VosModel m = fruit_model(0.02);
-  ASSERT_FALSE(m.samples.shade.empty());
-  for (const char* preset : {"fruit", "ct-soft-tissue", "ct-bone"}) {
-    TransferFunction tf = builtin_preset(preset, {0.0, 255.0});
-    expect_kernels_agree(m.samples, tf, std::string("fruit model, ") + preset);
-    tf.termination = 1.0f;
-    expect_kernels_agree(m.samples, tf, std::string("fruit model, no termination, ") + preset);
+  for (double tolerance : {0.02, 0.005}) {  // 8-bit and 16-bit codes
+    const VosModel m = fruit_model(tolerance);
+    ASSERT_FALSE(m.samples.shade.empty());
+    ASSERT_EQ(m.samples.narrow_codes(), tolerance > 0.01);
+    const std::string name = "fruit model (" + std::to_string(int(m.samples.code_bytes)) + "-byte codes), ";
+    for (const char* preset : {"fruit", "ct-soft-tissue", "ct-bone"}) {
+      TransferFunction tf = builtin_preset(preset, {0.0, 255.0});
+      expect_kernels_agree(m.samples, tf, name + preset);
+      tf.termination = 1.0f;
+      expect_kernels_agree(m.samples, tf, name + "no termination, " + preset);
+    }
   }
-  for (std::uint32_t k : {1u, 3u, 8u, 13u}) {
+  for (int variant = 0; variant < 8; ++variant) {
     // ≥ 1024 rays for k ≥ 8, so that a chunk passes a window of 512 rays and the thin AVX2
     // kernel can hand the rest over to the piece kernel.
-    const SampleStore st = random_profile_store(40 + k, 150, k, 70);
+    const std::uint32_t k = std::array<std::uint32_t, 4>{1u, 3u, 8u, 13u}[std::size_t(variant % 4)];
+    const bool eight_bit = variant >= 4;
+    const SampleStore st = random_profile_store(40 + k, 150, k, 70, eight_bit);
     TransferFunction tf;
     tf.color = {{-1000, {0.1f, 0.3f, 0.9f}}, {0, {0.9f, 0.4f, 0.1f}}, {3000, {1.0f, 1.0f, 0.9f}}};
     tf.opacity = {{-1000, 0.0f}, {-200, 0.0f}, {100, 0.05f}, {400, 0.9f}, {401, 0.0f}, {1500, 0.02f}, {3000, 1.0f}};
     for (float term : {0.95f, 1.0f}) {
       tf.termination = term;
-      expect_kernels_agree(st, tf, "random store k " + std::to_string(k) + " termination " + std::to_string(term));
+      expect_kernels_agree(st, tf,
+                           "random store k " + std::to_string(k) + (eight_bit ? " (8-bit codes)" : "") +
+                               " termination " + std::to_string(term));
     }
     tf.mode = OpacityMode::Product;  // position modes compose through the portable kernel
     tf.position_opacity = {{0.0, 1.0f}, {1.0, 0.2f}};
-    expect_kernels_agree(st, tf, "random store, product mode, k " + std::to_string(k));
+    expect_kernels_agree(st, tf, "random store, product mode, k " + std::to_string(k) + (eight_bit ? " (8-bit)" : ""));
   }
+}
+
+// A store of 8-bit codes composes as its 16-bit equivalent (codes ·257, scale /257: the same
+// real values): within 1/255 per channel but for a few in 10⁴ (2/255), for every TF mode and
+// both kernels, and the reference (lattice) composition alike.
+TEST(ProfileRay, EightBitCodesComposeAsTheirSixteenBitEquivalent) {
+  const VosModel m = fruit_model(0.01);
+  const SampleStore& narrow = m.samples;
+  ASSERT_TRUE(narrow.narrow_codes());
+  ASSERT_TRUE(narrow.intensity.empty());
+  SampleStore wide = narrow;
+  wide.code_bytes = 2;
+  wide.intensity.assign(narrow.intensity8.begin(), narrow.intensity8.end());
+  for (std::uint16_t& q : wide.intensity) q = static_cast<std::uint16_t>(q * 257u);
+  wide.intensity8.clear();
+  wide.intensity_scale = narrow.intensity_scale / 257.0;
+  for (const char* preset : {"fruit", "ct-soft-tissue", "ct-bone"})
+    for (OpacityMode mode : {OpacityMode::Intensity, OpacityMode::Product})
+      for (ComposeKernel kernel : {ComposeKernel::Avx2, ComposeKernel::Portable}) {
+        TransferFunction tf = builtin_preset(preset, {0.0, 255.0});
+        tf.mode = mode;
+        tf.position_opacity = {{0.0, 1.0f}, {1.0, 0.3f}};
+        ComposeOptions o;
+        o.kernel = kernel;
+        o.shading = true;
+        const LineColors a = compose(narrow, tf, o), b = compose(wide, tf, o);
+        std::size_t off = 0;
+        for (std::size_t i = 0; i < a.rgba.size(); ++i)
+          for (int c = 0; c < 4; ++c) off += std::abs(int(a.rgba[i][c]) - int(b.rgba[i][c])) > 1;
+        // A value on a DVR table entry's boundary may round to the neighbouring entry (the
+        // code → entry arithmetic differs in its last bit): measured 0 – 2 of 532k channels at
+        // 2/255, all in Product mode, whose segments take one entry's opacity.
+        EXPECT_LE(max_diff(a, b), 2) << preset << " mode " << int(mode) << " kernel " << int(kernel);
+        EXPECT_LE(off * 10000, a.rgba.size() * 4) << preset << " mode " << int(mode) << " kernel " << int(kernel);
+        if (kernel == ComposeKernel::Portable) {
+          EXPECT_LE(max_diff(compose_reference(narrow, tf, o), compose_reference(wide, tf, o)), 2) << preset;
+        }
+      }
 }
 
 TEST(ProfileRay, OneMinusExpIsAccurate) {

@@ -92,7 +92,8 @@ std::string describe_model(const VosModel& m) {
         buf, sizeof buf,
         "store       %.2f MiB, %.2f bytes/ray, %.2f bytes/knot overall (%d per knot + 2 per ray + 8 per vertex)", mib,
         s.ray_total() ? double(s.byte_size()) / double(s.ray_total()) : 0.0,
-        s.sample_total() ? double(s.byte_size()) / double(s.sample_total()) : 0.0, s.shade.empty() ? 3 : 4);
+        s.sample_total() ? double(s.byte_size()) / double(s.sample_total()) : 0.0,
+        int(s.code_bytes) + 1 + (s.shade.empty() ? 0 : 2));
   else
     std::snprintf(
         buf, sizeof buf,
@@ -100,8 +101,8 @@ std::string describe_model(const VosModel& m) {
         mib, s.ray_total() ? double(s.byte_size()) / double(s.ray_total()) : 0.0,
         s.sample_total() ? double(s.byte_size()) / double(s.sample_total()) : 0.0);
   o << buf << "\n";
-  std::snprintf(buf, sizeof buf, "intensity   real = %s + %s * q (uint16)", fmt(s.intensity_offset).c_str(),
-                fmt(s.intensity_scale).c_str());
+  std::snprintf(buf, sizeof buf, "intensity   real = %s + %s * q (%s)", fmt(s.intensity_offset).c_str(),
+                fmt(s.intensity_scale).c_str(), s.narrow_codes() ? "uint8" : "uint16");
   o << buf << "\n";
   return o.str();
 }

@@ -31,7 +31,8 @@ constexpr FileKind kModelKind{{'V', 'O', 'S', 'M', 'O', 'D', 'E', 'L'}, ".vos mo
 constexpr std::uint32_t kParm = section_tag("PARM"), kLine = section_tag("LINE"), kVoff = section_tag("VOFF"),
                         kRcnt = section_tag("RCNT"), kRlen = section_tag("RLEN"), kSint = section_tag("SINT"),
                         kSpos = section_tag("SPOS"), kLcol = section_tag("LCOL"), kTfjs = section_tag("TFJS"),
-                        kSstp = section_tag("SSTP"), kSshd = section_tag("SSHD"), kSshm = section_tag("SSHM");
+                        kSstp = section_tag("SSTP"), kSshd = section_tag("SSHD"), kSshm = section_tag("SSHM"),
+                        kSin8 = section_tag("SIN8");
 
 // The tags of one level: the full model's, or the coarse level's (lower-case 'c' first).
 struct LevelTags {
@@ -116,6 +117,8 @@ void check_savable(const VosModel& m, const std::string& path, const LineColors*
   if (s.vertex_count != nv || s.lines_per_vertex != k || s.vertex_offset.size() != nv + 1 ||
       s.ray_count.size() != s.ray_total() || s.vertex_offset.back() != s.sample_total())
     throw Error(path, "cannot save: the sample store does not match the mesh and lines");
+  if (s.narrow_codes() ? !s.profile() || !s.intensity.empty() : s.code_bytes != 2 || !s.intensity8.empty())
+    throw Error(path, "cannot save: the sample store's codes are inconsistent");
   for (const StoreArray& a : store_arrays()) {
     const std::size_t n = a.size(s);
     if (n != 0 && n != (a.per_sample ? s.sample_total() : s.ray_total()))
@@ -190,7 +193,7 @@ void validate_model(const VosModel& m, const std::string& what) {
   if (s.profile() != (m.params.sampling == SamplingMode::Profile))
     throw Error(what, "the sample store's layout does not match the recorded sampling");
   if (s.profile()) {
-    const std::size_t n = s.intensity.size();
+    const std::size_t n = s.sample_total();
     if (s.steps.size() != n || s.shade.size() != s.shade_mid.size() || (!s.shade.empty() && s.shade.size() != n))
       throw Error(what, "the profile store's arrays differ in length");
     if (!(s.step_mm > 0.0f) || !std::isfinite(s.step_mm) || !(s.unit_mm > 0.0f) || !std::isfinite(s.unit_mm))
@@ -292,6 +295,7 @@ ModelStreamWriter::ModelStreamWriter(const std::string& path, const VosModel& he
   m.head.lines_per_vertex = std::uint32_t(head.lines.count());
   m.head.intensity_offset = head.samples.intensity_offset;
   m.head.intensity_scale = head.samples.intensity_scale;
+  m.head.code_bytes = head.samples.code_bytes;
   m.blocks = blocks_for(head.mesh.vertex_count(), options.block_vertices);
   const std::string parm = model_record(head);
   m.out.add(kParm, parm.data(), parm.size());
@@ -545,9 +549,11 @@ struct ModelReader::Impl {
           if (a->tag == tag) return true;
         return false;
       };
-      if (s.profile() ? (!has(kSstp) && L.samples > 0) || has(kSshd) != has(kSshm) || has(kSpos) || has(kRlen)
-                      : has(kSstp) || has(kSshd) || has(kSshm))
+      if (s.profile() ? (!has(kSstp) && L.samples > 0) || has(kSshd) != has(kSshm) || has(kSpos) || has(kRlen) ||
+                            (has(kSint) && has(kSin8)) || (L.samples > 0 && !has(kSint) && !has(kSin8))
+                      : has(kSstp) || has(kSshd) || has(kSshm) || has(kSin8))
         fail("the store's arrays do not match the recorded sampling");
+      s.code_bytes = has(kSin8) ? 1 : 2;
     }
     const std::uint64_t nb = (L.vertices + L.block_vertices - 1) / L.block_vertices;
     const SectionEntry& ie = r.need(t.sidx);
@@ -709,6 +715,7 @@ struct ModelReader::Impl {
     s.lines_per_vertex = L.head.lines_per_vertex;
     s.intensity_offset = L.head.intensity_offset;
     s.intensity_scale = L.head.intensity_scale;
+    s.code_bytes = L.head.code_bytes;
     s.layout = L.head.layout;
     s.step_mm = L.head.step_mm;
     s.unit_mm = L.head.unit_mm;

@@ -22,6 +22,10 @@
 //      surface/iso_surface.h); absent before, and such models were made with central.
 //   5  the PARM record has profile_noise (the noise-adaptive ray tolerance of profile
 //      sampling, previs/ray_profile.h); absent before, and such models were made with 0.
+//   6  a profile store may hold 8-bit codes (SampleStore::code_bytes = 1, made at tolerances
+//      ≥ 512/65535, the default included: previs/profile_cast.h): array SIN8 instead of SINT,
+//      and the STOR scale then spans the range in 255 steps. Version-5 files (SINT) still load
+//      as 16-bit stores.
 //
 // Sections (tag: contents; "zstd F" = encoded with filter F, core/section_codec.h):
 //   PARM  source information and every PrecomputeParams field as UTF-8 "key=value" lines
@@ -32,7 +36,8 @@
 //   MPOS  mesh positions, float32 x3 per vertex (zstd, XOR with the previous vertex)
 //   MNRM  normals, float32 x3 per vertex (zstd)
 //   MTRI  triangles, uint32 x3 per triangle (zstd, difference to the previous index)
-//   SAMP  the sample store's block records; SIDX its block index (store_blocks.h)
+//   SAMP  the sample store's block records (arrays RCNT RLEN SINT SPOS, or RCNT SINT|SIN8 SSTP
+//         [SSHD SSHM]); SIDX its block index (store_blocks.h)
 //   STOR  sample-store header: u32 vertex count, u32 lines per vertex, f64 intensity
 //         offset, f64 intensity scale, u64 sample count; in the block layout followed by
 //         u32 vertices per block, u32 array count A, A × u32 array tag (the arrays stored)
@@ -76,7 +81,7 @@
 
 namespace vos {
 
-inline constexpr std::uint32_t kModelFormatVersion = 5;
+inline constexpr std::uint32_t kModelFormatVersion = 6;
 
 struct ModelWriteOptions {
   bool compress = true;  // false: the flat, uncompressed store sections (for tests and tools)

@@ -104,6 +104,8 @@ void expect_same(const VosModel& a, const VosModel& b) {
   EXPECT_EQ(s.ray_count, t.ray_count);
   EXPECT_EQ(s.ray_length, t.ray_length);
   EXPECT_EQ(s.intensity, t.intensity);
+  EXPECT_EQ(s.intensity8, t.intensity8);
+  EXPECT_EQ(s.code_bytes, t.code_bytes);
   EXPECT_EQ(s.position, t.position);
   const PrecomputeParams &p = a.params, &q = b.params;
   EXPECT_EQ(p.iso, q.iso);
@@ -165,6 +167,53 @@ TEST(ModelFile, RoundTripsExactly) {
   int files = 0;
   for (const auto& e : fs::directory_iterator(dir)) files += e.is_regular_file();
   EXPECT_EQ(files, 2);
+}
+
+// A profile store (format 3 on) of either code width: 8-bit codes (SIN8, format 6) and 16-bit
+// ones (SINT) come back as written, blocks included; a store holding both is refused.
+TEST(ModelFile, ProfileStoresOfEitherCodeWidthRoundTrip) {
+  const fs::path dir = testing::temp_dir();
+  for (int bytes : {1, 2}) {
+    VosModel m = small_model(40);
+    m.params.sampling = SamplingMode::Profile;
+    SampleStore& s = m.samples;
+    s.layout = SampleLayout::Profile;
+    s.unit_mm = float(std::min({m.source_spacing.x, m.source_spacing.y, m.source_spacing.z}));
+    s.step_mm = float(m.params.step) * s.unit_mm;
+    s.ray_length.clear();
+    s.position.clear();
+    s.steps.resize(s.intensity.size());
+    for (std::size_t i = 0; i < s.steps.size(); ++i) s.steps[i] = std::uint8_t(1 + i % 200);
+    if (bytes == 1) {
+      s.code_bytes = 1;
+      s.intensity_scale = (m.source_max - m.source_min) / 255.0;
+      for (std::uint16_t q : s.intensity) s.intensity8.push_back(std::uint8_t(q % 251));
+      s.intensity.clear();
+    }
+    const std::string path = (dir / ("profile" + std::to_string(bytes) + ".vos")).string();
+    ModelWriteOptions o;
+    o.block_vertices = 7;  // several blocks
+    save_model(m, path, nullptr, nullptr, o);
+    const VosModel back = load_model(path);
+    expect_same(m, back);
+    EXPECT_EQ(back.samples.steps, s.steps);
+    EXPECT_EQ(back.samples.code_bytes, bytes);
+    EXPECT_EQ(back.samples.sample_total(), s.sample_total());
+    ASSERT_GT(s.sample_total(), 0u);
+    const ModelReader r(path);
+    SampleStore block;
+    r.read_block(0, 1, block);
+    EXPECT_EQ(block.code_bytes, bytes);
+    EXPECT_EQ(block.sample_total(), r.block_samples(0, 1));
+    const std::uint64_t s0 = s.vertex_offset[7];
+    for (std::uint64_t i = 0; i < block.sample_total(); ++i) ASSERT_EQ(block.code(i), s.code(s0 + i)) << i;
+    if (bytes == 1) {
+      VosModel both = m;
+      both.samples.intensity.assign(s.intensity8.begin(), s.intensity8.end());
+      EXPECT_THROW(save_model(both, path, nullptr, nullptr, o), Error);
+      EXPECT_EQ(load_model(path).samples.intensity8, s.intensity8);  // the file is untouched
+    }
+  }
 }
 
 TEST(ModelFile, OptionalColoursAndTransferFunctionRoundTrip) {

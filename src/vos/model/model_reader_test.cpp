@@ -81,6 +81,8 @@ void expect_same_store(const SampleStore& a, const SampleStore& b) {
   EXPECT_EQ(a.ray_count, b.ray_count);
   EXPECT_EQ(a.ray_length, b.ray_length);
   EXPECT_EQ(a.intensity, b.intensity);
+  EXPECT_EQ(a.intensity8, b.intensity8);
+  EXPECT_EQ(a.code_bytes, b.code_bytes);
   EXPECT_EQ(a.position, b.position);
 }
 

@@ -19,7 +19,8 @@
 // adaptive piecewise-linear profile (previs/ray_profile.h): an item is a *knot*, a lattice
 // sample kept with its (fitted) value; the samples between two knots are the linear
 // interpolation of their values and were dropped because they lay within the tolerance of it.
-//   intensity[s]  knot value, quantized (uint16)
+//   intensity[s]  knot value, quantized (uint16); or intensity8[s] (uint8) when the store has
+//                 8-bit codes (code_bytes = 1, below), and intensity is then empty
 //   steps[s]      lattice samples the knot stands for: itself and the dropped ones up to the
 //                 next knot (1 … 255); the ray's K = Σ steps, its length K·step_mm; the last
 //                 knot of a ray has steps 1
@@ -31,7 +32,8 @@
 //                 Both empty when the store was cast without shading information (the
 //                 default, `--record-shading` to keep them).
 //   ray_length and position are empty (lengths and positions follow from steps).
-//   3 bytes per knot (5 with shading) + 2 bytes per ray + 8 bytes per vertex.
+//   3 bytes per knot (5 with shading; one less with 8-bit codes) + 2 bytes per ray + 8 bytes
+//   per vertex.
 //   step_mm: the lattice step Δ; unit_mm: the distance a transfer function's opacity refers
 //   to (the volume's smallest spacing, as in `vos dvr`), for the opacity correction
 //   α = 1 − (1 − α₀)^(length/unit_mm).
@@ -39,8 +41,12 @@
 // Intensity quantization (both layouts): real = intensity_offset + intensity_scale·q. Voxels:
 // for integer volumes whose range spans ≤ 65536 values the scale is 1 and storage is lossless;
 // otherwise the range is split into 65535 steps. Profile: knot values are real numbers
-// (interpolated, fitted), so the volume's [min, max] is always split into 65535 steps
-// (1/257 of a unit on 8-bit data).
+// (interpolated, fitted), so the volume's [min, max] is split into max_code() steps: 65535
+// (1/257 of a unit on 8-bit data), or 255 for a store with 8-bit codes (code_bytes = 1), which
+// profile casting makes when the fit tolerance is coarse enough that finer codes would carry
+// only fitting noise (previs/profile_cast.h; the default). 8-bit codes keep the knot array a
+// third smaller in memory and in every kernel's reads; the arithmetic is the same (a code is
+// a code: real = offset + scale·q), only the element type differs.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -82,11 +88,19 @@ struct SampleStore {
   std::vector<std::uint8_t> steps;
   std::vector<std::uint8_t> shade;
   std::vector<std::uint8_t> shade_mid;
+  // Profile layout: 1 = the codes are in intensity8 (0 … 255), 2 = in intensity (0 … 65535).
+  // Voxels stores always have 2.
+  std::uint8_t code_bytes = 2;
+  std::vector<std::uint8_t> intensity8;
 
   bool profile() const { return layout == SampleLayout::Profile; }
+  bool narrow_codes() const { return code_bytes == 1; }
+  std::uint32_t max_code() const { return narrow_codes() ? 255u : 65535u; }
+  // Code of sample s, whichever array holds it (for scalar readers; kernels take the array).
+  std::uint32_t code(std::uint64_t s) const { return narrow_codes() ? intensity8[s] : intensity[s]; }
 
   std::uint64_t ray_total() const { return std::uint64_t(vertex_count) * lines_per_vertex; }
-  std::uint64_t sample_total() const { return intensity.size(); }
+  std::uint64_t sample_total() const { return narrow_codes() ? intensity8.size() : intensity.size(); }
   double real_intensity(std::uint16_t q) const { return intensity_offset + intensity_scale * q; }
   static float position_value(std::uint8_t q) { return float(q) * (1.0f / 255.0f); }
   float length(std::uint64_t ray) const;  // Voxels layout: ray_length[ray] in mm

@@ -44,12 +44,14 @@ const std::vector<StoreArray>& table() {
                                           kInVoxels | kInProfile),
       make_array<&SampleStore::ray_length>("RLEN", false, SectionEncoding::zstd(ByteFilter::Shuffle, 2), kInVoxels),
       make_array<&SampleStore::intensity>("SINT", true, SectionEncoding::zstd(ByteFilter::Shuffle, 2),
-                                          kInVoxels | kInProfile),
+                                          kInVoxels | kInWideProfile),
       make_array<&SampleStore::position>("SPOS", true, SectionEncoding::zstd(ByteFilter::Delta, 1), kInVoxels),
       // Profile stores (format version 3, sampling=profile): knot steps and head-light codes.
       make_array<&SampleStore::steps>("SSTP", true, SectionEncoding::zstd(ByteFilter::None), kInProfile),
       make_array<&SampleStore::shade>("SSHD", true, SectionEncoding::zstd(ByteFilter::None), kInShadedProfile),
       make_array<&SampleStore::shade_mid>("SSHM", true, SectionEncoding::zstd(ByteFilter::None), kInShadedProfile),
+      // Profile stores with 8-bit codes (format version 6).
+      make_array<&SampleStore::intensity8>("SIN8", true, SectionEncoding::zstd(ByteFilter::None), kInNarrowProfile),
   };
   return t;
 }
@@ -69,18 +71,18 @@ std::vector<const StoreArray*> present_arrays(const SampleStore& s) {
   const std::uint64_t rays = s.ray_total(), samples = s.sample_total();
   for (const StoreArray& a : table()) {
     const std::size_t n = a.size(s);
-    const bool present =
-        a.tag == section_tag("RCNT") ||
-        (a.per_sample ? (samples > 0 ? n == samples : a.in_layout(s.layout, false)) : (rays > 0 && n == rays));
+    const bool present = a.tag == section_tag("RCNT") ||
+                         (a.per_sample ? (samples > 0 ? n == samples : a.in_layout(s.layout, false, s.narrow_codes()))
+                                       : (rays > 0 && n == rays));
     if (present) out.push_back(&a);
   }
   return out;
 }
 
-std::vector<const StoreArray*> layout_arrays(SampleLayout layout, bool shading) {
+std::vector<const StoreArray*> layout_arrays(SampleLayout layout, bool shading, bool narrow) {
   std::vector<const StoreArray*> out;
   for (const StoreArray& a : table())
-    if (a.in_layout(layout, shading)) out.push_back(&a);
+    if (a.in_layout(layout, shading, narrow)) out.push_back(&a);
   return out;
 }
 

@@ -37,8 +37,10 @@ namespace vos {
 inline constexpr std::uint32_t kDefaultBlockVertices = 16384;
 
 // Which stores hold an array (StoreArray::layouts): Voxels-layout stores, Profile-layout
-// stores, Profile-layout stores cast with shading information.
-inline constexpr std::uint8_t kInVoxels = 1, kInProfile = 2, kInShadedProfile = 4;
+// stores, Profile-layout stores cast with shading information, Profile-layout stores with
+// 16-bit / with 8-bit codes (SampleStore::code_bytes).
+inline constexpr std::uint8_t kInVoxels = 1, kInProfile = 2, kInShadedProfile = 4, kInWideProfile = 8,
+                              kInNarrowProfile = 16;
 
 // One array of the SampleStore.
 struct StoreArray {
@@ -46,10 +48,11 @@ struct StoreArray {
   bool per_sample;     // else per ray
   std::uint32_t elem;  // bytes per element
   SectionEncoding encoding;
-  std::uint8_t layouts;  // kInVoxels | kInProfile | kInShadedProfile
-  bool in_layout(SampleLayout layout, bool shading) const {
+  std::uint8_t layouts;  // kIn… flags
+  bool in_layout(SampleLayout layout, bool shading, bool narrow) const {
     return layout == SampleLayout::Voxels ? (layouts & kInVoxels) != 0
-                                          : (layouts & kInProfile) != 0 || (shading && (layouts & kInShadedProfile));
+                                          : (layouts & kInProfile) != 0 || (shading && (layouts & kInShadedProfile)) ||
+                                                (layouts & (narrow ? kInNarrowProfile : kInWideProfile)) != 0;
   }
   // Access to the store's vector of this array (bytes, element count, resize).
   std::byte* (*data)(SampleStore&);
@@ -68,10 +71,11 @@ const StoreArray* find_store_array(std::uint32_t tag);
 // shade arrays, which such a store cannot show it was cast with).
 std::vector<const StoreArray*> present_arrays(const SampleStore& s);
 // The arrays every store of `layout` holds (present_arrays() of such a store with samples):
-// ray counts, and ray lengths, intensities and positions (Voxels) or intensities and steps
-// (Profile, plus the two shade arrays when `shading`). What a writer of blocks that are cast
-// one by one uses, since a block without samples cannot tell whether it has shade arrays.
-std::vector<const StoreArray*> layout_arrays(SampleLayout layout, bool shading);
+// ray counts, and ray lengths, intensities and positions (Voxels) or intensities (16- or
+// 8-bit codes: `narrow`) and steps (Profile, plus the two shade arrays when `shading`). What a
+// writer of blocks that are cast one by one uses, since a block without samples cannot tell
+// whether it has shade arrays.
+std::vector<const StoreArray*> layout_arrays(SampleLayout layout, bool shading, bool narrow);
 
 struct BlockIndexEntry {
   std::uint64_t offset = 0, size = 0, samples = 0, checksum = 0;

@@ -141,8 +141,9 @@ void CastSource::store_header(SampleStore& store) const {
 }
 
 std::vector<const StoreArray*> CastSource::arrays() const {
-  return cv_ ? layout_arrays(SampleLayout::Voxels, false)
-             : layout_arrays(SampleLayout::Profile, params_.record_shading);
+  return cv_ ? layout_arrays(SampleLayout::Voxels, false, false)
+             : layout_arrays(SampleLayout::Profile, params_.record_shading,
+                             profile_narrow_codes(params_.profile_tolerance));
 }
 
 void CastSource::cast(const Mesh& mesh, const ObservationLines& lines, SampleStore& out, CastStats* stats,

@@ -171,9 +171,12 @@ TEST(PrecomputeStream, AProfileBlockWithoutSamplesKeepsTheModelsArrays) {
   // A whole store without samples names its layout's arrays too (save_model() writes those).
   SampleStore empty;
   source.store_header(empty);
-  EXPECT_EQ(present_arrays(empty), layout_arrays(SampleLayout::Profile, false));
+  EXPECT_TRUE(empty.narrow_codes());  // the default tolerance: 8-bit codes
+  EXPECT_EQ(present_arrays(empty), layout_arrays(SampleLayout::Profile, false, true));
   SampleStore direct;
   source.cast(head.mesh, head.lines, direct, nullptr, nullptr);
+  EXPECT_TRUE(back.samples.narrow_codes());
+  EXPECT_EQ(back.samples.intensity8, direct.intensity8);
   EXPECT_EQ(back.samples.intensity, direct.intensity);
   EXPECT_EQ(back.samples.shade_mid, direct.shade_mid);
 }

@@ -153,6 +153,7 @@ TEST(Precompute, OutputIsIdenticalForAnyThreadCount) {
   EXPECT_EQ(one.samples.ray_count, two.samples.ray_count);
   EXPECT_EQ(one.samples.ray_length, two.samples.ray_length);
   EXPECT_EQ(one.samples.intensity, two.samples.intensity);
+  EXPECT_EQ(one.samples.intensity8, two.samples.intensity8);
   EXPECT_EQ(one.samples.position, two.samples.position);
   EXPECT_EQ(one.params.threshold_lo, two.params.threshold_lo);
   EXPECT_EQ(bytes_of(dir / "one.vos"), bytes_of(dir / "two.vos"));
@@ -309,6 +310,7 @@ TEST(Precompute, ControlReportsStagesSurfaceAndProgress) {
   // Same model as without a control.
   const VosModel plain = precompute(v, sphere_params());
   EXPECT_EQ(plain.samples.intensity, m.samples.intensity);
+  EXPECT_EQ(plain.samples.intensity8, m.samples.intensity8);
   EXPECT_EQ(plain.samples.ray_count, m.samples.ray_count);
 }
 
@@ -349,8 +351,10 @@ TEST(Precompute, CancelStopsWithCancelled) {
   progress.cancel = &cancel;
   progress.cast_vertices_done = &profile_done;
   const VosModel m = precompute(v, pp, nullptr, &progress);
-  EXPECT_EQ(profile_done.load(), m.mesh.vertex_count());                // advanced chunk by chunk, to the end
-  EXPECT_EQ(m.samples.intensity, precompute(v, pp).samples.intensity);  // the same model as without a control
+  EXPECT_EQ(profile_done.load(), m.mesh.vertex_count());  // advanced chunk by chunk, to the end
+  const VosModel plain_run = precompute(v, pp);           // the same model as without a control
+  EXPECT_EQ(m.samples.intensity, plain_run.samples.intensity);
+  EXPECT_EQ(m.samples.intensity8, plain_run.samples.intensity8);
   // A cancelled error reads "<what>: cancelled" and is a vos::Error.
   try {
     throw Cancelled("precompute");

@@ -26,12 +26,16 @@ double profile_code_granularity(double tolerance) {
   return g;
 }
 
+bool profile_narrow_codes(double tolerance) { return profile_code_granularity(tolerance) >= 256.0; }
+
 ProfileEncoder prepare_profile_store(const Volume& v, const MarchVolume& mv, const PrecomputeParams& params,
                                      SampleStore& store) {
   const ValueRange range = v.range();
   store.layout = SampleLayout::Profile;
   store.intensity_offset = range.min;
-  store.intensity_scale = range.max > range.min ? (range.max - range.min) / 65535.0 : 1.0;
+  const bool narrow = profile_narrow_codes(params.profile_tolerance);
+  store.code_bytes = narrow ? 1 : 2;
+  store.intensity_scale = range.max > range.min ? (range.max - range.min) / double(store.max_code()) : 1.0;
   store.step_mm = mv.step_mm;
   store.unit_mm = mv.unit_mm;
   ProfileEncoder e;
@@ -42,7 +46,8 @@ ProfileEncoder prepare_profile_store(const Volume& v, const MarchVolume& mv, con
   e.eps_raw = static_cast<float>(profile_tolerance_units(v, params) / std::abs(v.slope()));
   e.noise_k = static_cast<float>(params.profile_noise);
   e.shade = params.record_shading;
-  e.granularity = profile_code_granularity(params.profile_tolerance);
+  e.granularity = narrow ? 1.0 : profile_code_granularity(params.profile_tolerance);
+  e.max_code = double(store.max_code());
   return e;
 }
 
@@ -118,8 +123,11 @@ void cast_profiles(const Volume& vol, const MarchVolume& mv, const PrecomputePar
   if (ws.chunks.size() < nchunks) ws.chunks.resize(nchunks);
 
   const ProfileEncoder enc = prepare_profile_store(vol, mv, params, out);
+  const bool narrow = out.narrow_codes();
   out.ray_length.clear();
   out.position.clear();
+  if (narrow) out.intensity.clear();
+  else out.intensity8.clear();
   if (!with_shade) {
     out.shade.clear();
     out.shade_mid.clear();
@@ -141,7 +149,8 @@ void cast_profiles(const Volume& vol, const MarchVolume& mv, const PrecomputePar
   std::vector<std::uint64_t> base(nchunks + 1, 0);
   for (std::size_t c = 0; c < nchunks; ++c) base[c + 1] = base[c] + ws.chunks[c].items;
   const std::uint64_t total = base[nchunks];
-  detail::resize_for_overwrite(out.intensity, total);
+  if (narrow) detail::resize_for_overwrite(out.intensity8, total);
+  else detail::resize_for_overwrite(out.intensity, total);
   detail::resize_for_overwrite(out.steps, total);
   if (with_shade) {
     detail::resize_for_overwrite(out.shade, total);
@@ -151,7 +160,12 @@ void cast_profiles(const Volume& vol, const MarchVolume& mv, const PrecomputePar
   tbb::parallel_for(std::size_t(0), nchunks, [&](std::size_t c) {
     const ProfileChunk& ch = ws.chunks[c];
     if (ch.items) {
-      std::memcpy(out.intensity.data() + base[c], ch.intensity.data(), ch.items * 2);
+      if (narrow) {  // the encoder's codes are ≤ 255 here
+        std::uint8_t* to = out.intensity8.data() + base[c];
+        for (std::size_t i = 0; i < ch.items; ++i) to[i] = static_cast<std::uint8_t>(ch.intensity[i]);
+      } else {
+        std::memcpy(out.intensity.data() + base[c], ch.intensity.data(), ch.items * 2);
+      }
       std::memcpy(out.steps.data() + base[c], ch.steps.data(), ch.items);
       if (with_shade) {
         std::memcpy(out.shade.data() + base[c], ch.shade.data(), ch.items);

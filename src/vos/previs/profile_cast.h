@@ -51,16 +51,17 @@ struct ProfileEncoder {
   float eps_raw = 0.0f;
   float noise_k = 0.0f;  // profile_ray_tolerance()'s k (PrecomputeParams::profile_noise; 0: ε for every ray)
   bool shade = true;
-  double granularity = 1.0;  // codes are multiples of this (a power of two, 1 … 256)
-  // round(y/g)·g clamped to [0, 65535], y the code of `raw`: std::round's result (halves away
-  // from zero; x − ⌊x⌋ is exact for x ≥ 0), without the libm call.
+  double granularity = 1.0;   // codes are multiples of this (a power of two, 1 … 256)
+  double max_code = 65535.0;  // the store's SampleStore::max_code()
+  // round(y/g)·g clamped to [0, max_code], y the code of `raw`: std::round's result (halves
+  // away from zero; x − ⌊x⌋ is exact for x ≥ 0), without the libm call.
   std::uint16_t code(float raw) const {
-    // ·(1/g) and 65535·(1/g) are exact (g is a power of two): the division's bits, without it.
+    // ·(1/g) and max_code·(1/g) are exact (g is a power of two): the division's bits, without it.
     const double inv_g = 1.0 / granularity;
-    const double x = std::clamp((slope * double(raw) + intercept - offset) * inv_scale * inv_g, 0.0, 65535.0 * inv_g);
+    const double x = std::clamp((slope * double(raw) + intercept - offset) * inv_scale * inv_g, 0.0, max_code * inv_g);
     const auto i = static_cast<std::int64_t>(x);
     const double q = double(i + (x - double(i) >= 0.5)) * granularity;
-    return static_cast<std::uint16_t>(std::min(q, 65535.0));
+    return static_cast<std::uint16_t>(std::min(q, max_code));
   }
 };
 // The granularity for a tolerance of `tolerance` (a fraction of the value range): the
@@ -72,11 +73,18 @@ struct ProfileEncoder {
 // 256², against `vos dvr` and the DVR reference): g = 256 instead of the earlier
 // 65535·tolerance/8 bound's 64 leaves every score the same to 0.01 dB (SSIM within 0.001) and
 // the files 22–25 % smaller (stent 84k 42.2 → 31.7 MiB, kiwi 224.5 → 174.6 MiB); a 12-bit head
-// CT (HU, 7 HU levels): the same scores to 0.01 dB, 9 of 20k pixels more than 6 % apart. The
-// store in memory is the same size (codes stay 16-bit).
+// CT (HU, 7 HU levels): the same scores to 0.01 dB, 9 of 20k pixels more than 6 % apart.
 double profile_code_granularity(double tolerance);
+// Whether a cast with `tolerance` stores 8-bit codes (SampleStore::code_bytes = 1): where
+// the granularity reaches its cap of 256 levels (tolerance ≥ 512/65535 ≈ 0.0078, the default
+// 0.01 included), 16-bit codes would hold those 256 levels in their high byte, so the store
+// keeps one byte per code instead, with the range split into 255 steps (scale (max − min)/255,
+// so min and max stay exact): rounding moves a knot by at most 1/510 of the range, ≤ 1/5 of the
+// tolerance as before. Finer tolerances keep 16-bit codes.
+bool profile_narrow_codes(double tolerance);
 // Sets `store`'s Profile-layout header (layout, value quantization over the volume's range,
-// step, unit; arrays untouched) and returns the matching encoder.
+// code width, step, unit; arrays untouched) and returns the matching encoder (its codes fit
+// the store's width).
 ProfileEncoder prepare_profile_store(const Volume& v, const MarchVolume& mv, const PrecomputeParams& params,
                                      SampleStore& store);
 

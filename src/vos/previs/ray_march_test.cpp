@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <set>
 #include <type_traits>
 #include <vector>
 
@@ -97,16 +98,18 @@ TEST(ProfileCast, StoreIsConsistentAndThreadCountInvariant) {
   }
   const SampleStore& s = a.samples;
   ASSERT_TRUE(s.profile());
-  EXPECT_EQ(s.intensity, b.samples.intensity);
+  EXPECT_TRUE(s.narrow_codes());  // the default tolerance: 8-bit codes
+  EXPECT_TRUE(s.intensity.empty());
+  EXPECT_EQ(s.intensity8, b.samples.intensity8);
   EXPECT_EQ(s.steps, b.samples.steps);
   EXPECT_EQ(s.shade, b.samples.shade);
   EXPECT_EQ(s.ray_count, b.samples.ray_count);
   EXPECT_EQ(s.vertex_offset, b.samples.vertex_offset);
   EXPECT_TRUE(s.ray_length.empty());
   EXPECT_TRUE(s.position.empty());
-  EXPECT_EQ(s.steps.size(), s.intensity.size());
-  EXPECT_EQ(s.shade.size(), s.intensity.size());
-  EXPECT_EQ(s.shade_mid.size(), s.intensity.size());
+  EXPECT_EQ(s.steps.size(), s.intensity8.size());
+  EXPECT_EQ(s.shade.size(), s.intensity8.size());
+  EXPECT_EQ(s.shade_mid.size(), s.intensity8.size());
   EXPECT_EQ(s.shade_mid, b.samples.shade_mid);
   p.record_shading = false;  // the default: no cosines
   EXPECT_TRUE(precompute(v, p).samples.shade.empty());
@@ -130,8 +133,16 @@ TEST(ProfileCast, StoreIsConsistentAndThreadCountInvariant) {
 }
 
 // Knot codes lie on the tolerance's power-of-two grid (profile_code_granularity): at most
-// tolerance/4 of the range from the fitted value, and every code at tolerance 0.
+// tolerance/4 of the range from the fitted value, and every code at tolerance 0; where the
+// grid reaches 256 levels the store keeps them as 8-bit codes over 255 steps of the range.
 TEST(ProfileCast, KnotCodesLieOnTheToleranceGrid) {
+  EXPECT_FALSE(profile_narrow_codes(0.0));
+  EXPECT_FALSE(profile_narrow_codes(0.0078));  // 65535·0.0078/2 = 255.6: g = 128
+  EXPECT_TRUE(profile_narrow_codes(512.0 / 65535.0));
+  EXPECT_TRUE(profile_narrow_codes(0.01));
+  EXPECT_TRUE(profile_narrow_codes(1.0));
+  for (double tol : {0.0079, 0.01, 0.1})  // 8-bit rounding moves a knot by ≤ 1/510 of the range ≤ tolerance/4
+    EXPECT_LE(1.0 / 510.0, tol / 4.0) << tol;
   EXPECT_EQ(profile_code_granularity(0.0), 1.0);
   EXPECT_EQ(profile_code_granularity(0.00002), 1.0);    // 65535·2e-5/2 = 0.66
   EXPECT_EQ(profile_code_granularity(0.0001), 2.0);     // 3.3
@@ -146,10 +157,20 @@ TEST(ProfileCast, KnotCodesLieOnTheToleranceGrid) {
   p.iso = 60.5;
   p.cones = 2;
   p.lines_per_cone = 4;
-  for (double tol : {0.0, 0.01, 0.05}) {
+  const ValueRange range = v.range();
+  for (double tol : {0.0, 0.005, 0.01, 0.05}) {
     p.profile_tolerance = tol;
     const SampleStore s = precompute(v, p).samples;
     ASSERT_GT(s.sample_total(), 0u);
+    EXPECT_EQ(s.narrow_codes(), tol >= 0.01) << tol;
+    if (s.narrow_codes()) {  // the range in 255 steps, its ends exact
+      EXPECT_TRUE(s.intensity.empty());
+      EXPECT_EQ(s.intensity_offset, range.min);
+      EXPECT_DOUBLE_EQ(s.intensity_offset + 255.0 * s.intensity_scale, range.max);
+      EXPECT_GT(std::set<std::uint8_t>(s.intensity8.begin(), s.intensity8.end()).size(), 20u) << tol;
+      continue;
+    }
+    EXPECT_TRUE(s.intensity8.empty());
     const unsigned g = unsigned(profile_code_granularity(tol));
     std::size_t off_grid = 0, fine = 0;
     for (std::uint16_t q : s.intensity) {
@@ -233,7 +254,7 @@ TEST(ProfileCast, ToleranceZeroKeepsTheLatticeAndTheEncodingIsTheReferences) {
       const std::uint32_t stored = store.ray_count[std::size_t(vtx) * lossy.lines.count() + std::size_t(l)];
       ASSERT_EQ(n, stored);
       for (std::uint32_t i = 0; i < n; ++i) {
-        EXPECT_EQ(q[i], store.intensity[off + i]);
+        EXPECT_EQ(q[i], store.code(off + i));
         EXPECT_EQ(st[i], store.steps[off + i]);
         EXPECT_EQ(sh[i], store.shade[off + i]);
         EXPECT_EQ(sm[i], store.shade_mid[off + i]);

@@ -44,6 +44,7 @@ TEST(PrecomputeJob, SurfaceFirstThenTheSameModelAsPrecompute) {
   EXPECT_EQ(surface->lines.count(), 24);
   const VosModel direct = precompute(*vol, params(3, 8));
   EXPECT_EQ(model->samples.intensity, direct.samples.intensity);
+  EXPECT_EQ(model->samples.intensity8, direct.samples.intensity8);
   EXPECT_EQ(model->samples.ray_count, direct.samples.ray_count);
   EXPECT_EQ(model->params.threshold_lo, direct.params.threshold_lo);
   EXPECT_EQ(model->source_hash, direct.source_hash);
