@@ -12,6 +12,10 @@
 // them before (so 255,255,255 is white, and so is 1,1,1). Its default differs from the other
 // commands' (docs/cli.md): the top-left pixel of each image, since an image may come from
 // anywhere.
+// Colours compared: an image that carries alpha (a pixel with alpha < 255) is first drawn over
+// the --background colour (default black, the background vos render, reference and dvr draw on),
+// as a viewer shows it: straight colours of translucent pixels would score a faint pixel and an
+// opaque one of the same colour as equal. Opaque images are compared as they are.
 // --diff writes |a − b| per channel ×4 over the mask (opaque black elsewhere).
 #include <algorithm>
 #include <cmath>
@@ -57,6 +61,17 @@ glm::u8vec3 parse_compare_background(const std::string& text) {
   return glm::u8vec3(to8(c.x), to8(c.y), to8(c.z));
 }
 
+// `im` drawn over `bg` (straight alpha, rounded to nearest), or `im` itself when opaque.
+Image over_background(const Image& im, glm::u8vec3 bg) {
+  if (std::all_of(im.rgba.begin(), im.rgba.end(), [](glm::u8vec4 p) { return p.w == 255; })) return im;
+  Image out = im;
+  for (glm::u8vec4& p : out.rgba) {
+    for (int c = 0; c < 3; ++c) p[c] = std::uint8_t((int(p[c]) * int(p.w) + int(bg[c]) * (255 - int(p.w)) + 127) / 255);
+    p.w = 255;
+  }
+  return out;
+}
+
 }  // namespace
 
 Command add_compare_command(CLI::App& app) {
@@ -70,8 +85,9 @@ Command add_compare_command(CLI::App& app) {
   sub->add_option("b", o->b, "Second image")->required();
   sub->add_option("--mask", o->mask, "Mask PNG: compare only where max(R,G,B) >= 128 and alpha > 0");
   sub->add_option("--background", o->background,
-                  "Background colour of opaque images, R,G,B[,A] in [0,1] (or 0..255) (default: each image's top-left "
-                  "pixel)")
+                  "Background colour, R,G,B[,A] in [0,1] (or 0..255): what tells an opaque image's foreground, and "
+                  "what an image with alpha is drawn over before comparing (default: each opaque image's top-left "
+                  "pixel; black under an image with alpha)")
       ->type_name("R,G,B[,A]");
   sub->add_option("--ssim", o->ssim, "SSIM on luma (Rec. 601 luminance) or rgb (mean of the channels)")
       ->check(CLI::IsMember({"luma", "rgb"}))
@@ -81,14 +97,18 @@ Command add_compare_command(CLI::App& app) {
 
   return {sub, [o] {
             if (!o->diff.empty()) check_output(o->diff, {o->a, o->b, o->mask});
-            const Image a = read_png(o->a), b = read_png(o->b);
-            if (a.width != b.width || a.height != b.height)
-              throw Error(o->b, "is " + std::to_string(b.width) + "x" + std::to_string(b.height) + ", " + o->a +
-                                    " is " + std::to_string(a.width) + "x" + std::to_string(a.height));
-            const ImageView va{a.width, a.height, a.rgba.data()}, vb{b.width, b.height, b.rgba.data()};
+            const Image ra = read_png(o->a), rb = read_png(o->b);
+            if (ra.width != rb.width || ra.height != rb.height)
+              throw Error(o->b, "is " + std::to_string(rb.width) + "x" + std::to_string(rb.height) + ", " + o->a +
+                                    " is " + std::to_string(ra.width) + "x" + std::to_string(ra.height));
             MetricsOptions mo;
             mo.ssim_mode = o->ssim == "rgb" ? SsimMode::PerChannel : SsimMode::Luminance;
             if (!o->background.empty()) mo.background = parse_compare_background(o->background);
+            // The foreground from the images as read (alpha is coverage), the colours as shown.
+            const ImageView ua{ra.width, ra.height, ra.rgba.data()}, ub{rb.width, rb.height, rb.rgba.data()};
+            const glm::u8vec3 shown_on = mo.background.value_or(glm::u8vec3(0));
+            const Image a = over_background(ra, shown_on), b = over_background(rb, shown_on);
+            const ImageView va{a.width, a.height, a.rgba.data()}, vb{b.width, b.height, b.rgba.data()};
             std::vector<std::uint8_t> mask;
             if (!o->mask.empty()) {
               const Image m = read_png(o->mask);
@@ -96,7 +116,7 @@ Command add_compare_command(CLI::App& app) {
                 throw Error(o->mask, "mask size does not match the images");
               mask = mask_from_image({m.width, m.height, m.rgba.data()});
             } else {
-              mask = foreground_union(va, vb, mo.background);
+              mask = foreground_union(ua, ub, mo.background);
             }
             mo.mask = &mask;
             const ImageMetrics r = compare_images(va, vb, mo);

@@ -198,6 +198,22 @@ TEST(CliCompare, MetricsBackgroundSyntaxAndErrors) {
   const Result black = vos({"compare", (dir / "r.png").string(), (dir / "d.png").string(), "--background", "0,0,0"});
   expect_ok(black);
   EXPECT_NE(black.out, a.out);  // the colour matters: other pixels are foreground
+  // Images with alpha are compared as shown over the background (black unless given): a
+  // transparent VoS / DVR pair scores as the same pair drawn on opaque black (within the
+  // rounding of drawing over black in 8 bits instead of in the renderer), which straight
+  // colours did not (a faint pixel counted as an opaque one of its colour).
+  expect_ok(vos({"reference", m, "--size", "24", "--background", "0,0,0,0", "-o", (dir / "rt.png").string()}));
+  expect_ok(vos({"dvr", m, "--size", "24", "--background", "0,0,0,0", "-o", (dir / "dt.png").string()}));
+  const Result opaque = vos({"compare", (dir / "r.png").string(), (dir / "d.png").string(), "--json"});
+  const Result clear = vos({"compare", (dir / "rt.png").string(), (dir / "dt.png").string(), "--json"});
+  expect_ok(opaque);
+  expect_ok(clear);
+  auto psnr_of = [](const std::string& json) { return std::stod(json.substr(json.find(':') + 1)); };
+  EXPECT_NEAR(psnr_of(clear.out), psnr_of(opaque.out), 0.5) << show(clear) << show(opaque);
+  const Result white =
+      vos({"compare", (dir / "rt.png").string(), (dir / "dt.png").string(), "--json", "--background", "1,1,1"});
+  expect_ok(white);
+  EXPECT_NE(psnr_of(white.out), psnr_of(clear.out));  // drawn over white, the translucent pixels differ otherwise
   expect_ok(vos({"render", m, "--size", "20", "-o", (dir / "small.png").string()}));
   const auto before = listing(dir);
   expect_error(
