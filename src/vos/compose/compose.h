@@ -115,7 +115,8 @@ struct ComposeOptions {
 };
 
 // The DVR table a profile store is composed with: the TF over the store's value range
-// [intensity_offset, + 65535·scale] (the source volume's range, as `vos dvr` bakes it),
+// [intensity_offset, + max_code()·scale] (the source volume's range, as `vos dvr` bakes it;
+// max_code() 65535, or 255 for a store of 8-bit codes),
 // kDvrTableEntries entries, opacity corrected for the store's step per its unit distance.
 DvrTable profile_dvr_table(const SampleStore& store, const TransferFunction& tf);
 

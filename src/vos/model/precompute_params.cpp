@@ -121,7 +121,8 @@ ParamTable<P> make_table() {
                               &P::step, 0.0, 16.0, "S"));
   v.push_back(number_param<P>("profile_tolerance",
                               "Profile sampling: drop samples within this fraction of the value range of the linear "
-                              "interpolation of their knots, [0, 1] (0: lossless)",
+                              "interpolation of their knots, [0, 1] (0: lossless; 8-bit knot values from 512/65535 "
+                              "(~0.0078) on, 16-bit below)",
                               &P::profile_tolerance, 0.0, 1.0, "F"));
   v.push_back(number_param<P>("profile_noise",
                               "Profile sampling: a ray's tolerance rises (x2, x4, .. x16) to K times the noise its "
