@@ -22,13 +22,17 @@
 // reused (compose_into), bake included. Real stores also time what a viewer composes first
 // after an edit (view/recompose_worker.h): listing the rays one view reads (`select`, vos
 // render's default camera az 30 el 20, blend) and composing only those with the worst-case TF
-// (`view`, compose/compose_rays.h). The last line is one JSON object.
+// (`view`, compose/compose_rays.h). A profile store of 8-bit codes (the default tolerance,
+// model/sample_store.h) is also timed against its 16-bit equivalent (codes ·257, scale /257:
+// the same values; what such a store held before format 6) with the worst-case TF, the two in
+// alternation (`8-bit ms`, `16-bit ms`). The last line is one JSON object.
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <memory>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include <tbb/parallel_for.h>
@@ -123,7 +127,20 @@ struct Result {
   // with the worst-case TF (compose/compose_rays.h).
   std::uint64_t view_rays = 0;
   bench::Timing view_select, view_worst;
+  // 8-bit stores: the worst case, alternating with the store widened to 16-bit codes.
+  bench::Timing narrow_worst, wide_worst;
 };
+
+// `s` (8-bit codes) with 16-bit codes of the same values.
+SampleStore widened(const SampleStore& s) {
+  SampleStore w = s;
+  w.code_bytes = 2;
+  w.intensity.resize(s.intensity8.size());
+  for (std::size_t i = 0; i < w.intensity.size(); ++i) w.intensity[i] = std::uint16_t(s.intensity8[i] * 257u);
+  w.intensity8 = {};
+  w.intensity_scale = s.intensity_scale / 257.0;
+  return w;
+}
 
 ComposeWorkspace g_workspace;  // reused across calls, as an editor would
 ComposeOptions g_options = [] {
@@ -168,6 +185,13 @@ Result run(const Config& c, int runs, double source_max) {
     RayScratch scratch;
     std::vector<glm::u8vec4> rgba;
     r.view_worst = bench::time_runs([&] { compose_rays(c.store, worst, rays, rgba, scratch, g_options, &s); }, runs);
+  }
+  if (c.store.narrow_codes()) {
+    const SampleStore wide = widened(c.store);
+    LineColors out_wide;
+    std::tie(r.narrow_worst, r.wide_worst) =
+        bench::time_alternating([&] { compose_into(c.store, worst, out, g_options, &s); },
+                                [&] { compose_into(wide, worst, out_wide, g_options, &s); }, runs);
   }
   return r;
 }
@@ -269,18 +293,20 @@ int main(int argc, char** argv) {
   const bool avx2 = g_options.kernel != ComposeKernel::Portable && compose_avx2_available();
   std::printf("compose (recolour) on %d threads, %s kernel, %s; median of %d runs after a cold run\n", active_threads(),
               avx2 ? "avx2" : "portable", synthetic ? "synthetic stores" : data.c_str(), runs);
-  std::printf("%-6s %-9s %9s %10s %11s %8s | %9s %9s %9s | %9s %9s %9s %8s | %10s %9s %8s | %9s %9s %9s\n", "lines",
-              "surface", "vertices", "rays", "samples", "smp/ray", "best ms", "min", "cold", "worst ms", "min", "cold",
-              "Gsmp/s", "typical ms", "bone ms", "bake ms", "view rays", "select ms", "view ms");
+  std::printf("%-6s %-9s %9s %10s %11s %8s | %9s %9s %9s | %9s %9s %9s %8s | %10s %9s %8s | %9s %9s %9s | %9s %9s\n",
+              "lines", "surface", "vertices", "rays", "samples", "smp/ray", "best ms", "min", "cold", "worst ms", "min",
+              "cold", "Gsmp/s", "typical ms", "bone ms", "bake ms", "view rays", "select ms", "view ms", "8-bit ms",
+              "16-bit ms");
   for (const Result& r : results)
     std::printf(
         "%-6s %-9s %9u %10llu %11llu %8.2f | %9.3f %9.3f %9.3f | %9.3f %9.3f %9.3f %8.3f | %10.3f %9.3f %8.3f | %9llu "
-        "%9.3f %9.3f\n",
+        "%9.3f %9.3f | %9.3f %9.3f\n",
         r.name.c_str(), r.surface.c_str(), r.vertices, (unsigned long long)r.rays, (unsigned long long)r.samples,
         double(r.samples) / double(std::max<std::uint64_t>(1, r.rays)), r.best.median_ms, r.best.min_ms,
         r.best.first_ms, r.worst.median_ms, r.worst.min_ms, r.worst.first_ms,
         double(r.samples) / (r.worst.median_ms * 1e6), r.typical.median_ms, r.bone.median_ms, r.bake_ms,
-        (unsigned long long)r.view_rays, r.view_select.median_ms, r.view_worst.median_ms);
+        (unsigned long long)r.view_rays, r.view_select.median_ms, r.view_worst.median_ms, r.narrow_worst.median_ms,
+        r.wide_worst.median_ms);
 
   // Headline: the ~84k-vertex 8×8 model (the synthetic 8×8; the full 8×8 if 84k was skipped).
   const Result* head = nullptr;
@@ -290,7 +316,7 @@ int main(int argc, char** argv) {
                      "\",\"sampling\":\"" + (synthetic ? std::string("paper") : sampling) + "\",\"kernel\":\"" +
                      (avx2 ? "avx2" : "portable") + "\",\"threads\":" + std::to_string(active_threads()) +
                      ",\"runs\":" + std::to_string(runs);
-  char buf[512];
+  char buf[1024];
   if (head) {
     std::snprintf(buf, sizeof buf,
                   ",\"headline\":\"%s %s\",\"compose_best_ms\":%.4f,\"compose_worst_ms\":%.4f,\"samples\":%llu,"
@@ -308,13 +334,13 @@ int main(int argc, char** argv) {
                   "\"compose_worst_cold_ms\":%.4f,\"worst_samples_per_s\":%.4g,\"compose_typical_ms\":%.4f,"
                   "\"typical_samples_composed\":%llu,\"compose_bone_ms\":%.4f,\"bone_samples_composed\":%llu,"
                   "\"bake_ms\":%.4f,\"precompute_ms\":%.1f,\"view_rays\":%llu,\"view_select_ms\":%.4f,"
-                  "\"view_worst_ms\":%.4f}",
+                  "\"view_worst_ms\":%.4f,\"worst_8bit_ms\":%.4f,\"worst_16bit_ms\":%.4f}",
                   i ? "," : "", r.name.c_str(), r.surface.c_str(), r.vertices, (unsigned long long)r.rays,
                   (unsigned long long)r.samples, r.best.median_ms, r.best.first_ms, r.worst.median_ms, r.worst.first_ms,
                   double(r.samples) / (r.worst.median_ms * 1e-3), r.typical.median_ms,
                   (unsigned long long)r.typical_composed, r.bone.median_ms, (unsigned long long)r.bone_composed,
                   r.bake_ms, r.precompute_ms, (unsigned long long)r.view_rays, r.view_select.median_ms,
-                  r.view_worst.median_ms);
+                  r.view_worst.median_ms, r.narrow_worst.median_ms, r.wide_worst.median_ms);
     json += buf;
   }
   json += "]";

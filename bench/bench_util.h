@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace vos::bench {
@@ -40,6 +41,35 @@ inline Timing time_runs(const std::function<void()>& f, int runs = 7) {
   t.min_ms = v.front();
   t.runs = runs;
   return t;
+}
+
+// Two variants timed in alternation (f, g, f, g, … after one cold run of each), so that a
+// change of the machine's load falls on both alike: a baseline and its variant in one run.
+inline std::pair<Timing, Timing> time_alternating(const std::function<void()>& f, const std::function<void()>& g,
+                                                  int runs = 7) {
+  Timing a, b;
+  double t0 = now_ms();
+  f();
+  a.first_ms = now_ms() - t0;
+  t0 = now_ms();
+  g();
+  b.first_ms = now_ms() - t0;
+  std::vector<double> va, vb;
+  for (int i = 0; i < runs; ++i) {
+    t0 = now_ms();
+    f();
+    va.push_back(now_ms() - t0);
+    t0 = now_ms();
+    g();
+    vb.push_back(now_ms() - t0);
+  }
+  for (auto [t, v] : {std::pair<Timing*, std::vector<double>*>{&a, &va}, {&b, &vb}}) {
+    std::sort(v->begin(), v->end());
+    t->median_ms = (*v)[v->size() / 2];
+    t->min_ms = v->front();
+    t->runs = runs;
+  }
+  return {a, b};
 }
 
 inline std::filesystem::path shared_data_dir() {
