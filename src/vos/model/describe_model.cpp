@@ -59,6 +59,7 @@ std::string describe_model(const VosModel& m) {
   if (p.sampling == SamplingMode::Profile) {
     o << "sampling    profile: trilinear every " << fmt(p.step) << " voxel (" << fmt(s.step_mm) << " mm, opacity unit "
       << fmt(s.unit_mm) << " mm), tolerance " << fmt(p.profile_tolerance) << " of the value range"
+      << (p.profile_hu_span && m.source_unit == "HU" ? " within -1024..3071 HU" : "")
       << describe_profile_noise(p.profile_noise) << (s.shade.empty() ? ", no shading data" : ", head-light cosines")
       << "\n";
   } else {

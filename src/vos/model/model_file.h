@@ -25,7 +25,8 @@
 //   6  a profile store may hold 8-bit codes (SampleStore::code_bytes = 1, made at tolerances
 //      ≥ 512/65535, the default included: previs/profile_cast.h): array SIN8 instead of SINT,
 //      and the STOR scale then spans the range in 255 steps. Version-5 files (SINT) still load
-//      as 16-bit stores.
+//      as 16-bit stores. The PARM record has profile_hu_span (absent before: such models took
+//      the tolerance of the whole range, false).
 //
 // Sections (tag: contents; "zstd F" = encoded with filter F, core/section_codec.h):
 //   PARM  source information and every PrecomputeParams field as UTF-8 "key=value" lines

@@ -222,6 +222,8 @@ void read_model_record(std::string_view text, std::uint32_t format_version, cons
   if (format_version <= 3) kv.try_emplace("normals", "central");
   // Before version 5 every profile model used its tolerance for every ray.
   if (format_version <= 4) kv.try_emplace("profile_noise", "0");
+  // Before version 6 every profile model's tolerance was a fraction of the whole range.
+  if (format_version <= 5) kv.try_emplace("profile_hu_span", "false");
   // Every recorded parameter must be present: a model explains itself completely.
   for (const Param<PrecomputeParams>& p : table.params)
     if (p.recorded) (void)r.str(p.name.c_str());

@@ -114,6 +114,33 @@ TEST(ModelRecord, ProfileNoiseKeyIsZeroBeforeVersion5) {
   }
 }
 
+// Version ≤ 5 models had no profile_hu_span key: the tolerance was a fraction of the whole
+// range. From version 6 the key is required, and round-trips.
+TEST(ModelRecord, ProfileHuSpanKeyIsOffBeforeVersion6) {
+  VosModel m = with_source();
+  EXPECT_TRUE(m.params.profile_hu_span);  // the default
+  m.params.profile_hu_span = false;
+  {
+    VosModel back;
+    read_model_record(model_record(m), kModelFormatVersion, "m.vos", back);
+    EXPECT_FALSE(back.params.profile_hu_span);
+  }
+  m.params.profile_hu_span = true;
+  std::string text = model_record(m);
+  const std::size_t a = text.find("profile_hu_span=true\n");
+  ASSERT_NE(a, std::string::npos) << text;
+  text.erase(a, std::string("profile_hu_span=true\n").size());
+  VosModel back;
+  read_model_record(text, 5, "old.vos", back);
+  EXPECT_FALSE(back.params.profile_hu_span);
+  try {
+    read_model_record(text, 6, "new.vos", back);
+    ADD_FAILURE() << "a version-6 record without profile_hu_span was accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("profile_hu_span"), std::string::npos) << e.what();
+  }
+}
+
 TEST(ModelRecord, NormalsKeyIsCentralBeforeVersion4) {
   VosModel m = with_source();
   m.params.normals = NormalGradient::Central;

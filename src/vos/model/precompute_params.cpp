@@ -124,6 +124,10 @@ ParamTable<P> make_table() {
                               "interpolation of their knots, [0, 1] (0: lossless; 8-bit knot values from 512/65535 "
                               "(~0.0078) on, 16-bit below)",
                               &P::profile_tolerance, 0.0, 1.0, "F"));
+  v.push_back(switch_param<P>("profile_hu_span",
+                              "Profile sampling: on Hounsfield data the tolerance is a fraction of the range within "
+                              "-1024..3071 HU (padding and extended-scale metal do not loosen the fit)",
+                              &P::profile_hu_span));
   v.push_back(number_param<P>("profile_noise",
                               "Profile sampling: a ray's tolerance rises (x2, x4, .. x16) to K times the noise its "
                               "samples show, [0, 16] (0: the tolerance for every ray)",

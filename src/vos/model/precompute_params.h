@@ -66,6 +66,11 @@ struct PrecomputeParams {
   // and float scans (profile_cast.h gives the measurements behind the default); the noise a
   // ray's own samples show may raise it for that ray (profile_noise).
   double profile_tolerance = 0.01;
+  // On data known to be in Hounsfield units, take profile_tolerance of the part of the range
+  // within [−1024, 3071] HU (previs/profile_cast.h profile_value_span): padding outside the
+  // field of view and extended-scale metal then do not loosen the fit of the anatomy. Since
+  // format version 6; older models were made with false (the whole range).
+  bool profile_hu_span = true;
   // A ray's tolerance rises, in powers of two of profile_tolerance (at most 16×), to this many
   // times the noise σ its own samples show (previs/ray_profile.h profile_ray_tolerance(): the
   // median of their second differences); 0: profile_tolerance for every ray. 3: a ±3σ band

@@ -143,7 +143,7 @@ void CastSource::store_header(SampleStore& store) const {
 std::vector<const StoreArray*> CastSource::arrays() const {
   return cv_ ? layout_arrays(SampleLayout::Voxels, false, false)
              : layout_arrays(SampleLayout::Profile, params_.record_shading,
-                             profile_narrow_codes(params_.profile_tolerance));
+                             profile_narrow_codes(profile_code_tolerance(*volume_, params_)));
 }
 
 void CastSource::cast(const Mesh& mesh, const ObservationLines& lines, SampleStore& out, CastStats* stats,

@@ -13,11 +13,25 @@
 
 namespace vos {
 
+double profile_value_span(const Volume& v, const PrecomputeParams& p) {
+  const ValueRange r = v.range();
+  if (p.profile_hu_span && v.unit == IntensityUnit::Hounsfield) {
+    const double span = std::min(r.max, kHuSpanHigh) - std::max(r.min, kHuSpanLow);
+    if (span > 0.0) return span;
+  }
+  return r.max - r.min;
+}
+
 double profile_tolerance_units(const Volume& v, const PrecomputeParams& p) {
   if (!(p.profile_tolerance >= 0.0 && p.profile_tolerance <= 1.0))
     throw Error("--profile-tolerance", "must be a fraction of the value range in [0, 1]");
+  return p.profile_tolerance * profile_value_span(v, p);
+}
+
+double profile_code_tolerance(const Volume& v, const PrecomputeParams& p) {
   const ValueRange r = v.range();
-  return p.profile_tolerance * (r.max - r.min);
+  const double range = r.max - r.min;
+  return range > 0.0 ? profile_tolerance_units(v, p) / range : p.profile_tolerance;
 }
 
 double profile_code_granularity(double tolerance) {
@@ -33,7 +47,8 @@ ProfileEncoder prepare_profile_store(const Volume& v, const MarchVolume& mv, con
   const ValueRange range = v.range();
   store.layout = SampleLayout::Profile;
   store.intensity_offset = range.min;
-  const bool narrow = profile_narrow_codes(params.profile_tolerance);
+  const double code_tolerance = profile_code_tolerance(v, params);
+  const bool narrow = profile_narrow_codes(code_tolerance);
   store.code_bytes = narrow ? 1 : 2;
   store.intensity_scale = range.max > range.min ? (range.max - range.min) / double(store.max_code()) : 1.0;
   store.step_mm = mv.step_mm;
@@ -46,7 +61,7 @@ ProfileEncoder prepare_profile_store(const Volume& v, const MarchVolume& mv, con
   e.eps_raw = static_cast<float>(profile_tolerance_units(v, params) / std::abs(v.slope()));
   e.noise_k = static_cast<float>(params.profile_noise);
   e.shade = params.record_shading;
-  e.granularity = narrow ? 1.0 : profile_code_granularity(params.profile_tolerance);
+  e.granularity = narrow ? 1.0 : profile_code_granularity(code_tolerance);
   e.max_code = double(store.max_code());
   return e;
 }

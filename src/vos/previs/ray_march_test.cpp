@@ -187,6 +187,56 @@ TEST(ProfileCast, KnotCodesLieOnTheToleranceGrid) {
 // The noise-adaptive tolerance (previs/ray_profile.h profile_ray_tolerance(), on by default):
 // the fruit's noisy pulp needs fewer knots with it; the surface and lines are the same, and
 // profile_noise 0 fits every ray at the tolerance itself (format ≤ 4 models).
+// Hounsfield volumes: the tolerance is a fraction of the span within [−1024, 3071] HU, so
+// padding outside the field of view (−3024) does not loosen the fit, and extended-scale metal
+// (30000) no more than metal at the 12-bit top (3071): the same knots (the codes then span the
+// wider range, in 16 bits where 8 would be too coarse for the tolerance). A volume of unknown
+// unit keeps the range rule.
+TEST(ProfileCast, HounsfieldPaddingAndMetalDoNotLoosenTheFit) {
+  const Volume fruit = make_fruit({40, 2, 6});
+  auto ct = [&](int corner_value, bool hounsfield) {
+    Volume v(fruit.dims(), VoxelType::Int16, fruit.spacing());
+    const std::uint8_t* f = fruit.data<std::uint8_t>();
+    std::int16_t* d = v.data<std::int16_t>();
+    for (std::size_t i = 0; i < fruit.voxel_count(); ++i) d[i] = std::int16_t(7 * int(f[i]) - 1024);
+    d[0] = std::int16_t(corner_value);  // one corner voxel, far from the surface
+    if (hounsfield) v.unit = IntensityUnit::Hounsfield;
+    return v;
+  };
+  PrecomputeParams p;
+  p.iso = 7 * 60.5 - 1024;
+  p.cones = 2;
+  p.lines_per_cone = 4;
+  p.largest_component = true;  // the metal voxel has a surface of its own
+  const Volume plain = ct(-1024, true), padded = ct(-3024, true), metal = ct(3071, true), extended = ct(30000, true);
+  const double top = plain.range().max;
+  EXPECT_DOUBLE_EQ(profile_value_span(plain, p), top + 1024.0);
+  EXPECT_DOUBLE_EQ(profile_value_span(padded, p), top + 1024.0);
+  EXPECT_DOUBLE_EQ(profile_value_span(metal, p), 4095.0);
+  EXPECT_DOUBLE_EQ(profile_value_span(extended, p), 4095.0);
+  EXPECT_DOUBLE_EQ(profile_code_tolerance(plain, p), 0.01);
+  const SampleStore a = precompute(plain, p).samples, b = precompute(padded, p).samples,
+                    c = precompute(metal, p).samples, d = precompute(extended, p).samples;
+  ASSERT_GT(a.sample_total(), 0u);
+  EXPECT_TRUE(a.narrow_codes());
+  EXPECT_FALSE(b.narrow_codes());  // 255 levels over −3024 … top would be coarser than the tolerance allows
+  EXPECT_TRUE(c.narrow_codes());   // the span is the range
+  EXPECT_FALSE(d.narrow_codes());
+  EXPECT_EQ(a.ray_count, b.ray_count);
+  EXPECT_EQ(a.steps, b.steps);
+  EXPECT_EQ(c.ray_count, d.ray_count);
+  EXPECT_EQ(c.steps, d.steps);
+  // Without the Hounsfield mark the range rule: the padded volume's tolerance is looser.
+  const Volume unmarked = ct(-1024, false), unmarked_padded = ct(-3024, false);
+  EXPECT_DOUBLE_EQ(profile_value_span(unmarked_padded, p), top + 3024.0);
+  EXPECT_EQ(precompute(unmarked, p).samples.ray_count, a.ray_count);
+  EXPECT_LT(precompute(unmarked_padded, p).samples.sample_total(), a.sample_total());
+  // --no-profile-hu-span (format ≤ 5 models): the whole range for HU data too.
+  p.profile_hu_span = false;
+  EXPECT_DOUBLE_EQ(profile_value_span(padded, p), top + 3024.0);
+  EXPECT_EQ(precompute(padded, p).samples.ray_count, precompute(unmarked_padded, p).samples.ray_count);
+}
+
 TEST(ProfileCast, NoisyRaysFitWithinTheirNoiseWithFewerKnots) {
   const Volume v = make_fruit({48, 2, 6});
   PrecomputeParams p;
