@@ -30,8 +30,11 @@ double profile_tolerance_units(const Volume& v, const PrecomputeParams& p) {
 
 double profile_code_tolerance(const Volume& v, const PrecomputeParams& p) {
   const ValueRange r = v.range();
-  const double range = r.max - r.min;
-  return range > 0.0 ? profile_tolerance_units(v, p) / range : p.profile_tolerance;
+  const double range = r.max - r.min, span = profile_value_span(v, p);
+  // The fraction itself where the span is the range (not tolerance·range/range, which may differ
+  // in the last bit and move a granularity threshold).
+  if (!(range > 0.0) || span == range) return p.profile_tolerance;
+  return p.profile_tolerance * span / range;
 }
 
 double profile_code_granularity(double tolerance) {
