@@ -197,11 +197,8 @@ int main(int argc, char** argv) {
     }
     auto stats = [](std::vector<double> v, double cold) {
       vos::bench::Timing t;
-      std::sort(v.begin(), v.end());
       t.first_ms = cold;
-      t.median_ms = v.empty() ? 0 : v[v.size() / 2];
-      t.min_ms = v.empty() ? 0 : v.front();
-      t.runs = int(v.size());
+      vos::bench::summarize(v, t);
       return t;
     };
     const vos::bench::Timing ours = stats(t_ours, cold_ours), adj = stats(t_topo, cold_topo),

@@ -24,22 +24,28 @@ struct Timing {
   int runs = 0;
 };
 
+// One timed call of f, in ms.
+inline double time_once(const std::function<void()>& f) {
+  const double t0 = now_ms();
+  f();
+  return now_ms() - t0;
+}
+
+// `t`'s median, minimum and run count from the steady-state times `v` (reordered; none: 0).
+inline void summarize(std::vector<double>& v, Timing& t) {
+  std::sort(v.begin(), v.end());
+  t.median_ms = v.empty() ? 0 : v[v.size() / 2];
+  t.min_ms = v.empty() ? 0 : v.front();
+  t.runs = int(v.size());
+}
+
 // Runs f once cold, then `runs` more times; reports the cold run and the steady-state median.
 inline Timing time_runs(const std::function<void()>& f, int runs = 7) {
   Timing t;
-  double t0 = now_ms();
-  f();
-  t.first_ms = now_ms() - t0;
+  t.first_ms = time_once(f);
   std::vector<double> v;
-  for (int i = 0; i < runs; ++i) {
-    t0 = now_ms();
-    f();
-    v.push_back(now_ms() - t0);
-  }
-  std::sort(v.begin(), v.end());
-  t.median_ms = v[v.size() / 2];
-  t.min_ms = v.front();
-  t.runs = runs;
+  for (int i = 0; i < runs; ++i) v.push_back(time_once(f));
+  summarize(v, t);
   return t;
 }
 
@@ -48,27 +54,15 @@ inline Timing time_runs(const std::function<void()>& f, int runs = 7) {
 inline std::pair<Timing, Timing> time_alternating(const std::function<void()>& f, const std::function<void()>& g,
                                                   int runs = 7) {
   Timing a, b;
-  double t0 = now_ms();
-  f();
-  a.first_ms = now_ms() - t0;
-  t0 = now_ms();
-  g();
-  b.first_ms = now_ms() - t0;
+  a.first_ms = time_once(f);
+  b.first_ms = time_once(g);
   std::vector<double> va, vb;
   for (int i = 0; i < runs; ++i) {
-    t0 = now_ms();
-    f();
-    va.push_back(now_ms() - t0);
-    t0 = now_ms();
-    g();
-    vb.push_back(now_ms() - t0);
+    va.push_back(time_once(f));
+    vb.push_back(time_once(g));
   }
-  for (auto [t, v] : {std::pair<Timing*, std::vector<double>*>{&a, &va}, {&b, &vb}}) {
-    std::sort(v->begin(), v->end());
-    t->median_ms = (*v)[v->size() / 2];
-    t->min_ms = v->front();
-    t->runs = runs;
-  }
+  summarize(va, a);
+  summarize(vb, b);
   return {a, b};
 }
 

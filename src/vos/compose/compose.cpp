@@ -1293,9 +1293,7 @@ void check_composable(const SampleStore& st) {
   if (st.ray_count.size() != st.ray_total())
     throw Error(what, "ray_count has " + std::to_string(st.ray_count.size()) + " entries, expected " +
                           std::to_string(st.ray_total()));
-  if (st.code_bytes != 1 && st.code_bytes != 2) throw Error(what, "codes must be 1 or 2 bytes");
-  if (st.narrow_codes() ? !st.profile() || !st.intensity.empty() : !st.intensity8.empty())
-    throw Error(what, "has codes of the other width");
+  if (!st.codes_consistent()) throw Error(what, "its code width and code arrays disagree");
   if (st.profile()) {
     if (st.steps.size() != st.sample_total()) throw Error(what, "intensity and steps arrays differ in length");
     if (!st.shade.empty() && st.shade.size() != st.sample_total())

@@ -9,6 +9,7 @@
 
 #include "vos/compose/compose.h"
 #include "vos/compose/tf_presets.h"
+#include "vos/core/error.h"
 #include "vos/core/parallel.h"
 #include "vos/phantom/phantom.h"
 #include "vos/previs/precompute.h"
@@ -155,6 +156,15 @@ TEST(ProfileRay, EightBitCodesComposeAsTheirSixteenBitEquivalent) {
   for (std::uint16_t& q : wide.intensity) q = static_cast<std::uint16_t>(q * 257u);
   wide.intensity8.clear();
   wide.intensity_scale = narrow.intensity_scale / 257.0;
+  {  // a width its arrays do not match is refused (SampleStore::codes_consistent)
+    const TransferFunction tf = builtin_preset("fruit", {0.0, 255.0});
+    SampleStore both = narrow;
+    both.intensity = wide.intensity;
+    EXPECT_THROW(compose(both, tf), Error);
+    SampleStore mislabelled = wide;
+    mislabelled.code_bytes = 1;
+    EXPECT_THROW(compose(mislabelled, tf), Error);
+  }
   for (const char* preset : {"fruit", "ct-soft-tissue", "ct-bone"})
     for (OpacityMode mode : {OpacityMode::Intensity, OpacityMode::Product})
       for (ComposeKernel kernel : {ComposeKernel::Avx2, ComposeKernel::Portable}) {

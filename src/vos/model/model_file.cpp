@@ -117,8 +117,7 @@ void check_savable(const VosModel& m, const std::string& path, const LineColors*
   if (s.vertex_count != nv || s.lines_per_vertex != k || s.vertex_offset.size() != nv + 1 ||
       s.ray_count.size() != s.ray_total() || s.vertex_offset.back() != s.sample_total())
     throw Error(path, "cannot save: the sample store does not match the mesh and lines");
-  if (s.narrow_codes() ? !s.profile() || !s.intensity.empty() : s.code_bytes != 2 || !s.intensity8.empty())
-    throw Error(path, "cannot save: the sample store's codes are inconsistent");
+  if (!s.codes_consistent()) throw Error(path, "cannot save: the sample store's codes are inconsistent");
   for (const StoreArray& a : store_arrays()) {
     const std::size_t n = a.size(s);
     if (n != 0 && n != (a.per_sample ? s.sample_total() : s.ray_total()))

@@ -96,6 +96,11 @@ struct SampleStore {
   bool profile() const { return layout == SampleLayout::Profile; }
   bool narrow_codes() const { return code_bytes == 1; }
   std::uint32_t max_code() const { return narrow_codes() ? 255u : 65535u; }
+  // The width and the arrays agree: 8-bit codes only in a Profile store, with intensity
+  // empty; 16-bit codes with intensity8 empty.
+  bool codes_consistent() const {
+    return code_bytes == 1 ? profile() && intensity.empty() : code_bytes == 2 && intensity8.empty();
+  }
   // Code of sample s, whichever array holds it (for scalar readers; kernels take the array).
   std::uint32_t code(std::uint64_t s) const { return narrow_codes() ? intensity8[s] : intensity[s]; }
 

@@ -141,9 +141,10 @@ void CastSource::store_header(SampleStore& store) const {
 }
 
 std::vector<const StoreArray*> CastSource::arrays() const {
-  return cv_ ? layout_arrays(SampleLayout::Voxels, false, false)
-             : layout_arrays(SampleLayout::Profile, params_.record_shading,
-                             profile_narrow_codes(profile_code_tolerance(*volume_, params_)));
+  if (cv_) return layout_arrays(SampleLayout::Voxels, false, false);
+  SampleStore header;  // the code width as the cast decides it (prepare_profile_store)
+  store_header(header);
+  return layout_arrays(SampleLayout::Profile, params_.record_shading, header.narrow_codes());
 }
 
 void CastSource::cast(const Mesh& mesh, const ObservationLines& lines, SampleStore& out, CastStats* stats,

@@ -39,13 +39,11 @@ double profile_tolerance_units(const Volume& v, const PrecomputeParams& params);
 
 // The value span the tolerance is a fraction of: max − min; with params.profile_hu_span (the
 // default) and a volume known to be in Hounsfield units (DICOM CT) the part of [min, max]
-// within [kHuSpanLow, kHuSpanHigh], the
-// CT number scale of air to the 12-bit top. Why: scanners write padding outside the field of
-// view (−2048, −3024) and extended-scale metal (up to ~30 000) that no TF looks at, and
-// neither should loosen the fit of the anatomy — measured on the 5 mm head phantom with a
-// −3024 ring written outside a 250-voxel field of view (raw, so without the HU mark): 29 %
-// fewer knots and −1.35 dB against the DVR reference (29.79 → 28.44 dB, 4 views, ct-soft-tissue
-// unrescaled), the anatomy unchanged. A span of 0 falls back to max − min (then 1 when flat).
+// within [kHuSpanLow, kHuSpanHigh], the CT number scale of air to the 12-bit top. Why: scanners write padding outside
+// the field of view (−2048, −3024) and extended-scale metal (up to ~30 000) that no TF looks at, and neither should
+// loosen the fit of the anatomy — measured on the 5 mm head phantom with a −3024 ring written outside a 250-voxel field
+// of view (raw, so without the HU mark): 29 % fewer knots and −1.35 dB against the DVR reference (29.79 → 28.44 dB, 4
+// views, ct-soft-tissue unrescaled), the anatomy unchanged. A span of 0 falls back to max − min (then 1 when flat).
 inline constexpr double kHuSpanLow = -1024.0, kHuSpanHigh = 3071.0;
 double profile_value_span(const Volume& v, const PrecomputeParams& params);
 // The tolerance as a fraction of the whole range max − min, which the codes span (what

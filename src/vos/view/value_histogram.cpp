@@ -69,12 +69,10 @@ ValueHistogram volume_histogram(const Volume& v, double lo, double hi, int bins)
 
 ValueHistogram sample_histogram(const SampleStore& s, double lo, double hi, int bins) {
   const double offset = s.intensity_offset, scale = s.intensity_scale;
-  if (s.narrow_codes()) {
-    const std::uint8_t* q = s.intensity8.data();
-    return count(s.intensity8.size(), lo, hi, bins, [&](std::size_t i) { return offset + scale * double(q[i]); });
-  }
-  const std::uint16_t* q = s.intensity.data();
-  return count(s.intensity.size(), lo, hi, bins, [&](std::size_t i) { return offset + scale * double(q[i]); });
+  auto of = [&](const auto& codes) {
+    return count(codes.size(), lo, hi, bins, [&](std::size_t i) { return offset + scale * double(codes[i]); });
+  };
+  return s.narrow_codes() ? of(s.intensity8) : of(s.intensity);
 }
 
 }  // namespace vos
